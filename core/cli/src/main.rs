@@ -1,0 +1,42 @@
+//! `cagelab` — the native command-line tool. Each subcommand lives in its own module under
+//! `cmd/`; `main` only dispatches. Errors print one clear line to stderr and exit non-zero.
+
+mod args;
+mod cmd;
+
+use args::Args;
+
+/// (name, one-line usage, entry point)
+type Command = (&'static str, &'static str, fn(Args) -> Result<(), String>);
+
+const COMMANDS: &[Command] = &[
+    ("info", "cagelab info MESH                      counts, bbox, closed, manifold, genus", cmd::info::run),
+];
+
+fn usage() -> String {
+    let mut s = String::from("usage: cagelab <command> [args]\n\ncommands:\n");
+    for (_, u, _) in COMMANDS {
+        s.push_str("  ");
+        s.push_str(u);
+        s.push('\n');
+    }
+    s
+}
+
+fn main() {
+    let mut argv: Vec<String> = std::env::args().skip(1).collect();
+    if argv.is_empty() || argv[0] == "-h" || argv[0] == "--help" {
+        print!("{}", usage());
+        std::process::exit(if argv.is_empty() { 2 } else { 0 });
+    }
+    let name = argv.remove(0);
+    let Some((_, _, run)) = COMMANDS.iter().find(|(n, _, _)| *n == name) else {
+        eprintln!("cagelab: unknown command `{name}`\n\n{}", usage());
+        std::process::exit(2);
+    };
+    let result = Args::parse(argv).and_then(run);
+    if let Err(msg) = result {
+        eprintln!("cagelab {name}: {msg}");
+        std::process::exit(1);
+    }
+}

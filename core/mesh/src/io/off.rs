@@ -1,0 +1,6 @@
+//! OFF reader (to be written).
+use crate::{MeshError, TriMesh};
+
+pub fn read(_bytes: &[u8]) -> Result<TriMesh, MeshError> {
+    Err(MeshError::parse("OFF", "this format is not supported yet"))
+}

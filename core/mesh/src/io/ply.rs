@@ -1,0 +1,6 @@
+//! PLY reader (to be written).
+use crate::{MeshError, TriMesh};
+
+pub fn read(_bytes: &[u8]) -> Result<TriMesh, MeshError> {
+    Err(MeshError::parse("PLY", "this format is not supported yet"))
+}

@@ -1,0 +1,283 @@
+//! Topology facts of a triangle mesh: boundary, manifoldness, orientation, components, genus.
+//!
+//! Definitions (the same as in `shared/data/SOURCES.md`):
+//! * closed — no boundary edge (an edge with one face) and no edge with more than two faces;
+//! * edge-manifold — every edge has at most two faces; vertex-manifold — every vertex's faces form one fan;
+//! * oriented — no directed edge is used twice (neighbouring faces agree on orientation);
+//! * genus — (2·components − χ)/2 with χ = V − E + F, meaningful for closed manifold meshes.
+
+use std::collections::HashMap;
+
+use crate::TriMesh;
+
+/// Summary of a mesh's topology.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Topology {
+    pub vertices: usize,
+    pub faces: usize,
+    pub edges: usize,
+    /// Edges with exactly one incident face.
+    pub boundary_edges: usize,
+    /// Edges with three or more incident faces.
+    pub nonmanifold_edges: usize,
+    /// Vertices whose incident faces form more than one fan.
+    pub nonmanifold_vertices: usize,
+    /// Directed edges used by more than one face.
+    pub misoriented_edges: usize,
+    /// Faces with a repeated vertex index or zero area.
+    pub degenerate_faces: usize,
+    /// Vertices referenced by no face.
+    pub unreferenced_vertices: usize,
+    /// Connected components (of faces, through shared vertices).
+    pub components: usize,
+    pub closed: bool,
+    pub manifold: bool,
+    pub oriented: bool,
+    /// Genus, when the mesh is closed and manifold.
+    pub genus: Option<i64>,
+}
+
+impl Topology {
+    /// Human-readable warnings for things later steps care about (empty when all is well).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.boundary_edges > 0 {
+            w.push(format!("open mesh: {} boundary edges", self.boundary_edges));
+        }
+        if self.nonmanifold_edges > 0 || self.nonmanifold_vertices > 0 {
+            w.push(format!(
+                "non-manifold: {} edges, {} vertices",
+                self.nonmanifold_edges, self.nonmanifold_vertices
+            ));
+        }
+        if self.misoriented_edges > 0 {
+            w.push(format!("inconsistent orientation at {} edges", self.misoriented_edges));
+        }
+        if self.degenerate_faces > 0 {
+            w.push(format!("{} degenerate faces", self.degenerate_faces));
+        }
+        w
+    }
+}
+
+/// Compute the [`Topology`] of `mesh` in O(F) expected time.
+pub fn analyze(mesh: &TriMesh) -> Topology {
+    let nv = mesh.num_vertices();
+    let nf = mesh.num_faces();
+    // Undirected edge -> (face count, directed uses a->b with a<b, uses b->a).
+    let mut edges: HashMap<(u32, u32), (u32, u32, u32)> = HashMap::with_capacity(nf * 3 / 2 + 1);
+    let mut degenerate = 0;
+    let mut referenced = vec![false; nv];
+    let mut dsu = Dsu::new(nv);
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        let [a, b, c] = *t;
+        if a == b || b == c || a == c {
+            degenerate += 1;
+        } else {
+            let [p, q, r] = mesh.tri(f);
+            if (q - p).cross(r - p).length_squared() == 0.0 {
+                degenerate += 1;
+            }
+        }
+        for &v in t {
+            referenced[v as usize] = true;
+        }
+        dsu.union(a, b);
+        dsu.union(b, c);
+        for (u, v) in [(a, b), (b, c), (c, a)] {
+            if u == v {
+                continue;
+            }
+            let key = (u.min(v), u.max(v));
+            let e = edges.entry(key).or_insert((0, 0, 0));
+            e.0 += 1;
+            if u < v {
+                e.1 += 1;
+            } else {
+                e.2 += 1;
+            }
+        }
+    }
+    let mut boundary = 0;
+    let mut nonmanifold = 0;
+    let mut misoriented = 0;
+    for &(n, fw, bw) in edges.values() {
+        match n {
+            1 => boundary += 1,
+            2 => {}
+            _ => nonmanifold += 1,
+        }
+        if fw > 1 || bw > 1 {
+            misoriented += 1;
+        }
+    }
+    let nonmanifold_vertices = count_nonmanifold_vertices(mesh);
+    let unreferenced = referenced.iter().filter(|r| !**r).count();
+    let mut roots = std::collections::HashSet::new();
+    for v in 0..nv {
+        if referenced[v] {
+            roots.insert(dsu.find(v as u32));
+        }
+    }
+    let components = roots.len();
+    let closed = boundary == 0 && nonmanifold == 0 && nf > 0;
+    let manifold = nonmanifold == 0 && nonmanifold_vertices == 0;
+    let oriented = misoriented == 0;
+    let genus = if closed && manifold {
+        let chi = (nv - unreferenced) as i64 - edges.len() as i64 + nf as i64;
+        Some((2 * components as i64 - chi) / 2)
+    } else {
+        None
+    };
+    Topology {
+        vertices: nv,
+        faces: nf,
+        edges: edges.len(),
+        boundary_edges: boundary,
+        nonmanifold_edges: nonmanifold,
+        nonmanifold_vertices,
+        misoriented_edges: misoriented,
+        degenerate_faces: degenerate,
+        unreferenced_vertices: unreferenced,
+        components,
+        closed,
+        manifold,
+        oriented,
+        genus,
+    }
+}
+
+/// A vertex is non-manifold when its incident faces, linked through shared edges at the vertex,
+/// form more than one fan.
+fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
+    let nv = mesh.num_vertices();
+    // CSR of vertex -> incident faces.
+    let mut start = vec![0usize; nv + 1];
+    for t in &mesh.triangles {
+        for &v in t {
+            start[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..nv {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut inc = vec![0u32; start[nv]];
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        for &v in t {
+            inc[fill[v as usize]] = f as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    let mut bad = 0;
+    let mut local: Vec<u32> = Vec::new();
+    for v in 0..nv {
+        let faces = &inc[start[v]..start[v + 1]];
+        if faces.len() <= 1 {
+            continue;
+        }
+        // Union faces that share an edge through v (i.e. share another vertex).
+        local.clear();
+        local.extend(0..faces.len() as u32);
+        fn find(p: &mut [u32], mut x: u32) -> u32 {
+            while p[x as usize] != x {
+                p[x as usize] = p[p[x as usize] as usize];
+                x = p[x as usize];
+            }
+            x
+        }
+        for i in 0..faces.len() {
+            for j in i + 1..faces.len() {
+                let ti = mesh.triangles[faces[i] as usize];
+                let tj = mesh.triangles[faces[j] as usize];
+                let shares = ti.iter().any(|&a| a != v as u32 && tj.contains(&a));
+                if shares {
+                    let (ri, rj) = (find(&mut local, i as u32), find(&mut local, j as u32));
+                    local[ri as usize] = rj;
+                }
+            }
+        }
+        let mut roots = 0;
+        for i in 0..faces.len() as u32 {
+            if find(&mut local, i) == i {
+                roots += 1;
+            }
+        }
+        if roots > 1 {
+            bad += 1;
+        }
+    }
+    bad
+}
+
+struct Dsu {
+    p: Vec<u32>,
+}
+impl Dsu {
+    fn new(n: usize) -> Self {
+        Dsu { p: (0..n as u32).collect() }
+    }
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.p[x as usize] != x {
+            self.p[x as usize] = self.p[self.p[x as usize] as usize];
+            x = self.p[x as usize];
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra != rb {
+            self.p[ra as usize] = rb;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::DVec3;
+
+    fn tet() -> TriMesh {
+        TriMesh::new(
+            vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+            vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+        )
+    }
+
+    #[test]
+    fn tetrahedron_is_closed_genus_zero() {
+        let t = analyze(&tet());
+        assert!(t.closed && t.manifold && t.oriented);
+        assert_eq!((t.edges, t.components, t.genus), (6, 1, Some(0)));
+    }
+
+    #[test]
+    fn removing_a_face_opens_the_mesh() {
+        let mut m = tet();
+        m.triangles.pop();
+        let t = analyze(&m);
+        assert!(!t.closed);
+        assert_eq!(t.boundary_edges, 3);
+        assert_eq!(t.genus, None);
+    }
+
+    #[test]
+    fn flipped_face_is_misoriented() {
+        let mut m = tet();
+        m.triangles[3] = [1, 3, 2];
+        assert!(!analyze(&m).oriented);
+    }
+
+    #[test]
+    fn two_tets_sharing_a_vertex_are_nonmanifold_at_it() {
+        let mut m = tet();
+        let off = DVec3::new(-1.0, -1.0, -1.0);
+        m.positions.extend([off, DVec3::new(-1.0, 0.0, -1.0), DVec3::new(0.0, -1.0, -1.0)]);
+        // second tet uses vertex 0 plus 4,5,6
+        m.triangles.extend([[0, 5, 4], [0, 4, 6], [0, 6, 5], [4, 5, 6]]);
+        let t = analyze(&m);
+        assert_eq!(t.nonmanifold_vertices, 1);
+        assert_eq!(t.components, 1);
+        assert!(!t.manifold);
+    }
+}
