@@ -1,11 +1,16 @@
 //! Skeletons for CageLab: a graph of points inside the character (thesis §2.2, §4.1).
 //!
 //! * [`Skeleton`] — nodes (#N×3 positions, optional radii) and undirected edges (#E×2).
-//! * [`tgf`] — libigl's TGF rig format.
+//! * [`io`] — read/write by file name: [`tgf`] (libigl rigs), [`skel`] (Livesu 2012, with radii),
+//!   [`cg`] (Tagliasacchi 2012), [`gltf_skin`] (glTF skin joints).
 //! * [`resample`] — split long straight bones into polylines.
 
+pub mod cg;
 pub mod error;
+pub mod gltf_skin;
+pub mod io;
 pub mod resample;
+pub mod skel;
 pub mod tgf;
 
 pub use error::SkeletonError;

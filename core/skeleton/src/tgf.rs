@@ -19,11 +19,13 @@ fn perr(line: usize, message: impl Into<String>) -> SkeletonError {
     SkeletonError::Parse { format: "TGF", line, message: message.into() }
 }
 
-/// Parse TGF text. Edge ids are 1-based; a 0 id is reported as a 0-based/1-based mix-up.
+/// Parse TGF text. Columns after `id x y z` and after `a b` are ignored (libigl legacy values).
+/// Edge ids are 1-based; a 0 id is reported as a 0-based/1-based mix-up.
 pub fn read(text: &str) -> Result<Skeleton, SkeletonError> {
     let mut nodes = Vec::new();
     let mut edges = Vec::new();
     let mut section = 0; // 0 = joints, 1 = edges, 2 = done
+    let mut zero_based_ids = false; // the first joint's id column is 0: a 0-based writer
     for (ln, raw) in text.lines().enumerate() {
         let line = raw.trim();
         let lno = ln + 1;
@@ -49,6 +51,9 @@ pub fn read(text: &str) -> Result<Skeleton, SkeletonError> {
                         return Err(perr(lno, "a coordinate is NaN or infinite"));
                     }
                 }
+                if nodes.is_empty() && cols[0] == "0" {
+                    zero_based_ids = true;
+                }
                 nodes.push(DVec3::from_array(p));
             }
             1 => {
@@ -62,7 +67,8 @@ pub fn read(text: &str) -> Result<Skeleton, SkeletonError> {
                         return Err(perr(lno, "joint id 0: TGF ids are 1-based (is this a 0-based file?)"));
                     }
                     if v < 0 || v as usize > nodes.len() {
-                        return Err(perr(lno, format!("joint id {v} is out of range 1..{}", nodes.len())));
+                        let hint = if zero_based_ids { " (the joint ids start at 0: TGF ids are 1-based)" } else { "" };
+                        return Err(perr(lno, format!("joint id {v} is out of range 1..{}{hint}", nodes.len())));
                     }
                     ids[k] = (v - 1) as u32;
                 }
@@ -73,6 +79,9 @@ pub fn read(text: &str) -> Result<Skeleton, SkeletonError> {
             }
             _ => {}
         }
+    }
+    if nodes.is_empty() {
+        return Err(SkeletonError::Empty);
     }
     let s = Skeleton::new(nodes, edges);
     s.validate()?;
