@@ -1,9 +1,17 @@
-//! Spatial queries on a triangle mesh: closest point / distance, ray hits, generalized
-//! winding number (Jacobson et al. 2013) for robust inside/outside on imperfect meshes.
+//! Spatial queries on a triangle mesh: closest point / distance, ray and segment hits,
+//! triangle/box overlap, generalized winding number (Jacobson et al. 2013) for robust
+//! inside/outside on imperfect meshes, and signed distance.
 //!
-//! [`MeshQuery`] is built once per mesh and answers many queries.
+//! [`MeshQuery`] is built once per mesh (a BVH in a flat node array, plus a far-field
+//! winding-number expansion per node, Barill et al. 2018) and answers many queries in O(log F).
+//! [`naive`] holds the O(F) brute-force reference the accelerated versions are tested against.
 
-mod naive;
+mod bvh;
+pub mod naive;
+mod tri_box;
+mod winding;
+
+pub use tri_box::tri_box_overlap;
 
 use crate::{DVec3, TriMesh};
 
@@ -15,6 +23,12 @@ pub struct ClosestPoint {
     pub face: u32,
 }
 
+impl ClosestPoint {
+    /// What queries return when the mesh has no (valid) face: infinite distance, face u32::MAX.
+    pub const NONE: ClosestPoint =
+        ClosestPoint { point: DVec3::splat(f64::INFINITY), distance: f64::INFINITY, face: u32::MAX };
+}
+
 /// A ray's first hit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RayHit {
@@ -24,29 +38,85 @@ pub struct RayHit {
     pub point: DVec3,
 }
 
-/// Acceleration structure over one mesh. Cheap to clone the mesh out of, immutable once built.
+/// Default accuracy parameter β of the fast winding number (Barill et al. use 2).
+pub const DEFAULT_BETA: f64 = 2.0;
+
+/// Acceleration structure over one mesh (BVH + winding-number expansions), immutable once built.
+///
+/// Faces with out-of-range indices or non-finite corners are ignored; an empty mesh is allowed
+/// (distance = ∞, winding number = 0, no hits). Build: O(F log F); queries: O(log F) typically.
 pub struct MeshQuery {
     mesh: TriMesh,
+    bvh: bvh::Bvh,
+    wn: Vec<winding::WnNode>,
+    beta: f64,
 }
 
 impl MeshQuery {
+    /// Builds the BVH and the winding-number data. Never panics.
     pub fn new(mesh: &TriMesh) -> Self {
-        MeshQuery { mesh: mesh.clone() }
+        let bvh = bvh::Bvh::build(mesh);
+        let wn = winding::build(&bvh);
+        MeshQuery { mesh: mesh.clone(), bvh, wn, beta: DEFAULT_BETA }
+    }
+    /// Same query with another winding-number accuracy β (larger = more exact, slower; β ≥ 1).
+    pub fn with_beta(mut self, beta: f64) -> Self {
+        self.beta = if beta.is_finite() { beta.max(1.0) } else { DEFAULT_BETA };
+        self
     }
     pub fn mesh(&self) -> &TriMesh {
         &self.mesh
     }
-    /// Closest point on the surface to `p`. Panics on a mesh with no faces.
+    /// Number of BVH nodes (for statistics).
+    pub fn num_nodes(&self) -> usize {
+        self.bvh.nodes.len()
+    }
+
+    fn hit_to_cp(&self, h: Option<(usize, DVec3, f64)>) -> Option<ClosestPoint> {
+        h.map(|(k, q, d2)| ClosestPoint { point: q, distance: d2.sqrt(), face: self.bvh.ids[k] })
+    }
+
+    /// Closest point on the surface to `p` ([`ClosestPoint::NONE`] on an empty mesh).
     pub fn closest_point(&self, p: DVec3) -> ClosestPoint {
-        naive::closest_point(&self.mesh, p)
+        self.hit_to_cp(self.bvh.closest(p, f64::INFINITY, false)).unwrap_or(ClosestPoint::NONE)
+    }
+    /// Closest point when it is at distance ≤ `max_dist`, else None. Much faster than
+    /// [`Self::closest_point`] when `max_dist` is small (prunes everything farther).
+    pub fn closest_point_within(&self, p: DVec3, max_dist: f64) -> Option<ClosestPoint> {
+        if !(max_dist >= 0.0) {
+            return None;
+        }
+        // Squaring rounds: search a hair wider, then decide on the distance itself.
+        let bound = max_dist * max_dist * (1.0 + 4.0 * f64::EPSILON);
+        self.hit_to_cp(self.bvh.closest(p, bound, true)).filter(|c| c.distance <= max_dist)
     }
     /// Unsigned distance from `p` to the surface (the max inscribed ball radius for interior p).
     pub fn distance(&self, p: DVec3) -> f64 {
         self.closest_point(p).distance
     }
-    /// Generalized winding number at `p`: ≈1 inside a closed outward-oriented mesh, ≈0 outside.
+    /// Distance to the surface, negative inside (sign from the winding number, so it is robust on
+    /// open or self-intersecting meshes). Exactly 0 on the surface.
+    pub fn signed_distance(&self, p: DVec3) -> f64 {
+        let d = self.distance(p);
+        if d > 0.0 && self.is_inside(p) {
+            -d
+        } else {
+            d
+        }
+    }
+    /// Generalized winding number at `p`: ≈1 inside a closed outward-oriented mesh, ≈0 outside,
+    /// 0.5 on a face. Hierarchical (Barill et al. 2018); |error| ≲ 1e-3 away from the surface.
     pub fn winding_number(&self, p: DVec3) -> f64 {
-        naive::winding_number(&self.mesh, p)
+        winding::eval(&self.bvh, &self.wn, p, self.beta)
+    }
+    /// Winding numbers of many points (#P entries).
+    pub fn winding_numbers(&self, points: &[DVec3]) -> Vec<f64> {
+        points.iter().map(|&p| self.winding_number(p)).collect()
+    }
+    /// Exact O(F) solid-angle sum over the valid faces, for checks.
+    pub fn winding_number_exact(&self, p: DVec3) -> f64 {
+        let w: f64 = self.bvh.tris.iter().map(|[a, b, c]| solid_angle(p, *a, *b, *c)).sum();
+        w / (4.0 * std::f64::consts::PI)
     }
     /// `winding_number(p) > 0.5`.
     pub fn is_inside(&self, p: DVec3) -> bool {
@@ -54,7 +124,27 @@ impl MeshQuery {
     }
     /// First hit of the ray origin + t·dir with t in (0, t_max]. `dir` need not be unit.
     pub fn ray_hit(&self, origin: DVec3, dir: DVec3, t_max: f64) -> Option<RayHit> {
-        naive::ray_hit(&self.mesh, origin, dir, t_max)
+        self.bvh
+            .ray(origin, dir, t_max, false)
+            .map(|(k, t)| RayHit { t, face: self.bvh.ids[k], point: origin + dir * t })
+    }
+    /// Does the segment a→b cross any triangle (hit with t in (0, 1])? Stops at the first hit.
+    /// A segment lying in a triangle's plane does not count.
+    pub fn segment_intersects(&self, a: DVec3, b: DVec3) -> bool {
+        self.bvh.ray(a, b - a, 1.0, true).is_some()
+    }
+    /// Faces overlapping the closed box [lo, hi] (exact triangle/box test), in no particular order.
+    pub fn triangles_intersecting_box(&self, lo: DVec3, hi: DVec3) -> Vec<u32> {
+        let mut out = Vec::new();
+        self.bvh.for_each_in_box(lo, hi, |k| {
+            out.push(self.bvh.ids[k]);
+            true
+        });
+        out
+    }
+    /// Does any face overlap the closed box [lo, hi]? Stops at the first one (voxelisation).
+    pub fn box_intersects_surface(&self, lo: DVec3, hi: DVec3) -> bool {
+        !self.bvh.for_each_in_box(lo, hi, |_| false)
     }
 }
 
@@ -95,17 +185,54 @@ pub fn closest_point_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec
         let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
         return b + (c - b) * w;
     }
-    let denom = 1.0 / (va + vb + vc);
+    let sum = va + vb + vc;
+    if !(va >= 0.0 && vb >= 0.0 && vc >= 0.0 && sum > 0.0) {
+        // Only reached by (near-)degenerate triangles through rounding: the closest point is
+        // then on one of the edges.
+        return closest_on_edges(p, a, b, c);
+    }
+    let denom = 1.0 / sum;
     let v = vb * denom;
     let w = vc * denom;
     a + ab * v + ac * w
 }
 
+/// Closest point to `p` on segment [a, b] (a point when a = b).
+fn closest_on_segment(p: DVec3, a: DVec3, b: DVec3) -> DVec3 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    if !(l2 > 0.0) {
+        return a;
+    }
+    let t = ((p - a).dot(ab) / l2).clamp(0.0, 1.0);
+    a + ab * t
+}
+
+fn closest_on_edges(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
+    let mut best = a;
+    let mut bd = f64::INFINITY;
+    for (u, v) in [(a, b), (b, c), (c, a)] {
+        let q = closest_on_segment(p, u, v);
+        let d = (q - p).length_squared();
+        if d < bd {
+            bd = d;
+            best = q;
+        }
+    }
+    best
+}
+
 /// Signed solid angle of triangle (a, b, c) seen from p (Van Oosterom & Strackee 1983), in [-2π, 2π].
+/// Exactly 0 when p lies in the triangle's plane (also on the triangle itself, where the solid
+/// angle jumps between ±2π: 0 is the average, which makes a point on a face of a closed mesh get
+/// winding number ½) and for degenerate triangles.
 pub fn solid_angle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let (a, b, c) = (a - p, b - p, c - p);
-    let (la, lb, lc) = (a.length(), b.length(), c.length());
     let det = a.dot(b.cross(c));
+    if det == 0.0 || !det.is_finite() {
+        return 0.0;
+    }
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
     let div = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
     2.0 * det.atan2(div)
 }

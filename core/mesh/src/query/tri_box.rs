@@ -1,0 +1,49 @@
+//! Triangle / axis-aligned box overlap by the separating axis theorem (Akenine-Möller 2001).
+//! Closed sets: a triangle touching the box boundary counts as overlapping. Needed for voxelising
+//! a surface (which cells does the surface cross).
+
+use crate::DVec3;
+
+/// True when triangle (a, b, c) and the box with centre `c0` and half-extents `h` (all ≥ 0)
+/// intersect. Degenerate triangles are handled (tested as segments / points).
+pub fn tri_box_overlap(c0: DVec3, h: DVec3, a: DVec3, b: DVec3, c: DVec3) -> bool {
+    let v0 = a - c0;
+    let v1 = b - c0;
+    let v2 = c - c0;
+    // 3 box face normals: triangle AABB against the box.
+    for k in 0..3 {
+        let mn = v0[k].min(v1[k]).min(v2[k]);
+        let mx = v0[k].max(v1[k]).max(v2[k]);
+        if mn > h[k] || mx < -h[k] {
+            return false;
+        }
+    }
+    // 9 cross axes: edge_i × unit_k.
+    let edges = [v1 - v0, v2 - v1, v0 - v2];
+    for e in edges {
+        for k in 0..3 {
+            // axis = e × unit_k
+            let axis = match k {
+                0 => DVec3::new(0.0, e.z, -e.y),
+                1 => DVec3::new(-e.z, 0.0, e.x),
+                _ => DVec3::new(e.y, -e.x, 0.0),
+            };
+            let p0 = axis.dot(v0);
+            let p1 = axis.dot(v1);
+            let p2 = axis.dot(v2);
+            let r = h.x * axis.x.abs() + h.y * axis.y.abs() + h.z * axis.z.abs();
+            let mn = p0.min(p1).min(p2);
+            let mx = p0.max(p1).max(p2);
+            // Relative slack: rounding must never separate a touching pair.
+            let eps = 1e-12 * (r + mx.abs().max(mn.abs()));
+            if mn > r + eps || mx < -r - eps {
+                return false;
+            }
+        }
+    }
+    // Triangle plane against the box.
+    let n = edges[0].cross(edges[1]);
+    let d = n.dot(v0);
+    let r = h.x * n.x.abs() + h.y * n.y.abs() + h.z * n.z.abs();
+    d.abs() <= r * (1.0 + 1e-12)
+}
