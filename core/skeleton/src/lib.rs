@@ -3,15 +3,22 @@
 //! * [`Skeleton`] — nodes (#N×3 positions, optional radii) and undirected edges (#E×2).
 //! * [`io`] — read/write by file name: [`tgf`] (libigl rigs), [`skel`] (Livesu 2012, with radii),
 //!   [`cg`] (Tagliasacchi 2012), [`gltf_skin`] (glTF skin joints).
+//! * [`tree`] — rig checks (one tree, no cycles); [`branches`] — paths between leaf/branching
+//!   nodes with arc-length parameterisation.
+//! * [`auto`] — automatic curve skeleton of a closed mesh; [`radius`] — r(p) = distance to the skin.
 //! * [`resample`] — split long straight bones into polylines.
 
+pub mod auto;
+pub mod branches;
 pub mod cg;
 pub mod error;
 pub mod gltf_skin;
 pub mod io;
+pub mod radius;
 pub mod resample;
 pub mod skel;
 pub mod tgf;
+pub mod tree;
 
 pub use error::SkeletonError;
 use glam::DVec3;

@@ -1,0 +1,50 @@
+//! Benchmark of the automatic curve skeleton on every shared mesh:
+//! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`.
+//! Prints per model: faces, time, nodes, branches, leaves, branching nodes, nodes outside.
+
+use cagelab_mesh::query::MeshQuery;
+use cagelab_skeleton::{auto, branches};
+use std::time::Instant;
+
+fn main() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let res: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(96);
+    let only: Vec<&String> = args.iter().filter(|a| a.parse::<usize>().is_err()).collect();
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("shared meshes")
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".obj"))
+        .map(|n| n.trim_end_matches(".obj").to_string())
+        .filter(|n| only.is_empty() || only.iter().any(|o| *o == n))
+        .collect();
+    names.sort();
+    println!("{:<13} {:>6} {:>9} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4}", "model", "faces", "total ms", "radii ms", "nodes", "br", "leaves", "branch", "out");
+    for name in names {
+        let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
+        let q = MeshQuery::new(&mesh);
+        let prune = std::env::var("PRUNE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().prune);
+        let opts = auto::AutoOptions { resolution: res, prune, ..Default::default() };
+        let t0 = Instant::now();
+        let s = auto::skeletonize_with(&mesh, &q, &opts, &mut |_| {}).unwrap();
+        let total = t0.elapsed().as_secs_f64() * 1e3;
+        let t1 = Instant::now();
+        let _ = cagelab_skeleton::radius::radii(&s, &q);
+        let rad = t1.elapsed().as_secs_f64() * 1e3;
+        let (leaves, branching) = branches::node_kinds(&s);
+        let nb = branches::branches(&s).len();
+        let out = s.nodes.iter().filter(|&&p| q.winding_number(p) <= 0.5 || q.distance(p) <= 0.0).count();
+        println!(
+            "{:<13} {:>6} {:>9.1} {:>9.1} {:>6} {:>5} {:>6} {:>6} {:>4}",
+            name,
+            mesh.num_faces(),
+            total,
+            rad,
+            s.nodes.len(),
+            nb,
+            leaves,
+            branching,
+            out
+        );
+    }
+}

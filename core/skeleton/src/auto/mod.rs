@@ -1,0 +1,198 @@
+//! Automatic curve skeleton of a closed mesh (issue 6; input of thesis §4.1–4.2).
+//!
+//! # Method, and why
+//! 1. **Solid voxelisation** ([`voxelize`]): `resolution` cells along the longest bbox side;
+//!    inside = winding number along grid rows, majority of the 3 axes. This is the generalized
+//!    winding number's job (robust inside/outside, tolerant of small holes) done in O(F + cells)
+//!    instead of O(F) per cell, so it stays well under a second on 50k-face meshes in the browser.
+//! 2. **Distance to the skin** ([`edt`]): exact Euclidean distance transform of the voxel set.
+//! 3. **Distance-ordered homotopic thinning** ([`thin`], Pudney 1998): delete simple points from
+//!    the outside in; the survivors are a 1-voxel curve set on the ridge of the distance field —
+//!    centred by construction and with the topology of the solid (one connected curve set per
+//!    solid component, tunnels kept). Curve end points are kept, so limbs keep their branch.
+//! 4. **Graph clean-up** ([`graph`]): spanning forest of the 26-adjacency graph (kills voxel
+//!    staircase triangles; long cycles are kept unless the mesh is closed manifold genus 0),
+//!    spur pruning where a leaf branch is shorter than
+//!    `prune × r(junction)` (a surface bump makes a spur about as long as the local radius; a limb
+//!    is longer), merging of branching nodes closer than `merge × r`, Laplacian smoothing, leaf
+//!    extension toward the limb tip, resampling with spacing `spacing × r`.
+//! 5. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
+//!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
+//!
+//! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
+//! well-conditioned Laplacian solve per iteration and remeshing, and can stall on thin parts;
+//! thinning is linear-time, has no failure mode on bad triangles, and always terminates.
+//! Limits: parts thinner than ~2 voxels are lost (raise `resolution`); solid components under
+//! 0.5 % of the inside volume are dropped.
+
+pub mod edt;
+pub mod graph;
+pub mod thin;
+pub mod voxelize;
+
+use crate::{Skeleton, SkeletonError};
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::TriMesh;
+use glam::DVec3;
+
+/// Settings of [`skeletonize`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct AutoOptions {
+    /// Voxels along the longest bbox side (16..=512). Default 96.
+    pub resolution: usize,
+    /// Spur pruning scale: leaf branches shorter than `prune × r(junction)` are removed. Default 1.5.
+    pub prune: f64,
+    /// Branching nodes joined by a branch shorter than `merge × r` become one. Default 0.75.
+    pub merge: f64,
+    /// Node spacing along branches as a multiple of the local radius. Default 0.5.
+    pub spacing: f64,
+    /// Laplacian smoothing passes on each branch. Default 4.
+    pub smooth_iters: usize,
+    /// Extend each leaf toward the tip by up to this many local radii. Default 1.0.
+    pub extend_leaves: f64,
+}
+
+impl Default for AutoOptions {
+    fn default() -> Self {
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0 }
+    }
+}
+
+/// Curve skeleton of a closed mesh.
+///
+/// * `mesh`: V: #V×3, F: #F×3, closed and outward oriented (small holes are tolerated).
+/// * `opts`: see [`AutoOptions`].
+/// * `progress`: fractions in [0, 1].
+///
+/// Returns a skeleton with #N nodes, #E edges and radii (#N, distance to the skin); every node
+/// has winding number > 0.5 and positive distance.
+pub fn skeletonize(mesh: &TriMesh, opts: &AutoOptions, progress: &mut dyn FnMut(f64)) -> Result<Skeleton, SkeletonError> {
+    let q = MeshQuery::new(mesh);
+    skeletonize_with(mesh, &q, opts, progress)
+}
+
+/// [`skeletonize`] reusing a [`MeshQuery`] the caller already built for `mesh`.
+pub fn skeletonize_with(
+    mesh: &TriMesh,
+    q: &MeshQuery,
+    opts: &AutoOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Skeleton, SkeletonError> {
+    mesh.validate().map_err(|e| SkeletonError::Invalid(format!("the mesh cannot be skeletonised: {e}")))?;
+    if !(16..=512).contains(&opts.resolution) {
+        return Err(SkeletonError::Invalid(format!("resolution {} is outside 16..=512", opts.resolution)));
+    }
+    for (name, v) in [("prune", opts.prune), ("merge", opts.merge), ("spacing", opts.spacing), ("extend", opts.extend_leaves)] {
+        if !v.is_finite() || v < 0.0 {
+            return Err(SkeletonError::Invalid(format!("{name} must be a finite number ≥ 0")));
+        }
+    }
+    if mesh.bbox_diagonal() <= 0.0 {
+        return Err(SkeletonError::Invalid("the mesh is flat (zero-size bounding box)".into()));
+    }
+    progress(0.0);
+    let g = voxelize::Grid::around(mesh, opts.resolution, 2);
+    let mut inside = voxelize::voxelize(mesh, &g);
+    progress(0.2);
+    drop_small_components(&g, &mut inside, 0.005);
+    let total_inside = inside.iter().filter(|&&v| v != 0).count();
+    if total_inside == 0 {
+        return Err(SkeletonError::Invalid(
+            "the mesh encloses no volume at this resolution (is it closed? try a higher resolution)".into(),
+        ));
+    }
+    let dt2 = edt::squared_edt(&g, &inside);
+    progress(0.3);
+    let mut fg = inside.clone();
+    thin::thin(&mut fg, g.dims, &dt2, 2.0, &mut |f| progress(0.3 + 0.4 * f));
+    progress(0.7);
+    let h = g.h;
+    let rad_cell = |c: usize| (dt2[c].sqrt() - 0.5).max(0.5) * h;
+    let skel_cells: Vec<usize> = (0..fg.len()).filter(|&c| fg[c] != 0).collect();
+    // A closed manifold genus-0 mesh has a tree skeleton; cycles then are voxel artefacts.
+    let topo = cagelab_mesh::topology::analyze(mesh);
+    let keep_cycles = topo.genus != Some(0);
+    let mut gr = graph::from_voxels(&g, &skel_cells, &rad_cell, keep_cycles);
+    // radii under ~3 cells are quantisation noise: do not let them make spurs look long
+    let min_r = 3.0 * h;
+    graph::prune_spurs(&mut gr, opts.prune, min_r);
+    graph::merge_junctions(&mut gr, opts.merge);
+    graph::prune_spurs(&mut gr, opts.prune, min_r);
+    progress(0.75);
+    let inside_dist = |p: DVec3| -> f64 {
+        let c = g.to_grid(p).round();
+        if c.min_element() < 0.0 || (0..3).any(|a| c[a] as usize >= g.dims[a]) {
+            return 0.0;
+        }
+        dt2[g.index(c.x as usize, c.y as usize, c.z as usize)].sqrt()
+    };
+    let params = graph::GraphParams {
+        prune: opts.prune,
+        merge: opts.merge,
+        spacing: opts.spacing,
+        smooth_iters: opts.smooth_iters,
+        extend_leaves: opts.extend_leaves,
+    };
+    let (mut s, anchors) = graph::polylines(&gr, &g, &params, &inside_dist);
+    progress(0.8);
+    // exact radii; nodes that slipped outside fall back to their voxel centre
+    let n = s.nodes.len();
+    let mut radii = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut p = s.nodes[i];
+        let mut d = q.distance(p);
+        if d <= 0.0 || q.winding_number(p) <= 0.5 {
+            p = anchors[i];
+            d = q.distance(p);
+            s.nodes[i] = p;
+        }
+        radii.push(d);
+        if i % (n / 20 + 1) == 0 {
+            progress(0.8 + 0.2 * i as f64 / n as f64);
+        }
+    }
+    s.radii = Some(radii);
+    s.validate()?;
+    progress(1.0);
+    Ok(s)
+}
+
+/// Zero out 26-connected inside components smaller than `frac` of the inside volume.
+fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) {
+    let total = inside.iter().filter(|&&v| v != 0).count();
+    let (nx, ny) = (g.dims[0] as isize, g.dims[1] as isize);
+    let mut label = vec![u32::MAX; inside.len()];
+    let mut comps: Vec<Vec<usize>> = Vec::new();
+    for s in 0..inside.len() {
+        if inside[s] == 0 || label[s] != u32::MAX {
+            continue;
+        }
+        let id = comps.len() as u32;
+        let mut cells = vec![s];
+        label[s] = id;
+        let mut k = 0;
+        while k < cells.len() {
+            let c = cells[k] as isize;
+            k += 1;
+            for dz in -1..=1 {
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let o = (c + dx + nx * (dy + ny * dz)) as usize;
+                        if inside[o] != 0 && label[o] == u32::MAX {
+                            label[o] = id;
+                            cells.push(o);
+                        }
+                    }
+                }
+            }
+        }
+        comps.push(cells);
+    }
+    for cells in comps {
+        if (cells.len() as f64) < frac * total as f64 {
+            for c in cells {
+                inside[c] = 0;
+            }
+        }
+    }
+}
