@@ -223,16 +223,17 @@ fn closest_on_edges(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
 }
 
 /// Signed solid angle of triangle (a, b, c) seen from p (Van Oosterom & Strackee 1983), in [-2π, 2π].
-/// Exactly 0 when p lies in the triangle's plane (also on the triangle itself, where the solid
-/// angle jumps between ±2π: 0 is the average, which makes a point on a face of a closed mesh get
-/// winding number ½) and for degenerate triangles.
+/// 0 when p lies in the triangle's plane up to rounding (|det| ≤ 1e-12·|a||b||c|, i.e. within
+/// ~1e-12 of the edge lengths), also on the triangle itself where the solid angle jumps between
+/// ±2π: 0 is the average, so a point on a face (edge) of a closed mesh gets winding number ½
+/// (the dihedral fraction) instead of a rounding-dependent ±½ jump. 0 for degenerate triangles.
 pub fn solid_angle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let (a, b, c) = (a - p, b - p, c - p);
     let det = a.dot(b.cross(c));
-    if det == 0.0 || !det.is_finite() {
+    let (la, lb, lc) = (a.length(), b.length(), c.length());
+    if !(det.abs() > 1e-12 * (la * lb * lc)) {
         return 0.0;
     }
-    let (la, lb, lc) = (a.length(), b.length(), c.length());
     let div = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
     2.0 * det.atan2(div)
 }
