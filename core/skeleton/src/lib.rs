@@ -6,9 +6,11 @@
 //! * [`tree`] — rig checks (one tree, no cycles); [`branches`] — paths between leaf/branching
 //!   nodes with arc-length parameterisation.
 //! * [`auto`] — automatic curve skeleton of a closed mesh; [`radius`] — r(p) = distance to the skin.
+//! * [`bending`] — bending nodes on branches; automatic suggestion (thesis §4.2).
 //! * [`resample`] — split long straight bones into polylines.
 
 pub mod auto;
+pub mod bending;
 pub mod branches;
 pub mod cg;
 pub mod error;

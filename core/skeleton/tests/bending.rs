@@ -1,0 +1,102 @@
+//! Bending-node suggestion (thesis §4.2) on the shared arm, plus per-model counts.
+
+use cagelab_mesh::query::MeshQuery;
+use cagelab_skeleton::{auto, bending, branches, io, radius, resample, Skeleton};
+use glam::DVec3;
+
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+
+fn have_data() -> bool {
+    let ok = std::path::Path::new(DATA).join("meshes/arm.obj").exists();
+    if !ok {
+        println!("shared data missing, skipping");
+    }
+    ok
+}
+
+/// arm.tgf resampled into polylines (spacing 1/40 of the bbox diagonal), radii from the mesh.
+fn arm_rig(q: &MeshQuery, diag: f64) -> Skeleton {
+    let rig = io::read_path(format!("{DATA}/skeletons/arm.tgf")).unwrap();
+    radius::with_radii(&resample::resample(&rig, |_, _| diag / 40.0), q)
+}
+
+#[test]
+fn arm_suggestion_has_a_node_near_the_elbow() {
+    if !have_data() {
+        return;
+    }
+    let mesh = cagelab_mesh::io::read_path(format!("{DATA}/meshes/arm.obj")).unwrap();
+    let q = MeshQuery::new(&mesh);
+    let rig = io::read_path(format!("{DATA}/skeletons/arm.tgf")).unwrap();
+    // the chain is 1-2-3-4-5 (shoulder tip, shoulder, elbow, wrist, hand); the elbow is joint 3
+    assert_eq!(rig.edges, vec![[0, 1], [1, 2], [2, 3], [3, 4]]);
+    let elbow = rig.nodes[2];
+    let r_elbow = q.distance(elbow);
+    let diag = mesh.bbox_diagonal();
+    let auto_s = auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).unwrap();
+    for (name, s) in [("arm.tgf resampled", arm_rig(&q, diag)), ("auto", auto_s)] {
+        let bn = bending::suggest(&s, &bending::SuggestOptions::default()).unwrap();
+        let bs = branches::branches(&s);
+        let d = bn.iter().map(|n| (n.position - elbow).length()).fold(f64::INFINITY, f64::min);
+        println!("{name}: {} branches, {} bending nodes, nearest to elbow {:.3} (= {:.2} r_elbow, r_elbow {:.3})", bs.len(), bn.len(), d, d / r_elbow, r_elbow);
+        for n in &bn {
+            println!("   branch {} t {:.3} at {:.3?}  |p-elbow|/r {:.2}", n.branch, n.t, n.position, (n.position - elbow).length() / r_elbow);
+            assert_eq!(n.position, bs[n.branch as usize].point_at(&s, n.t));
+        }
+        // "near": within two elbow radii (the elbow's cross-section is about 2 r wide)
+        assert!(d <= 2.0 * r_elbow, "{name}: no suggestion within 2 r of the elbow");
+    }
+}
+
+#[test]
+fn branch_points_slide_and_pick() {
+    // an L-shaped chain of length 2 with a T branch: analytic arc lengths
+    let s = Skeleton {
+        nodes: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::new(2.0, 0.0, 0.0)],
+        edges: vec![[0, 1], [1, 2], [1, 3]],
+        radii: Some(vec![1.0, 2.0, 3.0, 4.0]),
+    };
+    let bs = branches::branches(&s);
+    assert_eq!(bs.len(), 3);
+    assert_eq!(branches::node_kinds(&s), (3, 1));
+    let n = bending::at(&s, &bs, 0, 0.5).unwrap();
+    assert_eq!(n.position, DVec3::new(0.5, 0.0, 0.0));
+    assert_eq!(bs[0].radius_at(&s, 0.5), Some(1.5));
+    let m = bending::slide(&s, &bs, &n, 0.25).unwrap();
+    assert!((m.position - DVec3::new(0.75, 0.0, 0.0)).length() < 1e-12);
+    let far = bending::slide(&s, &bs, &n, 10.0).unwrap();
+    assert_eq!(far.t, 1.0);
+    let pick = bending::nearest_on_branch(&s, &bs, DVec3::new(1.2, 0.6, 0.3)).unwrap();
+    assert!((pick.position - DVec3::new(1.0, 0.6, 0.0)).length() < 1e-12);
+    assert!(bending::at(&s, &bs, 7, 0.5).is_err());
+    let txt = bending::write_txt(&[n, m, pick]);
+    assert_eq!(bending::read_txt(&txt).unwrap(), vec![n, m, pick]);
+    assert!(bending::read_txt("0 1.5 0 0 0").is_err());
+}
+
+#[test]
+fn suggestion_finds_a_step_in_thickness() {
+    // straight branch of length 10; r = 2 for x < 5, r = 1 beyond (smooth step of width 1)
+    let nodes: Vec<DVec3> = (0..=100).map(|i| DVec3::new(i as f64 * 0.1, 0.0, 0.0)).collect();
+    let radii: Vec<f64> = nodes.iter().map(|p| 1.5 - 0.5 * ((p.x - 5.0) / 0.5).tanh()).collect();
+    let edges = (0..100).map(|i| [i, i + 1]).collect();
+    let s = Skeleton { nodes, edges, radii: Some(radii) };
+    let steep = bending::SuggestOptions { smoothing: 0.3, criterion: bending::Criterion::Steepest, ..Default::default() };
+    let bn = bending::suggest(&s, &steep).unwrap();
+    assert_eq!(bn.len(), 1, "{bn:?}");
+    assert!((bn[0].position.x - 5.0).abs() < 0.15, "{bn:?}");
+    // a monotone step has no extremum of r
+    assert!(bending::suggest(&s, &Default::default()).unwrap().is_empty());
+    // a bulge r = 1 + 0.5 exp(-(x-5)²) (an elbow): one node at its top, for the Extrema criterion
+    let bulge: Vec<f64> = s.nodes.iter().map(|p| 1.0 + 0.5 * (-(p.x - 5.0).powi(2)).exp()).collect();
+    let sb = Skeleton { radii: Some(bulge), ..s.clone() };
+    let bn = bending::suggest(&sb, &bending::SuggestOptions { smoothing: 0.3, ..Default::default() }).unwrap();
+    assert_eq!(bn.len(), 1, "{bn:?}");
+    assert!((bn[0].position.x - 5.0).abs() < 0.1, "{bn:?}");
+    // constant radius: nothing to suggest
+    let flat = Skeleton { radii: Some(vec![1.0; 101]), ..s.clone() };
+    assert!(bending::suggest(&flat, &Default::default()).unwrap().is_empty());
+    // no radii: clear error
+    let none = Skeleton { radii: None, ..s };
+    assert!(bending::suggest(&none, &Default::default()).unwrap_err().to_string().contains("radius"));
+}
