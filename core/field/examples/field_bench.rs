@@ -1,0 +1,69 @@
+//! Benchmark table: per shared model, build time, grid, unknowns, CG iterations, memory, and
+//! tracing time for 20 seeds × 30 nodes. `cargo run --release -p cagelab-field --example field_bench [models…]`
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use cagelab_field::{cross_section, Field, FieldOptions};
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let models: Vec<String> =
+        if args.is_empty() { common::MODELS.iter().map(|s| s.to_string()).collect() } else { args };
+    let opts = FieldOptions::default();
+    println!(
+        "{:<12} {:>6} {:>9} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",
+        "model", "faces", "build_s", "dims", "h", "unknowns", "iters", "resid", "mem_MB", "trace_ms", "reach%", "own%", "maxd/dg"
+    );
+    for name in models {
+        let Some((mesh, skel)) = common::load_model(&name) else { return };
+        let t0 = Instant::now();
+        let mut marks: Vec<(f64, f64)> = Vec::new();
+        let field = Field::build(&mesh, &skel, &opts, &mut |f| marks.push((f, t0.elapsed().as_secs_f64()))).unwrap();
+        if std::env::var("STAGES").is_ok() {
+            let mut last = -1.0;
+            for (f, t) in &marks {
+                if *f >= last + 0.04 || *f >= 0.99 || *f < 0.3 {
+                    println!("  stage {f:.2} at {t:.3}s");
+                    last = *f;
+                }
+            }
+        }
+        let tb = t0.elapsed().as_secs_f64();
+        let st = field.stats().clone();
+        for w in field.warnings() {
+            println!("  warning: {w}");
+        }
+        let s = field.skeleton();
+        let n = s.nodes.len();
+        let nodes: Vec<usize> = (0..30).map(|k| k * n / 30).collect();
+        let t1 = Instant::now();
+        let mut cnt = 0;
+        for &i in &nodes {
+            cnt += cross_section::sample(&field, s, i, 0.2, 20).unwrap().len();
+        }
+        let tt = t1.elapsed().as_secs_f64() * 1e3;
+        let rep = common::limb_check(&field, 0.2, 20);
+        println!(
+            "{:<12} {:>6} {:>9.3} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>8.1} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
+            name,
+            mesh.num_faces(),
+            tb,
+            format!("{}x{}x{}", st.dims[0], st.dims[1], st.dims[2]),
+            st.h,
+            st.unknowns,
+            st.cg_iterations,
+            st.residual,
+            st.memory_bytes.max(st.solver_bytes) as f64 / 1e6,
+            tt,
+            100.0 * rep.reached as f64 / rep.traces as f64,
+            100.0 * rep.own_limb as f64 / rep.reached.max(1) as f64,
+            rep.max_surface_dist / field.bbox_diagonal(),
+            cnt,
+            rep.nodes,
+            st.r_thin,
+            st.h_wanted,
+            rep.monotone_violations
+        );
+    }
+}

@@ -1,0 +1,127 @@
+//! Preparing the skeleton for the field (thesis §4.1.1 requires it inside M):
+//! nodes outside the skin are moved inside along a bone (or excluded when no bone leads
+//! inside), and long straight bones are resampled into polylines with spacing tied to the
+//! local radius (distance to the skin), so every sample can seed a cutting section.
+
+use crate::options::{FieldError, FieldWarning};
+use cagelab_mesh::query::MeshQuery;
+use cagelab_skeleton::{resample::resample, Skeleton};
+use glam::DVec3;
+
+/// Skeleton after moving/excluding outside nodes. `origin[i]` = input node id of node i.
+pub struct Embedded {
+    pub skeleton: Skeleton,
+    pub origin: Vec<usize>,
+}
+
+/// Move outside nodes inside along a bone to an inside neighbour, or exclude them.
+///
+/// A node is outside when |winding number| ≤ 0.5. Its new place is on the bone towards its first
+/// inside (or already moved) neighbour n: the skin crossing is found with a ray from n, then the
+/// point backs off towards n until it has at least a quarter of n's clearance to the skin.
+pub fn fit_inside(
+    s: &Skeleton,
+    q: &MeshQuery,
+    warnings: &mut Vec<FieldWarning>,
+) -> Result<Embedded, FieldError> {
+    let n = s.nodes.len();
+    let inside: Vec<bool> = s.nodes.iter().map(|&p| q.winding_number(p).abs() > 0.5).collect();
+    if !inside.iter().any(|&b| b) {
+        return Err(FieldError::SkeletonOutside);
+    }
+    let adj = s.adjacency();
+    let mut pos = s.nodes.clone();
+    let mut ok = inside.clone();
+    let mut moved = Vec::new();
+    loop {
+        let mut changed = false;
+        for i in 0..n {
+            if ok[i] {
+                continue;
+            }
+            let Some(&nb) = adj[i].iter().find(|&&j| ok[j as usize]) else { continue };
+            let a = pos[nb as usize];
+            let d = s.nodes[i] - a;
+            let t_hit = q.ray_hit(a, d, 1.0).map_or(1.0, |h| h.t);
+            let clear = 0.25 * q.distance(a);
+            let mut best = a;
+            for k in (0..20).rev() {
+                let lam = k as f64 / 20.0;
+                let p = a + d * (t_hit * lam);
+                if q.distance(p) >= clear && q.winding_number(p).abs() > 0.5 {
+                    best = p;
+                    break;
+                }
+            }
+            pos[i] = best;
+            ok[i] = true;
+            moved.push(i);
+            changed = true;
+        }
+        if !changed {
+            break;
+        }
+    }
+    moved.sort_unstable();
+    if !moved.is_empty() {
+        warnings.push(FieldWarning::NodesProjected(moved));
+    }
+    let excluded: Vec<usize> = (0..n).filter(|&i| !ok[i]).collect();
+    let mut map = vec![u32::MAX; n];
+    let mut nodes = Vec::new();
+    let mut origin = Vec::new();
+    let mut radii = s.radii.as_ref().map(|_| Vec::new());
+    for i in 0..n {
+        if ok[i] {
+            map[i] = nodes.len() as u32;
+            nodes.push(pos[i]);
+            origin.push(i);
+            if let (Some(r), Some(src)) = (radii.as_mut(), s.radii.as_ref()) {
+                r.push(src[i]);
+            }
+        }
+    }
+    if !excluded.is_empty() {
+        warnings.push(FieldWarning::NodesExcluded(excluded));
+    }
+    let edges = s
+        .edges
+        .iter()
+        .filter(|e| map[e[0] as usize] != u32::MAX && map[e[1] as usize] != u32::MAX)
+        .map(|e| [map[e[0] as usize], map[e[1] as usize]])
+        .collect();
+    Ok(Embedded { skeleton: Skeleton { nodes, edges, radii }, origin })
+}
+
+/// Radius samples along the skeleton: (#S positions, #S distances to the skin, #S leaf flags
+/// meaning "within twice its radius of a leaf node", where rig joints often touch the skin).
+pub fn radius_samples(s: &Skeleton, q: &MeshQuery, spacing: f64) -> Vec<(DVec3, f64, bool)> {
+    let dense = resample(s, |_, _| spacing);
+    let val = s.valences();
+    let leaves: Vec<DVec3> = (0..s.nodes.len()).filter(|&i| val[i] <= 1).map(|i| s.nodes[i]).collect();
+    dense
+        .nodes
+        .iter()
+        .map(|&p| {
+            let r = q.distance(p);
+            let near_leaf = leaves.iter().any(|&l| (l - p).length() < 2.0 * r);
+            (p, r, near_leaf)
+        })
+        .collect()
+}
+
+/// The thinnest radius the grid must resolve: min radius over samples away from leaf tips
+/// (or over all samples when every sample is near a leaf, e.g. a one-point skeleton).
+pub fn thinnest_radius(samples: &[(DVec3, f64, bool)]) -> f64 {
+    let away = samples.iter().filter(|s| !s.2 && s.1 > 0.0).map(|s| s.1).fold(f64::INFINITY, f64::min);
+    if away.is_finite() {
+        away
+    } else {
+        samples.iter().map(|s| s.1).filter(|&r| r > 0.0).fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Resample bones into polylines with pieces no longer than max(min radius of the ends, 2h).
+pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, h: f64) -> Skeleton {
+    resample(s, |a, b| q.distance(a).min(q.distance(b)).max(2.0 * h))
+}

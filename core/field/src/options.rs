@@ -1,0 +1,156 @@
+//! Build options, statistics, warnings and errors of the guiding field.
+
+use std::fmt;
+
+/// Parameters of [`crate::Field::build`]. `Default` is what the app uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldOptions {
+    /// Grid cells across the thinnest skeleton radius (k in h = r_thin / k). Default 4.
+    pub cells_per_radius: f64,
+    /// Upper bound on the number of unknowns (interior grid nodes); h grows to respect it.
+    /// Default 400 000 (≈ 0.3 s native solve, ≈ 30 MB).
+    pub max_unknowns: usize,
+    /// Fixed grid spacing (world units), overriding the radius rule (tests, experts). Still clamped
+    /// by `max_unknowns`.
+    pub spacing: Option<f64>,
+    /// Radius of the Dirichlet-0 tube around the skeleton in cells; clamped to ≥ 0.75 so every
+    /// skeleton point cuts a grid edge (a grid line passes within h/√2 of any point). Default 0.75.
+    pub tube_cells: f64,
+    /// Absolute tube radius (world units); the effective radius is max(this, tube_cells·h).
+    pub tube_radius: Option<f64>,
+    /// CG stopping rule: ‖r‖₂ ≤ tol·‖b‖₂. Default 1e-8.
+    pub tol: f64,
+    /// CG iteration cap (a warning is issued if reached). Default 4000.
+    pub max_iters: usize,
+    /// Tracing step in cells (RK4 along the normalised gradient). Default 0.5.
+    pub step_cells: f64,
+}
+
+impl Default for FieldOptions {
+    fn default() -> Self {
+        FieldOptions {
+            cells_per_radius: 4.0,
+            max_unknowns: 400_000,
+            spacing: None,
+            tube_cells: 0.75,
+            tube_radius: None,
+            tol: 1e-8,
+            max_iters: 4000,
+            step_cells: 0.5,
+        }
+    }
+}
+
+/// Figures about one build (for the UI panel and the benchmark).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FieldStats {
+    /// Grid nodes per axis.
+    pub dims: [usize; 3],
+    /// Grid spacing (world units).
+    pub h: f64,
+    /// h the radius rule asked for before the `max_unknowns` clamp.
+    pub h_wanted: f64,
+    /// Thinnest skeleton radius used by the rule (world units).
+    pub r_thin: f64,
+    /// Radius of the Dirichlet-0 tube around the skeleton.
+    pub tube_radius: f64,
+    pub unknowns: usize,
+    /// Grid edges cut by the skin / by the skeleton tube (Shortley–Weller-type rows).
+    pub skin_cuts: usize,
+    pub tube_cuts: usize,
+    /// Edges whose end classification disagreed with the crossings (treated as cut at h/2).
+    pub inconsistent_edges: usize,
+    pub cg_iterations: usize,
+    /// Final ‖r‖₂/‖b‖₂.
+    pub residual: f64,
+    /// Bytes held by the finished field (grid arrays, values, gradients; not the mesh query).
+    pub memory_bytes: usize,
+    /// Peak bytes of the solver arrays during the build.
+    pub solver_bytes: usize,
+    /// Nodes of the processed (projected + resampled) skeleton.
+    pub skeleton_nodes: usize,
+}
+
+/// Something the user should know; the field was still built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FieldWarning {
+    /// Input skeleton nodes (0-based ids) outside the skin, moved inside along their bone.
+    NodesProjected(Vec<usize>),
+    /// Input skeleton nodes (0-based ids) outside the skin with no inside neighbour: excluded.
+    NodesExcluded(Vec<usize>),
+    /// The skeleton has this many connected components.
+    Disconnected(usize),
+    /// The mesh has boundary edges (inside/outside still decided by winding numbers).
+    OpenMesh(usize),
+    /// Degenerate (zero-area or repeated-index) triangles, ignored by the grid.
+    DegenerateFaces(usize),
+    /// Faces point inward (negative signed volume); inside is decided by |winding|.
+    InwardOrientation,
+    /// Grid spacing had to be larger than the radius rule asked (thin parts get fewer cells).
+    Coarsened { wanted: f64, used: f64, cells_across_thinnest: f64 },
+    /// CG stopped at the iteration cap with this relative residual.
+    NotConverged { iterations: usize, residual: f64 },
+}
+
+impl fmt::Display for FieldWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let ids = |v: &Vec<usize>| v.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(", ");
+        match self {
+            FieldWarning::NodesProjected(v) => write!(
+                f,
+                "skeleton node(s) {} lie outside the skin; moved inside along their bone",
+                ids(v)
+            ),
+            FieldWarning::NodesExcluded(v) => write!(
+                f,
+                "skeleton node(s) {} lie outside the skin and have no inside neighbour; excluded",
+                ids(v)
+            ),
+            FieldWarning::Disconnected(n) => write!(f, "the skeleton has {n} disconnected parts"),
+            FieldWarning::OpenMesh(n) => {
+                write!(f, "the mesh is open ({n} boundary edges); inside/outside from winding numbers")
+            }
+            FieldWarning::DegenerateFaces(n) => write!(f, "{n} degenerate triangle(s) ignored"),
+            FieldWarning::InwardOrientation => write!(f, "the mesh faces point inward; inside decided by |winding|"),
+            FieldWarning::Coarsened { wanted, used, cells_across_thinnest } => write!(
+                f,
+                "grid spacing {used:.4} instead of {wanted:.4} (unknown limit); the thinnest part gets \
+                 {cells_across_thinnest:.1} cells across its radius"
+            ),
+            FieldWarning::NotConverged { iterations, residual } => {
+                write!(f, "the solver stopped after {iterations} iterations at relative residual {residual:.1e}")
+            }
+        }
+    }
+}
+
+/// Why no field could be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FieldError {
+    /// The mesh is unusable (message from validation).
+    Mesh(String),
+    /// The skeleton is unusable (message from validation).
+    Skeleton(String),
+    /// No skeleton node lies inside the mesh.
+    SkeletonOutside,
+    /// The grid would be too large even at the coarsest allowed spacing, or has no interior node.
+    Grid(String),
+    /// A query argument is out of range (e.g. a node id).
+    Argument(String),
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FieldError::Mesh(m) => write!(f, "Cannot build the field on this mesh: {m}"),
+            FieldError::Skeleton(m) => write!(f, "Cannot build the field with this skeleton: {m}"),
+            FieldError::SkeletonOutside => {
+                write!(f, "No skeleton node lies inside the mesh; is the skeleton in the mesh's frame?")
+            }
+            FieldError::Grid(m) => write!(f, "Cannot build the field grid: {m}"),
+            FieldError::Argument(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for FieldError {}

@@ -1,0 +1,117 @@
+//! Integral lines of ∇f from an interior point to the skin (thesis §4.1.1: "a robust way to
+//! project points from the inner volume to the surface").
+//!
+//! RK4 along the normalised gradient with a fixed step (`step_cells`·h). Whenever a step
+//! starts or ends in a cell near the skin, the step segment is intersected with M exactly
+//! (MeshQuery::ray_hit), so the hit point lies on a triangle up to rounding.
+
+use crate::field::Field;
+use glam::DVec3;
+
+/// How a trace ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TraceStatus {
+    /// Reached the skin; `hit` is on M.
+    Reached,
+    /// The gradient vanished or f stopped increasing (a saddle, e.g. near a branching node).
+    Stuck,
+    /// The line left the region where f is defined without crossing M (e.g. through a hole)
+    /// or the start point is outside.
+    LeftVolume,
+}
+
+impl TraceStatus {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            TraceStatus::Reached => "reached",
+            TraceStatus::Stuck => "stuck",
+            TraceStatus::LeftVolume => "left_volume",
+        }
+    }
+}
+
+/// One integral line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trace {
+    /// Point on M (NaN unless `status == Reached`).
+    pub hit: DVec3,
+    /// Polyline from the seed to the hit (#P points, seed first).
+    pub path: Vec<DVec3>,
+    pub status: TraceStatus,
+}
+
+impl Field {
+    fn direction(&self, p: DVec3) -> Option<DVec3> {
+        let g = self.gradient(p);
+        let l = g.length();
+        (l.is_finite() && l > 1e-12).then(|| g / l)
+    }
+
+    /// Follow +∇f from `p` to the skin (see [`Trace`]).
+    pub fn trace(&self, p: DVec3) -> Trace {
+        let s = self.opts.step_cells.clamp(0.05, 2.0) * self.grid.h;
+        let mut path = vec![p];
+        let nan = DVec3::splat(f64::NAN);
+        let done = |path: Vec<DVec3>, status| Trace { hit: nan, path, status };
+        let mut f = self.value(p);
+        if !f.is_finite() || self.query.winding_number(p).abs() <= 0.5 {
+            return done(path, TraceStatus::LeftVolume);
+        }
+        let max_steps = (4.0 * self.diag / s).ceil() as usize + 16;
+        let mut x = p;
+        let mut last_dir = self.direction(p);
+        for _ in 0..max_steps {
+            let Some(k1) = self.direction(x) else { return done(path, TraceStatus::Stuck) };
+            let k2 = self.direction(x + k1 * (0.5 * s)).unwrap_or(k1);
+            let k3 = self.direction(x + k2 * (0.5 * s)).unwrap_or(k2);
+            let k4 = self.direction(x + k3 * s).unwrap_or(k3);
+            let d = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
+            let y = x + d * s;
+            last_dir = Some(d);
+            if !(self.clear_cell(x) && self.clear_cell(y)) {
+                if let Some(hit) = self.query.ray_hit(x, y - x, 1.0) {
+                    path.push(hit.point);
+                    return Trace { hit: hit.point, path, status: TraceStatus::Reached };
+                }
+            }
+            let fy = self.value(y);
+            if !fy.is_finite() {
+                return done(path, TraceStatus::LeftVolume);
+            }
+            if fy >= 1.0 {
+                // f reached 1 a little before M (extrapolated corners): finish along the line.
+                path.push(y);
+                return self.finish(y, d, path);
+            }
+            if fy <= f {
+                return done(path, TraceStatus::Stuck);
+            }
+            path.push(y);
+            x = y;
+            f = fy;
+        }
+        let _ = last_dir;
+        done(path, TraceStatus::Stuck)
+    }
+
+    /// From a point where f ≥ 1 but M was not crossed yet: a ray along the last direction, else
+    /// the closest point on M if it is near.
+    fn finish(&self, y: DVec3, d: DVec3, mut path: Vec<DVec3>) -> Trace {
+        let h = self.grid.h;
+        if let Some(hit) = self.query.ray_hit(y, d, 4.0 * h) {
+            path.push(hit.point);
+            return Trace { hit: hit.point, path, status: TraceStatus::Reached };
+        }
+        let cp = self.query.closest_point(y);
+        if cp.distance <= 4.0 * h {
+            path.push(cp.point);
+            return Trace { hit: cp.point, path, status: TraceStatus::Reached };
+        }
+        Trace { hit: DVec3::splat(f64::NAN), path, status: TraceStatus::Stuck }
+    }
+
+    /// Trace many seeds (#P) in order.
+    pub fn trace_all(&self, seeds: &[DVec3]) -> Vec<Trace> {
+        seeds.iter().map(|&p| self.trace(p)).collect()
+    }
+}

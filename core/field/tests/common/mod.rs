@@ -1,0 +1,189 @@
+//! Shared helpers for the field tests and the bench example: analytic meshes, shared data, limbs.
+#![allow(dead_code)]
+
+use cagelab_mesh::{DVec3, TriMesh};
+use cagelab_skeleton::Skeleton;
+
+pub fn data_dir() -> Option<std::path::PathBuf> {
+    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
+    if p.is_dir() {
+        Some(p)
+    } else {
+        println!("shared data folder missing: skipping");
+        None
+    }
+}
+
+pub fn load_model(name: &str) -> Option<(TriMesh, Skeleton)> {
+    let d = data_dir()?;
+    let m = cagelab_mesh::io::read_path(d.join(format!("meshes/{name}.obj"))).unwrap();
+    let txt = std::fs::read_to_string(d.join(format!("skeletons/{name}.tgf"))).unwrap();
+    let s = cagelab_skeleton::tgf::read(&txt).unwrap();
+    Some((m, s))
+}
+
+pub const MODELS: [&str; 5] = ["animal", "arm", "cheburashka", "cow", "elephant"];
+
+/// Icosphere of radius r centred at c, subdivided `level` times (20·4^level faces), outward.
+pub fn icosphere(c: DVec3, r: f64, level: u32) -> TriMesh {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<DVec3> = [
+        (-1., t, 0.), (1., t, 0.), (-1., -t, 0.), (1., -t, 0.),
+        (0., -1., t), (0., 1., t), (0., -1., -t), (0., 1., -t),
+        (t, 0., -1.), (t, 0., 1.), (-t, 0., -1.), (-t, 0., 1.),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
+        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
+        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..level {
+        let mut mid = std::collections::HashMap::new();
+        let mut nf = Vec::new();
+        let mut m = |a: u32, b: u32, v: &mut Vec<DVec3>| -> u32 {
+            let k = (a.min(b), a.max(b));
+            *mid.entry(k).or_insert_with(|| {
+                v.push(((v[a as usize] + v[b as usize]) * 0.5).normalize());
+                (v.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = m(a, b, &mut v);
+            let bc = m(b, c, &mut v);
+            let ca = m(c, a, &mut v);
+            nf.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = nf;
+    }
+    TriMesh::new(v.iter().map(|p| c + *p * r).collect(), f)
+}
+
+/// Closed cylinder along z: radius r, z in [-l/2, l/2], `n` sides, `rings` segments along z.
+pub fn cylinder(r: f64, l: f64, n: usize, rings: usize) -> TriMesh {
+    let mut v = Vec::new();
+    let mut f = Vec::new();
+    for k in 0..=rings {
+        let z = -l / 2.0 + l * k as f64 / rings as f64;
+        for i in 0..n {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            v.push(DVec3::new(r * a.cos(), r * a.sin(), z));
+        }
+    }
+    let id = |k: usize, i: usize| (k * n + i % n) as u32;
+    for k in 0..rings {
+        for i in 0..n {
+            f.push([id(k, i), id(k, i + 1), id(k + 1, i + 1)]);
+            f.push([id(k, i), id(k + 1, i + 1), id(k + 1, i)]);
+        }
+    }
+    let c0 = v.len() as u32;
+    v.push(DVec3::new(0.0, 0.0, -l / 2.0));
+    let c1 = v.len() as u32;
+    v.push(DVec3::new(0.0, 0.0, l / 2.0));
+    for i in 0..n {
+        f.push([c0, id(0, i + 1), id(0, i)]);
+        f.push([c1, id(rings, i), id(rings, i + 1)]);
+    }
+    TriMesh::new(v, f)
+}
+
+/// Limbs: the skeleton's edges grouped into branches between nodes of valence ≠ 2.
+/// Returns a limb id per edge (#E) and the number of limbs.
+pub fn limbs(s: &Skeleton) -> (Vec<usize>, usize) {
+    let val = s.valences();
+    let mut adj: Vec<Vec<(usize, usize)>> = vec![Vec::new(); s.nodes.len()];
+    for (k, e) in s.edges.iter().enumerate() {
+        adj[e[0] as usize].push((e[1] as usize, k));
+        adj[e[1] as usize].push((e[0] as usize, k));
+    }
+    let mut limb = vec![usize::MAX; s.edges.len()];
+    let mut n = 0;
+    for k0 in 0..s.edges.len() {
+        if limb[k0] != usize::MAX {
+            continue;
+        }
+        let mut stack = vec![k0];
+        limb[k0] = n;
+        while let Some(k) = stack.pop() {
+            for &end in &s.edges[k] {
+                let end = end as usize;
+                if val[end] != 2 {
+                    continue;
+                }
+                for &(_, k2) in &adj[end] {
+                    if limb[k2] == usize::MAX {
+                        limb[k2] = n;
+                        stack.push(k2);
+                    }
+                }
+            }
+        }
+        n += 1;
+    }
+    (limb, n)
+}
+
+pub fn seg_dist(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    let d = b - a;
+    let l2 = d.length_squared();
+    let t = if l2 > 0.0 { ((p - a).dot(d) / l2).clamp(0.0, 1.0) } else { 0.0 };
+    (p - (a + d * t)).length()
+}
+
+/// Per-model figures of the "seeds at every skeleton node reach their own limb's skin" check.
+#[derive(Debug, Default)]
+pub struct LimbReport {
+    pub nodes: usize,
+    pub traces: usize,
+    pub reached: usize,
+    pub own_limb: usize,
+    pub max_surface_dist: f64,
+    pub monotone_violations: usize,
+}
+
+/// Seeds (radius_frac, seeds) at every node of the field's skeleton; reach and own-limb counts.
+pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) -> LimbReport {
+    let s = field.skeleton();
+    let (limb, _) = limbs(s);
+    let mut rep = LimbReport { nodes: s.nodes.len(), ..Default::default() };
+    for node in 0..s.nodes.len() {
+        let own: Vec<usize> = s
+            .edges
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e[0] as usize == node || e[1] as usize == node)
+            .map(|(k, _)| limb[k])
+            .collect();
+        let traces = cagelab_field::cross_section::sample(field, s, node, radius_frac, seeds).unwrap();
+        for t in traces {
+            rep.traces += 1;
+            let vals: Vec<f64> = t.path[..t.path.len().saturating_sub(1)].iter().map(|&p| field.value(p)).collect();
+            if vals.windows(2).any(|w| !(w[1] > w[0])) {
+                rep.monotone_violations += 1;
+            }
+            if t.status != cagelab_field::TraceStatus::Reached {
+                continue;
+            }
+            rep.reached += 1;
+            let d = field.mesh_query().distance(t.hit);
+            rep.max_surface_dist = rep.max_surface_dist.max(d);
+            let mut d_own = f64::INFINITY;
+            let mut d_other = f64::INFINITY;
+            for (k, e) in s.edges.iter().enumerate() {
+                let dd = seg_dist(t.hit, s.nodes[e[0] as usize], s.nodes[e[1] as usize]);
+                if own.contains(&limb[k]) {
+                    d_own = d_own.min(dd);
+                } else {
+                    d_other = d_other.min(dd);
+                }
+            }
+            if own.is_empty() || d_own <= d_other {
+                rep.own_limb += 1;
+            }
+        }
+    }
+    rep
+}
