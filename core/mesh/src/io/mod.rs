@@ -1,8 +1,10 @@
-//! Mesh file formats: read any supported format from bytes, choosing by extension and,
-//! when the extension is unknown or wrong, by sniffing the content.
+//! Mesh file formats: read any supported format from bytes, choosing by content (sniffing) and,
+//! when the content does not say, by the file name's extension.
 //!
-//! Every reader returns a validated [`TriMesh`] (polygons fan-triangulated, finite coordinates,
-//! indices in range, at least one face) or a [`MeshError`] saying what is wrong.
+//! Every reader returns a [`TriMesh`] (polygons fan-triangulated) or a [`MeshError`] saying what is
+//! wrong and where (line, element). [`read_bytes`] also validates the result (finite coordinates,
+//! indices in range, at least one face). Writers sit beside the readers (`obj::write`, `off::write`,
+//! `ply::write`, `stl::write_binary`, `gltf::write_glb`); they exist for round trips and exports.
 
 pub mod gltf;
 pub mod obj;
@@ -29,8 +31,8 @@ pub enum Format {
 impl Format {
     /// Format named by a file name's extension (case-insensitive), if any.
     pub fn from_name(name: &str) -> Option<Format> {
-        let ext = name.rsplit('.').next()?.to_ascii_lowercase();
-        Some(match ext.as_str() {
+        let (_, ext) = name.rsplit_once('.')?;
+        Some(match ext.to_ascii_lowercase().as_str() {
             "obj" => Format::Obj,
             "off" => Format::Off,
             "ply" => Format::Ply,
@@ -53,37 +55,37 @@ impl Format {
     }
 }
 
-/// Guess the format from the first bytes of the content.
+/// Guess the format from the content (looks at the first 4 KiB and, for binary STL, the length).
 pub fn sniff(bytes: &[u8]) -> Option<Format> {
     let head = &bytes[..bytes.len().min(4096)];
     if head.starts_with(b"glTF") {
         return Some(Format::Glb);
     }
-    if head.starts_with(b"ply") {
+    if head.starts_with(b"ply") && matches!(head.get(3), Some(b'\n' | b'\r')) {
         return Some(Format::Ply);
     }
-    let text = String::from_utf8_lossy(head);
-    let trimmed = text.trim_start_matches('\u{feff}').trim_start();
-    if trimmed.starts_with("OFF") || trimmed.starts_with("COFF") || trimmed.starts_with("NOFF") {
-        return Some(Format::Off);
-    }
-    if trimmed.starts_with("solid") && text.contains("facet") {
+    // Binary STL: 80-byte header (which may itself start with "solid"), u32 count, 50 bytes per triangle.
+    if stl::is_binary_size(bytes) {
         return Some(Format::Stl);
     }
-    if trimmed.starts_with('{') && text.contains("\"asset\"") {
+    let text = String::from_utf8_lossy(head);
+    let text = text.trim_start_matches('\u{feff}');
+    // First meaningful line (OFF and OBJ allow '#' comments before the header).
+    let first = text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#')).unwrap_or("");
+    let first_word = first.split_ascii_whitespace().next().unwrap_or("");
+    if off::is_header_word(first_word) {
+        return Some(Format::Off);
+    }
+    if first_word == "solid" {
+        return Some(Format::Stl);
+    }
+    if text.trim_start().starts_with('{') {
         return Some(Format::Gltf);
     }
-    // Binary STL: 80-byte header, u32 count, 50 bytes per triangle.
-    if bytes.len() >= 84 {
-        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64;
-        if n > 0 && 84 + 50 * n == bytes.len() as u64 {
-            return Some(Format::Stl);
-        }
-    }
-    // OBJ: some line starting with "v " followed later by "f ".
-    let looks_obj = text.lines().take(200).any(|l| {
-        let l = l.trim_start();
-        l.starts_with("v ") || l.starts_with("v\t")
+    // OBJ: a vertex or face line among the first lines.
+    let looks_obj = text.lines().take(400).any(|l| {
+        let mut w = l.split_ascii_whitespace();
+        matches!(w.next(), Some("v" | "f")) && w.next().is_some()
     });
     if looks_obj {
         return Some(Format::Obj);
@@ -91,22 +93,25 @@ pub fn sniff(bytes: &[u8]) -> Option<Format> {
     None
 }
 
-/// Read a mesh from `bytes`; `name` is the file name (its extension picks the format when it
-/// names one we know and the content agrees; otherwise the content is sniffed).
-pub fn read_bytes(bytes: &[u8], name: &str) -> Result<TriMesh, MeshError> {
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(MeshError::TooLarge { bytes: bytes.len() as u64, limit: MAX_FILE_BYTES });
+/// Check a file length against [`MAX_FILE_BYTES`] (separate so callers can check before reading).
+pub fn check_size(len: u64) -> Result<(), MeshError> {
+    if len > MAX_FILE_BYTES {
+        return Err(MeshError::TooLarge { bytes: len, limit: MAX_FILE_BYTES });
     }
+    Ok(())
+}
+
+/// Read a mesh from `bytes`; `name` is the file name. The content decides the format when it is
+/// recognisable (so a wrong extension does not matter); otherwise the extension does.
+/// The result is validated ([`TriMesh::validate`]).
+pub fn read_bytes(bytes: &[u8], name: &str) -> Result<TriMesh, MeshError> {
+    check_size(bytes.len() as u64)?;
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(MeshError::Empty("the file has no content".into()));
     }
-    let sniffed = sniff(bytes);
-    let format = match (Format::from_name(name), sniffed) {
-        // Binary formats announce themselves; trust the content over a wrong extension.
-        (_, Some(s @ (Format::Glb | Format::Ply))) => s,
-        (Some(f), _) => f,
-        (None, Some(s)) => s,
-        (None, None) => return Err(MeshError::UnknownFormat),
+    let format = match sniff(bytes).or_else(|| Format::from_name(name)) {
+        Some(f) => f,
+        None => return Err(MeshError::UnknownFormat),
     };
     let mesh = read_format(bytes, format)?;
     mesh.validate()?;
@@ -124,13 +129,103 @@ pub fn read_format(bytes: &[u8], format: Format) -> Result<TriMesh, MeshError> {
     }
 }
 
-/// Read a mesh file from disk (native only; the CLI and tests use it).
+/// Read a mesh file from disk (native only; the CLI, tests and benches use it).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn read_path(path: impl AsRef<std::path::Path>) -> Result<TriMesh, MeshError> {
     let path = path.as_ref();
     let meta = std::fs::metadata(path).map_err(|e| MeshError::Io(format!("{}: {e}", path.display())))?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(MeshError::TooLarge { bytes: meta.len(), limit: MAX_FILE_BYTES });
-    }
+    check_size(meta.len())?;
     let bytes = std::fs::read(path).map_err(|e| MeshError::Io(format!("{}: {e}", path.display())))?;
     read_bytes(&bytes, &path.to_string_lossy())
+}
+
+/// The bytes as UTF-8 text (BOM removed), or a parse error naming the first offending line.
+pub(crate) fn text<'a>(bytes: &'a [u8], format: &'static str) -> Result<&'a str, MeshError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let bad = match std::str::from_utf8(bytes) {
+        Ok(s) => match s.bytes().position(|b| b == 0) {
+            None => return Ok(s),
+            Some(i) => i,
+        },
+        Err(e) => e.valid_up_to(),
+    };
+    let line = 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count();
+    Err(MeshError::parse(format, format!("line {line} contains binary data; expected {format} text")))
+}
+
+/// Lines of `text` numbered from 1, with `\r` and anything after `comment` removed, trimmed.
+pub(crate) fn lines(text: &str, comment: char) -> impl Iterator<Item = (usize, &str)> {
+    text.split('\n').enumerate().map(move |(i, l)| {
+        let l = match l.find(comment) {
+            Some(c) => &l[..c],
+            None => l,
+        };
+        (i + 1, l.trim())
+    })
+}
+
+/// Parse one number of a text format, with a message naming the line and what was expected.
+pub(crate) fn number<T: std::str::FromStr>(
+    tok: &str,
+    format: &'static str,
+    line: usize,
+    what: &str,
+) -> Result<T, MeshError> {
+    tok.parse::<T>()
+        .map_err(|_| MeshError::parse(format, format!("line {line}: expected {what}, found '{}'", clip(tok))))
+}
+
+/// A token shortened for messages (garbage can be long).
+pub(crate) fn clip(tok: &str) -> String {
+    if tok.chars().count() > 24 {
+        format!("{}…", tok.chars().take(24).collect::<String>())
+    } else {
+        tok.to_string()
+    }
+}
+
+/// Whitespace-separated tokens of a text, tracking line numbers (for PLY ascii and STL ascii).
+pub(crate) struct Tokens<'a> {
+    s: &'a [u8],
+    pos: usize,
+    /// Line (1-based) of the token returned last.
+    pub line: usize,
+}
+
+impl<'a> Tokens<'a> {
+    pub fn new(s: &'a str, first_line: usize) -> Self {
+        Tokens { s: s.as_bytes(), pos: 0, line: first_line }
+    }
+
+    /// Next token, or `None` at the end.
+    pub fn next(&mut self) -> Option<&'a str> {
+        let s = self.s;
+        while self.pos < s.len() && s[self.pos].is_ascii_whitespace() {
+            if s[self.pos] == b'\n' {
+                self.line += 1;
+            }
+            self.pos += 1;
+        }
+        if self.pos == s.len() {
+            return None;
+        }
+        let start = self.pos;
+        while self.pos < s.len() && !s[self.pos].is_ascii_whitespace() {
+            self.pos += 1;
+        }
+        // Token boundaries are ASCII whitespace, so this slice is valid UTF-8.
+        std::str::from_utf8(&s[start..self.pos]).ok()
+    }
+
+    /// Did the last token run into the end of the text (so a bad token may be a cut-off one)?
+    pub fn at_end(&self) -> bool {
+        self.pos >= self.s.len()
+    }
+
+    /// Skip the rest of the current line (e.g. a solid's name).
+    pub fn skip_line(&mut self) {
+        while self.pos < self.s.len() && self.s[self.pos] != b'\n' {
+            self.pos += 1;
+        }
+    }
 }
