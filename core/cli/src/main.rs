@@ -11,6 +11,8 @@ type Command = (&'static str, &'static str, fn(Args) -> Result<(), String>);
 
 const COMMANDS: &[Command] = &[
     ("info", "cagelab info MESH                      counts, bbox, closed, manifold, genus", cmd::info::run),
+    ("skeleton", "cagelab skeleton MESH -o OUT.{skel,cg,tgf} [--resolution N --prune S]  automatic curve skeleton", cmd::skeleton::run),
+    ("bending", "cagelab bending MESH SKELETON -o BN.txt [--smooth S --threshold T --steepest]  suggest bending nodes", cmd::bending::run),
 ];
 
 fn usage() -> String {

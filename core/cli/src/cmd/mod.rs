@@ -1,3 +1,5 @@
 //! One module per subcommand.
 
 pub mod info;
+pub mod skeleton;
+pub mod bending;
