@@ -1,0 +1,167 @@
+//! Green Coordinates for closed triangle cages (Lipman, Levin, Cohen-Or 2008, Algorithm 1).
+//!
+//! For η inside the cage, with G(ξ,η) = −1/(4π|ξ−η|) and outward unit normals n_j:
+//! φ_i(η) = ∫_{N(v_i)} Γ_i(ξ) ∂G/∂n(ξ,η) dξ (per cage vertex), ψ_j(η) = −∫_{t_j} G(ξ,η) dξ (per face),
+//! and η = Σ φ_i v_i + Σ ψ_j n_j (Green's third identity applied to the linear functions).
+//! The integrals are evaluated in closed form with the paper's GCTriInt (angles via atan2 for accuracy).
+//!
+//! Points outside the cage (Σφ ≈ 0 there) get the paper's exterior extension across the nearest face t_j:
+//! φ_{j,k} += α_k, ψ_j += α_4 where η = Σ_k α_k v_{j,k} + α_4 n_j, Σ_k α_k = 1 — continuous across t_j and
+//! still linear-reproducing, so the ~2 % of a character sticking out of its cage follows the face.
+//!
+//! Output: #P×(#C+#F) row-major, φ columns then ψ columns (triangles in `Cage::triangles` order).
+
+use crate::mvc::check_rows;
+use crate::{Cage, CoordsError};
+use cagelab_mesh::query::closest_point_on_triangle;
+use glam::DVec3;
+use std::f64::consts::PI;
+use std::ops::Range;
+
+/// Green coordinates of all `points` (P: #P×3). Returns #P×(#C+#F): φ then ψ per row.
+pub fn green(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
+    green_rows(cage, points, 0..points.len(), progress)
+}
+
+/// Green coordinates for the rows `rows` of `points` only (worker-pool chunks).
+/// Returns #rows×(#C+#F) row-major.
+pub fn green_rows(
+    cage: &Cage,
+    points: &[DVec3],
+    rows: Range<usize>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<f64>, CoordsError> {
+    check_rows(points.len(), &rows)?;
+    cage.check_closed()?;
+    let tris = cage.outward_triangles();
+    let pos = &cage.positions;
+    let normals = face_normals(pos, &tris);
+    let (nc, nf) = (pos.len(), tris.len());
+    let cols = nc + nf;
+    let n = rows.len();
+    let mut out = vec![0.0; n * cols];
+    let step = (n / 100).max(1);
+    for r in 0..n {
+        let x = points[rows.start + r];
+        let row = &mut out[r * cols..(r + 1) * cols];
+        let (phi, psi) = row.split_at_mut(nc);
+        green_point(pos, &tris, &normals, x, phi, psi);
+        if (r + 1) % step == 0 {
+            progress((r + 1) as f64 / n as f64);
+        }
+    }
+    progress(1.0);
+    Ok(out)
+}
+
+/// Unit outward normals of the triangles (#F×3).
+pub fn face_normals(pos: &[DVec3], tris: &[[u32; 3]]) -> Vec<DVec3> {
+    tris.iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|i| pos[i as usize]);
+            (b - a).cross(c - a).normalize_or_zero()
+        })
+        .collect()
+}
+
+/// φ (#C) and ψ (#F) of one point η; `phi` and `psi` are overwritten.
+pub fn green_point(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVec3, phi: &mut [f64], psi: &mut [f64]) {
+    phi.fill(0.0);
+    psi.fill(0.0);
+    for (j, t) in tris.iter().enumerate() {
+        let n = normals[j];
+        let v = t.map(|i| pos[i as usize] - eta);
+        let p = v[0].dot(n) * n;
+        let mut s = [0.0; 3];
+        let mut i1 = [0.0; 3];
+        let mut i2 = [0.0; 3];
+        let mut nn = [DVec3::ZERO; 3];
+        for l in 0..3 {
+            let (a, b) = (v[l], v[(l + 1) % 3]);
+            s[l] = (a - p).cross(b - p).dot(n).signum();
+            i1[l] = gc_tri_int(p, a, b, DVec3::ZERO);
+            i2[l] = gc_tri_int(DVec3::ZERO, b, a, DVec3::ZERO);
+            nn[l] = b.cross(a).normalize_or_zero();
+        }
+        let big_i = -(s[0] * i1[0] + s[1] * i1[1] + s[2] * i1[2]).abs();
+        psi[j] = -big_i;
+        let w = n * big_i + nn[0] * i2[0] + nn[1] * i2[1] + nn[2] * i2[2];
+        if w.length() > 1e-300 {
+            for l in 0..3 {
+                let nl = nn[(l + 1) % 3];
+                let den = nl.dot(v[l]);
+                if den != 0.0 {
+                    phi[t[l] as usize] += nl.dot(w) / den;
+                }
+            }
+        }
+    }
+    // Exterior extension: outside the cage Σφ = 0 (the solid angle vanishes).
+    let sum: f64 = phi.iter().sum();
+    if sum < 0.5 {
+        let mut best = (f64::INFINITY, 0);
+        for (j, t) in tris.iter().enumerate() {
+            let [a, b, c] = t.map(|i| pos[i as usize]);
+            let d = (closest_point_on_triangle(eta, a, b, c) - eta).length_squared();
+            if d < best.0 {
+                best = (d, j);
+            }
+        }
+        let j = best.1;
+        let t = tris[j];
+        let [a, b, c] = t.map(|i| pos[i as usize]);
+        let n = normals[j];
+        let e1 = b - a;
+        let e2 = c - a;
+        let q = eta - a;
+        let a4 = q.dot(n);
+        // Barycentric coordinates of the projection of η on the face's plane.
+        let nrm = e1.cross(e2);
+        let area2 = nrm.length_squared();
+        let qp = q - a4 * n;
+        let beta = e1.cross(qp).dot(nrm) / area2; // weight of c
+        let gamma = qp.cross(e2).dot(nrm) / area2; // weight of b
+        let alpha = 1.0 - beta - gamma;
+        phi[t[0] as usize] += alpha;
+        phi[t[1] as usize] += gamma;
+        phi[t[2] as usize] += beta;
+        psi[j] += a4;
+    }
+}
+
+fn angle(a: DVec3, b: DVec3) -> f64 {
+    a.cross(b).length().atan2(a.dot(b))
+}
+
+/// The paper's GCTriInt: the integral of 1/|ξ−η| (up to −1/(4π)) over the triangle (p, v1, v2)
+/// when η projects onto p's plane at p (used with η = 0 and p its projection, or p = η = 0).
+pub fn gc_tri_int(p: DVec3, v1: DVec3, v2: DVec3, eta: DVec3) -> f64 {
+    let e = v2 - v1;
+    let f = p - v1;
+    let g = v1 - p;
+    let h = v2 - p;
+    // Degenerate sub-triangle (p on a corner or on the line v1v2): no area, no contribution.
+    let scale = e.length_squared().max(f.length_squared()).max(h.length_squared());
+    if g.cross(h).length_squared() <= 1e-28 * scale * scale || scale == 0.0 {
+        return 0.0;
+    }
+    let alpha = angle(e, f);
+    let beta = angle(g, h);
+    let lambda = f.length_squared() * alpha.sin().powi(2);
+    let c = (p - eta).length_squared();
+    let sc = c.sqrt();
+    let sl = lambda.sqrt();
+    let mut vals = [0.0; 2];
+    for (k, theta) in [PI - alpha, PI - alpha - beta].into_iter().enumerate() {
+        let (sn, cs) = theta.sin_cos();
+        let term1 = 2.0 * sc * (sc * cs / (lambda + sn * sn * c).sqrt()).atan();
+        let term2 = if sl > 0.0 {
+            let inner = 1.0 - 2.0 * c * cs / (c * (1.0 + cs) + lambda + (lambda * lambda + lambda * c * sn * sn).sqrt());
+            sl * (2.0 * sl * sn * sn / ((1.0 - cs) * (1.0 - cs)) * inner).ln()
+        } else {
+            0.0
+        };
+        vals[k] = -0.5 * sn.signum() * (term1 + term2);
+    }
+    -1.0 / (4.0 * PI) * (vals[0] - vals[1]).abs()
+}

@@ -1,0 +1,462 @@
+//! Mean Value Coordinates for closed triangle cages (Ju, Schaefer, Warren 2005).
+//!
+//! For a point x, λ_i(x) ∝ ∫_{S²} Γ_i(hit(ω)) / |hit(ω) − x| dω (the hat function of cage vertex i at
+//! the ray's hit point, over the distance), normalised to sum to 1.
+//!
+//! * [`mvc_reference`] — the paper's robust pseudo-code, scalar f64, one point at a time
+//!   (arcsin arc lengths, half-angle cosines, `sqrt(1−c²)` sines). Kept as the benchmark baseline.
+//! * [`mvc`] / [`mvc_rows`] — the production version: per-edge quantities shared by the two faces of
+//!   each edge, a branch-free Cephes atan, points processed in blocks of [`BLOCK`] lanes so the inner loops
+//!   autovectorise (f64x2 simd128 in wasm, AVX natively). The face weights use the equivalent
+//!   "mean vector" form w_k = sinθ_k (θ_k + θ_j n_j·n_k + θ_l n_l·n_k) / (2 det[u] d_k), whose only
+//!   ill-conditioned factor (det) is common to the face's three weights, so points within 1e-8 of the
+//!   cage keep linear precision. Points on/near the cage (a vertex closer than 1e-12·diag, a face
+//!   with |det| < 1e-9) are redone by a scalar robust path: on a vertex → that vertex; on a face
+//!   (|det| < 1e-13 and inside it) → the face's barycentric weights; in a face's plane outside it → the
+//!   face is skipped (its contribution vanishes there).
+//!
+//! Output: W, #P×#C row-major, each row sums to 1 (partition of unity) and Σ_i W_pi v_i = x_p.
+
+use crate::{Cage, CoordsError};
+use glam::DVec3;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::ops::Range;
+
+/// Points per block in the vectorised kernel.
+pub const BLOCK: usize = 4;
+
+/// A vertex closer than this × bbox diagonal to the point gets weight 1.
+const ON_VERTEX_REL: f64 = 1e-12;
+/// |det[u0,u1,u2]| below this (and the point inside the face): the point is on the face.
+const ON_FACE_DET: f64 = 1e-13;
+/// |det| below this: the face is (nearly) coplanar with the point; use the careful scalar path.
+const NEAR_PLANE_DET: f64 = 1e-9;
+
+/// MVC of `points` (P: #P×3) for a closed cage, all rows. Returns W: #P×#C row-major.
+pub fn mvc(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
+    mvc_rows(cage, points, 0..points.len(), progress)
+}
+
+/// MVC for the rows `rows` of `points` only (so a worker pool can split the work).
+/// Returns #rows×#C row-major (row r is point `rows.start + r`). Errors: open / non-manifold cage,
+/// range out of bounds.
+pub fn mvc_rows(
+    cage: &Cage,
+    points: &[DVec3],
+    rows: Range<usize>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<f64>, CoordsError> {
+    check_rows(points.len(), &rows)?;
+    cage.check_closed()?;
+    let pre = Precomputed::new(cage);
+    let nc = cage.num_vertices();
+    let n = rows.len();
+    let mut out = vec![0.0; n * nc];
+    let mut scratch = Scratch::new(&pre);
+    let step = (n / 100).max(BLOCK);
+    let mut next_report = step;
+    let mut start = 0;
+    while start < n {
+        let len = BLOCK.min(n - start);
+        let mut xs = [points[rows.start + start]; BLOCK];
+        for b in 0..len {
+            xs[b] = points[rows.start + start + b];
+        }
+        let rows_out = &mut out[start * nc..(start + len) * nc];
+        block_kernel(&pre, &xs, len, rows_out, &mut scratch);
+        start += len;
+        if start >= next_report {
+            progress(start as f64 / n as f64);
+            next_report += step;
+        }
+    }
+    progress(1.0);
+    Ok(out)
+}
+
+pub(crate) fn check_rows(n: usize, rows: &Range<usize>) -> Result<(), CoordsError> {
+    if rows.start > rows.end || rows.end > n {
+        return Err(CoordsError::Invalid(format!(
+            "Row range {}..{} is outside the {} points",
+            rows.start, rows.end, n
+        )));
+    }
+    Ok(())
+}
+
+/// Per-cage data shared by all points: unique edges and, per face, its edges with orientation signs.
+struct Precomputed {
+    pos: Vec<DVec3>,
+    diag: f64,
+    tris: Vec<[u32; 3]>,
+    /// Unique edges (a < b).
+    edges: Vec<[u32; 2]>,
+    /// Per face, for k = 0..3: the edge opposite corner k, and +1/−1 if it is stored as (j → l)
+    /// with j = corner k+1, l = corner k+2, or reversed.
+    face_edges: Vec<[(u32, f64); 3]>,
+}
+
+impl Precomputed {
+    fn new(cage: &Cage) -> Self {
+        let tris = cage.outward_triangles();
+        let mut map = std::collections::HashMap::new();
+        let mut edges = Vec::new();
+        let mut face_edges = Vec::with_capacity(tris.len());
+        for t in &tris {
+            let mut fe = [(0u32, 1.0); 3];
+            for k in 0..3 {
+                let (j, l) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+                let key = (j.min(l), j.max(l));
+                let id = *map.entry(key).or_insert_with(|| {
+                    edges.push([key.0, key.1]);
+                    (edges.len() - 1) as u32
+                });
+                fe[k] = (id, if j < l { 1.0 } else { -1.0 });
+            }
+            face_edges.push(fe);
+        }
+        Precomputed { pos: cage.positions.clone(), diag: cage.bbox_diagonal(), tris, edges, face_edges }
+    }
+}
+
+type Lanes = [f64; BLOCK];
+
+struct Scratch {
+    // Per vertex: unit direction and 1/d.
+    ux: Vec<Lanes>,
+    uy: Vec<Lanes>,
+    uz: Vec<Lanes>,
+    inv_d: Vec<Lanes>,
+    // Per edge: unit normal of the plane (x, a, b), sin θ and θ.
+    nx: Vec<Lanes>,
+    ny: Vec<Lanes>,
+    nz: Vec<Lanes>,
+    sn: Vec<Lanes>,
+    th: Vec<Lanes>,
+    // Per vertex: accumulated weights.
+    w: Vec<Lanes>,
+}
+
+impl Scratch {
+    fn new(pre: &Precomputed) -> Self {
+        let nv = pre.pos.len();
+        let ne = pre.edges.len();
+        let z = [0.0; BLOCK];
+        Scratch {
+            ux: vec![z; nv],
+            uy: vec![z; nv],
+            uz: vec![z; nv],
+            inv_d: vec![z; nv],
+            nx: vec![z; ne],
+            ny: vec![z; ne],
+            nz: vec![z; ne],
+            sn: vec![z; ne],
+            th: vec![z; ne],
+            w: vec![z; nv],
+        }
+    }
+}
+
+/// Computes `len` (≤ BLOCK) rows for the points `xs[..len]` into `out` (len×#C).
+fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f64], s: &mut Scratch) {
+    let nv = pre.pos.len();
+    let eps_v = ON_VERTEX_REL * pre.diag;
+    let mut special = [false; BLOCK];
+    let px: Lanes = std::array::from_fn(|b| xs[b].x);
+    let py: Lanes = std::array::from_fn(|b| xs[b].y);
+    let pz: Lanes = std::array::from_fn(|b| xs[b].z);
+    for i in 0..nv {
+        let v = pre.pos[i];
+        let (ux, uy, uz, id) = (&mut s.ux[i], &mut s.uy[i], &mut s.uz[i], &mut s.inv_d[i]);
+        for b in 0..BLOCK {
+            let (ax, ay, az) = (v.x - px[b], v.y - py[b], v.z - pz[b]);
+            let d = (ax * ax + ay * ay + az * az).sqrt();
+            special[b] |= d < eps_v;
+            let inv = 1.0 / d;
+            ux[b] = ax * inv;
+            uy[b] = ay * inv;
+            uz[b] = az * inv;
+            id[b] = inv;
+        }
+    }
+    for (e, &[a, c]) in pre.edges.iter().enumerate() {
+        let (a, c) = (a as usize, c as usize);
+        let (ax, ay, az) = (&s.ux[a], &s.uy[a], &s.uz[a]);
+        let (cx, cy, cz) = (&s.ux[c], &s.uy[c], &s.uz[c]);
+        let (nx, ny, nz, sn, th) = (&mut s.nx[e], &mut s.ny[e], &mut s.nz[e], &mut s.sn[e], &mut s.th[e]);
+        for b in 0..BLOCK {
+            let qx = ay[b] * cz[b] - az[b] * cy[b];
+            let qy = az[b] * cx[b] - ax[b] * cz[b];
+            let qz = ax[b] * cy[b] - ay[b] * cx[b];
+            let l = (qx * qx + qy * qy + qz * qz).sqrt();
+            let dot = ax[b] * cx[b] + ay[b] * cy[b] + az[b] * cz[b];
+            let inv = 1.0 / l;
+            nx[b] = qx * inv;
+            ny[b] = qy * inv;
+            nz[b] = qz * inv;
+            sn[b] = l;
+            th[b] = atan2_pos(l, dot);
+        }
+    }
+    for w in s.w.iter_mut() {
+        *w = [0.0; BLOCK];
+    }
+    for (t, fe) in pre.tris.iter().zip(&pre.face_edges) {
+        let (e0, s0) = (fe[0].0 as usize, fe[0].1);
+        let (e1, s1) = (fe[1].0 as usize, fe[1].1);
+        let (e2, s2) = (fe[2].0 as usize, fe[2].1);
+        let (v0, v1, v2) = (t[0] as usize, t[1] as usize, t[2] as usize);
+        let mut w0 = [0.0; BLOCK];
+        let mut w1 = [0.0; BLOCK];
+        let mut w2 = [0.0; BLOCK];
+        for b in 0..BLOCK {
+            // n_k with orientation (corner k+1 → corner k+2).
+            let n0 = [s0 * s.nx[e0][b], s0 * s.ny[e0][b], s0 * s.nz[e0][b]];
+            let n1 = [s1 * s.nx[e1][b], s1 * s.ny[e1][b], s1 * s.nz[e1][b]];
+            let n2 = [s2 * s.nx[e2][b], s2 * s.ny[e2][b], s2 * s.nz[e2][b]];
+            let d01 = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
+            let d12 = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
+            let d20 = n2[0] * n0[0] + n2[1] * n0[1] + n2[2] * n0[2];
+            let (t0, t1, t2) = (s.th[e0][b], s.th[e1][b], s.th[e2][b]);
+            // det[u0,u1,u2] = u0 · (u1 × u2) = sinθ0 (u0 · n0).
+            let det = s.sn[e0][b] * (s.ux[v0][b] * n0[0] + s.uy[v0][b] * n0[1] + s.uz[v0][b] * n0[2]);
+            special[b] |= !(det.abs() >= NEAR_PLANE_DET);
+            let k = 0.5 / det;
+            w0[b] = s.sn[e0][b] * (t0 + t1 * d01 + t2 * d20) * k * s.inv_d[v0][b];
+            w1[b] = s.sn[e1][b] * (t1 + t2 * d12 + t0 * d01) * k * s.inv_d[v1][b];
+            w2[b] = s.sn[e2][b] * (t2 + t0 * d20 + t1 * d12) * k * s.inv_d[v2][b];
+        }
+        for b in 0..BLOCK {
+            s.w[v0][b] += w0[b];
+            s.w[v1][b] += w1[b];
+            s.w[v2][b] += w2[b];
+        }
+    }
+    let mut sum = [0.0; BLOCK];
+    for w in &s.w {
+        for b in 0..BLOCK {
+            sum[b] += w[b];
+        }
+    }
+    for b in 0..len {
+        let row = &mut out[b * nv..(b + 1) * nv];
+        if special[b] || !(sum[b].is_finite() && sum[b] != 0.0) {
+            robust_point(pre, xs[b], row);
+            continue;
+        }
+        let inv = 1.0 / sum[b];
+        for (i, r) in row.iter_mut().enumerate() {
+            *r = s.w[i][b] * inv;
+        }
+    }
+}
+
+/// One point, scalar, with every special case (on vertex, on face, coplanar face). Writes a row of #C.
+fn robust_point(pre: &Precomputed, x: DVec3, row: &mut [f64]) {
+    row.fill(0.0);
+    let nv = pre.pos.len();
+    let mut u = vec![DVec3::ZERO; nv];
+    let mut d = vec![0.0; nv];
+    // Nearest vertex first, so a point on two nearly coincident vertices picks the nearer.
+    let mut best = (f64::INFINITY, 0);
+    for i in 0..nv {
+        let a = pre.pos[i] - x;
+        d[i] = a.length();
+        if d[i] < best.0 {
+            best = (d[i], i);
+        }
+        u[i] = a / d[i];
+    }
+    if best.0 < ON_VERTEX_REL * pre.diag {
+        row[best.1] = 1.0;
+        return;
+    }
+    for t in &pre.tris {
+        let idx = [t[0] as usize, t[1] as usize, t[2] as usize];
+        let mut n = [DVec3::ZERO; 3];
+        let mut sn = [0.0; 3];
+        let mut th = [0.0; 3];
+        for k in 0..3 {
+            let (j, l) = (idx[(k + 1) % 3], idx[(k + 2) % 3]);
+            let c = u[j].cross(u[l]);
+            sn[k] = c.length();
+            th[k] = sn[k].atan2(u[j].dot(u[l]));
+            n[k] = c / sn[k];
+        }
+        let det = u[idx[0]].dot(u[idx[1]].cross(u[idx[2]]));
+        if det.abs() < NEAR_PLANE_DET {
+            // Signed barycentric weights of x's projection on the face's plane.
+            let [p0, p1, p2] = idx.map(|i| pre.pos[i]);
+            let nrm = (p1 - p0).cross(p2 - p0);
+            let b = [
+                (p1 - x).cross(p2 - x).dot(nrm),
+                (p2 - x).cross(p0 - x).dot(nrm),
+                (p0 - x).cross(p1 - x).dot(nrm),
+            ];
+            let area2 = nrm.length_squared();
+            let inside = b.iter().all(|&bk| bk >= -1e-12 * area2);
+            if inside && det.abs() < ON_FACE_DET {
+                row.fill(0.0);
+                for k in 0..3 {
+                    row[idx[k]] += b[k] / area2;
+                }
+                return;
+            }
+            // x in (or very near) the face's plane, outside it, and not near one of its edges (where the
+            // spherical triangle becomes a lune and the face keeps a large weight): no contribution.
+            let max_sin_angle = det.abs() / (sn[0] * sn[1]).min(sn[1] * sn[2]).min(sn[2] * sn[0]);
+            if !inside && !(max_sin_angle >= NEAR_PLANE_DET) {
+                continue;
+            }
+        }
+        let k2 = 0.5 / det;
+        for k in 0..3 {
+            let (j, l) = ((k + 1) % 3, (k + 2) % 3);
+            let num = th[k] + th[j] * n[j].dot(n[k]) + th[l] * n[l].dot(n[k]);
+            let w = sn[k] * num * k2 / d[idx[k]];
+            if w.is_finite() {
+                row[idx[k]] += w;
+            }
+        }
+    }
+    let sum: f64 = row.iter().sum();
+    if sum.is_finite() && sum != 0.0 {
+        for r in row.iter_mut() {
+            *r /= sum;
+        }
+    } else {
+        // Cannot happen for a closed cage and a point off it; keep a valid row anyway.
+        row.fill(0.0);
+        row[best.1] = 1.0;
+    }
+}
+
+/// atan2(y, x) for y ≥ 0 (result in [0, π]), branch-free so it vectorises: Cephes atan
+/// (rational 4/5 on [0, 0.66], one reduction step), ≤ ~2 ulp.
+#[inline(always)]
+pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
+    const P: [f64; 5] = [
+        -8.750608600031904122785e-1,
+        -1.615753718733365076637e1,
+        -7.500855792314704667340e1,
+        -1.228866684490136173410e2,
+        -6.485021904942025371773e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485846490142306297962e1,
+        1.650270098316988542046e2,
+        4.328810604912902668951e2,
+        4.853903996359136964868e2,
+        1.945506571482613964425e2,
+    ];
+    const MOREBITS: f64 = 6.123233995736765886130e-17;
+    let ax = x.abs();
+    let big = y > ax;
+    let num = if big { ax } else { y };
+    let den = if big { y } else { ax };
+    // t = num/den ∈ [0,1]; above 0.66 reduce with atan t = π/4 + atan((t−1)/(t+1)).
+    let mid = num > 0.66 * den;
+    let m = if mid { 1.0 } else { 0.0 };
+    let z = (num - m * den) / (den + m * num);
+    let zz = z * z;
+    let p = (((P[0] * zz + P[1]) * zz + P[2]) * zz + P[3]) * zz + P[4];
+    let q = ((((zz + Q[0]) * zz + Q[1]) * zz + Q[2]) * zz + Q[3]) * zz + Q[4];
+    let base = if mid { FRAC_PI_4 + 0.5 * MOREBITS } else { 0.0 };
+    let mut r = base + (z + z * zz * (p / q));
+    r = if big { (FRAC_PI_2 - r) + MOREBITS } else { r };
+    if x < 0.0 {
+        (PI - r) + 2.0 * MOREBITS
+    } else {
+        r
+    }
+}
+
+/// Baseline: the paper's pseudo-code (Ju et al. 2005, Fig. 6), scalar f64, one point at a time.
+/// Same output as [`mvc`] (#P×#C row-major). Slow; kept to measure the optimised version against.
+pub fn mvc_reference(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
+    cage.check_closed()?;
+    let tris = cage.outward_triangles();
+    let pos = &cage.positions;
+    let nc = pos.len();
+    let eps = 1e-12 * cage.bbox_diagonal();
+    let mut out = vec![0.0; points.len() * nc];
+    let step = (points.len() / 100).max(1);
+    let mut u = vec![DVec3::ZERO; nc];
+    let mut d = vec![0.0; nc];
+    for (pi, &x) in points.iter().enumerate() {
+        let row = &mut out[pi * nc..(pi + 1) * nc];
+        reference_point(pos, &tris, x, eps, &mut u, &mut d, row);
+        if (pi + 1) % step == 0 {
+            progress((pi + 1) as f64 / points.len() as f64);
+        }
+    }
+    progress(1.0);
+    Ok(out)
+}
+
+fn reference_point(
+    pos: &[DVec3],
+    tris: &[[u32; 3]],
+    x: DVec3,
+    eps: f64,
+    u: &mut [DVec3],
+    d: &mut [f64],
+    row: &mut [f64],
+) {
+    for j in 0..pos.len() {
+        d[j] = (pos[j] - x).length();
+        if d[j] < eps {
+            row[j] = 1.0;
+            return;
+        }
+        u[j] = (pos[j] - x) / d[j];
+    }
+    let mut total_w = 0.0;
+    for t in tris {
+        let id = [t[0] as usize, t[1] as usize, t[2] as usize];
+        let mut theta = [0.0; 3];
+        for i in 0..3 {
+            let l = (u[id[(i + 1) % 3]] - u[id[(i + 2) % 3]]).length();
+            theta[i] = 2.0 * (l / 2.0).min(1.0).asin();
+        }
+        let h = (theta[0] + theta[1] + theta[2]) / 2.0;
+        if PI - h < 1e-12 {
+            // x lies on t: 2D barycentric coordinates.
+            row.fill(0.0);
+            let mut sw = 0.0;
+            for i in 0..3 {
+                let w = theta[i].sin() * d[id[(i + 2) % 3]] * d[id[(i + 1) % 3]];
+                row[id[i]] = w;
+                sw += w;
+            }
+            for i in 0..3 {
+                row[id[i]] /= sw;
+            }
+            return;
+        }
+        let sign = u[id[0]].dot(u[id[1]].cross(u[id[2]])).signum();
+        let mut c = [0.0; 3];
+        let mut s = [0.0; 3];
+        let mut skip = false;
+        for i in 0..3 {
+            let (ip, im) = ((i + 1) % 3, (i + 2) % 3);
+            c[i] = 2.0 * h.sin() * (h - theta[i]).sin() / (theta[ip].sin() * theta[im].sin()) - 1.0;
+            s[i] = sign * (1.0 - c[i] * c[i]).max(0.0).sqrt();
+            if s[i].abs() <= 1e-12 {
+                skip = true; // x lies outside t on the same plane: ignore t.
+            }
+        }
+        if skip {
+            continue;
+        }
+        for i in 0..3 {
+            let (ip, im) = ((i + 1) % 3, (i + 2) % 3);
+            let w = (theta[i] - c[ip] * theta[im] - c[im] * theta[ip]) / (d[id[i]] * theta[ip].sin() * s[im]);
+            row[id[i]] += w;
+            total_w += w;
+        }
+    }
+    for r in row.iter_mut() {
+        *r /= total_w;
+    }
+}

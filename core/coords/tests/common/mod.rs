@@ -1,0 +1,124 @@
+#![allow(dead_code)]
+//! Shared test helpers: a small deterministic RNG, random star-shaped cages, shared data paths.
+
+use cagelab_coords::Cage;
+use glam::DVec3;
+
+pub struct Rng(u64);
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E3779B97F4A7C15) | 1)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        // xorshift64*
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545F4914F6CDD1D)
+    }
+    /// Uniform in [0, 1).
+    pub fn f(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.f()
+    }
+    pub fn unit(&mut self) -> DVec3 {
+        loop {
+            let v = DVec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0));
+            let l = v.length();
+            if l > 0.1 && l <= 1.0 {
+                return v / l;
+            }
+        }
+    }
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.f() * n as f64) as usize % n
+    }
+}
+
+/// Icosahedron subdivided `level` times, projected on the unit sphere (outward CCW faces).
+pub fn icosphere(level: usize) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut v: Vec<DVec3> = [
+        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
+        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
+        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
+        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
+        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..level {
+        let mut mid = std::collections::HashMap::new();
+        let mut nf = Vec::new();
+        let mut m = |a: u32, b: u32, v: &mut Vec<DVec3>| -> u32 {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                v.push(((v[a as usize] + v[b as usize]) * 0.5).normalize());
+                (v.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = m(a, b, &mut v);
+            let bc = m(b, c, &mut v);
+            let ca = m(c, a, &mut v);
+            nf.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = nf;
+    }
+    (v, f)
+}
+
+/// A random star-shaped cage (w.r.t. the origin): icosphere vertices with random radii in [0.5, 1.5].
+pub fn star_cage(rng: &mut Rng, level: usize) -> Cage {
+    let (v, f) = icosphere(level);
+    let v: Vec<DVec3> = v.iter().map(|p| *p * rng.range(0.5, 1.5)).collect();
+    Cage::new(v, f.iter().map(|t| t.to_vec()).collect()).unwrap()
+}
+
+/// Random points strictly inside a cage star-shaped w.r.t. the origin: a fraction < 1 of a random
+/// surface point.
+pub fn star_points(rng: &mut Rng, cage: &Cage, n: usize) -> Vec<DVec3> {
+    (0..n)
+        .map(|_| {
+            let t = cage.triangles[rng.below(cage.triangles.len())];
+            let (mut a, mut b) = (rng.f(), rng.f());
+            if a + b > 1.0 {
+                a = 1.0 - a;
+                b = 1.0 - b;
+            }
+            let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
+            let s = p0 + (p1 - p0) * a + (p2 - p0) * b;
+            s * rng.range(0.02, 0.98)
+        })
+        .collect()
+}
+
+pub fn shared(rel: &str) -> Option<std::path::PathBuf> {
+    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/")).join(rel);
+    if p.exists() {
+        Some(p)
+    } else {
+        println!("shared data {rel} missing; skipping");
+        None
+    }
+}
+
+/// Max over rows of |Σ_i w_i − 1| and |Σ_i w_i v_i − x| (first `nc` columns are vertex weights).
+pub fn unity_and_precision(w: &[f64], cols: usize, cage_pos: &[DVec3], pts: &[DVec3]) -> (f64, f64) {
+    let mut e1: f64 = 0.0;
+    let mut e2: f64 = 0.0;
+    for (r, x) in pts.iter().enumerate() {
+        let row = &w[r * cols..r * cols + cage_pos.len()];
+        let s: f64 = row.iter().sum();
+        let p: DVec3 = row.iter().zip(cage_pos).map(|(w, v)| *v * *w).sum();
+        assert!(row.iter().all(|w| w.is_finite()), "non-finite weight at row {r} (x = {x:?})");
+        e1 = e1.max((s - 1.0).abs());
+        e2 = e2.max((p - *x).length());
+    }
+    (e1, e2)
+}
