@@ -147,6 +147,21 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     }
 }
 
+/// Unique undirected edges of the mesh (#E×2, each as (min, max), sorted), e.g. for wireframes.
+pub fn unique_edges(mesh: &TriMesh) -> Vec<[u32; 2]> {
+    let mut e: Vec<[u32; 2]> = Vec::with_capacity(mesh.num_faces() * 3);
+    for t in &mesh.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            if a != b {
+                e.push([a.min(b), a.max(b)]);
+            }
+        }
+    }
+    e.sort_unstable();
+    e.dedup();
+    e
+}
+
 /// A vertex is non-manifold when its incident faces, linked through shared edges at the vertex,
 /// form more than one fan.
 fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
@@ -249,6 +264,7 @@ mod tests {
         let t = analyze(&tet());
         assert!(t.closed && t.manifold && t.oriented);
         assert_eq!((t.edges, t.components, t.genus), (6, 1, Some(0)));
+        assert_eq!(unique_edges(&tet()).len(), 6);
     }
 
     #[test]

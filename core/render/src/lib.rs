@@ -1,1 +1,12 @@
-//! renderer
+//! CageLab renderer: a turntable [`camera::Camera`] (plain math, tested natively) and, on wasm32,
+//! the wgpu [`gpu::Gpu`] that draws what it is given into the page's canvas (WebGPU when the
+//! browser has it, WebGL2 otherwise). The renderer owns GPU buffers only: the model lives elsewhere.
+
+pub mod camera;
+pub mod style;
+
+#[cfg(target_arch = "wasm32")]
+pub mod gpu;
+
+pub use camera::Camera;
+pub use style::{Shading, Style};

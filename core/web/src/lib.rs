@@ -1,1 +1,15 @@
-//! web
+//! wasm-bindgen bindings for the browser. One module serves both sides:
+//! * [`viewer`] — main thread: camera + wgpu renderer on the page's canvas;
+//! * [`worker`] — Web Worker: parsing and every heavy geometry computation.
+//!
+//! Panics: the hook stores the panic message; JS reads it with `last_panic()` after catching
+//! the trap, shows it, and (in the worker) restarts the instance.
+
+#[cfg(target_arch = "wasm32")]
+mod panic;
+#[cfg(target_arch = "wasm32")]
+pub mod viewer;
+#[cfg(target_arch = "wasm32")]
+pub mod worker;
+
+pub mod mesh_payload;

@@ -1,0 +1,331 @@
+//! The wgpu side (wasm32 only): device, surface, pipelines and the buffers of what is drawn.
+//! It draws exactly what it was last given; it keeps no model of its own.
+
+use glam::Mat4;
+use wgpu::util::DeviceExt;
+
+use crate::style::{srgb_to_linear, Style};
+use crate::Camera;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Uniforms {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    color: [f32; 4],
+    wire: [f32; 4],
+    params: [f32; 4],
+}
+
+/// One triangle mesh on the GPU: interleaved position+normal (6 f32), triangle and edge indices.
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    triangles: wgpu::Buffer,
+    triangle_count: u32,
+    edges: wgpu::Buffer,
+    edge_count: u32,
+}
+
+pub struct Gpu {
+    surface: wgpu::Surface<'static>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    config: wgpu::SurfaceConfiguration,
+    view_format: wgpu::TextureFormat,
+    depth: wgpu::TextureView,
+    mesh_pipeline: wgpu::RenderPipeline,
+    mesh_blend_pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    mesh: Option<GpuMesh>,
+    backend: &'static str,
+}
+
+const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+fn depth_view(device: &wgpu::Device, w: u32, h: u32) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("depth"),
+            size: wgpu::Extent3d { width: w.max(1), height: h.max(1), depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&Default::default())
+}
+
+impl Gpu {
+    /// Create the renderer on `canvas` (w×h pixels). Tries WebGPU, falls back to WebGL2.
+    pub async fn new(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -> Result<Gpu, String> {
+        let desc = wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::BROWSER_WEBGPU | wgpu::Backends::GL,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        };
+        let instance = wgpu::util::new_instance_with_webgpu_detection(desc).await;
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+            .map_err(|e| format!("could not create a drawing surface on the canvas: {e}"))?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: Some(&surface),
+                apply_limit_buckets: false,
+            })
+            .await
+            .map_err(|e| format!("no WebGPU or WebGL2 adapter: {e}"))?;
+        let backend = match adapter.get_info().backend {
+            wgpu::Backend::BrowserWebGpu => "WebGPU",
+            wgpu::Backend::Gl => "WebGL2",
+            _ => "unknown",
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("cagelab"),
+                required_features: wgpu::Features::empty(),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| format!("could not open the GPU device: {e}"))?;
+        let mut config = surface
+            .get_default_config(&adapter, w.max(1), h.max(1))
+            .ok_or("the canvas surface is not supported by this adapter")?;
+        // Render through an sRGB view so lighting is done in linear space on every backend.
+        let view_format = config.format.add_srgb_suffix();
+        if view_format != config.format {
+            config.view_formats.push(view_format);
+        }
+        config.alpha_mode = wgpu::CompositeAlphaMode::Opaque;
+        surface.configure(&device, &config);
+
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("uniforms"),
+            size: std::mem::size_of::<Uniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("uniforms"),
+            layout: &bgl,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniforms.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let vbl = wgpu::VertexBufferLayout {
+            array_stride: 24,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &attrs,
+        };
+        let make = |label: &str,
+                    vs: &str,
+                    fs: &str,
+                    topology: wgpu::PrimitiveTopology,
+                    blend: Option<wgpu::BlendState>,
+                    depth_write: bool| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(vbl.clone())],
+                },
+                primitive: wgpu::PrimitiveState { topology, cull_mode: None, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: view_format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let tri = wgpu::PrimitiveTopology::TriangleList;
+        let mesh_pipeline = make("mesh", "vs_mesh", "fs_mesh", tri, None, true);
+        let mesh_blend_pipeline =
+            make("mesh-see-through", "vs_mesh", "fs_mesh", tri, Some(wgpu::BlendState::ALPHA_BLENDING), false);
+        let line_pipeline = make("wire", "vs_line", "fs_line", wgpu::PrimitiveTopology::LineList, None, true);
+        let depth = depth_view(&device, config.width, config.height);
+        Ok(Gpu {
+            surface,
+            device,
+            queue,
+            config,
+            view_format,
+            depth,
+            mesh_pipeline,
+            mesh_blend_pipeline,
+            line_pipeline,
+            uniforms,
+            bind_group,
+            mesh: None,
+            backend,
+        })
+    }
+
+    /// "WebGPU" or "WebGL2".
+    pub fn backend(&self) -> &'static str {
+        self.backend
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.config.width, self.config.height)
+    }
+
+    /// Resize the drawing buffer (device pixels).
+    pub fn resize(&mut self, w: u32, h: u32) {
+        let (w, h) = (w.clamp(1, 8192), h.clamp(1, 8192));
+        if (w, h) == self.size() {
+            return;
+        }
+        self.config.width = w;
+        self.config.height = h;
+        self.surface.configure(&self.device, &self.config);
+        self.depth = depth_view(&self.device, w, h);
+    }
+
+    /// Upload a mesh. `vertices`: #V×6 f32 (position, normal); `triangles`: #F×3; `edges`: #E×2.
+    pub fn set_mesh(&mut self, vertices: &[f32], triangles: &[u32], edges: &[u32]) {
+        let buf = |label, bytes: &[u8], usage| {
+            self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytes, usage })
+        };
+        let v = wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST;
+        let i = wgpu::BufferUsages::INDEX;
+        // Empty buffers are not allowed: pad with one element.
+        let pad = |s: &[u32]| if s.is_empty() { vec![0u32; 2] } else { s.to_vec() };
+        self.mesh = Some(GpuMesh {
+            vertices: buf("vertices", bytemuck::cast_slice(if vertices.is_empty() { &[0f32; 6] } else { vertices }), v),
+            triangles: buf("triangles", bytemuck::cast_slice(&pad(triangles)), i),
+            triangle_count: triangles.len() as u32,
+            edges: buf("edges", bytemuck::cast_slice(&pad(edges)), i),
+            edge_count: edges.len() as u32,
+        });
+    }
+
+    /// Replace vertex data in place (same vertex count), e.g. for a deformed pose.
+    pub fn update_vertices(&mut self, vertices: &[f32]) {
+        if let Some(m) = &self.mesh {
+            if (vertices.len() * 4) as u64 == m.vertices.size() {
+                self.queue.write_buffer(&m.vertices, 0, bytemuck::cast_slice(vertices));
+            }
+        }
+    }
+
+    pub fn clear_mesh(&mut self) {
+        self.mesh = None;
+    }
+
+    /// Draw one frame.
+    pub fn render(&mut self, camera: &Camera, style: &Style) -> Result<(), String> {
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(&self.device, &self.config);
+                return Ok(());
+            }
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return Ok(()),
+            _ => return Err("the GPU surface reported a validation error".into()),
+        };
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.view_format),
+            ..Default::default()
+        });
+        let (w, h) = self.size();
+        let vp: Mat4 = camera.view_proj(w as f32 / h as f32);
+        let lin = |c: [f32; 3]| c.map(srgb_to_linear);
+        let [r, g, b] = lin(style.color);
+        let [wr, wg, wb] = lin(style.wire_color);
+        let eye = camera.eye();
+        let u = Uniforms {
+            view_proj: vp.to_cols_array_2d(),
+            eye: [eye.x, eye.y, eye.z, 1.0],
+            color: [r, g, b, style.opacity.clamp(0.05, 1.0)],
+            wire: [wr, wg, wb, 1.0],
+            params: [style.shading.code(), 0.22, 0.0, 0.0],
+        };
+        self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
+        let [br, bg, bb] = lin(style.background);
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("main"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r: br as f64, g: bg as f64, b: bb as f64, a: 1.0 }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if let Some(m) = &self.mesh {
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_vertex_buffer(0, m.vertices.slice(..));
+                if style.wireframe && m.edge_count > 0 {
+                    pass.set_pipeline(&self.line_pipeline);
+                    pass.set_index_buffer(m.edges.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..m.edge_count, 0, 0..1);
+                }
+                if style.show_mesh && m.triangle_count > 0 {
+                    let see_through = style.opacity < 0.999;
+                    pass.set_pipeline(if see_through { &self.mesh_blend_pipeline } else { &self.mesh_pipeline });
+                    pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..m.triangle_count, 0, 0..1);
+                }
+            }
+        }
+        self.queue.submit([enc.finish()]);
+        self.queue.present(frame);
+        Ok(())
+    }
+}

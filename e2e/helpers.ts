@@ -1,0 +1,101 @@
+// Shared e2e helpers: app start, loading, and pixel statistics from canvas screenshots.
+import { expect, type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { dirname, join } from 'node:path';
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
+export const SHARED = join(ROOT, '..', 'shared', 'data');
+
+export type Image = { width: number; height: number; data: Buffer };
+
+export async function openApp(page: Page): Promise<void> {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto('./');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.locator('#status-backend')).toHaveText(/WebGL2|WebGPU/);
+  expect(errors, 'no uncaught page errors at start').toEqual([]);
+}
+
+export async function pickSample(page: Page, id: string, vertices: string): Promise<void> {
+  await page.selectOption('#sample-select', id);
+  await expect(page.locator('#info-vertices')).toHaveText(vertices);
+  await settle(page);
+}
+
+/** Wait until two animation frames have passed (the view has redrawn). */
+export async function settle(page: Page): Promise<void> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.waitForTimeout(100);
+}
+
+export async function canvasImage(page: Page): Promise<Image> {
+  await settle(page);
+  const buf = await page.locator('#canvas').screenshot();
+  const png = PNG.sync.read(buf);
+  return { width: png.width, height: png.height, data: png.data };
+}
+
+/** Colour at the top-left corner, taken as the background. */
+export function background(img: Image): [number, number, number] {
+  return [img.data[0], img.data[1], img.data[2]];
+}
+
+/** Fraction of pixels in the central box (frac of width/height) that differ from the background. */
+export function foregroundFraction(img: Image, frac = 0.3): number {
+  const bg = background(img);
+  const x0 = Math.floor(img.width * (0.5 - frac / 2));
+  const x1 = Math.floor(img.width * (0.5 + frac / 2));
+  const y0 = Math.floor(img.height * (0.5 - frac / 2));
+  const y1 = Math.floor(img.height * (0.5 + frac / 2));
+  let n = 0;
+  let fg = 0;
+  for (let y = y0; y < y1; y++)
+    for (let x = x0; x < x1; x++) {
+      const i = (y * img.width + x) * 4;
+      n++;
+      const d = Math.abs(img.data[i] - bg[0]) + Math.abs(img.data[i + 1] - bg[1]) + Math.abs(img.data[i + 2] - bg[2]);
+      if (d > 24) fg++;
+    }
+  return fg / n;
+}
+
+/** Fraction of pixels whose colour differs by more than `tol` (sum of channel differences). */
+export function diffFraction(a: Image, b: Image, tol = 12): number {
+  expect(a.width).toBe(b.width);
+  expect(a.height).toBe(b.height);
+  let d = 0;
+  for (let i = 0; i < a.data.length; i += 4) {
+    const s = Math.abs(a.data[i] - b.data[i]) + Math.abs(a.data[i + 1] - b.data[i + 1]) + Math.abs(a.data[i + 2] - b.data[i + 2]);
+    if (s > tol) d++;
+  }
+  return d / (a.data.length / 4);
+}
+
+export function sharedMesh(name: string): Buffer {
+  return readFileSync(join(SHARED, 'meshes', name));
+}
+
+/** Drop `bytes` as a file named `name` on the viewport with a synthetic drag-and-drop event. */
+export async function dropFile(page: Page, name: string, bytes: Buffer | string): Promise<void> {
+  const b64 = Buffer.from(bytes).toString('base64');
+  await page.evaluate(
+    ({ name, b64 }) => {
+      const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      const dt = new DataTransfer();
+      dt.items.add(new File([bin], name));
+      const target = document.getElementById('viewport')!;
+      target.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      target.dispatchEvent(new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }));
+      target.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    },
+    { name, b64 },
+  );
+}
+
+/** Load through the file picker. */
+export async function pickFile(page: Page, name: string, bytes: Buffer | string): Promise<void> {
+  await page.locator('#file-input').setInputFiles({ name, mimeType: 'application/octet-stream', buffer: Buffer.from(bytes) });
+}

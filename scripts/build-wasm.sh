@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Build the wasm module into web/pkg: cargo (size profile) → wasm-bindgen --target web → wasm-opt
+# (npm binaryen; Debian's wasm-opt 108 produces a module that fails at run time).
+# Skips all steps when web/pkg is newer than every Rust source and manifest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+
+OUT=web/pkg
+WASM="$OUT/cagelab_web_bg.wasm"
+if [ -f "$WASM" ] && [ -z "$(find core Cargo.toml Cargo.lock -newer "$WASM" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then
+  echo "[wasm] up to date"
+else
+  echo "[wasm] cargo build (profile wasm)"
+  cargo build -p cagelab-web --target wasm32-unknown-unknown --profile wasm
+  echo "[wasm] wasm-bindgen"
+  wasm-bindgen --target web --out-dir "$OUT" "$CARGO_TARGET_DIR/wasm32-unknown-unknown/wasm/cagelab_web.wasm"
+  echo "[wasm] wasm-opt -Os"
+  node_modules/.bin/wasm-opt -Os --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    --enable-mutable-globals --enable-reference-types --enable-multivalue "$WASM" -o "$WASM.opt"
+  mv "$WASM.opt" "$WASM"
+fi
+raw=$(stat -c %s "$WASM")
+gz=$(gzip -9 -c "$WASM" | wc -c)
+awk -v f="$WASM" -v r="$raw" -v g="$gz" 'BEGIN { printf "[wasm] %s: %.2f MB raw, %.2f MB gzipped\n", f, r / 1048576, g / 1048576 }'

@@ -1,0 +1,71 @@
+// The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
+
+import init, * as wasm from '../pkg/cagelab_web.js';
+import type { Request } from './protocol';
+
+type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
+const ctx = self as unknown as Ctx;
+
+type Handler = (args: any, progress: (f: number, label?: string) => void) => { result: unknown; transfer?: Transferable[] };
+
+/** Buffers of the typed arrays in `o` (one level deep), to transfer instead of copy. */
+function buffersOf(o: Record<string, unknown>): Transferable[] {
+  return Object.values(o)
+    .filter((v): v is ArrayBufferView => ArrayBuffer.isView(v))
+    .map((v) => v.buffer as ArrayBuffer);
+}
+
+const handlers: Record<string, Handler> = {
+  parseMesh(args: { bytes: ArrayBuffer; name: string }, progress) {
+    progress(0, 'Parsing');
+    const r = wasm.parseMesh(new Uint8Array(args.bytes), args.name) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  debugPanic() {
+    wasm.debug_panic();
+    return { result: null };
+  },
+};
+
+const ready = init().then(
+  () => ctx.postMessage({ kind: 'ready' }),
+  (e) => {
+    ctx.postMessage({ kind: 'init-error', error: String(e) });
+    throw e;
+  },
+);
+
+ctx.onmessage = async (e: MessageEvent) => {
+  const req = e.data as Request;
+  try {
+    await ready;
+  } catch {
+    return;
+  }
+  const progress = (fraction: number, label?: string) => ctx.postMessage({ id: req.id, kind: 'progress', fraction, label });
+  const h = handlers[req.op];
+  if (!h) {
+    ctx.postMessage({ id: req.id, kind: 'error', error: `unknown operation ${req.op}`, panic: false });
+    return;
+  }
+  try {
+    const { result, transfer } = h(req.args, progress);
+    ctx.postMessage({ id: req.id, kind: 'ok', result }, transfer ?? []);
+  } catch (err) {
+    let panic: string | undefined;
+    try {
+      panic = wasm.last_panic() ?? undefined;
+    } catch {
+      /* instance unusable */
+    }
+    const trap = err instanceof WebAssembly.RuntimeError;
+    const message = panic
+      ? `Internal error (Rust panic): ${panic}`
+      : trap
+        ? `Internal error: ${(err as Error).message}`
+        : err instanceof Error
+          ? err.message
+          : String(err);
+    ctx.postMessage({ id: req.id, kind: 'error', error: message, panic: !!panic || trap });
+  }
+};
