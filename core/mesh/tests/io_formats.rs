@@ -179,11 +179,11 @@ fn stl_ascii_weld_negative_zero_and_multiple_solids() {
 /// A GLB container around `json` and `bin` (padded as the spec requires).
 fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
     let mut j = json.as_bytes().to_vec();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
+    while !b.len().is_multiple_of(4) {
         b.push(0);
     }
     let total = 12 + 8 + j.len() + if b.is_empty() { 0 } else { 8 + b.len() };
@@ -291,6 +291,35 @@ fn gltf_external_buffer_gets_a_clear_message() {
     let json = square_json(4, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, r#"{"byteLength":60,"uri":"scene.bin"}"#);
     let e = io::read_bytes(json.as_bytes(), "x.gltf").unwrap_err().to_string();
     assert!(e.contains("external file 'scene.bin'") && e.contains(".glb"), "{e}");
+}
+
+#[test]
+fn gltf_required_extensions() {
+    let base = square_json(4, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, r#"{"byteLength":60}"#);
+    // A material extension does not change the geometry: the file loads.
+    let with = |ext: &str| base.replacen('{', &format!(r#"{{"extensionsUsed":["{ext}"],"extensionsRequired":["{ext}"],"#), 1);
+    let m = read(&glb(&with("KHR_materials_unlit"), &square_bin()), "x.glb");
+    assert_eq!(m.num_faces(), 2);
+    // Compressed geometry cannot be read: say which extension.
+    let e = io::read_bytes(&glb(&with("KHR_draco_mesh_compression"), &square_bin()), "x.glb").unwrap_err().to_string();
+    assert!(e.contains("extension 'KHR_draco_mesh_compression'"), "{e}");
+}
+
+#[test]
+fn gltf_quantized_positions() {
+    // KHR_mesh_quantization: normalized u16 positions (65535 → 1.0), non-indexed.
+    let mut bin = Vec::new();
+    for p in [[0u16, 0, 0], [65535, 0, 0], [0, 65535, 0]] {
+        for c in p {
+            bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    let json = r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_mesh_quantization"],"extensionsRequired":["KHR_mesh_quantization"],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+        "accessors":[{"bufferView":0,"componentType":5123,"normalized":true,"count":3,"type":"VEC3","min":[0,0,0],"max":[65535,65535,0]}],
+        "bufferViews":[{"buffer":0,"byteLength":18}],"buffers":[{"byteLength":18}]}"#;
+    let m = read(&glb(json, &bin), "q.glb");
+    assert_eq!(m.positions, vec![DVec3::ZERO, DVec3::X, DVec3::Y]);
 }
 
 // ---------- sniffing ----------

@@ -12,7 +12,9 @@ fn f32_round(p: DVec3) -> DVec3 {
 
 /// Every format's writer, with whether it keeps f64 positions exactly, and whether it keeps
 /// vertex order (STL stores loose triangles and is re-welded on reading).
-fn writers() -> Vec<(&'static str, fn(&TriMesh) -> Vec<u8>, bool, bool)> {
+type Writer = (&'static str, fn(&TriMesh) -> Vec<u8>, bool, bool);
+
+fn writers() -> Vec<Writer> {
     vec![
         ("obj", |m| io::obj::write(m).into_bytes(), true, true),
         ("off", |m| io::off::write(m).into_bytes(), true, true),
@@ -68,7 +70,7 @@ fn awkward_values_round_trip() {
     let m = TriMesh::new(
         vec![
             DVec3::new(0.1, -0.0, 1e-300),
-            DVec3::new(1.0 / 3.0, 123456789.123456789, -5e-324),
+            DVec3::new(1.0 / 3.0, 123456789.12345679, -5e-324),
             DVec3::new(-1e300, 2.5, 0.0),
             DVec3::new(7.0, 8.0, 9.0),
         ],

@@ -61,7 +61,7 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), MeshError> {
         pos = start + len;
     }
     match chunks.first() {
-        Some((json, ty)) if ty == b"JSON" => {
+        Some((json, [b'J', b'S', b'O', b'N'])) => {
             let bin = chunks.get(1).filter(|(_, ty)| ty == b"BIN\0").map(|(d, _)| *d);
             Ok((json, bin))
         }
@@ -234,7 +234,17 @@ fn add_primitive(
 
 /// Checks `gltf` validation itself relies on: its primitive hook indexes `accessors` with
 /// the POSITION index unchecked (gltf-json 1.4), which would panic on a bad index.
-fn precheck(root: &gltf::json::Root) -> Result<(), MeshError> {
+/// Also drops required extensions that do not change geometry (materials, textures, lights,
+/// quantized attributes, which [`read_accessor`] decodes) and refuses the others by name.
+fn precheck(root: &mut gltf::json::Root) -> Result<(), MeshError> {
+    let harmless = ["KHR_materials_", "KHR_texture_", "KHR_lights_", "EXT_texture_", "KHR_mesh_quantization"];
+    root.extensions_required.retain(|e| !harmless.iter().any(|h| e.starts_with(h)));
+    if let Some(e) = root.extensions_required.first() {
+        return Err(err(format!(
+            "the file needs the glTF extension '{}', which is not supported (export without compression)",
+            super::clip(e)
+        )));
+    }
     let n = root.accessors.len();
     for (mi, m) in root.meshes.iter().enumerate() {
         for (pi, p) in m.primitives.iter().enumerate() {
@@ -257,8 +267,8 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let is_json = text.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'{');
     let (json, bin) = if is_json { (text, None) } else { split_glb(bytes)? };
-    let root = gltf::json::Root::from_slice(json).map_err(|e| err(format!("the JSON is invalid: {e}")))?;
-    precheck(&root)?;
+    let mut root = gltf::json::Root::from_slice(json).map_err(|e| err(format!("the JSON is invalid: {e}")))?;
+    precheck(&mut root)?;
     let doc = gltf::Document::from_json(root).map_err(|e| err(format!("the document is invalid: {e}")))?;
     let bufs = buffers(&doc, bin)?;
     let mut mesh = TriMesh::default();

@@ -109,13 +109,15 @@ pub fn read_bytes(bytes: &[u8], name: &str) -> Result<TriMesh, MeshError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(MeshError::Empty("the file has no content".into()));
     }
-    let format = match sniff(bytes).or_else(|| Format::from_name(name)) {
-        Some(f) => f,
-        None => return Err(MeshError::UnknownFormat),
-    };
+    let format = format_of(bytes, name).ok_or(MeshError::UnknownFormat)?;
     let mesh = read_format(bytes, format)?;
     mesh.validate()?;
     Ok(mesh)
+}
+
+/// The format [`read_bytes`] uses: the sniffed one, else the one the extension names.
+pub fn format_of(bytes: &[u8], name: &str) -> Option<Format> {
+    sniff(bytes).or_else(|| Format::from_name(name))
 }
 
 /// Read `bytes` as the given format (no sniffing). The result is not yet validated.
@@ -177,8 +179,8 @@ pub(crate) fn number<T: std::str::FromStr>(
 
 /// A token shortened for messages (garbage can be long).
 pub(crate) fn clip(tok: &str) -> String {
-    if tok.chars().count() > 24 {
-        format!("{}…", tok.chars().take(24).collect::<String>())
+    if tok.chars().count() > 40 {
+        format!("{}…", tok.chars().take(40).collect::<String>())
     } else {
         tok.to_string()
     }
