@@ -101,9 +101,18 @@ impl Field {
         origin.resize(sk.nodes.len(), None);
         let rho = (opts.tube_cells.max(0.75) * h).max(opts.tube_radius.unwrap_or(0.0));
         let val = sk.valences();
-        let mut segs: Vec<(DVec3, DVec3)> =
-            sk.edges.iter().map(|e| (sk.nodes[e[0] as usize], sk.nodes[e[1] as usize])).collect();
-        segs.extend((0..sk.nodes.len()).filter(|&i| val[i] == 0).map(|i| (sk.nodes[i], sk.nodes[i])));
+        // Tube radius per segment: ρ, but at most half the local radius so that where a limb is
+        // thinner than the grid resolves, the tube does not poke through the skin.
+        let rad: Vec<f64> = sk.nodes.iter().map(|&p| query.distance(p)).collect();
+        let mut segs: Vec<(DVec3, DVec3, f64)> = sk
+            .edges
+            .iter()
+            .map(|e| {
+                let (a, b) = (e[0] as usize, e[1] as usize);
+                (sk.nodes[a], sk.nodes[b], rho.min(0.5 * rad[a].min(rad[b])))
+            })
+            .collect();
+        segs.extend((0..sk.nodes.len()).filter(|&i| val[i] == 0).map(|i| (sk.nodes[i], sk.nodes[i], rho.min(0.5 * rad[i]))));
 
         // Inside/outside and skin crossings.
         let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, &grid, a)).collect();
@@ -122,8 +131,8 @@ impl Field {
         }
         drop(scans);
         let skin_cuts = cuts.len();
-        crate::tube::mark(&grid, &segs, rho, &mut flags);
-        crate::tube::cuts(&grid, &segs, rho, &flags, &mut cuts);
+        crate::tube::mark(&grid, &segs, &mut flags);
+        crate::tube::cuts(&grid, &segs, &flags, &mut cuts);
         let tube_cuts = cuts.len() - skin_cuts;
         cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
         cuts.dedup_by_key(|c| c.key);

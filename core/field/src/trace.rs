@@ -59,15 +59,17 @@ impl Field {
         }
         let max_steps = (4.0 * self.diag / s).ceil() as usize + 16;
         let mut x = p;
-        let mut last_dir = self.direction(p);
-        for _ in 0..max_steps {
-            let Some(k1) = self.direction(x) else { return done(path, TraceStatus::Stuck) };
-            let k2 = self.direction(x + k1 * (0.5 * s)).unwrap_or(k1);
-            let k3 = self.direction(x + k2 * (0.5 * s)).unwrap_or(k2);
-            let k4 = self.direction(x + k3 * s).unwrap_or(k3);
-            let d = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0;
-            let y = x + d * s;
-            last_dir = Some(d);
+        let mut step = s;
+        let mut d = DVec3::ZERO;
+        let mut n = 0;
+        while n < max_steps {
+            n += 1;
+            let Some(k1) = self.direction(x) else { return self.stuck(x, d, path) };
+            let k2 = self.direction(x + k1 * (0.5 * step)).unwrap_or(k1);
+            let k3 = self.direction(x + k2 * (0.5 * step)).unwrap_or(k2);
+            let k4 = self.direction(x + k3 * step).unwrap_or(k3);
+            d = ((k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0).normalize_or(k1);
+            let y = x + d * step;
             if !(self.clear_cell(x) && self.clear_cell(y)) {
                 if let Some(hit) = self.query.ray_hit(x, y - x, 1.0) {
                     path.push(hit.point);
@@ -84,13 +86,18 @@ impl Field {
                 return self.finish(y, d, path);
             }
             if fy <= f {
-                return done(path, TraceStatus::Stuck);
+                // Overshoot near a steep spot or a saddle: retry with smaller steps.
+                if step > s / 16.0 {
+                    step *= 0.5;
+                    continue;
+                }
+                return self.stuck(x, d, path);
             }
             path.push(y);
             x = y;
             f = fy;
+            step = (step * 2.0).min(s);
         }
-        let _ = last_dir;
         done(path, TraceStatus::Stuck)
     }
 
@@ -106,6 +113,19 @@ impl Field {
         if cp.distance <= 4.0 * h {
             path.push(cp.point);
             return Trace { hit: cp.point, path, status: TraceStatus::Reached };
+        }
+        Trace { hit: DVec3::splat(f64::NAN), path, status: TraceStatus::Stuck }
+    }
+
+    /// Where f stops increasing within two cells of the skin (an under-resolved thin part), the
+    /// line is finished along its last direction; elsewhere it is Stuck.
+    fn stuck(&self, x: DVec3, d: DVec3, path: Vec<DVec3>) -> Trace {
+        if d != DVec3::ZERO && !self.clear_cell(x) && self.query.distance(x) <= 2.0 * self.grid.h {
+            let t = self.finish(x, d, path);
+            if t.status == TraceStatus::Reached {
+                return t;
+            }
+            return Trace { status: TraceStatus::Stuck, ..t };
         }
         Trace { hit: DVec3::splat(f64::NAN), path, status: TraceStatus::Stuck }
     }

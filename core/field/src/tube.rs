@@ -100,9 +100,9 @@ fn node_range(grid: &Grid, a: DVec3, b: DVec3, pad: f64) -> Option<([usize; 3], 
     Some((lo, hi))
 }
 
-/// Mark TUBE nodes (within ρ of a segment). `segs`: #S pairs of end points (a == b for a point).
-pub fn mark(grid: &Grid, segs: &[(DVec3, DVec3)], rho: f64, flags: &mut [u8]) {
-    for &(a, b) in segs {
+/// Mark TUBE nodes (within ρ of a segment). `segs`: #S (end, end, ρ) (a == b for a point).
+pub fn mark(grid: &Grid, segs: &[(DVec3, DVec3, f64)], flags: &mut [u8]) {
+    for &(a, b, rho) in segs {
         let Some((lo, hi)) = node_range(grid, a, b, rho) else { continue };
         for k in lo[2]..=hi[2] {
             for j in lo[1]..=hi[1] {
@@ -118,10 +118,10 @@ pub fn mark(grid: &Grid, segs: &[(DVec3, DVec3)], rho: f64, flags: &mut [u8]) {
 }
 
 /// Tube cuts for every grid edge with a domain end (INSIDE, not TUBE) that enters a capsule.
-pub fn cuts(grid: &Grid, segs: &[(DVec3, DVec3)], rho: f64, flags: &[u8], out: &mut Vec<Cut>) {
+pub fn cuts(grid: &Grid, segs: &[(DVec3, DVec3, f64)], flags: &[u8], out: &mut Vec<Cut>) {
     let h = grid.h;
     let domain = |id: usize| flags[id] & (INSIDE | TUBE) == INSIDE;
-    for &(a, b) in segs {
+    for &(a, b, rho) in segs {
         let Some((lo, hi)) = node_range(grid, a, b, rho + h) else { continue };
         for k in lo[2]..=hi[2] {
             for j in lo[1]..=hi[1] {
@@ -142,12 +142,13 @@ pub fn cuts(grid: &Grid, segs: &[(DVec3, DVec3)], rho: f64, flags: &[u8], out: &
                         if s1 < 0.0 || s0 > h {
                             continue;
                         }
-                        if d0 && s0 > 0.0 {
-                            let th = (s0 / h).min(1.0) as f32;
+                        // A domain node on the capsule surface (rounding) gets a tiny θ, not none.
+                        if d0 {
+                            let th = (s0 / h).clamp(1e-4, 1.0) as f32;
                             out.push(Cut { key: id as u64 * 6 + 2 * axis as u64 + 1, theta: th, value: 0 });
                         }
-                        if d1 && s1 < h {
-                            let th = ((h - s1) / h).min(1.0) as f32;
+                        if d1 {
+                            let th = ((h - s1) / h).clamp(1e-4, 1.0) as f32;
                             out.push(Cut { key: id1 as u64 * 6 + 2 * axis as u64, theta: th, value: 0 });
                         }
                     }

@@ -165,6 +165,19 @@ pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) 
                 rep.monotone_violations += 1;
             }
             if t.status != cagelab_field::TraceStatus::Reached {
+                if std::env::var("FIELD_DEBUG").is_ok() {
+                    let last = *t.path.last().unwrap();
+                    println!(
+                        "    node {node} (input {:?}) {:?} after {} pts; start f {:.3} end f {:.3} |g| {:.3e} d_skin {:.3e}",
+                        field.input_node(node),
+                        t.status,
+                        t.path.len(),
+                        field.value(t.path[0]),
+                        field.value(last),
+                        field.gradient(last).length(),
+                        field.mesh_query().distance(last)
+                    );
+                }
                 continue;
             }
             rep.reached += 1;
@@ -182,6 +195,8 @@ pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) 
             }
             if own.is_empty() || d_own <= d_other {
                 rep.own_limb += 1;
+            } else if std::env::var("FIELD_DEBUG").is_ok() {
+                println!("    node {node} (input {:?}) hit {:?} d_own {d_own:.3} d_other {d_other:.3}", field.input_node(node), t.hit);
             }
         }
     }
