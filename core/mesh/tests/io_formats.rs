@@ -258,17 +258,14 @@ fn glb_merges_primitives_with_node_transforms() {
 fn gltf_strips_fans_mirroring_and_data_uri() {
     let b64 = base64::engine::general_purpose::STANDARD.encode(square_bin());
     let buffer = format!(r#"{{"byteLength":60,"uri":"data:application/octet-stream;base64,{b64}"}}"#);
-    // Strip 0 1 2 0 2 3 → (0,1,2) (2,1,0)(reversed odd) ... ; use fan instead for a clean square:
-    // fan over 0 1 2 0 2 3 gives (0,1,2) (0,2,0) (0,0,2) (0,2,3): 2 degenerate + 2 real.
+    // Fan over 0 1 2 0 2 3: (0,1,2) (0,2,0) (0,0,2) (0,2,3); the two restart triangles are dropped.
     let json = square_json(6, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, &buffer);
     let m = read(json.as_bytes(), "x.gltf");
-    assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 0], [0, 0, 2], [0, 2, 3]]);
-    // Strip: (0,1,2), odd (2,1,0)→ written as (i+1,i,i+2) = (2,1,0), (2,0,2)... check the first two.
+    assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
+    // Strip over 0 1 2 0 2 3: (0,1,2), odd (2,1,0), (2,0,2) dropped, odd (2,0,3).
     let json = square_json(5, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, &buffer);
     let m = read(json.as_bytes(), "x.gltf");
-    assert_eq!(m.triangles.len(), 4);
-    assert_eq!(m.triangles[0], [0, 1, 2]);
-    assert_eq!(m.triangles[1], [2, 1, 0]);
+    assert_eq!(m.triangles, vec![[0, 1, 2], [2, 1, 0], [2, 0, 3]]);
     // A mirroring node (scale -1 in x) reverses winding; the reader flips it back so the
     // normal of the mirrored square still points the same way relative to the mirrored space.
     let json = square_json(4, r#"[{"mesh":0,"scale":[-1,1,1]}]"#, r#""scenes":[{"nodes":[0]}],"#, &buffer);
@@ -277,6 +274,30 @@ fn gltf_strips_fans_mirroring_and_data_uri() {
     assert_eq!(m.triangles, vec![[0, 2, 1], [0, 3, 2]]);
     let [a, b, c] = m.tri(0);
     assert!((b - a).cross(c - a).z > 0.0, "mirrored face keeps facing +z");
+}
+
+#[test]
+fn glb_seam_split_vertices_are_welded() {
+    // A tetrahedron exported as 2 primitives (as a material split would), each with its own
+    // copy of the corners, plus one extra duplicated corner (a uv seam) in the first.
+    let tet = tet();
+    let mut bin = Vec::new();
+    let corners = |tris: &[usize]| -> Vec<DVec3> { tris.iter().flat_map(|&f| tet.tri(f)).collect() };
+    let (a, b) = (corners(&[0, 1]), corners(&[2, 3]));
+    for p in a.iter().chain(&b) {
+        for c in p.to_array() {
+            bin.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    }
+    let json = r#"{"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}},{"attributes":{"POSITION":1}}]}],
+        "nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],
+        "accessors":[{"bufferView":0,"componentType":5126,"count":6,"type":"VEC3","min":[0,0,0],"max":[1,1,1]},
+                     {"bufferView":0,"byteOffset":72,"componentType":5126,"count":6,"type":"VEC3","min":[0,0,0],"max":[1,1,1]}],
+        "bufferViews":[{"buffer":0,"byteLength":144}],"buffers":[{"byteLength":144}]}"#;
+    let m = read(&glb(json, &bin), "split.glb");
+    assert_eq!((m.num_vertices(), m.num_faces()), (4, 4));
+    let t = topology::analyze(&m);
+    assert!(t.closed && t.manifold && t.oriented && t.components == 1, "{t:?}");
 }
 
 #[test]

@@ -3,7 +3,9 @@
 //! All triangle primitives of all meshes reachable from the default scene (or every scene, or
 //! every mesh when there is no scene) are merged, with node world transforms applied. Strips and
 //! fans are converted to triangles; points and lines are ignored. Non-indexed primitives get
-//! implicit indices. Only self-contained files work in the browser: external `.bin` URIs are refused.
+//! implicit indices. Vertices split at uv / normal seams (glTF needs one index per attribute set)
+//! are welded by exact position so the surface stays connected. Only self-contained files work
+//! in the browser: external `.bin` URIs are refused.
 //!
 //! The `gltf` crate parses and validates the JSON; the GLB container and accessor data are read
 //! here with explicit bounds checks so no malformed file can panic.
@@ -218,16 +220,22 @@ fn add_primitive(
         mesh.triangles.push(if flip { [t[0], t[2], t[1]] } else { t });
     };
     let n = idx.len();
+    // Strips and fans use repeated indices to restart; those zero-area triangles are dropped.
+    let mut push_nondegenerate = |a: u64, b: u64, c: u64| {
+        if a != b && b != c && a != c {
+            push(a, b, c)
+        }
+    };
     match mode {
         Mode::Triangles => idx.chunks_exact(3).for_each(|t| push(t[0], t[1], t[2])),
         Mode::TriangleStrip => (0..n.saturating_sub(2)).for_each(|i| {
             if i % 2 == 0 {
-                push(idx[i], idx[i + 1], idx[i + 2])
+                push_nondegenerate(idx[i], idx[i + 1], idx[i + 2])
             } else {
-                push(idx[i + 1], idx[i], idx[i + 2])
+                push_nondegenerate(idx[i + 1], idx[i], idx[i + 2])
             }
         }),
-        _ => (1..n.saturating_sub(1)).for_each(|i| push(idx[0], idx[i], idx[i + 1])),
+        _ => (1..n.saturating_sub(1)).for_each(|i| push_nondegenerate(idx[0], idx[i], idx[i + 1])),
     }
     Ok(())
 }
@@ -286,7 +294,7 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
                 add_primitive(&mut mesh, &p, DMat4::IDENTITY, &bufs, &label(&m, &p))?;
             }
         }
-        return Ok(mesh);
+        return Ok(super::weld_exact(&mesh));
     }
     // Depth-first walk with an explicit stack; depth and instance limits stop cyclic or
     // exponentially shared node graphs in malformed files.
@@ -305,7 +313,7 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         }
         stack.extend(node.children().map(|c| (c, world, depth + 1)));
     }
-    Ok(mesh)
+    Ok(super::weld_exact(&mesh))
 }
 
 /// Write V/F as a minimal GLB: one scene, one node, one mesh with f32 POSITION (with the

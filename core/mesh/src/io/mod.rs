@@ -12,7 +12,9 @@ pub mod off;
 pub mod ply;
 pub mod stl;
 
-use crate::{MeshError, TriMesh};
+use std::collections::HashMap;
+
+use crate::{DVec3, MeshError, TriMesh};
 
 /// Largest file we try to read (bytes). Larger files get [`MeshError::TooLarge`] before parsing.
 pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
@@ -139,6 +141,51 @@ pub fn read_path(path: impl AsRef<std::path::Path>) -> Result<TriMesh, MeshError
     check_size(meta.len())?;
     let bytes = std::fs::read(path).map_err(|e| MeshError::Io(format!("{}: {e}", path.display())))?;
     read_bytes(&bytes, &path.to_string_lossy())
+}
+
+/// Merge vertices with bit-identical positions (-0 = +0). STL and glTF store corners per
+/// triangle or split vertices at uv / normal seams; welding restores the shared edges topology needs.
+///
+/// * `mesh`: V: #V×3, F: #F×3. Returns V': #V'×3 (first occurrences, in order), F remapped (#F×3).
+pub fn weld_exact(mesh: &TriMesh) -> TriMesh {
+    let mut w = Welder::new(mesh.num_faces());
+    let ids: Vec<u32> = mesh.positions.iter().map(|p| w.vertex(p.to_array())).collect();
+    w.mesh.triangles = mesh.triangles.iter().map(|t| t.map(|i| ids.get(i as usize).copied().unwrap_or(i))).collect();
+    w.mesh
+}
+
+/// Builds a mesh whose vertices are welded by exact position.
+pub(crate) struct Welder {
+    map: HashMap<[u64; 3], u32>,
+    pub mesh: TriMesh,
+}
+
+impl Welder {
+    pub fn new(tris: usize) -> Self {
+        Welder {
+            map: HashMap::with_capacity(tris / 2 + 4),
+            mesh: TriMesh { positions: Vec::with_capacity(tris / 2 + 4), triangles: Vec::with_capacity(tris) },
+        }
+    }
+
+    /// Index of the vertex at `p`, added if new.
+    pub fn vertex(&mut self, p: [f64; 3]) -> u32 {
+        // +0.0 turns -0.0 into +0.0 so both weld together.
+        let key = p.map(|c| (c + 0.0).to_bits());
+        let positions = &mut self.mesh.positions;
+        *self.map.entry(key).or_insert_with(|| {
+            positions.push(DVec3::from_array(p));
+            (positions.len() - 1) as u32
+        })
+    }
+
+    /// Add a polygon given by its corner positions, fan-triangulated.
+    pub fn polygon(&mut self, corners: &[[f64; 3]]) {
+        let ids: Vec<u32> = corners.iter().map(|&c| self.vertex(c)).collect();
+        for k in 1..ids.len().saturating_sub(1) {
+            self.mesh.triangles.push([ids[0], ids[k], ids[k + 1]]);
+        }
+    }
 }
 
 /// The bytes as UTF-8 text (BOM removed), or a parse error naming the first offending line.

@@ -4,9 +4,7 @@
 //! Binary vs ASCII: a binary file's 80-byte header may itself start with "solid", so the size
 //! formula `84 + 50·count == length` decides first; otherwise text starting with `solid` is ASCII.
 
-use std::collections::HashMap;
-
-use super::{clip, Tokens};
+use super::{clip, Tokens, Welder};
 use crate::{DVec3, MeshError, TriMesh};
 
 const FMT: &str = "STL";
@@ -37,36 +35,6 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     }
 }
 
-/// Welds corners by exact position.
-struct Welder {
-    map: HashMap<[u64; 3], u32>,
-    mesh: TriMesh,
-}
-
-impl Welder {
-    fn new(tris: usize) -> Self {
-        Welder {
-            map: HashMap::with_capacity(tris / 2 + 4),
-            mesh: TriMesh { positions: Vec::with_capacity(tris / 2 + 4), triangles: Vec::with_capacity(tris) },
-        }
-    }
-    fn vertex(&mut self, p: [f64; 3]) -> u32 {
-        // +0.0 turns -0.0 into +0.0 so both weld together.
-        let key = p.map(|c| (c + 0.0).to_bits());
-        let positions = &mut self.mesh.positions;
-        *self.map.entry(key).or_insert_with(|| {
-            positions.push(DVec3::from_array(p));
-            (positions.len() - 1) as u32
-        })
-    }
-    fn polygon(&mut self, corners: &[[f64; 3]]) {
-        let ids: Vec<u32> = corners.iter().map(|&c| self.vertex(c)).collect();
-        for k in 1..ids.len().saturating_sub(1) {
-            self.mesh.triangles.push([ids[0], ids[k], ids[k + 1]]);
-        }
-    }
-}
-
 fn read_binary(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let Some(n) = binary_count(bytes) else {
         return Err(MeshError::parse(
@@ -89,8 +57,8 @@ fn read_binary(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     for rec in bytes[84..need as usize].chunks_exact(50) {
         let f = |o: usize| f32::from_le_bytes([rec[o], rec[o + 1], rec[o + 2], rec[o + 3]]) as f64;
         // Bytes 0..12 are the facet normal (ignored), then three corners, then 2 attribute bytes.
-        let c = [0, 1, 2].map(|k| [f(12 + 12 * k), f(16 + 12 * k), f(20 + 12 * k)]);
-        w.polygon(&c);
+        let c = [0, 1, 2].map(|k| w.vertex([f(12 + 12 * k), f(16 + 12 * k), f(20 + 12 * k)]));
+        w.mesh.triangles.push(c);
     }
     Ok(w.mesh)
 }
