@@ -163,5 +163,5 @@ pub fn gc_tri_int(p: DVec3, v1: DVec3, v2: DVec3, eta: DVec3) -> f64 {
         };
         vals[k] = -0.5 * sn.signum() * (term1 + term2);
     }
-    -1.0 / (4.0 * PI) * (vals[0] - vals[1]).abs()
+    -1.0 / (4.0 * PI) * (vals[0] - vals[1] - sc * beta).abs()
 }

@@ -3,3 +3,5 @@
 pub mod info;
 pub mod skeleton;
 pub mod bending;
+pub mod weights;
+pub mod deform;

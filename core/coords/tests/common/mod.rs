@@ -122,3 +122,63 @@ pub fn unity_and_precision(w: &[f64], cols: usize, cage_pos: &[DVec3], pts: &[DV
     }
     (e1, e2)
 }
+
+/// Integrates over every cage triangle with the Dunavant degree-5 7-point rule on an m×m regular split:
+/// calls `f(face, [b0,b1,b2] barycentric, point, unit normal, weight·area)` for each sample.
+pub fn surface_quadrature(cage: &Cage, m: usize, mut f: impl FnMut(usize, [f64; 3], DVec3, DVec3, f64)) {
+    const R: [(f64, f64, f64, f64); 7] = [
+        (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.225),
+        (0.059715871789770, 0.470142064105115, 0.470142064105115, 0.132394152788506),
+        (0.470142064105115, 0.059715871789770, 0.470142064105115, 0.132394152788506),
+        (0.470142064105115, 0.470142064105115, 0.059715871789770, 0.132394152788506),
+        (0.797426985353087, 0.101286507323456, 0.101286507323456, 0.125939180544827),
+        (0.101286507323456, 0.797426985353087, 0.101286507323456, 0.125939180544827),
+        (0.101286507323456, 0.101286507323456, 0.797426985353087, 0.125939180544827),
+    ];
+    for (fi, t) in cage.triangles.iter().enumerate() {
+        let [a, b, c] = t.map(|i| cage.positions[i as usize]);
+        let n2 = (b - a).cross(c - a);
+        let sub_area = n2.length() / 2.0 / (m * m) as f64;
+        let nrm = n2.normalize();
+        let h = 1.0 / m as f64;
+        let mut tri = |q: [(f64, f64); 3]| {
+            for &(r0, r1, r2, wt) in &R {
+                let s = r0 * q[0].0 + r1 * q[1].0 + r2 * q[2].0;
+                let tt = r0 * q[0].1 + r1 * q[1].1 + r2 * q[2].1;
+                let p = a + (b - a) * s + (c - a) * tt;
+                f(fi, [1.0 - s - tt, s, tt], p, nrm, wt * sub_area);
+            }
+        };
+        for i in 0..m {
+            for j in 0..m - i {
+                let (s, tt) = (i as f64 * h, j as f64 * h);
+                tri([(s, tt), (s + h, tt), (s, tt + h)]);
+                if i + j + 1 < m {
+                    tri([(s + h, tt), (s + h, tt + h), (s, tt + h)]);
+                }
+            }
+        }
+    }
+}
+
+pub fn octahedron() -> Cage {
+    Cage::new(
+        vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z],
+        vec![vec![0, 2, 4], vec![2, 1, 4], vec![1, 3, 4], vec![3, 0, 4], vec![2, 0, 5], vec![1, 2, 5], vec![3, 1, 5], vec![0, 3, 5]],
+    )
+    .unwrap()
+}
+
+pub fn tetrahedron() -> Cage {
+    Cage::new(
+        vec![DVec3::new(0.1, -0.2, 0.0), DVec3::new(1.3, 0.1, 0.05), DVec3::new(0.2, 1.1, -0.1), DVec3::new(0.3, 0.2, 1.2)],
+        vec![vec![0, 2, 1], vec![0, 1, 3], vec![0, 3, 2], vec![1, 2, 3]],
+    )
+    .unwrap()
+}
+
+/// A random rotation (unit quaternion from 4 normals-ish).
+pub fn random_rotation(rng: &mut Rng) -> glam::DMat3 {
+    let q = glam::DQuat::from_xyzw(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
+    glam::DMat3::from_quat(q)
+}
