@@ -192,10 +192,9 @@ impl Welder {
 pub(crate) fn text<'a>(bytes: &'a [u8], format: &'static str) -> Result<&'a str, MeshError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let bad = match std::str::from_utf8(bytes) {
-        Ok(s) => match s.bytes().position(|b| b == 0) {
-            None => return Ok(s),
-            Some(i) => i,
-        },
+        // `contains` on bytes is a fast memchr; the position is only needed for the message.
+        Ok(s) if !bytes.contains(&0) => return Ok(s),
+        Ok(_) => bytes.iter().position(|&b| b == 0).unwrap_or(0),
         Err(e) => e.valid_up_to(),
     };
     let line = 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count();

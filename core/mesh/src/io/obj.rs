@@ -4,7 +4,7 @@
 //! Hand-written (rather than `tobj`) so errors can name the line, and because the reader only
 //! needs two statements.
 
-use super::{lines, number};
+use super::number;
 use crate::{DVec3, MeshError, TriMesh};
 
 const FMT: &str = "OBJ";
@@ -16,8 +16,9 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     // Largest positive index seen and its line: forward references are tolerated, checked at the end.
     let mut max_ref: Option<(u64, usize)> = None;
     let mut poly: Vec<u32> = Vec::with_capacity(8);
-    for (ln, line) in lines(text, '#') {
-        let mut w = line.split_ascii_whitespace();
+    let mut w = Words::new(text);
+    while !w.done() {
+        let ln = w.line;
         match w.next() {
             Some("v") => {
                 let mut c = [0.0f64; 3];
@@ -35,9 +36,12 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
             Some("f") => {
                 poly.clear();
                 let nv = mesh.positions.len() as i64;
-                for tok in w {
-                    let vtok = tok.split('/').next().unwrap_or("");
-                    let i: i64 = number(vtok, FMT, ln, "a vertex index (integer) in the face")?;
+                while let Some(tok) = w.next() {
+                    let vtok = tok.bytes().position(|b| b == b'/').map_or(tok, |k| &tok[..k]);
+                    let i: i64 = match index(vtok) {
+                        Some(i) => i,
+                        None => number(vtok, FMT, ln, "a vertex index (integer) in the face")?,
+                    };
                     let idx = if i > 0 {
                         i - 1
                     } else if i < 0 {
@@ -71,6 +75,7 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
             }
             _ => {}
         }
+        w.next_line();
     }
     if let Some((m, ln)) = max_ref {
         if m >= mesh.positions.len() as u64 {
@@ -81,6 +86,72 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         }
     }
     Ok(mesh)
+}
+
+/// Fast path for a plain decimal index (`12`, `-3`); `None` sends odd text to the checked parser.
+fn index(s: &str) -> Option<i64> {
+    let (neg, digits) = match s.as_bytes() {
+        [b'-', rest @ ..] => (true, rest),
+        b => (false, b),
+    };
+    if digits.is_empty() || digits.len() > 12 {
+        return None;
+    }
+    let mut v: i64 = 0;
+    for &d in digits {
+        if !d.is_ascii_digit() {
+            return None;
+        }
+        v = v * 10 + (d - b'0') as i64;
+    }
+    Some(if neg { -v } else { v })
+}
+
+/// Whitespace-separated words of a text, one line at a time: `next` stops at the end of the
+/// line or a `#` comment, `next_line` moves on. One pass over the bytes (cheaper than splitting
+/// lines and words with searchers on every line).
+struct Words<'a> {
+    s: &'a str,
+    pos: usize,
+    /// Current line, from 1.
+    line: usize,
+}
+
+impl<'a> Words<'a> {
+    fn new(s: &'a str) -> Self {
+        Words { s, pos: 0, line: 1 }
+    }
+
+    fn done(&self) -> bool {
+        self.pos >= self.s.len()
+    }
+
+    /// Next word of the current line.
+    fn next(&mut self) -> Option<&'a str> {
+        let b = self.s.as_bytes();
+        while self.pos < b.len() && matches!(b[self.pos], b' ' | b'\t' | b'\r' | b'\x0b' | b'\x0c') {
+            self.pos += 1;
+        }
+        if self.pos == b.len() || matches!(b[self.pos], b'\n' | b'#') {
+            return None;
+        }
+        let start = self.pos;
+        while self.pos < b.len() && !b[self.pos].is_ascii_whitespace() && b[self.pos] != b'#' {
+            self.pos += 1;
+        }
+        // Boundaries are ASCII bytes, so both ends are char boundaries.
+        self.s.get(start..self.pos)
+    }
+
+    /// Skip the rest of the current line.
+    fn next_line(&mut self) {
+        let b = self.s.as_bytes();
+        while self.pos < b.len() && b[self.pos] != b'\n' {
+            self.pos += 1;
+        }
+        self.pos += 1;
+        self.line += 1;
+    }
 }
 
 /// Write positions and faces as OBJ text (1-based indices, shortest round-trip floats, so
