@@ -1,7 +1,10 @@
 //! Parse benchmarks: `cargo bench -p cagelab-mesh --bench parse`.
-//! armadillo (26k V / 52k F OBJ from shared data) and a synthetic 200k-face OBJ built in memory.
+//! * armadillo (26k V / 52k F) OBJ from the shared data, through `read_path` (disk + parse + validate);
+//! * the same mesh written in memory as binary PLY, binary STL and GLB, through `read_bytes`;
+//! * a synthetic 200k-face OBJ (torus grid) built in memory, through `read_bytes`.
 
-use cagelab_mesh::{io, DVec3, TriMesh};
+use cagelab_mesh::io::{self, Format};
+use cagelab_mesh::{DVec3, TriMesh};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 /// A (u,v) grid on a torus: `n`×`m` quads = 2·n·m triangles, closed genus 1.
@@ -30,11 +33,19 @@ fn bench(c: &mut Criterion) {
     g.sample_size(20);
     if std::path::Path::new(arm).exists() {
         g.bench_function("read_path armadillo.obj (52k F)", |b| b.iter(|| io::read_path(arm).unwrap()));
+        let m = io::read_path(arm).unwrap();
+        for (label, f) in [("ply binary", Format::Ply), ("stl binary", Format::Stl), ("glb", Format::Glb)] {
+            let bytes = io::write_format(&m, f);
+            g.bench_function(format!("read_bytes armadillo {label} (52k F)"), |b| {
+                b.iter(|| io::read_bytes(&bytes, "x").unwrap())
+            });
+        }
     } else {
         println!("shared data missing: skipping armadillo");
     }
-    let obj = io::obj::write(&torus(400, 250));
-    assert_eq!(torus(400, 250).num_faces(), 200_000);
+    let t = torus(400, 250);
+    assert_eq!(t.num_faces(), 200_000);
+    let obj = io::obj::write(&t);
     g.bench_function("read_bytes synthetic OBJ (200k F)", |b| {
         b.iter(|| io::read_bytes(obj.as_bytes(), "torus.obj").unwrap())
     });

@@ -39,19 +39,8 @@ fn samples() -> Vec<(&'static str, Vec<u8>)> {
         ("a.stl", io::stl::write_ascii(&m).into_bytes()),
         ("b.stl", io::stl::write_binary(&m)),
         ("a.glb", io::gltf::write_glb(&m)),
-        ("a.gltf", gltf_json(&m)),
+        ("a.gltf", io::gltf::write_gltf(&m).into_bytes()),
     ]
-}
-
-/// The GLB's JSON with its BIN chunk moved into a base64 data URI: a self-contained .gltf.
-fn gltf_json(m: &TriMesh) -> Vec<u8> {
-    use base64::Engine as _;
-    let glb = io::gltf::write_glb(m);
-    let jlen = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
-    let json = std::str::from_utf8(&glb[20..20 + jlen]).unwrap().trim_end().to_string();
-    let bin = &glb[20 + jlen + 8..];
-    let uri = format!(r#""uri":"data:application/octet-stream;base64,{}","#, base64::engine::general_purpose::STANDARD.encode(bin));
-    json.replacen(r#""buffers":[{"#, &format!(r#""buffers":[{{{uri}"#), 1).into_bytes()
 }
 
 fn mutate(rng: &mut Rng, src: &[u8]) -> Vec<u8> {

@@ -1,7 +1,7 @@
 //! Round trips: read a shared OBJ, write it in every format, read it back through `read_bytes`
 //! (sniffing, with a neutral name) and compare with the original.
 
-use cagelab_mesh::io::{self, ply::Encoding};
+use cagelab_mesh::io::{self, ply::Encoding, Format};
 use cagelab_mesh::{topology, DVec3, TriMesh};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes");
@@ -24,6 +24,7 @@ fn writers() -> Vec<Writer> {
         ("stl ascii", |m| io::stl::write_ascii(m).into_bytes(), true, false),
         ("stl binary", io::stl::write_binary, false, false),
         ("glb", io::gltf::write_glb, false, true),
+        ("gltf", |m| io::gltf::write_gltf(m).into_bytes(), false, true),
     ]
 }
 
@@ -61,6 +62,22 @@ fn shared_meshes_round_trip_through_every_format() {
         }
         let m = io::read_path(&path).unwrap();
         check_roundtrip(name, &m);
+    }
+}
+
+#[test]
+fn write_format_matches_each_formats_own_name() {
+    let m = io::read_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n", "t.obj").unwrap();
+    for f in [Format::Obj, Format::Off, Format::Ply, Format::Stl, Format::Gltf, Format::Glb] {
+        let bytes = io::write_format(&m, f);
+        assert_eq!(io::sniff(&bytes), Some(f), "{f:?}");
+        // The tet has exact f32 coordinates, so every format gives the same triangles back
+        // (STL renumbers vertices when welding: compare corner positions face by face).
+        let back = io::read_bytes(&bytes, "").unwrap();
+        assert_eq!((back.num_vertices(), back.num_faces()), (4, 4), "{f:?}");
+        for k in 0..4 {
+            assert_eq!(back.tri(k), m.tri(k), "{f:?}: face {k}");
+        }
     }
 }
 

@@ -319,6 +319,33 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
 /// Write V/F as a minimal GLB: one scene, one node, one mesh with f32 POSITION (with the
 /// min/max the spec requires) and u32 indices.
 pub fn write_glb(mesh: &TriMesh) -> Vec<u8> {
+    let (json, bin) = document(mesh, false);
+    let mut json = json.into_bytes();
+    while !json.len().is_multiple_of(4) {
+        json.push(b' ');
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}
+
+/// Write V/F as a self-contained `.gltf` (JSON, the buffer embedded as a base64 data URI);
+/// same content as [`write_glb`].
+pub fn write_gltf(mesh: &TriMesh) -> String {
+    document(mesh, true).0
+}
+
+/// The glTF JSON and its binary buffer (embedded in the JSON as a data URI when `embed`).
+fn document(mesh: &TriMesh, embed: bool) -> (String, Vec<u8>) {
     let nv = mesh.num_vertices();
     let nf = mesh.num_faces();
     let mut bin = Vec::with_capacity(12 * nv + 12 * nf);
@@ -355,7 +382,7 @@ pub fn write_glb(mesh: &TriMesh) -> Vec<u8> {
             r#""nodes":[{{"mesh":0}}],"meshes":[{{"primitives":[{prim}]}}],"#,
             r#""accessors":[{{"bufferView":0,"componentType":5126,"count":{nv},"type":"VEC3","min":[{},{},{}],"max":[{},{},{}]}}{ia}],"#,
             r#""bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{pl},"target":34962}}{iv}],"#,
-            r#""buffers":[{{"byteLength":{bl}}}]}}"#
+            r#""buffers":[{{"byteLength":{bl}{uri}}}]}}"#
         ),
         lo[0], lo[1], lo[2], hi[0], hi[1], hi[2],
         prim = prim,
@@ -364,21 +391,11 @@ pub fn write_glb(mesh: &TriMesh) -> Vec<u8> {
         pl = 12 * nv,
         iv = index_view,
         bl = bin.len(),
+        uri = if embed {
+            format!(r#","uri":"data:application/octet-stream;base64,{}""#, base64::engine::general_purpose::STANDARD.encode(&bin))
+        } else {
+            String::new()
+        },
     );
-    let mut json = json.into_bytes();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
+    (json, bin)
 }

@@ -133,6 +133,19 @@ pub fn read_format(bytes: &[u8], format: Format) -> Result<TriMesh, MeshError> {
     }
 }
 
+/// Write `mesh` (V: #V×3, F: #F×3) in `format`: PLY as binary little-endian (f64), STL as binary
+/// (f32), glTF with its buffer embedded; OBJ / OFF text keeps f64 positions exactly.
+pub fn write_format(mesh: &TriMesh, format: Format) -> Vec<u8> {
+    match format {
+        Format::Obj => obj::write(mesh).into_bytes(),
+        Format::Off => off::write(mesh).into_bytes(),
+        Format::Ply => ply::write(mesh, ply::Encoding::BinaryLittleEndian),
+        Format::Stl => stl::write_binary(mesh),
+        Format::Gltf => gltf::write_gltf(mesh).into_bytes(),
+        Format::Glb => gltf::write_glb(mesh),
+    }
+}
+
 /// Read a mesh file from disk (native only; the CLI, tests and benches use it).
 #[cfg(not(target_arch = "wasm32"))]
 pub fn read_path(path: impl AsRef<std::path::Path>) -> Result<TriMesh, MeshError> {
