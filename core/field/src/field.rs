@@ -69,6 +69,18 @@ impl Field {
             warnings.push(FieldWarning::Disconnected(ncomp));
         }
         progress(0.01);
+        // Degenerate faces carry no surface; queries (and the grid) ignore them.
+        let cleaned;
+        let mesh = if topo.degenerate_faces > 0 {
+            let keep = |t: &&[u32; 3]| {
+                let [a, b, c] = t.map(|i| mesh.positions[i as usize]);
+                t[0] != t[1] && t[1] != t[2] && t[0] != t[2] && (b - a).cross(c - a).length_squared() > 0.0
+            };
+            cleaned = TriMesh::new(mesh.positions.clone(), mesh.triangles.iter().filter(keep).copied().collect());
+            &cleaned
+        } else {
+            mesh
+        };
         let query = MeshQuery::new(mesh);
         let diag = mesh.bbox_diagonal();
         let (blo, bhi) = mesh.bbox();

@@ -58,6 +58,11 @@ impl Field {
             return done(path, TraceStatus::LeftVolume);
         }
         let max_steps = (4.0 * self.diag / s).ceil() as usize + 16;
+        if f >= 1.0 {
+            // Already at the skin level (within interpolation error of M).
+            let d = self.direction(p).unwrap_or(DVec3::ZERO);
+            return self.finish(p, d, path);
+        }
         let mut x = p;
         let mut step = s;
         let mut d = DVec3::ZERO;
@@ -82,8 +87,11 @@ impl Field {
             }
             if fy >= 1.0 {
                 // f reached 1 a little before M (extrapolated corners): finish along the line.
-                path.push(y);
-                return self.finish(y, d, path);
+                if fy > f {
+                    path.push(y);
+                    return self.finish(y, d, path);
+                }
+                return self.finish(x, d, path);
             }
             if fy <= f {
                 // Overshoot near a steep spot or a saddle: retry with smaller steps.
@@ -105,7 +113,7 @@ impl Field {
     /// the closest point on M if it is near.
     fn finish(&self, y: DVec3, d: DVec3, mut path: Vec<DVec3>) -> Trace {
         let h = self.grid.h;
-        if let Some(hit) = self.query.ray_hit(y, d, 4.0 * h) {
+        if let Some(hit) = (d != DVec3::ZERO).then(|| self.query.ray_hit(y, d, 4.0 * h)).flatten() {
             path.push(hit.point);
             return Trace { hit: hit.point, path, status: TraceStatus::Reached };
         }
