@@ -15,6 +15,8 @@ const COMMANDS: &[Command] = &[
     ("bending", "cagelab bending MESH SKELETON -o BN.txt [--smooth S --threshold T --steepest]  suggest bending nodes", cmd::bending::run),
     ("weights", "cagelab weights --coords mvc|green MESH CAGE -o W.txt  bind MESH to CAGE, write the weight file", cmd::weights::run),
     ("deform", "cagelab deform --coords mvc|green MESH CAGE DEFORMED_CAGE -o OUT.obj  pose MESH with a deformed cage", cmd::deform::run),
+    ("trace", "cagelab trace MESH SKELETON POINTS.txt -o HITS.txt [--spacing H --max-unknowns N]  trace points to the skin along the guiding field", cmd::trace::run),
+    ("section", "cagelab section MESH SKELETON --node I [--radius-frac 0.2 --seeds 20] -o G.txt  cutting-section points G_p", cmd::section::run),
 ];
 
 fn usage() -> String {

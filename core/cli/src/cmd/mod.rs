@@ -5,3 +5,5 @@ pub mod skeleton;
 pub mod bending;
 pub mod weights;
 pub mod deform;
+pub mod trace;
+pub mod section;
