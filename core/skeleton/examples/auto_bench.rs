@@ -24,7 +24,8 @@ fn main() {
         let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
         let q = MeshQuery::new(&mesh);
         let prune = std::env::var("PRUNE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().prune);
-        let opts = auto::AutoOptions { resolution: res, prune, ..Default::default() };
+        let collapse_thin = std::env::var("COLLAPSE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().collapse_thin);
+        let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, ..Default::default() };
         let t0 = Instant::now();
         let s = auto::skeletonize_with(&mesh, &q, &opts, &mut |_| {}).unwrap();
         let total = t0.elapsed().as_secs_f64() * 1e3;

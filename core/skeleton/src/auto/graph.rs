@@ -378,3 +378,128 @@ fn extend(pts: &[DVec3], r: f64, g: &Grid, scale: f64, inside_dist: &dyn Fn(DVec
     }
     last_ok
 }
+
+/// Collapse thin appendages: a subtree hanging off a branching node J whose radii outside J's
+/// ball all stay below `ratio × r(J)` and that has several leaves (the medial-axis tree of a thin sheet such as an
+/// ear, or a limb end with small spurs) keeps only its longest path from J. Components with
+/// cycles are left unchanged.
+pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64) {
+    if ratio <= 0.0 {
+        return;
+    }
+    let n = gr.pos.len();
+    let mut comp_seen = vec![false; n];
+    for start in 0..n {
+        if !gr.alive[start] || comp_seen[start] {
+            continue;
+        }
+        // component, its root (thickest node), BFS order and parents
+        let mut comp = vec![start];
+        comp_seen[start] = true;
+        let mut k = 0;
+        let mut edges2 = 0;
+        while k < comp.len() {
+            let v = comp[k];
+            k += 1;
+            for &w in &gr.adj[v] {
+                edges2 += 1;
+                if !comp_seen[w as usize] {
+                    comp_seen[w as usize] = true;
+                    comp.push(w as usize);
+                }
+            }
+        }
+        if edges2 / 2 + 1 != comp.len() {
+            continue; // not a tree
+        }
+        let root = *comp.iter().max_by(|&&a, &&b| gr.rad[a].total_cmp(&gr.rad[b])).unwrap();
+        let mut parent = vec![usize::MAX; n];
+        let mut order = vec![root];
+        parent[root] = root;
+        let mut k = 0;
+        while k < order.len() {
+            let v = order[k];
+            k += 1;
+            for &w in &gr.adj[v] {
+                if parent[w as usize] == usize::MAX {
+                    parent[w as usize] = v;
+                    order.push(w as usize);
+                }
+            }
+        }
+        // bottom-up: max radius, leaf count, height and deepest child per subtree
+        let mut maxr = vec![0.0f64; n];
+        let mut nleaf = vec![0usize; n];
+        let mut height = vec![0.0f64; n];
+        let mut best = vec![usize::MAX; n];
+        for &v in order.iter().rev() {
+            maxr[v] = maxr[v].max(gr.rad[v]);
+            if nleaf[v] == 0 {
+                nleaf[v] = 1;
+            }
+            if v != root {
+                let p = parent[v];
+                maxr[p] = maxr[p].max(maxr[v]);
+                nleaf[p] += nleaf[v];
+                let h = height[v] + (gr.pos[v] - gr.pos[p]).length();
+                if best[p] == usize::MAX || h > height[p] {
+                    height[p] = h;
+                    best[p] = v;
+                }
+            }
+        }
+        // top-down: collapse the first qualifying subtree on each path
+        let mut stack = vec![root];
+        let mut remove = Vec::new();
+        while let Some(v) = stack.pop() {
+            for &w in &gr.adj[v] {
+                let w = w as usize;
+                if w == parent[v] && v != root {
+                    continue;
+                }
+                // thickness of subtree(w) outside the ball of v (the part inside belongs to v)
+                let thin_sub = gr.adj[v].len() >= 3 && nleaf[w] > 1 && {
+                    let (c, rv) = (gr.pos[v], gr.rad[v]);
+                    let mut m = 0.0f64;
+                    let mut sub = vec![w];
+                    while let Some(u) = sub.pop() {
+                        if (gr.pos[u] - c).length() > rv {
+                            m = m.max(gr.rad[u]);
+                        }
+                        for &x in &gr.adj[u] {
+                            if x as usize != parent[u] {
+                                sub.push(x as usize);
+                            }
+                        }
+                    }
+                    m < ratio * rv
+                };
+                if thin_sub {
+                    // keep the longest path w → deepest leaf, drop the rest of subtree(w)
+                    let mut keep = std::collections::HashSet::new();
+                    let mut c = w;
+                    while c != usize::MAX {
+                        keep.insert(c);
+                        c = best[c];
+                    }
+                    let mut sub = vec![w];
+                    while let Some(u) = sub.pop() {
+                        if !keep.contains(&u) {
+                            remove.push(u);
+                        }
+                        for &x in &gr.adj[u] {
+                            if x as usize != parent[u] {
+                                sub.push(x as usize);
+                            }
+                        }
+                    }
+                } else {
+                    stack.push(w);
+                }
+            }
+        }
+        for u in remove {
+            gr.remove_node(u);
+        }
+    }
+}

@@ -14,7 +14,9 @@
 //!    staircase triangles; long cycles are kept unless the mesh is closed manifold genus 0),
 //!    spur pruning where a leaf branch is shorter than
 //!    `prune × r(junction)` (a surface bump makes a spur about as long as the local radius; a limb
-//!    is longer), merging of branching nodes closer than `merge × r`, Laplacian smoothing, leaf
+//!    is longer), collapse of thin many-leaved subtrees to their longest path (thinning turns a
+//!    thin sheet such as an ear into the tree of its 2D medial axis; the cage wants one branch),
+//!    merging of branching nodes closer than `merge × r`, Laplacian smoothing, leaf
 //!    extension toward the limb tip, resampling with spacing `spacing × r`.
 //! 5. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
@@ -50,11 +52,14 @@ pub struct AutoOptions {
     pub smooth_iters: usize,
     /// Extend each leaf toward the tip by up to this many local radii. Default 1.0.
     pub extend_leaves: f64,
+    /// A many-leaved subtree whose radii stay below `collapse_thin × r` of the branching node it
+    /// hangs from (a thin sheet like an ear) keeps only its longest path; 0 disables. Default 0.6.
+    pub collapse_thin: f64,
 }
 
 impl Default for AutoOptions {
     fn default() -> Self {
-        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0 }
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6 }
     }
 }
 
@@ -82,7 +87,7 @@ pub fn skeletonize_with(
     if !(16..=512).contains(&opts.resolution) {
         return Err(SkeletonError::Invalid(format!("resolution {} is outside 16..=512", opts.resolution)));
     }
-    for (name, v) in [("prune", opts.prune), ("merge", opts.merge), ("spacing", opts.spacing), ("extend", opts.extend_leaves)] {
+    for (name, v) in [("prune", opts.prune), ("merge", opts.merge), ("spacing", opts.spacing), ("extend", opts.extend_leaves), ("collapse_thin", opts.collapse_thin)] {
         if !v.is_finite() || v < 0.0 {
             return Err(SkeletonError::Invalid(format!("{name} must be a finite number ≥ 0")));
         }
@@ -117,6 +122,8 @@ pub fn skeletonize_with(
     let min_r = 3.0 * h;
     graph::prune_spurs(&mut gr, opts.prune, min_r);
     graph::merge_junctions(&mut gr, opts.merge);
+    graph::prune_spurs(&mut gr, opts.prune, min_r);
+    graph::collapse_thin(&mut gr, opts.collapse_thin);
     graph::prune_spurs(&mut gr, opts.prune, min_r);
     progress(0.75);
     let inside_dist = |p: DVec3| -> f64 {
