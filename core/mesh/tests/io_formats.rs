@@ -17,7 +17,8 @@ fn read(bytes: &[u8], name: &str) -> TriMesh {
 
 #[test]
 fn obj_polygons_slashes_negative_indices_and_other_statements() {
-    let src = "# comment\nmtllib a.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 1 1 0 1.0\nv 0 1 0 0.5 0.5 0.5\nvt 0 0\nvn 0 0 1\n\
+    let src =
+        "# comment\nmtllib a.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 1 1 0 1.0\nv 0 1 0 0.5 0.5 0.5\nvt 0 0\nvn 0 0 1\n\
                g quad\nusemtl red\ns off\nf 1/1/1 2/1/1 3//1 4\nl 1 2\nf -4 -3 -2 # trailing comment\n";
     let m = read(src.as_bytes(), "a.obj");
     assert_eq!(m.positions, square_positions());
@@ -142,10 +143,7 @@ fn stl_binary(header: &[u8], tris: &[[DVec3; 3]]) -> Vec<u8> {
 }
 
 fn tet() -> TriMesh {
-    TriMesh::new(
-        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
-        vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
-    )
+    TriMesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
 }
 
 #[test]
@@ -309,7 +307,8 @@ fn gltf_without_scenes_takes_every_mesh() {
 
 #[test]
 fn gltf_external_buffer_gets_a_clear_message() {
-    let json = square_json(4, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, r#"{"byteLength":60,"uri":"scene.bin"}"#);
+    let json =
+        square_json(4, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, r#"{"byteLength":60,"uri":"scene.bin"}"#);
     let e = io::read_bytes(json.as_bytes(), "x.gltf").unwrap_err().to_string();
     assert!(e.contains("external file 'scene.bin'") && e.contains(".glb"), "{e}");
 }
@@ -318,7 +317,8 @@ fn gltf_external_buffer_gets_a_clear_message() {
 fn gltf_required_extensions() {
     let base = square_json(4, r#"[{"mesh":0}]"#, r#""scenes":[{"nodes":[0]}],"#, r#"{"byteLength":60}"#);
     // A material extension does not change the geometry: the file loads.
-    let with = |ext: &str| base.replacen('{', &format!(r#"{{"extensionsUsed":["{ext}"],"extensionsRequired":["{ext}"],"#), 1);
+    let with =
+        |ext: &str| base.replacen('{', &format!(r#"{{"extensionsUsed":["{ext}"],"extensionsRequired":["{ext}"],"#), 1);
     let m = read(&glb(&with("KHR_materials_unlit"), &square_bin()), "x.glb");
     assert_eq!(m.num_faces(), 2);
     // Compressed geometry cannot be read: say which extension.

@@ -84,7 +84,8 @@ fn mutate(rng: &mut Rng, src: &[u8]) -> Vec<u8> {
                 let digits: Vec<usize> = (0..n).filter(|&i| v[i].is_ascii_digit()).collect();
                 if !digits.is_empty() {
                     let i = digits[rng.below(digits.len())];
-                    let rep: &[u8] = [&b"4294967296"[..], b"99999999999999999999", b"-1", b"nan", b"1e999", b"0"][rng.below(6)];
+                    let rep: &[u8] =
+                        [&b"4294967296"[..], b"99999999999999999999", b"-1", b"nan", b"1e999", b"0"][rng.below(6)];
                     v.splice(i..i + 1, rep.iter().copied());
                 }
             }
@@ -105,7 +106,11 @@ fn run(bytes: &[u8], name: &str, failures: &mut Vec<String>) -> bool {
         }
     }));
     if r.is_err() && failures.len() < 20 {
-        failures.push(format!("{name}: {} bytes, starts {:?}", bytes.len(), String::from_utf8_lossy(&bytes[..bytes.len().min(120)])));
+        failures.push(format!(
+            "{name}: {} bytes, starts {:?}",
+            bytes.len(),
+            String::from_utf8_lossy(&bytes[..bytes.len().min(120)])
+        ));
     }
     ok
 }

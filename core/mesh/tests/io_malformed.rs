@@ -4,10 +4,7 @@ use cagelab_mesh::io::{self, ply::Encoding, MAX_FILE_BYTES};
 use cagelab_mesh::{DVec3, MeshError, TriMesh};
 
 fn tet() -> TriMesh {
-    TriMesh::new(
-        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
-        vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
-    )
+    TriMesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
 }
 
 fn err(bytes: &[u8], name: &str) -> MeshError {
@@ -201,7 +198,8 @@ fn ply_header_errors() {
     assert_parse(&e, "PLY", &["no 'format' line"]);
     let e = err(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n", "x.ply");
     assert_parse(&e, "PLY", &["line 4", "unknown property type 'float128'"]);
-    let e = err(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n", "x.ply");
+    let e =
+        err(b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n0 0\n", "x.ply");
     assert_parse(&e, "PLY", &["x, y or z"]);
     let e = err(
         b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 oops\n3 0 1 2\n",
@@ -249,7 +247,10 @@ fn glb_container_errors() {
 fn stl_and_off_syntax_errors_name_the_line() {
     let e = err(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 zero\n", "x.stl");
     assert_parse(&e, "STL", &["line 5", "'zero'"]);
-    let e = err(b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n", "x.stl");
+    let e = err(
+        b"solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\nendsolid\n",
+        "x.stl",
+    );
     assert_parse(&e, "STL", &["line 6", "needs 3 vertices"]);
     let e = err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n", "x.off");
     assert_parse(&e, "OFF", &["line 6", "announces 4 vertices but lists 3"]);

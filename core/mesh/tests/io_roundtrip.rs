@@ -67,7 +67,8 @@ fn shared_meshes_round_trip_through_every_format() {
 
 #[test]
 fn write_format_matches_each_formats_own_name() {
-    let m = io::read_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n", "t.obj").unwrap();
+    let m =
+        io::read_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n", "t.obj").unwrap();
     for f in [Format::Obj, Format::Off, Format::Ply, Format::Stl, Format::Gltf, Format::Glb] {
         let bytes = io::write_format(&m, f);
         assert_eq!(io::sniff(&bytes), Some(f), "{f:?}");
@@ -102,7 +103,11 @@ fn awkward_values_round_trip() {
         for f in 0..4 {
             let (a, b) = (m.tri(f), back.tri(f));
             for k in 0..3 {
-                assert_eq!(a[k].to_array().map(f64::to_bits), b[k].to_array().map(f64::to_bits), "{fmt}: face {f} corner {k}");
+                assert_eq!(
+                    a[k].to_array().map(f64::to_bits),
+                    b[k].to_array().map(f64::to_bits),
+                    "{fmt}: face {f} corner {k}"
+                );
             }
         }
     }

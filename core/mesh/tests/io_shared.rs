@@ -68,7 +68,12 @@ fn shared_meshes_match_sources_table() {
 #[test]
 fn shared_cages_load_with_listed_counts() {
     // Cages: V and triangulated F from the cage table; poly versions have the same V.
-    let cases = [("beast_cage", 152, 300), ("beast_cage_deformed", 152, 300), ("ogre_cage", 118, 232), ("ogre_cage_deformed", 118, 232)];
+    let cases = [
+        ("beast_cage", 152, 300),
+        ("beast_cage_deformed", 152, 300),
+        ("ogre_cage", 118, 232),
+        ("ogre_cage_deformed", 118, 232),
+    ];
     for (name, v, f) in cases {
         let path = format!("{DATA}/cages/{name}.obj");
         if !std::path::Path::new(&path).exists() {

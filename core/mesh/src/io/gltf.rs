@@ -39,7 +39,10 @@ fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), MeshError> {
     }
     let length = length as usize;
     if length > bytes.len() {
-        return Err(e(format!("the file is truncated: the header announces {length} bytes, the file has {}", bytes.len())));
+        return Err(e(format!(
+            "the file is truncated: the header announces {length} bytes, the file has {}",
+            bytes.len()
+        )));
     }
     let body = &bytes[..length.max(12)];
     let mut pos = 12;
@@ -77,10 +80,9 @@ fn buffers(doc: &gltf::Document, bin: Option<&[u8]>) -> Result<Vec<Vec<u8>>, Mes
     let mut out = Vec::new();
     for b in doc.buffers() {
         let data = match b.source() {
-            gltf::buffer::Source::Bin => {
-                bin.ok_or_else(|| err(format!("buffer {} refers to the GLB binary chunk, which is missing", b.index())))?
-                    .to_vec()
-            }
+            gltf::buffer::Source::Bin => bin
+                .ok_or_else(|| err(format!("buffer {} refers to the GLB binary chunk, which is missing", b.index())))?
+                .to_vec(),
             gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
                 let (meta, payload) = uri.split_once(',').unwrap_or((uri, ""));
                 if !meta.ends_with(";base64") {
@@ -149,19 +151,35 @@ fn read_accessor(acc: &gltf::Accessor, bufs: &[Vec<u8>], dims: usize, what: &str
             let v = match ty {
                 DataType::I8 => {
                     let x = b[0] as i8 as f64;
-                    if norm { (x / 127.0).max(-1.0) } else { x }
+                    if norm {
+                        (x / 127.0).max(-1.0)
+                    } else {
+                        x
+                    }
                 }
                 DataType::U8 => {
                     let x = b[0] as f64;
-                    if norm { x / 255.0 } else { x }
+                    if norm {
+                        x / 255.0
+                    } else {
+                        x
+                    }
                 }
                 DataType::I16 => {
                     let x = i16::from_le_bytes([b[0], b[1]]) as f64;
-                    if norm { (x / 32767.0).max(-1.0) } else { x }
+                    if norm {
+                        (x / 32767.0).max(-1.0)
+                    } else {
+                        x
+                    }
                 }
                 DataType::U16 => {
                     let x = u16::from_le_bytes([b[0], b[1]]) as f64;
-                    if norm { x / 65535.0 } else { x }
+                    if norm {
+                        x / 65535.0
+                    } else {
+                        x
+                    }
                 }
                 DataType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
                 DataType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64,
@@ -384,7 +402,12 @@ fn document(mesh: &TriMesh, embed: bool) -> (String, Vec<u8>) {
             r#""bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{pl},"target":34962}}{iv}],"#,
             r#""buffers":[{{"byteLength":{bl}{uri}}}]}}"#
         ),
-        lo[0], lo[1], lo[2], hi[0], hi[1], hi[2],
+        lo[0],
+        lo[1],
+        lo[2],
+        hi[0],
+        hi[1],
+        hi[2],
         prim = prim,
         nv = nv,
         ia = index_acc,
@@ -392,7 +415,10 @@ fn document(mesh: &TriMesh, embed: bool) -> (String, Vec<u8>) {
         iv = index_view,
         bl = bin.len(),
         uri = if embed {
-            format!(r#","uri":"data:application/octet-stream;base64,{}""#, base64::engine::general_purpose::STANDARD.encode(&bin))
+            format!(
+                r#","uri":"data:application/octet-stream;base64,{}""#,
+                base64::engine::general_purpose::STANDARD.encode(&bin)
+            )
         } else {
             String::new()
         },

@@ -47,12 +47,17 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
                     } else if i < 0 {
                         nv + i
                     } else {
-                        return Err(MeshError::parse(FMT, format!("line {ln}: vertex index 0 (OBJ indices start at 1)")));
+                        return Err(MeshError::parse(
+                            FMT,
+                            format!("line {ln}: vertex index 0 (OBJ indices start at 1)"),
+                        ));
                     };
                     if idx < 0 {
                         return Err(MeshError::parse(
                             FMT,
-                            format!("line {ln}: relative index {i} points before the first vertex ({nv} defined so far)"),
+                            format!(
+                                "line {ln}: relative index {i} points before the first vertex ({nv} defined so far)"
+                            ),
                         ));
                     }
                     if idx >= u32::MAX as i64 {
@@ -81,7 +86,11 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         if m >= mesh.positions.len() as u64 {
             return Err(MeshError::parse(
                 FMT,
-                format!("line {ln}: a face refers to vertex {} but the file has only {} vertices", m + 1, mesh.positions.len()),
+                format!(
+                    "line {ln}: a face refers to vertex {} but the file has only {} vertices",
+                    m + 1,
+                    mesh.positions.len()
+                ),
             ));
         }
     }

@@ -27,7 +27,10 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let mut words = header.split_ascii_whitespace();
     let word = words.next().unwrap_or("");
     if !is_header_word(word) {
-        return Err(MeshError::parse(FMT, format!("line {hl}: expected the header 'OFF', found '{}'", super::clip(word))));
+        return Err(MeshError::parse(
+            FMT,
+            format!("line {hl}: expected the header 'OFF', found '{}'", super::clip(word)),
+        ));
     }
     if word.contains('4') || word.ends_with("nOFF") {
         return Err(MeshError::parse(FMT, format!("line {hl}: '{word}' (not 3-D) OFF files are not supported")));
@@ -48,7 +51,10 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let nv: u64 = number(count_toks[0].1, FMT, count_toks[0].0, "the vertex count")?;
     let nf: u64 = number(count_toks[1].1, FMT, count_toks[1].0, "the face count")?;
     if nv > u32::MAX as u64 {
-        return Err(MeshError::parse(FMT, format!("line {}: {nv} vertices is more than we can index", count_toks[0].0)));
+        return Err(MeshError::parse(
+            FMT,
+            format!("line {}: {nv} vertices is more than we can index", count_toks[0].0),
+        ));
     }
     // Each vertex line needs at least 6 bytes, each face line 8: cap reservations by the file size.
     let mut mesh = TriMesh {
@@ -56,9 +62,8 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         triangles: Vec::with_capacity((nf as usize).min(bytes.len() / 8)),
     };
     for k in 0..nv {
-        let (l, line) = it.next().ok_or_else(|| {
-            truncated(&format!("after {k} of the {nv} vertices the header announces"))
-        })?;
+        let (l, line) =
+            it.next().ok_or_else(|| truncated(&format!("after {k} of the {nv} vertices the header announces")))?;
         let mut w = line.split_ascii_whitespace();
         let mut c = [0.0f64; 3];
         for (j, slot) in c.iter_mut().enumerate() {
@@ -71,13 +76,15 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     }
     let mut poly: Vec<u32> = Vec::with_capacity(8);
     for k in 0..nf {
-        let (l, line) = it.next().ok_or_else(|| {
-            truncated(&format!("after {k} of the {nf} faces the header announces"))
-        })?;
+        let (l, line) =
+            it.next().ok_or_else(|| truncated(&format!("after {k} of the {nf} faces the header announces")))?;
         let mut w = line.split_ascii_whitespace();
         let n: usize = number(w.next().unwrap_or(""), FMT, l, "the face's vertex count")?;
         if n < 3 {
-            return Err(MeshError::parse(FMT, format!("line {l}: face {} has {n} vertices; at least 3 are needed", k + 1)));
+            return Err(MeshError::parse(
+                FMT,
+                format!("line {l}: face {} has {n} vertices; at least 3 are needed", k + 1),
+            ));
         }
         poly.clear();
         for j in 0..n {

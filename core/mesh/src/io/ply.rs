@@ -97,9 +97,7 @@ fn parse_header(bytes: &[u8]) -> Result<Header, MeshError> {
         ln += 1;
         let raw = &bytes[pos..pos + nl];
         pos += nl + 1;
-        let line = std::str::from_utf8(raw)
-            .map_err(|_| err(format!("header line {ln} is not text")))?
-            .trim();
+        let line = std::str::from_utf8(raw).map_err(|_| err(format!("header line {ln} is not text")))?.trim();
         let mut w = line.split_ascii_whitespace();
         let key = w.next().unwrap_or("");
         if ln == 1 {
@@ -135,9 +133,8 @@ fn parse_header(bytes: &[u8]) -> Result<Header, MeshError> {
                 elements.push(Element { name: name.to_string(), count, props: Vec::new() });
             }
             "property" => {
-                let el = elements
-                    .last_mut()
-                    .ok_or_else(|| err(format!("line {ln}: 'property' before any 'element'")))?;
+                let el =
+                    elements.last_mut().ok_or_else(|| err(format!("line {ln}: 'property' before any 'element'")))?;
                 let ty = w.next().unwrap_or("");
                 let bad_type = |t: &str| err(format!("line {ln}: unknown property type '{}'", clip(t)));
                 let prop = if ty == "list" {
@@ -174,11 +171,7 @@ impl Source<'_> {
         match self {
             Source::Text(t) => {
                 let Some(tok) = t.next() else { return Ok(None) };
-                let v = if ty.is_int() {
-                    tok.parse::<i64>().map(|i| i as f64).ok()
-                } else {
-                    tok.parse::<f64>().ok()
-                };
+                let v = if ty.is_int() { tok.parse::<i64>().map(|i| i as f64).ok() } else { tok.parse::<f64>().ok() };
                 v.map(Some).ok_or_else(|| {
                     let kind = if ty.is_int() { "an integer" } else { "a number" };
                     err(format!("line {}: expected {kind}, found '{}'", t.line, clip(tok)))

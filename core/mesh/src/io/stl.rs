@@ -134,7 +134,10 @@ fn read_ascii(bytes: &[u8]) -> Result<TriMesh, MeshError> {
 /// Error for an unexpected token; a token cut off by the end of the file means truncation.
 fn unexpected(t: &Tokens, expected: &str, found: &str) -> MeshError {
     if t.at_end() {
-        MeshError::parse(FMT, format!("the file is truncated: it ends in the middle of '{}' on line {}", clip(found), t.line))
+        MeshError::parse(
+            FMT,
+            format!("the file is truncated: it ends in the middle of '{}' on line {}", clip(found), t.line),
+        )
     } else {
         MeshError::parse(FMT, format!("line {}: expected {expected}, found '{}'", t.line, clip(found)))
     }
