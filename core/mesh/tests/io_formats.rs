@@ -161,6 +161,26 @@ fn stl_binary_header_starting_with_solid_is_binary_and_welded() {
 }
 
 #[test]
+fn stl_binary_with_unpatched_zero_count_uses_the_records_present() {
+    let mut bytes = io::stl::write_binary(&tet());
+    bytes[80..84].copy_from_slice(&0u32.to_le_bytes());
+    let m = read(&bytes, "zero-count.stl");
+    assert_eq!((m.num_vertices(), m.num_faces()), (4, 4));
+}
+
+#[test]
+fn weld_exact_merges_bit_equal_positions_only() {
+    let m = TriMesh::new(
+        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(-0.0, 0.0, 0.0), DVec3::X, DVec3::new(1e-300, 0.0, 0.0)],
+        vec![[0, 1, 2], [3, 2, 4], [5, 1, 2]],
+    );
+    let w = io::weld_exact(&m);
+    // -0 welds with +0 and the repeated X welds; 1e-300 is a different position and stays.
+    assert_eq!(w.positions, vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(1e-300, 0.0, 0.0)]);
+    assert_eq!(w.triangles, vec![[0, 1, 2], [0, 2, 1], [3, 1, 2]]);
+}
+
+#[test]
 fn stl_ascii_weld_negative_zero_and_multiple_solids() {
     let src = "solid a\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n\
                facet normal 0 -1 0\n outer loop\n  vertex -0 0 0\n  vertex 1 0 0\n  vertex 0 0 1\n endloop\nendfacet\nendsolid a\n\
