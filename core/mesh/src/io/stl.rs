@@ -44,7 +44,7 @@ fn read_binary(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     };
     // Streaming exporters may leave the count at 0; then whole records after the header count.
     let body = bytes.len() as u64 - 84;
-    let n = if n == 0 && body > 0 && body % 50 == 0 { body / 50 } else { n };
+    let n = if n == 0 && body > 0 && body.is_multiple_of(50) { body / 50 } else { n };
     let need = 84 + 50 * n;
     if (bytes.len() as u64) < need {
         return Err(MeshError::parse(
