@@ -41,7 +41,7 @@ fn auto_skeleton_on_every_shared_mesh() {
         println!("shared data missing, skipping");
         return;
     }
-    println!("{:<13} {:>6} {:>6} {:>4} {:>6} {:>6} {:>9}", "model", "faces", "nodes", "br", "leaves", "branch", "rig-leaf");
+    println!("{:<13} {:>6} {:>6} {:>4} {:>6} {:>6} {:>9} {:>8}", "model", "faces", "nodes", "br", "leaves", "branch", "rig-leaf", "centred");
     for &(name, min_leaves) in MODELS {
         let mesh = cagelab_mesh::io::read_path(format!("{DATA}/meshes/{name}.obj")).unwrap();
         let q = MeshQuery::new(&mesh);
@@ -63,6 +63,30 @@ fn auto_skeleton_on_every_shared_mesh() {
             assert!(w > 0.5 && d > 0.0, "{name}: node {i} at {p} is outside (winding {w}, distance {d})");
             assert!((r[i] - d).abs() <= 1e-12 * (1.0 + d), "{name}: radius = distance to the skin");
         }
+        // centred: at a chain node, the distance to the skin is (nearly) a local maximum within the
+        // plane normal to the branch — probe 8 directions at a quarter radius
+        let adj = s.adjacency();
+        let (mut chain, mut centred) = (0, 0);
+        for i in 0..s.nodes.len() {
+            if adj[i].len() != 2 {
+                continue;
+            }
+            let t = (s.nodes[adj[i][1] as usize] - s.nodes[adj[i][0] as usize]).normalize_or_zero();
+            let u = t.any_orthonormal_vector();
+            let v = t.cross(u);
+            let best = (0..8)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::FRAC_PI_4;
+                    q.distance(s.nodes[i] + (u * a.cos() + v * a.sin()) * (0.25 * r[i]))
+                })
+                .fold(0.0, f64::max);
+            chain += 1;
+            if r[i] >= 0.9 * best {
+                centred += 1;
+            }
+        }
+        let frac_centred = centred as f64 / chain.max(1) as f64;
+        assert!(frac_centred >= 0.85, "{name}: only {:.0}% of chain nodes are centred", 100.0 * frac_centred);
         let lv = leaves(&s);
         let (nl, nb) = branches::node_kinds(&s);
         assert!(nl >= min_leaves, "{name}: {nl} leaves < {min_leaves}");
@@ -87,7 +111,17 @@ fn auto_skeleton_on_every_shared_mesh() {
             // thinning) and elephant joint 7 (the head-tip joint lies outside the mesh, SOURCES.md)
             assert!(matched + 1 >= rl.len(), "{name}: only {matched} of {} rig leaves matched", rl.len());
         }
-        println!("{:<13} {:>6} {:>6} {:>4} {:>6} {:>6} {:>9}", name, mesh.num_faces(), s.nodes.len(), branches::branches(&s).len(), nl, nb, rig_note);
+        println!(
+            "{:<13} {:>6} {:>6} {:>4} {:>6} {:>6} {:>9} {:>7.0}%",
+            name,
+            mesh.num_faces(),
+            s.nodes.len(),
+            branches::branches(&s).len(),
+            nl,
+            nb,
+            rig_note,
+            100.0 * frac_centred
+        );
     }
 }
 

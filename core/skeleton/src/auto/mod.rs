@@ -18,7 +18,9 @@
 //!    thin sheet such as an ear into the tree of its 2D medial axis; the cage wants one branch),
 //!    merging of branching nodes closer than `merge × r`, Laplacian smoothing, leaf
 //!    extension toward the limb tip, resampling with spacing `spacing × r`.
-//! 5. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
+//! 5. **Centring** on the exact distance: each chain node steps away from its closest skin point
+//!    within its normal plane while the distance grows (a few mean-shift passes onto the ridge).
+//! 6. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
 //!
 //! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
@@ -52,6 +54,8 @@ pub struct AutoOptions {
     pub smooth_iters: usize,
     /// Extend each leaf toward the tip by up to this many local radii. Default 1.0.
     pub extend_leaves: f64,
+    /// Centring passes on the exact distance to the skin. Default 3.
+    pub center_iters: usize,
     /// A many-leaved subtree whose radii stay below `collapse_thin × r` of the branching node it
     /// hangs from (a thin sheet like an ear) keeps only its longest path; 0 disables. Default 0.6.
     pub collapse_thin: f64,
@@ -59,7 +63,7 @@ pub struct AutoOptions {
 
 impl Default for AutoOptions {
     fn default() -> Self {
-        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6 }
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6 }
     }
 }
 
@@ -142,8 +146,32 @@ pub fn skeletonize_with(
     };
     let (mut s, anchors) = graph::polylines(&gr, &g, &params, &inside_dist);
     progress(0.8);
-    // exact radii; nodes that slipped outside fall back to their voxel centre
+    // centring on the exact distance (mean-shift on the ridge): move each node within the plane
+    // normal to its branch, away from its closest skin point, while the distance grows
+    let adj = s.adjacency();
     let n = s.nodes.len();
+    for it in 0..opts.center_iters {
+        for i in 0..n {
+            if adj[i].len() != 2 {
+                continue;
+            }
+            let p = s.nodes[i];
+            let t = (s.nodes[adj[i][1] as usize] - s.nodes[adj[i][0] as usize]).normalize_or_zero();
+            let c = q.closest_point(p);
+            let away = p - c.point;
+            let dir = (away - t * away.dot(t)).normalize_or_zero();
+            if dir == DVec3::ZERO {
+                continue;
+            }
+            let cand = p + dir * (0.25 * c.distance);
+            let dc = q.distance(cand);
+            if dc > c.distance && q.winding_number(cand) > 0.5 {
+                s.nodes[i] = cand;
+            }
+        }
+        progress(0.8 + 0.1 * (it + 1) as f64 / opts.center_iters.max(1) as f64);
+    }
+    // exact radii; nodes that slipped outside fall back to their voxel centre
     let mut radii = Vec::with_capacity(n);
     for i in 0..n {
         let mut p = s.nodes[i];
@@ -154,9 +182,6 @@ pub fn skeletonize_with(
             s.nodes[i] = p;
         }
         radii.push(d);
-        if i % (n / 20 + 1) == 0 {
-            progress(0.8 + 0.2 * i as f64 / n as f64);
-        }
     }
     s.radii = Some(radii);
     s.validate()?;
