@@ -33,6 +33,17 @@ fn obj_crlf_and_bom() {
     assert_eq!((m.num_vertices(), m.num_faces()), (3, 1));
 }
 
+#[test]
+fn latin1_names_and_comments_are_fine() {
+    // "# Körper" and "o Würfel" in ISO-8859-1 (not UTF-8), as older exporters write them.
+    let src = b"# K\xF6rper\no W\xFCrfel\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    assert_eq!(read(src, "latin1.obj").num_faces(), 1);
+    let stl = b"solid K\xF6rper\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n";
+    assert_eq!(read(stl, "latin1.stl").num_faces(), 1);
+    // DOS end-of-file mark after the data.
+    assert_eq!(read(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n\x1a", "dos.obj").num_faces(), 1);
+}
+
 // ---------- OFF ----------
 
 #[test]

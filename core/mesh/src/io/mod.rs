@@ -12,6 +12,7 @@ pub mod off;
 pub mod ply;
 pub mod stl;
 
+use std::borrow::Cow;
 use std::collections::HashMap;
 
 use crate::{DVec3, MeshError, TriMesh};
@@ -201,17 +202,28 @@ impl Welder {
     }
 }
 
-/// The bytes as UTF-8 text (BOM removed), or a parse error naming the first offending line.
-pub(crate) fn text<'a>(bytes: &'a [u8], format: &'static str) -> Result<&'a str, MeshError> {
+/// The bytes as text (BOM removed), or a parse error naming the first line with binary data.
+///
+/// Control bytes other than whitespace (and DOS's end-of-file mark 0x1A) mean binary content.
+/// Text that is not UTF-8 (Latin-1 names and comments are common) is converted lossily: only
+/// numbers and keywords matter, and a garbled number still gets a line-numbered parse error.
+pub(crate) fn text<'a>(bytes: &'a [u8], format: &'static str) -> Result<Cow<'a, str>, MeshError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let bad = match std::str::from_utf8(bytes) {
-        // `contains` on bytes is a fast memchr; the position is only needed for the message.
-        Ok(s) if !bytes.contains(&0) => return Ok(s),
-        Ok(_) => bytes.iter().position(|&b| b == 0).unwrap_or(0),
-        Err(e) => e.valid_up_to(),
-    };
-    let line = 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count();
-    Err(MeshError::parse(format, format!("line {line} contains binary data; expected {format} text")))
+    // Branch-free per chunk so the scan vectorises; the position is searched only on failure.
+    if bytes.chunks(256).any(|c| c.iter().fold(false, |acc, &b| acc | is_binary_byte(b))) {
+        let bad = bytes.iter().position(|&b| is_binary_byte(b)).unwrap_or(0);
+        let line = 1 + bytes[..bad].iter().filter(|&&b| b == b'\n').count();
+        return Err(MeshError::parse(
+            format,
+            format!("line {line} contains binary data (byte 0x{:02X}); expected {format} text", bytes[bad]),
+        ));
+    }
+    Ok(String::from_utf8_lossy(bytes))
+}
+
+/// A control byte that text files do not contain (whitespace and 0x1A, DOS's end-of-file mark, are allowed).
+pub(crate) fn is_binary_byte(b: u8) -> bool {
+    b < 0x09 || ((0x0E..0x20).contains(&b) && b != 0x1A)
 }
 
 /// Lines of `text` numbered from 1, with `\r` and anything after `comment` removed, trimmed.

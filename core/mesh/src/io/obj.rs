@@ -12,6 +12,7 @@ const FMT: &str = "OBJ";
 /// Read OBJ text into V: #V×3 positions, F: #F×3 triangles (1-based and negative indices resolved).
 pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let text = super::text(bytes, FMT)?;
+    let text: &str = &text;
     let mut mesh = TriMesh::default();
     // Largest positive index seen and its line: forward references are tolerated, checked at the end.
     let mut max_ref: Option<(u64, usize)> = None;

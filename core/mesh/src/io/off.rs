@@ -22,6 +22,7 @@ pub fn is_header_word(w: &str) -> bool {
 /// Read OFF text into V: #V×3 positions, F: #F×3 triangles (polygons fan-triangulated).
 pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let text = super::text(bytes, FMT)?;
+    let text: &str = &text;
     let mut it = lines(text, '#').filter(|(_, l)| !l.is_empty());
     let (hl, header) = it.next().ok_or_else(|| MeshError::Empty("the file has no content".into()))?;
     let mut words = header.split_ascii_whitespace();

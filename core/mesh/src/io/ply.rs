@@ -237,8 +237,12 @@ impl Source<'_> {
 pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let h = parse_header(bytes)?;
     let data = &bytes[h.data_start..];
+    let text = match h.encoding {
+        Encoding::Ascii => super::text(data, FMT)?,
+        _ => Default::default(),
+    };
     let mut src = match h.encoding {
-        Encoding::Ascii => Source::Text(Tokens::new(super::text(data, FMT)?, h.lines + 1)),
+        Encoding::Ascii => Source::Text(Tokens::new(&text, h.lines + 1)),
         Encoding::BinaryLittleEndian => Source::Bin { data, pos: 0, big: false },
         Encoding::BinaryBigEndian => Source::Bin { data, pos: 0, big: true },
     };

@@ -27,7 +27,7 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         t.starts_with(b"solid")
     };
     // A binary header can start with "solid"; then the bytes after it are not text.
-    let texty = head.iter().all(|&b| b.is_ascii_graphic() || b.is_ascii_whitespace());
+    let texty = !head.iter().any(|&b| super::is_binary_byte(b));
     if !is_binary_size(bytes) && starts_solid && texty {
         read_ascii(bytes)
     } else {
@@ -68,6 +68,7 @@ fn read_binary(bytes: &[u8]) -> Result<TriMesh, MeshError> {
 
 fn read_ascii(bytes: &[u8]) -> Result<TriMesh, MeshError> {
     let text = super::text(bytes, FMT)?;
+    let text: &str = &text;
     let mut t = Tokens::new(text, 1);
     let mut w = Welder::new(text.len() / 250);
     let mut corners: Vec<[f64; 3]> = Vec::with_capacity(4);
