@@ -50,8 +50,16 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("armadillo");
     g.sample_size(10);
-    g.bench_function("build", |b| b.iter(|| MeshQuery::new(black_box(&m))));
+    g.bench_function("build BVH", |b| b.iter(|| MeshQuery::new(black_box(&m))));
+    g.bench_function("build BVH + winding data", |b| {
+        b.iter(|| {
+            let q = MeshQuery::new(black_box(&m));
+            q.prepare_winding();
+            q
+        })
+    });
     let q = MeshQuery::new(&m);
+    q.prepare_winding();
     g.throughput(Throughput::Elements(N as u64));
     g.bench_function("closest_point 100k uniform", |b| {
         b.iter(|| uniform.iter().map(|&p| q.distance(p)).sum::<f64>())
@@ -69,6 +77,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| q.winding_numbers(&near).iter().sum::<f64>())
     });
     let q3 = MeshQuery::new(&m).with_beta(3.0);
+    q3.prepare_winding();
     g.bench_function("winding_number 100k uniform (beta 3)", |b| {
         b.iter(|| q3.winding_numbers(&uniform).iter().sum::<f64>())
     });

@@ -40,6 +40,9 @@ pub(crate) struct Bvh {
     pub tris: Vec<[DVec3; 3]>,
     /// Original face index of each entry of `tris`.
     pub ids: Vec<u32>,
+    /// Unit normal of each entry of `tris` (zero when degenerate): the plane distance is a
+    /// cheap lower bound that skips most closest-point-on-triangle evaluations in leaves.
+    pub normals: Vec<DVec3>,
     /// For each node, the triangle range (first, end) of its subtree.
     pub ranges: Vec<(u32, u32)>,
 }
@@ -96,7 +99,7 @@ impl Bvh {
             let hi = vmax(vmax(a, b), c);
             prims.push(Prim { lo, hi, c: (lo + hi) * 0.5, face: f as u32 });
         }
-        let mut bvh = Bvh { nodes: Vec::new(), tris: Vec::new(), ids: Vec::new(), ranges: Vec::new() };
+        let mut bvh = Bvh { nodes: Vec::new(), tris: Vec::new(), ids: Vec::new(), normals: Vec::new(), ranges: Vec::new() };
         if prims.is_empty() {
             return bvh;
         }
@@ -105,6 +108,7 @@ impl Bvh {
         build_rec(&mut bvh, &mut prims, 0, n, 0);
         bvh.ids = prims.iter().map(|p| p.face).collect();
         bvh.tris = bvh.ids.iter().map(|&f| mesh.tri(f as usize)).collect();
+        bvh.normals = bvh.tris.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).normalize_or_zero()).collect();
         bvh
     }
 
@@ -129,6 +133,14 @@ impl Bvh {
                 let s = n.start as usize;
                 for k in s..s + n.count as usize {
                     let [a, b, c] = self.tris[k];
+                    let ap = p - a;
+                    // Plane distance minus a slack for rounding (of it and of the closest-point
+                    // distance), so ties with the true closest triangle are never skipped.
+                    let slack = 1e-13 * (ap.abs().max_element() + p.abs().max_element());
+                    let pd = self.normals[k].dot(ap).abs() - slack;
+                    if pd > 0.0 && pd * pd > best_d2 {
+                        continue;
+                    }
                     let q = closest_point_on_triangle(p, a, b, c);
                     let d2 = (q - p).length_squared();
                     if d2 < best_d2 || (inclusive && best.is_none() && d2 <= best_d2) {

@@ -48,16 +48,17 @@ pub const DEFAULT_BETA: f64 = 2.0;
 pub struct MeshQuery {
     mesh: TriMesh,
     bvh: bvh::Bvh,
-    wn: Vec<winding::WnNode>,
+    /// Winding-number expansions, built on the first winding query (distance-only users skip it).
+    wn: std::sync::OnceLock<Vec<winding::WnNode>>,
     beta: f64,
 }
 
 impl MeshQuery {
-    /// Builds the BVH and the winding-number data. Never panics.
+    /// Builds the BVH (the winding-number data follows lazily on the first winding query).
+    /// Never panics.
     pub fn new(mesh: &TriMesh) -> Self {
         let bvh = bvh::Bvh::build(mesh);
-        let wn = winding::build(&bvh);
-        MeshQuery { mesh: mesh.clone(), bvh, wn, beta: DEFAULT_BETA }
+        MeshQuery { mesh: mesh.clone(), bvh, wn: std::sync::OnceLock::new(), beta: DEFAULT_BETA }
     }
     /// Same query with another winding-number accuracy β (larger = more exact, slower; β ≥ 1).
     pub fn with_beta(mut self, beta: f64) -> Self {
@@ -107,11 +108,22 @@ impl MeshQuery {
     /// Generalized winding number at `p`: ≈1 inside a closed outward-oriented mesh, ≈0 outside,
     /// 0.5 on a face. Hierarchical (Barill et al. 2018); |error| ≲ 1e-3 away from the surface.
     pub fn winding_number(&self, p: DVec3) -> f64 {
-        winding::eval(&self.bvh, &self.wn, p, self.beta)
+        let wn = self.wn.get_or_init(|| winding::build(&self.bvh));
+        winding::eval(&self.bvh, wn, p, self.beta)
     }
-    /// Winding numbers of many points (#P entries).
+    /// Winding numbers of many points. points: #P×3 → #P values.
     pub fn winding_numbers(&self, points: &[DVec3]) -> Vec<f64> {
-        points.iter().map(|&p| self.winding_number(p)).collect()
+        let wn = self.wn.get_or_init(|| winding::build(&self.bvh));
+        points.iter().map(|&p| winding::eval(&self.bvh, wn, p, self.beta)).collect()
+    }
+    /// Unsigned distances of many points. points: #P×3 → #P values.
+    pub fn distances(&self, points: &[DVec3]) -> Vec<f64> {
+        points.iter().map(|&p| self.distance(p)).collect()
+    }
+    /// Builds the winding-number data now (otherwise done by the first winding query), e.g. to
+    /// keep that cost out of an interactive step.
+    pub fn prepare_winding(&self) {
+        self.wn.get_or_init(|| winding::build(&self.bvh));
     }
     /// Exact O(F) solid-angle sum over the valid faces, for checks.
     pub fn winding_number_exact(&self, p: DVec3) -> f64 {
