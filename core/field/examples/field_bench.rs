@@ -6,17 +6,36 @@ mod common;
 use cagelab_field::{cross_section, Field, FieldOptions};
 use std::time::Instant;
 
+/// Process CPU time (user + system) in seconds, from /proc (Linux); 0 elsewhere. The machine the
+/// figures come from is shared, so CPU time is the fairer build-time figure.
+fn cpu_s() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    let Some(rest) = s.rsplit_once(')').map(|x| x.1) else { return 0.0 };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let t = |i: usize| f.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (t(11) + t(12)) / 100.0
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let models: Vec<String> =
         if args.is_empty() { common::MODELS.iter().map(|s| s.to_string()).collect() } else { args };
-    let opts = FieldOptions::default();
+    let mut opts = FieldOptions::default();
+    if let Some(m) = std::env::var("FIELD_MAXU").ok().and_then(|v| v.parse().ok()) {
+        opts.max_unknowns = m;
+    }
     println!(
-        "{:<12} {:>6} {:>9} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",
-        "model", "faces", "build_s", "dims", "h", "unknowns", "iters", "resid", "mem_MB", "trace_ms", "reach%", "own%", "maxd/dg"
+        "{:<12} {:>6} {:>11} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",
+        "model", "faces", "wall/cpu_s", "dims", "h", "unknowns", "iters", "resid", "mem_MB", "trace_ms", "reach%", "own%", "maxd/dg"
     );
     for name in models {
-        let Some((mesh, skel)) = common::load_model(&name) else { return };
+        // `name@k`: the model subdivided k times (4^k × the faces, same surface).
+        let (base, k) = name.split_once('@').map_or((name.as_str(), 0), |(b, k)| (b, k.parse().unwrap_or(0)));
+        let Some((mut mesh, skel)) = common::load_model(base) else { return };
+        for _ in 0..k {
+            mesh = common::subdivide(&mesh);
+        }
+        let c0 = cpu_s();
         let t0 = Instant::now();
         let mut marks: Vec<(f64, f64)> = Vec::new();
         let field = Field::build(&mesh, &skel, &opts, &mut |f| marks.push((f, t0.elapsed().as_secs_f64()))).unwrap();
@@ -30,6 +49,7 @@ fn main() {
             }
         }
         let tb = t0.elapsed().as_secs_f64();
+        let cb = cpu_s() - c0;
         let st = field.stats().clone();
         for w in field.warnings() {
             println!("  warning: {w}");
@@ -45,10 +65,10 @@ fn main() {
         let tt = t1.elapsed().as_secs_f64() * 1e3;
         let rep = common::limb_check(&field, 0.2, 20);
         println!(
-            "{:<12} {:>6} {:>9.3} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>8.1} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
+            "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>8.1} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
             name,
             mesh.num_faces(),
-            tb,
+            format!("{tb:.2}/{cb:.2}"),
             format!("{}x{}x{}", st.dims[0], st.dims[1], st.dims[2]),
             st.h,
             st.unknowns,

@@ -167,9 +167,15 @@ impl Field {
         let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
         let mut inconsistent = 0;
         let mut ci = 0usize;
+        // cut_start[u]: first cut of unknown u's node (cuts are sorted by node, then direction).
+        let mut cut_start = vec![0u32; nu];
         for (u, &id) in node_of.iter().enumerate() {
             let id = id as usize;
             let c = grid.ijk(id);
+            while ci < cuts.len() && cuts[ci].key < id as u64 * 6 {
+                ci += 1;
+            }
+            cut_start[u] = ci as u32;
             for dir in 0..6 {
                 let key = id as u64 * 6 + dir as u64;
                 while ci < cuts.len() && cuts[ci].key < key {
@@ -210,10 +216,14 @@ impl Field {
 
         // Values, ghost values across the boundaries, node gradients.
         let mut vals = sol.x;
-        let lookup = |id: usize, dir: usize| -> Option<(f64, f64)> {
+        // Cut of unknown u's node in direction dir.
+        let lookup = |u: usize, id: usize, dir: usize| -> Option<(f64, f64)> {
             let key = id as u64 * 6 + dir as u64;
-            let k = cuts.partition_point(|c| c.key < key);
-            (k < cuts.len() && cuts[k].key == key).then(|| (cuts[k].theta as f64, cuts[k].value as f64))
+            cuts[cut_start[u] as usize..]
+                .iter()
+                .take_while(|c| c.key < id as u64 * 6 + 6)
+                .find(|c| c.key == key)
+                .map(|c| (c.theta as f64, c.value as f64))
         };
         let mut ghosts: Vec<(u32, f64)> = Vec::new();
         for (u, &id) in node_of.iter().enumerate() {
@@ -224,7 +234,7 @@ impl Field {
                 if slot[m] != NONE {
                     continue;
                 }
-                let (th, v) = lookup(id, dir)
+                let (th, v) = lookup(u, id, dir)
                     .unwrap_or((0.5, if flags[m] & TUBE != 0 { 0.0 } else { 1.0 }));
                 let fa = vals[u];
                 ghosts.push((m as u32, fa + (v - fa) / th.max(1e-3)));
@@ -259,7 +269,7 @@ impl Field {
             for a in 0..3 {
                 let side = |dir: usize| -> Option<(f64, f64)> {
                     if domain {
-                        if let Some(cv) = lookup(id, dir) {
+                        if let Some(cv) = lookup(sl as usize, id, dir) {
                             return Some((cv.0.max(1e-3), cv.1));
                         }
                     }

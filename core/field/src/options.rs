@@ -8,7 +8,7 @@ pub struct FieldOptions {
     /// Grid cells across the thinnest skeleton radius (k in h = r_thin / k). Default 4.
     pub cells_per_radius: f64,
     /// Upper bound on the number of unknowns (interior grid nodes); h grows to respect it.
-    /// Default 400 000 (≈ 0.3 s native solve, ≈ 30 MB).
+    /// Default 300 000 (≈ 0.4 s native build, ≈ 25 MB).
     pub max_unknowns: usize,
     /// Fixed grid spacing (world units), overriding the radius rule (tests, experts). Still clamped
     /// by `max_unknowns`.
@@ -30,7 +30,7 @@ impl Default for FieldOptions {
     fn default() -> Self {
         FieldOptions {
             cells_per_radius: 4.0,
-            max_unknowns: 400_000,
+            max_unknowns: 300_000,
             spacing: None,
             tube_cells: 0.75,
             tube_radius: None,

@@ -202,3 +202,21 @@ pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) 
     }
     rep
 }
+
+/// Midpoint (1→4) subdivision: same surface, 4× the faces (for large-mesh benchmarks).
+pub fn subdivide(m: &TriMesh) -> TriMesh {
+    let mut v = m.positions.clone();
+    let mut mid = std::collections::HashMap::new();
+    let mut f = Vec::with_capacity(m.triangles.len() * 4);
+    let mut e = |a: u32, b: u32, v: &mut Vec<DVec3>| -> u32 {
+        *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            v.push((v[a as usize] + v[b as usize]) * 0.5);
+            (v.len() - 1) as u32
+        })
+    };
+    for &[a, b, c] in &m.triangles {
+        let (ab, bc, ca) = (e(a, b, &mut v), e(b, c, &mut v), e(c, a, &mut v));
+        f.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+    }
+    TriMesh::new(v, f)
+}
