@@ -13,3 +13,21 @@ pub fn radii(s: &Skeleton, q: &MeshQuery) -> Vec<f64> {
 pub fn with_radii(s: &Skeleton, q: &MeshQuery) -> Skeleton {
     Skeleton { radii: Some(radii(s, q)), ..s.clone() }
 }
+
+/// Resample a rig's straight bones into polylines with spacing tied to the local radius
+/// (issue 6: bending nodes can then sit anywhere along a bone), and fill the radii.
+///
+/// * `s`: rig (#N joints, #E bones); `q`: the mesh it animates.
+/// * `spacing`: piece length as a multiple of the smaller end radius of each bone (e.g. 0.5).
+/// * `min_len`: lower bound of the piece length (> 0; guards joints on or outside the skin).
+pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, spacing: f64, min_len: f64) -> Skeleton {
+    let r0 = radii(s, q);
+    let pos = s.nodes.clone();
+    let idx = |p: glam::DVec3| pos.iter().position(|&x| x == p);
+    let resampled = crate::resample::resample(s, |a, b| {
+        let ra = idx(a).map(|i| r0[i]).unwrap_or(0.0);
+        let rb = idx(b).map(|i| r0[i]).unwrap_or(0.0);
+        (spacing * ra.min(rb)).max(min_len)
+    });
+    with_radii(&resampled, q)
+}

@@ -1,7 +1,7 @@
 //! Bending-node suggestion (thesis §4.2) on the shared arm, plus per-model counts.
 
 use cagelab_mesh::query::MeshQuery;
-use cagelab_skeleton::{auto, bending, branches, io, radius, resample, Skeleton};
+use cagelab_skeleton::{auto, bending, branches, io, radius, Skeleton};
 use glam::DVec3;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
@@ -14,10 +14,12 @@ fn have_data() -> bool {
     ok
 }
 
-/// arm.tgf resampled into polylines (spacing 1/40 of the bbox diagonal), radii from the mesh.
+/// arm.tgf resampled into polylines (spacing half the local radius), radii from the mesh.
 fn arm_rig(q: &MeshQuery, diag: f64) -> Skeleton {
     let rig = io::read_path(format!("{DATA}/skeletons/arm.tgf")).unwrap();
-    radius::with_radii(&resample::resample(&rig, |_, _| diag / 40.0), q)
+    let s = radius::resample_by_radius(&rig, q, 0.5, diag / 400.0);
+    assert!(s.edges.iter().all(|e| (s.nodes[e[0] as usize] - s.nodes[e[1] as usize]).length() <= 0.5 * 0.13 + 1e-9));
+    s
 }
 
 #[test]
@@ -86,11 +88,15 @@ fn suggestion_finds_a_step_in_thickness() {
     assert_eq!(bn.len(), 1, "{bn:?}");
     assert!((bn[0].position.x - 5.0).abs() < 0.15, "{bn:?}");
     // a monotone step has no extremum of r
-    assert!(bending::suggest(&s, &Default::default()).unwrap().is_empty());
+    let ext = bending::SuggestOptions { criterion: bending::Criterion::Extrema, ..Default::default() };
+    assert!(bending::suggest(&s, &ext).unwrap().is_empty());
+    // the default (both criteria) finds the step too
+    let bn = bending::suggest(&s, &bending::SuggestOptions { smoothing: 0.3, ..Default::default() }).unwrap();
+    assert_eq!(bn.len(), 1, "{bn:?}");
     // a bulge r = 1 + 0.5 exp(-(x-5)²) (an elbow): one node at its top, for the Extrema criterion
     let bulge: Vec<f64> = s.nodes.iter().map(|p| 1.0 + 0.5 * (-(p.x - 5.0).powi(2)).exp()).collect();
     let sb = Skeleton { radii: Some(bulge), ..s.clone() };
-    let bn = bending::suggest(&sb, &bending::SuggestOptions { smoothing: 0.3, ..Default::default() }).unwrap();
+    let bn = bending::suggest(&sb, &bending::SuggestOptions { smoothing: 0.3, ..ext.clone() }).unwrap();
     assert_eq!(bn.len(), 1, "{bn:?}");
     assert!((bn[0].position.x - 5.0).abs() < 0.1, "{bn:?}");
     // constant radius: nothing to suggest
@@ -99,4 +105,41 @@ fn suggestion_finds_a_step_in_thickness() {
     // no radii: clear error
     let none = Skeleton { radii: None, ..s };
     assert!(bending::suggest(&none, &Default::default()).unwrap_err().to_string().contains("radius"));
+}
+
+#[test]
+fn per_model_suggestion_counts() {
+    if !have_data() {
+        return;
+    }
+    let dir = format!("{DATA}/meshes");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| n.strip_suffix(".obj").map(str::to_string))
+        .collect();
+    names.sort();
+    println!("{:<13} {:>9} {:>8} {:>9} {:>8}", "model", "auto br", "auto bn", "rig br", "rig bn");
+    for name in names {
+        let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
+        let q = MeshQuery::new(&mesh);
+        let s = auto::skeletonize_with(&mesh, &q, &Default::default(), &mut |_| {}).unwrap();
+        let bn = bending::suggest(&s, &Default::default()).unwrap();
+        let bs = branches::branches(&s);
+        for n in &bn {
+            // each suggestion lies on its branch, inside the mesh
+            assert!((n.position - bs[n.branch as usize].point_at(&s, n.t)).length() < 1e-12);
+            let w = q.winding_number(n.position);
+            assert!(w > 0.5, "{name}: bending node outside (winding {w:.3}, distance {:.4}, r at t {:?}, branch len {:.3})", q.distance(n.position), bs[n.branch as usize].radius_at(&s, n.t), bs[n.branch as usize].length());
+        }
+        let rig_path = format!("{DATA}/skeletons/{name}.tgf");
+        let (rb, rn) = if std::path::Path::new(&rig_path).exists() {
+            let rig = radius::resample_by_radius(&io::read_path(&rig_path).unwrap(), &q, 0.5, mesh.bbox_diagonal() / 400.0);
+            let bn = bending::suggest(&rig, &Default::default()).unwrap();
+            (branches::branches(&rig).len().to_string(), bn.len().to_string())
+        } else {
+            ("-".into(), "-".into())
+        };
+        println!("{:<13} {:>9} {:>8} {:>9} {:>8}", name, bs.len(), bn.len(), rb, rn);
+    }
 }

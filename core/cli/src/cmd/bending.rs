@@ -1,9 +1,9 @@
-//! `cagelab bending MESH SKELETON -o BN.txt [--smooth S] [--threshold T] [--steepest]`:
+//! `cagelab bending MESH SKELETON -o BN.txt [--smooth S] [--threshold T] [--extrema | --steepest]`:
 //! suggested bending nodes (thesis §4.2), one per line `branch_id t x y z`.
 
 use crate::args::Args;
 use cagelab_mesh::query::MeshQuery;
-use cagelab_skeleton::{bending, branches, io, radius, resample};
+use cagelab_skeleton::{bending, branches, io, radius};
 
 pub fn run(a: Args) -> Result<(), String> {
     let mesh_path = a.pos(0, "MESH")?;
@@ -13,7 +13,13 @@ pub fn run(a: Args) -> Result<(), String> {
     let opts = bending::SuggestOptions {
         smoothing: a.num("--smooth", d.smoothing)?,
         threshold: a.num("--threshold", d.threshold)?,
-        criterion: if a.switch("--steepest") { bending::Criterion::Steepest } else { bending::Criterion::Extrema },
+        criterion: if a.switch("--steepest") {
+            bending::Criterion::Steepest
+        } else if a.switch("--extrema") {
+            bending::Criterion::Extrema
+        } else {
+            bending::Criterion::Both
+        },
         ..d
     };
     let mesh = cagelab_mesh::io::read_path(mesh_path).map_err(|e| e.to_string())?;
@@ -21,9 +27,8 @@ pub fn run(a: Args) -> Result<(), String> {
     let t0 = std::time::Instant::now();
     let q = MeshQuery::new(&mesh);
     if s.radii.is_none() {
-        // a rig: straight bones become polylines (spacing 1/50 of the mesh size), then r is sampled
-        let h = mesh.bbox_diagonal() / 50.0;
-        s = radius::with_radii(&resample::resample(&s, |_, _| h), &q);
+        // a rig: straight bones become polylines (spacing half the local radius), then r is sampled
+        s = radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0);
     }
     let bn = bending::suggest(&s, &opts).map_err(|e| e.to_string())?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;

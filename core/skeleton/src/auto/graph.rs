@@ -371,7 +371,7 @@ fn extend(pts: &[DVec3], r: f64, g: &Grid, scale: f64, inside_dist: &dyn Fn(DVec
     while t + step <= max {
         t += step;
         let q = pts[0] + d * t;
-        if inside_dist(q) < 1.5 {
+        if inside_dist(q) < 2.0 {
             break;
         }
         last_ok = Some(q);

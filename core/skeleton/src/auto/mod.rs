@@ -176,14 +176,21 @@ pub fn skeletonize_with(
     for i in 0..n {
         let mut p = s.nodes[i];
         let mut d = q.distance(p);
-        if d <= 0.0 || q.winding_number(p) <= 0.5 {
-            p = anchors[i];
-            d = q.distance(p);
-            s.nodes[i] = p;
+        // at least a quarter cell from the skin (extended leaf tips can end right at it)
+        if d <= 0.25 * h || q.winding_number(p) <= 0.5 {
+            let a = anchors[i];
+            let da = q.distance(a);
+            if da > d && q.winding_number(a) > 0.5 {
+                p = a;
+                d = da;
+                s.nodes[i] = p;
+            }
         }
         radii.push(d);
     }
     s.radii = Some(radii);
+    trim_thin_tips(&mut s, q, 0.25 * h);
+    keep_edges_inside(&mut s, q, 0.25 * h);
     s.validate()?;
     progress(1.0);
     Ok(s)
@@ -227,4 +234,80 @@ fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) {
             }
         }
     }
+}
+
+/// An edge whose midpoint is outside (a chord cutting a concave bend of a thin part) gets a node
+/// at its midpoint pushed inside past the closest skin point; repeated on the new halves (≤ 3
+/// levels). Bending nodes are interpolated along edges, so edges must stay inside too.
+fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, min_depth: f64) {
+    let mut work: Vec<(usize, u32)> = (0..s.edges.len()).map(|e| (e, 0)).collect();
+    while let Some((e, depth)) = work.pop() {
+        let [a, b] = s.edges[e];
+        let (pa, pb) = (s.nodes[a as usize], s.nodes[b as usize]);
+        let m = pa.lerp(pb, 0.5);
+        if depth >= 3 || [0.25, 0.5, 0.75].iter().all(|&u| q.winding_number(pa.lerp(pb, u)) > 0.5) {
+            continue;
+        }
+        let r = s.radii.as_ref().unwrap();
+        let depth_in = (0.5 * r[a as usize].min(r[b as usize])).max(min_depth);
+        let c = q.closest_point(m);
+        let dir = (c.point - m).normalize_or_zero();
+        let p = c.point + dir * depth_in;
+        if dir == DVec3::ZERO || q.winding_number(p) <= 0.5 {
+            continue;
+        }
+        let id = s.nodes.len() as u32;
+        s.nodes.push(p);
+        let d = q.distance(p);
+        s.radii.as_mut().unwrap().push(d);
+        s.edges[e] = [a, id];
+        s.edges.push([id, b]);
+        work.push((e, depth + 1));
+        work.push((s.edges.len() - 1, depth + 1));
+    }
+}
+
+/// Leaf branches that reach a node closer than `min_r` to the skin (or outside) are cut back to
+/// just before the bad node nearest their branching end: such tips are parts thinner than the
+/// voxels resolve (fingers at a coarse resolution) and would put cage sections on the skin.
+fn trim_thin_tips(s: &mut Skeleton, q: &MeshQuery, min_r: f64) {
+    let r = s.radii.clone().unwrap();
+    let bad = |i: usize| r[i] <= min_r || q.winding_number(s.nodes[i]) <= 0.5;
+    let val = s.valences();
+    let mut keep = vec![true; s.nodes.len()];
+    for b in crate::branches::branches(s) {
+        let (a, z) = (b.nodes[0] as usize, *b.nodes.last().unwrap() as usize);
+        let path: Vec<usize> = if val[a] == 1 && val[z] >= 3 {
+            b.nodes.iter().map(|&v| v as usize).collect()
+        } else if val[z] == 1 && val[a] >= 3 {
+            b.nodes.iter().rev().map(|&v| v as usize).collect()
+        } else {
+            continue;
+        };
+        // path runs leaf → junction; cut at the last bad node before the junction
+        if let Some(k) = (0..path.len() - 1).rev().find(|&k| bad(path[k])) {
+            for &v in &path[..=k] {
+                keep[v] = false;
+            }
+        }
+    }
+    if keep.iter().all(|&k| k) {
+        return;
+    }
+    let mut map = vec![u32::MAX; s.nodes.len()];
+    let (mut nodes, mut radii) = (Vec::new(), Vec::new());
+    for i in 0..s.nodes.len() {
+        if keep[i] {
+            map[i] = nodes.len() as u32;
+            nodes.push(s.nodes[i]);
+            radii.push(r[i]);
+        }
+    }
+    let edges = s
+        .edges
+        .iter()
+        .filter(|e| keep[e[0] as usize] && keep[e[1] as usize])
+        .map(|e| [map[e[0] as usize], map[e[1] as usize]])
+        .collect();
+    *s = Skeleton { nodes, edges, radii: Some(radii) };
 }
