@@ -13,18 +13,23 @@ use crate::DVec3;
 
 const FOUR_PI: f64 = 4.0 * std::f64::consts::PI;
 
+/// One node's expansion, reduced to polynomial coefficients in y (216 bytes).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct WnNode {
     /// Area-weighted centroid p̃ of the node's triangles.
     pub center: DVec3,
-    /// Σ of vector areas ½(b−a)×(c−a).
-    pub n: DVec3,
-    /// C as rows: C[i][j] = Σ N_t,i (c_t − p̃)_j.
-    pub c: [DVec3; 3],
-    /// D as 3 symmetric matrices D_i = Σ N_t,i ∫(x−p̃)(x−p̃)ᵀ/A_t: [xx, yy, zz, xy, xz, yz].
-    pub d: [[f64; 6]; 3],
     /// Max distance from p̃ to any corner of the node's triangles.
     pub r: f64,
+    /// N: Σ of vector areas ½(b−a)×(c−a).
+    pub n: DVec3,
+    /// tr(C).
+    pub tr_c: f64,
+    /// yᵀCy = Σ c2·[x², y², z², xy, xz, yz].
+    pub c2: [f64; 6],
+    /// 2u + t (see [`expansion`]).
+    pub w2: DVec3,
+    /// Σ_i y_i yᵀD_i y = Σ c3·[x³, y³, z³, x²y, x²z, y²x, y²z, z²x, z²y, xyz].
+    pub c3: [f64; 10],
 }
 
 /// Precomputes the expansion of every node (#nodes entries, parallel to `bvh.nodes`).
@@ -76,7 +81,24 @@ pub(crate) fn build(bvh: &Bvh) -> Vec<WnNode> {
                 r2 = r2.max(v.length_squared());
             }
         }
-        out.push(WnNode { center, n, c, d: dm, r: r2.sqrt() });
+        // Reduce C (rows c[i] = C_i·) and D_i ([xx, yy, zz, xy, xz, yz]) to coefficients.
+        let d = &dm;
+        let c2 = [c[0].x, c[1].y, c[2].z, c[0].y + c[1].x, c[0].z + c[2].x, c[1].z + c[2].y];
+        let u = DVec3::new(d[0][0] + d[1][3] + d[2][4], d[0][3] + d[1][1] + d[2][5], d[0][4] + d[1][5] + d[2][2]);
+        let t = DVec3::new(d[0][0] + d[0][1] + d[0][2], d[1][0] + d[1][1] + d[1][2], d[2][0] + d[2][1] + d[2][2]);
+        let c3 = [
+            d[0][0],
+            d[1][1],
+            d[2][2],
+            2.0 * d[0][3] + d[1][0],
+            2.0 * d[0][4] + d[2][0],
+            d[0][1] + 2.0 * d[1][3],
+            2.0 * d[1][5] + d[2][1],
+            d[0][2] + 2.0 * d[2][4],
+            d[1][2] + 2.0 * d[2][5],
+            2.0 * (d[0][5] + d[1][4] + d[2][3]),
+        ];
+        out.push(WnNode { center, r: r2.sqrt(), n, tr_c: c[0].x + c[1].y + c[2].z, c2, w2: 2.0 * u + t, c3 });
     }
     out
 }
@@ -119,27 +141,25 @@ pub(crate) fn eval(bvh: &Bvh, wn: &[WnNode], q: DVec3, beta: f64) -> f64 {
     omega / FOUR_PI
 }
 
-/// Far-field solid angle of one node seen from q, y = p̃ − q, d2 = |y|².
+/// Far-field solid angle of one node seen from q, y = p̃ − q, d2 = |y|² = ρ².
+///
+/// With f(y) = y/ρ³: ∂_j f_i = δ_ij/ρ³ − 3y_iy_j/ρ⁵ and
+/// ∂_jk f_i = −3(δ_ij y_k + δ_ik y_j + δ_jk y_i)/ρ⁵ + 15 y_iy_jy_k/ρ⁷, so
+/// Ω ≈ [N·y + tr C − 3yᵀCy/ρ² + ½(−3(2u + t)·y + 15 Σ_i y_i yᵀD_i y/ρ²)/ρ²]/ρ³
+/// with u_k = Σ_i D_iik, t_i = tr D_i.
 #[inline]
 fn expansion(w: &WnNode, y: DVec3, d2: f64) -> f64 {
     let inv_d2 = 1.0 / d2;
     let inv_d3 = inv_d2 * inv_d2.sqrt();
-    // Order 0 and 1: N·y/r³ + tr(C)/r³ − 3 yᵀCy/r⁵.
-    let cy = DVec3::new(w.c[0].dot(y), w.c[1].dot(y), w.c[2].dot(y));
-    let tr = w.c[0].x + w.c[1].y + w.c[2].z;
-    let o1 = w.n.dot(y) + tr - 3.0 * y.dot(cy) * inv_d2;
-    // Order 2: ∂_jk f_i = −3(δ_ij y_k + δ_ik y_j + δ_jk y_i)/r⁵ + 15 y_i y_j y_k/r⁷, so
-    // ½ Σ D_ijk ∂_jk f_i = ½[−3(2u·y + t·y)/r⁵ + 15 Σ_i y_i yᵀD_i y/r⁷],
-    // u_k = Σ_i D_iik, t_i = tr(D_i).
-    let d = &w.d;
     let (x, yy, z) = (y.x, y.y, y.z);
-    let quad = |m: &[f64; 6]| {
-        m[0] * x * x + m[1] * yy * yy + m[2] * z * z + 2.0 * (m[3] * x * yy + m[4] * x * z + m[5] * yy * z)
-    };
-    // u_k = D_0,0k + D_1,1k + D_2,2k (row k of each symmetric D_i, column i).
-    let u = DVec3::new(d[0][0] + d[1][3] + d[2][4], d[0][3] + d[1][1] + d[2][5], d[0][4] + d[1][5] + d[2][2]);
-    let t = DVec3::new(d[0][0] + d[0][1] + d[0][2], d[1][0] + d[1][1] + d[1][2], d[2][0] + d[2][1] + d[2][2]);
-    let cubic = x * quad(&d[0]) + yy * quad(&d[1]) + z * quad(&d[2]);
-    let o2 = 0.5 * (-3.0 * (2.0 * u.dot(y) + t.dot(y)) + 15.0 * cubic * inv_d2) * inv_d2;
+    let (xx, y2, zz) = (x * x, yy * yy, z * z);
+    let c = &w.c2;
+    let ycy = c[0] * xx + c[1] * y2 + c[2] * zz + c[3] * x * yy + c[4] * x * z + c[5] * yy * z;
+    let o1 = w.n.dot(y) + w.tr_c - 3.0 * ycy * inv_d2;
+    let k = &w.c3;
+    let cubic = x * (k[0] * xx + k[3] * x * yy + k[4] * x * z + k[5] * y2 + k[7] * zz + k[9] * yy * z)
+        + yy * (k[1] * y2 + k[6] * yy * z + k[8] * zz)
+        + k[2] * zz * z;
+    let o2 = 0.5 * (-3.0 * w.w2.dot(y) + 15.0 * cubic * inv_d2) * inv_d2;
     (o1 + o2) * inv_d3
 }
