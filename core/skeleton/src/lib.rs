@@ -7,12 +7,14 @@
 //!   nodes with arc-length parameterisation.
 //! * [`auto`] — automatic curve skeleton of a closed mesh; [`radius`] — r(p) = distance to the skin.
 //! * [`bending`] — bending nodes on branches; automatic suggestion (thesis §4.2).
+//! * [`edit`] — move / delete / insert edits for the UI, outside-node flags.
 //! * [`resample`] — split long straight bones into polylines.
 
 pub mod auto;
 pub mod bending;
 pub mod branches;
 pub mod cg;
+pub mod edit;
 pub mod error;
 pub mod gltf_skin;
 pub mod io;
