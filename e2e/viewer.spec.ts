@@ -14,8 +14,9 @@ test('empty page shows the drop zone, the panel and the backend', async ({ page 
   const backend = await page.locator('#status-backend').textContent();
   if (info.project.name === 'webgpu') expect(backend).toBe('WebGPU');
   else expect(backend).toBe('WebGL2');
+  // Only the drop zone's dashed outline and text are on the canvas: no mesh.
   const img = await canvasImage(page);
-  expect(foregroundFraction(img)).toBeLessThan(0.01);
+  expect(foregroundFraction(img)).toBeLessThan(0.1);
 });
 
 test('sample from the picker is drawn; shading and wireframe change the pixels', async ({ page }) => {
@@ -50,7 +51,8 @@ test('sample from the picker is drawn; shading and wireframe change the pixels',
 
   await page.locator('#color').fill('#3366ff');
   const blue = await canvasImage(page);
-  expect(diffFraction(smooth, blue)).toBeGreaterThan(0.2);
+  // Most of the model's pixels change colour.
+  expect(diffFraction(smooth, blue)).toBeGreaterThan(0.8 * foregroundFraction(smooth, 1));
 });
 
 test('a file dropped on the canvas loads (synthetic drop event)', async ({ page }) => {
@@ -119,7 +121,7 @@ test('a Rust panic in the worker is reported and the app keeps working', async (
       return String((e as Error).message);
     }
   });
-  expect(msg).toMatch(/Rust panic.*deliberate test panic/);
+  expect(msg).toMatch(/Rust panic[\s\S]*deliberate test panic/);
   await pickSample(page, 'homer_simple', '151');
 });
 
@@ -165,6 +167,7 @@ test('camera copy / paste restores the same image', async ({ page }) => {
   await page.locator('#cam-text').fill('not a camera');
   await page.click('#cam-paste');
   await expect(page.locator('#message-text')).toContainText(/not a CageLab camera/);
+  await page.click('#message-close');
   const e = await canvasImage(page);
   expect(diffFraction(a, e)).toBeLessThan(0.001);
 });

@@ -6,8 +6,6 @@
 //! * oriented — no directed edge is used twice (neighbouring faces agree on orientation);
 //! * genus — (2·components − χ)/2 with χ = V − E + F, meaningful for closed manifold meshes.
 
-use std::collections::HashMap;
-
 use crate::TriMesh;
 
 /// Summary of a mesh's topology.
@@ -64,8 +62,9 @@ impl Topology {
 pub fn analyze(mesh: &TriMesh) -> Topology {
     let nv = mesh.num_vertices();
     let nf = mesh.num_faces();
-    // Undirected edge -> (face count, directed uses a->b with a<b, uses b->a).
-    let mut edges: HashMap<(u32, u32), (u32, u32, u32)> = HashMap::with_capacity(nf * 3 / 2 + 1);
+    // Directed half-edges as sortable keys: (min << 32 | max) << 1 | (direction a > b).
+    // Sorting beats hashing here by a wide margin on large meshes.
+    let mut keys: Vec<u64> = Vec::with_capacity(nf * 3);
     let mut degenerate = 0;
     let mut referenced = vec![false; nv];
     let mut dsu = Dsu::new(nv);
@@ -85,24 +84,31 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
         dsu.union(a, b);
         dsu.union(b, c);
         for (u, v) in [(a, b), (b, c), (c, a)] {
-            if u == v {
-                continue;
-            }
-            let key = (u.min(v), u.max(v));
-            let e = edges.entry(key).or_insert((0, 0, 0));
-            e.0 += 1;
-            if u < v {
-                e.1 += 1;
-            } else {
-                e.2 += 1;
+            if u != v {
+                keys.push(((u.min(v) as u64) << 33) | ((u.max(v) as u64) << 1) | (u > v) as u64);
             }
         }
     }
+    keys.sort_unstable();
     let mut boundary = 0;
     let mut nonmanifold = 0;
     let mut misoriented = 0;
-    for &(n, fw, bw) in edges.values() {
-        match n {
+    let mut n_edges = 0;
+    let mut i = 0;
+    while i < keys.len() {
+        let edge = keys[i] >> 1;
+        let mut j = i;
+        let (mut fw, mut bw) = (0u32, 0u32);
+        while j < keys.len() && keys[j] >> 1 == edge {
+            if keys[j] & 1 == 0 {
+                fw += 1;
+            } else {
+                bw += 1;
+            }
+            j += 1;
+        }
+        n_edges += 1;
+        match j - i {
             1 => boundary += 1,
             2 => {}
             _ => nonmanifold += 1,
@@ -110,6 +116,7 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
         if fw > 1 || bw > 1 {
             misoriented += 1;
         }
+        i = j;
     }
     let nonmanifold_vertices = count_nonmanifold_vertices(mesh);
     let unreferenced = referenced.iter().filter(|r| !**r).count();
@@ -124,7 +131,7 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     let manifold = nonmanifold == 0 && nonmanifold_vertices == 0;
     let oriented = misoriented == 0;
     let genus = if closed && manifold {
-        let chi = (nv - unreferenced) as i64 - edges.len() as i64 + nf as i64;
+        let chi = (nv - unreferenced) as i64 - n_edges as i64 + nf as i64;
         Some((2 * components as i64 - chi) / 2)
     } else {
         None
@@ -132,7 +139,7 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     Topology {
         vertices: nv,
         faces: nf,
-        edges: edges.len(),
+        edges: n_edges,
         boundary_edges: boundary,
         nonmanifold_edges: nonmanifold,
         nonmanifold_vertices,

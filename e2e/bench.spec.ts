@@ -1,0 +1,41 @@
+// Performance figures (printed, never asserted): parse + upload of a 200k-face OBJ, and frame
+// times on SwiftShader for the 52k-face armadillo. Correctness of what is measured is asserted.
+import { expect, test } from '@playwright/test';
+import { openApp, pickSample } from './helpers';
+
+test('bench: 200k-face OBJ parse + upload, frame time at 52k faces', async ({ page }, info) => {
+  await openApp(page);
+  const r = await page.evaluate(async () => {
+    // A 317×317 grid of quads folded into a closed-ish sheet: 2·316² = 199,712 triangles.
+    const n = 317;
+    const lines: string[] = [];
+    for (let j = 0; j < n; j++)
+      for (let i = 0; i < n; i++) {
+        const u = (i / (n - 1)) * Math.PI * 2;
+        const v = (j / (n - 1)) * Math.PI;
+        lines.push(`v ${Math.cos(u) * Math.sin(v)} ${Math.cos(v)} ${Math.sin(u) * Math.sin(v)}`);
+      }
+    for (let j = 0; j < n - 1; j++)
+      for (let i = 0; i < n - 1; i++) {
+        const a = j * n + i + 1;
+        lines.push(`f ${a} ${a + 1} ${a + n + 1}`, `f ${a} ${a + n + 1} ${a + n}`);
+      }
+    const bytes = new TextEncoder().encode(lines.join('\n')).buffer;
+    const app = (window as any).__cagelab;
+    const mb = bytes.byteLength / 1e6; // read before the buffer is transferred to the worker
+    const t0 = performance.now();
+    await app.loadBytes('grid200k.obj', bytes);
+    const ms = performance.now() - t0;
+    return { ms, faces: app.state.model?.info.faces, mb };
+  });
+  expect(r.faces).toBe(2 * 316 * 316);
+  console.log(`[bench ${info.project.name}] parse+upload ${r.faces} faces (${r.mb.toFixed(1)} MB OBJ): ${r.ms.toFixed(0)} ms`);
+
+  await pickSample(page, 'armadillo', '26,002');
+  const f = await page.evaluate(async () => (window as any).__cagelab.viewport.measureFrames(60));
+  expect(f.meanIntervalMs).toBeGreaterThan(0);
+  console.log(
+    `[bench ${info.project.name}] armadillo 52k faces on SwiftShader: ${f.meanIntervalMs.toFixed(1)} ms/frame ` +
+      `(${(1000 / f.meanIntervalMs).toFixed(1)} fps), CPU ${f.meanCpuMs.toFixed(2)} ms/frame`,
+  );
+});

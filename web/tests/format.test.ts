@@ -1,0 +1,24 @@
+import { describe, expect, it } from 'vitest';
+import { MAX_FILE_BYTES, errorMessage, fileSizeProblem, formatCount, formatNumber, formatVec } from '../src/format';
+
+describe('format', () => {
+  it('file size limits', () => {
+    expect(fileSizeProblem(0)).toMatch(/empty/);
+    expect(fileSizeProblem(1000)).toBeNull();
+    expect(fileSizeProblem(MAX_FILE_BYTES)).toBeNull();
+    expect(fileSizeProblem(300e6)).toMatch(/too large \(300 MB; the limit is 268 MB\)/);
+  });
+  it('numbers', () => {
+    expect(formatCount(52000)).toBe('52,000');
+    expect(formatNumber(1.46227)).toBe('1.462');
+    expect(formatNumber(145.123)).toBe('145.1');
+    expect(formatNumber(0.0001234)).toBe('1.234e-4');
+    expect(formatNumber(NaN)).toBe('NaN');
+    expect(formatVec([1, 2.5, 3])).toBe('1 × 2.5 × 3');
+  });
+  it('error messages', () => {
+    expect(errorMessage(new Error('boom'))).toBe('boom');
+    expect(errorMessage('plain')).toBe('plain');
+    expect(errorMessage({ a: 1 })).toBe('{"a":1}');
+  });
+});
