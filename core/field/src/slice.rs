@@ -35,3 +35,42 @@ pub fn plane_frame(field: &Field, center: DVec3, normal: DVec3) -> (DVec3, DVec3
     let d = field.bbox_diagonal();
     (center - (u + v) * (0.5 * d), u * d, v * d)
 }
+
+/// Isolines of a W×H raster (from [`plane`]) by marching squares: segments (#S) in pixel-centre
+/// coordinates (x = column, y = row) for each level; NaN pixels break the lines.
+pub fn isolines(values: &[f64], w: usize, h: usize, levels: &[f64]) -> Vec<(f64, [(f64, f64); 2])> {
+    let mut out = Vec::new();
+    if values.len() < w * h || w < 2 || h < 2 {
+        return out;
+    }
+    let at = |i: usize, j: usize| values[j * w + i];
+    for &lv in levels {
+        for j in 0..h - 1 {
+            for i in 0..w - 1 {
+                // Corners counter-clockwise: (i,j) (i+1,j) (i+1,j+1) (i,j+1).
+                let c = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+                let v = c.map(|(x, y)| at(x, y));
+                if v.iter().any(|x| x.is_nan()) {
+                    continue;
+                }
+                let mut pts = Vec::with_capacity(4);
+                for k in 0..4 {
+                    let (a, b) = (k, (k + 1) % 4);
+                    if (v[a] < lv) != (v[b] < lv) {
+                        let t = (lv - v[a]) / (v[b] - v[a]);
+                        let (xa, ya) = (c[a].0 as f64, c[a].1 as f64);
+                        let (xb, yb) = (c[b].0 as f64, c[b].1 as f64);
+                        pts.push((xa + (xb - xa) * t, ya + (yb - ya) * t));
+                    }
+                }
+                if pts.len() == 2 {
+                    out.push((lv, [pts[0], pts[1]]));
+                } else if pts.len() == 4 {
+                    out.push((lv, [pts[0], pts[1]]));
+                    out.push((lv, [pts[2], pts[3]]));
+                }
+            }
+        }
+    }
+    out
+}
