@@ -103,6 +103,17 @@ impl DeformerF32 {
         }
         Ok(DeformerF32 { rows, cols, wt })
     }
+    /// From an already column-major f32 matrix (cols × rows), e.g. assembled from worker results.
+    pub fn from_columns(rows: usize, cols: usize, wt: Vec<f32>) -> Result<Self, CoordsError> {
+        if wt.len() != rows * cols {
+            return Err(CoordsError::CountMismatch {
+                what: "weight matrix entries (rows × columns)".into(),
+                expected: rows * cols,
+                found: wt.len(),
+            });
+        }
+        Ok(DeformerF32 { rows, cols, wt })
+    }
     pub fn rows(&self) -> usize {
         self.rows
     }

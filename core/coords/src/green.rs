@@ -33,25 +33,180 @@ pub fn green_rows(
 ) -> Result<Vec<f64>, CoordsError> {
     check_rows(points.len(), &rows)?;
     cage.check_closed()?;
-    let tris = cage.outward_triangles();
-    let pos = &cage.positions;
-    let normals = face_normals(pos, &tris);
-    let (nc, nf) = (pos.len(), tris.len());
-    let cols = nc + nf;
+    let gc = GreenCage::new(cage);
+    let cols = gc.columns();
+    let nc = cage.num_vertices();
     let n = rows.len();
     let mut out = vec![0.0; n * cols];
+    let mut scratch = GreenScratch::default();
     let step = (n / 100).max(1);
     for r in 0..n {
         let x = points[rows.start + r];
         let row = &mut out[r * cols..(r + 1) * cols];
         let (phi, psi) = row.split_at_mut(nc);
-        green_point(pos, &tris, &normals, x, phi, psi);
+        gc.point(x, phi, psi, &mut scratch);
         if (r + 1) % step == 0 {
             progress((r + 1) as f64 / n as f64);
         }
     }
     progress(1.0);
     Ok(out)
+}
+
+/// Per-cage data for the fast path: outward triangles, unit normals, unique edges and, per face, its
+/// edges (index, +1 if stored in the face's direction l → l+1, −1 if reversed).
+pub struct GreenCage {
+    pos: Vec<DVec3>,
+    tris: Vec<[u32; 3]>,
+    normals: Vec<DVec3>,
+    edges: Vec<[u32; 2]>,
+    face_edges: Vec<[(u32, f64); 3]>,
+}
+
+/// Reusable per-point buffers.
+#[derive(Default)]
+pub struct GreenScratch {
+    v: Vec<DVec3>,
+    ii: Vec<f64>,
+    ne: Vec<DVec3>,
+}
+
+impl GreenCage {
+    pub fn new(cage: &Cage) -> Self {
+        let tris = cage.outward_triangles();
+        let normals = face_normals(&cage.positions, &tris);
+        let mut map = std::collections::HashMap::new();
+        let mut edges = Vec::new();
+        let face_edges = tris
+            .iter()
+            .map(|t| {
+                let mut fe = [(0u32, 1.0); 3];
+                for l in 0..3 {
+                    let (a, b) = (t[l], t[(l + 1) % 3]);
+                    let key = (a.min(b), a.max(b));
+                    let id = *map.entry(key).or_insert_with(|| {
+                        edges.push([key.0, key.1]);
+                        (edges.len() - 1) as u32
+                    });
+                    fe[l] = (id, if a < b { 1.0 } else { -1.0 });
+                }
+                fe
+            })
+            .collect();
+        GreenCage { pos: cage.positions.clone(), tris, normals, edges, face_edges }
+    }
+
+    /// Columns of a row: #C + #F.
+    pub fn columns(&self) -> usize {
+        self.pos.len() + self.tris.len()
+    }
+
+    /// φ (#C) and ψ (#F) of one point η (overwritten). Same values as [`green_point_reference`]; the
+    /// edge integrals II (η, a, b) are computed once per edge, angles come from dot/cross products
+    /// (no acos/sin/cos), and the two logarithms of each GCTriInt are merged into one.
+    pub fn point(&self, eta: DVec3, phi: &mut [f64], psi: &mut [f64], s: &mut GreenScratch) {
+        phi.fill(0.0);
+        psi.fill(0.0);
+        s.v.clear();
+        s.v.extend(self.pos.iter().map(|p| *p - eta));
+        s.ii.clear();
+        s.ne.clear();
+        for &[a, b] in &self.edges {
+            let (va, vb) = (s.v[a as usize], s.v[b as usize]);
+            s.ii.push(tri_int_apex(vb, va));
+            s.ne.push(vb.cross(va).normalize_or_zero());
+        }
+        for (j, t) in self.tris.iter().enumerate() {
+            let n = self.normals[j];
+            let v = t.map(|i| s.v[i as usize]);
+            let h = v[0].dot(n);
+            let p = h * n;
+            let mut sum_i = 0.0;
+            let mut w = DVec3::ZERO;
+            let mut nn = [DVec3::ZERO; 3];
+            for l in 0..3 {
+                let (a, b) = (v[l], v[(l + 1) % 3]);
+                let sl = (a - p).cross(b - p).dot(n).signum();
+                sum_i += sl * tri_int_foot(p, a, b, h * h);
+                let (e, sign) = self.face_edges[j][l];
+                nn[l] = s.ne[e as usize] * sign;
+                w += nn[l] * s.ii[e as usize];
+            }
+            let big_i = -sum_i.abs();
+            psi[j] = -big_i;
+            w += n * big_i;
+            if w.length_squared() > 1e-300 {
+                for l in 0..3 {
+                    let nl = nn[(l + 1) % 3];
+                    let den = nl.dot(v[l]);
+                    if den != 0.0 {
+                        phi[t[l] as usize] += nl.dot(w) / den;
+                    }
+                }
+            }
+        }
+        exterior_extension(&self.pos, &self.tris, &self.normals, eta, phi, psi);
+    }
+}
+
+/// atan for any sign, through the vectorisable Cephes atan of the MVC kernel.
+#[inline]
+fn fast_atan(x: f64) -> f64 {
+    crate::mvc::atan2_pos(x.abs(), 1.0).copysign(x)
+}
+
+/// GCTriInt(p, v1, v2, 0) for p the foot of η = 0 on the face plane, c = |p|² = `c`.
+fn tri_int_foot(p: DVec3, v1: DVec3, v2: DVec3, c: f64) -> f64 {
+    let e = v2 - v1;
+    let f = p - v1;
+    let g = v1 - p;
+    let hh = v2 - p;
+    let gxh = g.cross(hh).length();
+    let (le, lf, lg, lh) = (e.length(), f.length(), g.length(), hh.length());
+    let scale = le.max(lf).max(lh);
+    if gxh <= 1e-14 * scale * scale || scale == 0.0 {
+        return 0.0;
+    }
+    let exf = e.cross(f).length();
+    let (sa, ca) = (exf / (le * lf), e.dot(f) / (le * lf));
+    let (sb, cb) = (gxh / (lg * lh), g.dot(hh) / (lg * lh));
+    let beta = crate::mvc::atan2_pos(gxh, g.dot(hh));
+    let lambda = (exf / le) * (exf / le);
+    // θ1 = π − α, θ2 = π − α − β.
+    let (s1, c1) = (sa, -ca);
+    let (s2, c2) = (sa * cb + ca * sb, -(ca * cb - sa * sb));
+    let sc = c.sqrt();
+    let sl = lambda.sqrt();
+    let term = |sn: f64, cs: f64| -> (f64, f64) {
+        let t1 = 2.0 * sc * fast_atan(sc * cs / (lambda + sn * sn * c).sqrt());
+        let inner = 1.0 - 2.0 * c * cs / (c * (1.0 + cs) + lambda + (lambda * lambda + lambda * c * sn * sn).sqrt());
+        (t1, 2.0 * sl * sn * sn / ((1.0 - cs) * (1.0 - cs)) * inner)
+    };
+    let (a1, l1) = term(s1, c1);
+    let (a2, l2) = term(s2, c2);
+    let logs = if sl > 0.0 { sl * (l1 / l2).ln() } else { 0.0 };
+    let diff = -0.5 * ((a1 - a2) + logs);
+    -1.0 / (4.0 * PI) * (diff - sc * beta).abs()
+}
+
+/// GCTriInt(0, v1, v2, 0): η = 0 at the apex, c = 0, so only the logarithm is left:
+/// −1/(4π) |√λ ln(S1(1−C2) / (S2(1−C1)))|.
+fn tri_int_apex(v1: DVec3, v2: DVec3) -> f64 {
+    let e = v2 - v1;
+    let f = -v1;
+    let (le, lf, lh) = (e.length(), f.length(), v2.length());
+    let g_x_h = v1.cross(v2).length();
+    let scale = le.max(lf).max(lh);
+    if g_x_h <= 1e-14 * scale * scale || scale == 0.0 {
+        return 0.0;
+    }
+    let exf = e.cross(f).length();
+    let (sa, ca) = (exf / (le * lf), e.dot(f) / (le * lf));
+    let (sb, cb) = (g_x_h / (lf * lh), v1.dot(v2) / (lf * lh));
+    let sl = exf / le;
+    let (s1, c1) = (sa, -ca);
+    let (s2, c2) = (sa * cb + ca * sb, -(ca * cb - sa * sb));
+    -1.0 / (4.0 * PI) * (sl * ((s1 * (1.0 - c2)) / (s2 * (1.0 - c1))).ln()).abs()
 }
 
 /// Unit outward normals of the triangles (#F×3).
@@ -64,8 +219,9 @@ pub fn face_normals(pos: &[DVec3], tris: &[[u32; 3]]) -> Vec<DVec3> {
         .collect()
 }
 
-/// φ (#C) and ψ (#F) of one point η; `phi` and `psi` are overwritten.
-pub fn green_point(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVec3, phi: &mut [f64], psi: &mut [f64]) {
+/// φ (#C) and ψ (#F) of one point η, straight from the paper's Algorithm 1 (6 GCTriInt per face);
+/// `phi` and `psi` are overwritten. Kept as the reference for [`GreenCage::point`].
+pub fn green_point_reference(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVec3, phi: &mut [f64], psi: &mut [f64]) {
     phi.fill(0.0);
     psi.fill(0.0);
     for (j, t) in tris.iter().enumerate() {
@@ -96,7 +252,12 @@ pub fn green_point(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVe
             }
         }
     }
-    // Exterior extension: outside the cage Σφ = 0 (the solid angle vanishes).
+    exterior_extension(pos, tris, normals, eta, phi, psi);
+}
+
+/// Outside the cage Σφ = 0 (the solid angle vanishes): add the affine coordinates of η w.r.t. the
+/// nearest face and its normal (continuous across that face, keeps linear reproduction).
+fn exterior_extension(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVec3, phi: &mut [f64], psi: &mut [f64]) {
     let sum: f64 = phi.iter().sum();
     if sum < 0.5 {
         let mut best = (f64::INFINITY, 0);

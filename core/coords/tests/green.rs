@@ -149,3 +149,28 @@ fn tetrahedron_psi_is_positive_and_phi_sums_to_one() {
     assert!(w[4..].iter().all(|&p| p > 0.0));
     assert!((w[..4].iter().sum::<f64>() - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn fast_path_matches_the_papers_algorithm() {
+    let mut rng = Rng::new(15);
+    let cage = star_cage(&mut rng, 1);
+    let mut pts = star_points(&mut rng, &cage, 200);
+    pts.extend((0..50).map(|_| rng.unit() * rng.range(1.6, 3.0)));
+    let w = green::green(&cage, &pts, &mut noop()).unwrap();
+    let (nc, nf) = (cage.num_vertices(), cage.num_triangles());
+    let tris = cage.outward_triangles();
+    let n = normals(&cage);
+    let mut phi = vec![0.0; nc];
+    let mut psi = vec![0.0; nf];
+    let mut err: f64 = 0.0;
+    for (r, &x) in pts.iter().enumerate() {
+        green::green_point_reference(&cage.positions, &tris, &n, x, &mut phi, &mut psi);
+        let row = &w[r * (nc + nf)..(r + 1) * (nc + nf)];
+        for (a, b) in row.iter().zip(phi.iter().chain(&psi)) {
+            err = err.max((a - b).abs());
+        }
+    }
+    // Same closed form, different rounding paths (cancellation in 1 − cos near degenerate sub-triangles);
+    // the definitions themselves are checked by the reproduction and quadrature tests.
+    assert!(err < 1e-8, "fast vs paper: {err:e}");
+}

@@ -1,0 +1,66 @@
+//! Bind and deformation timings (prints figures; single thread, native).
+//! `cargo bench -p cagelab-coords --bench bind`. Best of a few runs (the machine may be shared).
+
+use cagelab_coords::{deform::DeformerF32, green, mvc, Cage};
+use glam::DVec3;
+use std::time::Instant;
+
+fn best<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        let r = f();
+        best = best.min(t.elapsed().as_secs_f64() * 1e3);
+        out = Some(r);
+    }
+    (best, out.unwrap())
+}
+
+fn main() {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/");
+    let quick = std::env::args().any(|a| a == "--quick");
+    let mesh = match cagelab_mesh::io::read_path(format!("{data}meshes/beast.obj")) {
+        Ok(m) => m,
+        Err(e) => {
+            println!("beast not available ({e}); skipping");
+            return;
+        }
+    };
+    let cage = Cage::read_path(format!("{data}cages/beast_cage.obj")).unwrap();
+    let pts = &mesh.positions;
+    println!("beast: {} points, cage {} vertices / {} triangles", pts.len(), cage.num_vertices(), cage.num_triangles());
+    let runs = if quick { 1 } else { 3 };
+    let (t_ref, w_ref) = best(runs, || mvc::mvc_reference(&cage, pts, &mut |_| {}).unwrap());
+    println!("bind MVC reference (scalar, paper pseudo-code): {t_ref:8.1} ms");
+    let (t_opt, w_opt) = best(runs, || mvc::mvc(&cage, pts, &mut |_| {}).unwrap());
+    println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms   speed-up {:.2}x", t_ref / t_opt);
+    let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    println!("  max |reference - optimised| = {diff:.2e}");
+    let (t_green, _) = best(1, || green::green(&cage, pts, &mut |_| {}).unwrap());
+    println!("bind Green:                                     {t_green:8.1} ms");
+
+    // Per-frame deformation, 100k vertices × 200 controls, f32.
+    let (rows, cols) = (100_000usize, 200usize);
+    let mut s = 1u32;
+    let wt: Vec<f32> = (0..rows * cols)
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s as f32 / u32::MAX as f32) / cols as f32
+        })
+        .collect();
+    let d = DeformerF32::from_columns(rows, cols, wt).unwrap();
+    let ctrl: Vec<f32> = (0..cols * 3).map(|i| (i as f32 * 0.37).sin()).collect();
+    let mut out = vec![0f32; rows * 3];
+    let (t_full, _) = best(10, || d.apply(&ctrl, &mut out).unwrap());
+    println!("deform 100k × 200 f32, full product:            {t_full:8.2} ms/frame");
+    let one = [(7u32, [0.01f32, 0.0, -0.02])];
+    let (t_d1, _) = best(10, || d.apply_delta(&one, &mut out).unwrap());
+    println!("deform 100k × 200 f32, delta, 1 handle moved:   {t_d1:8.2} ms/frame");
+    let ten: Vec<(u32, [f32; 3])> = (0..10).map(|c| (c * 17, [0.01f32, 0.0, -0.02])).collect();
+    let (t_d10, _) = best(10, || d.apply_delta(&ten, &mut out).unwrap());
+    println!("deform 100k × 200 f32, delta, 10 handles moved: {t_d10:8.2} ms/frame");
+    let _ = DVec3::ZERO;
+}

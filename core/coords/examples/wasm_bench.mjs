@@ -1,0 +1,40 @@
+// Node harness for wasm_bench.wasm: node wasm_bench.mjs WASM DATA_DIR [green_points]
+import { readFileSync } from "node:fs";
+const [wasmPath, data, greenN] = process.argv.slice(2);
+const readObj = (p) => {
+  const v = [], f = [];
+  for (const l of readFileSync(p, "utf8").split("\n")) {
+    const t = l.trim().split(/\s+/);
+    if (t[0] === "v") v.push(+t[1], +t[2], +t[3]);
+    else if (t[0] === "f") for (let k = 2; k + 1 < t.length; k++) f.push(+t[1].split("/")[0] - 1, +t[k].split("/")[0] - 1, +t[k + 1].split("/")[0] - 1);
+  }
+  return { v, f };
+};
+const mesh = readObj(`${data}/meshes/beast.obj`);
+const cage = readObj(`${data}/cages/beast_cage.obj`);
+const { instance } = await WebAssembly.instantiate(readFileSync(wasmPath), {});
+const e = instance.exports;
+const put = (arr, Ctor) => {
+  const ptr = e.alloc(arr.length * Ctor.BYTES_PER_ELEMENT);
+  new Ctor(e.memory.buffer, ptr, arr.length).set(arr);
+  return ptr;
+};
+const np = mesh.v.length / 3, nv = cage.v.length / 3, nt = cage.f.length / 3;
+const pp = put(mesh.v, Float64Array), cp = put(cage.v, Float64Array), tp = put(cage.f, Uint32Array);
+const time = (kind, n, runs) => {
+  let best = Infinity, sum = 0;
+  for (let r = 0; r < runs; r++) {
+    const t0 = performance.now();
+    sum = e.bind(kind, pp, n, cp, nv, tp, nt);
+    best = Math.min(best, performance.now() - t0);
+  }
+  return [best, sum];
+};
+console.log(`beast ${np} points, cage ${nv} vertices / ${nt} triangles (wasm, node ${process.version})`);
+const [tr, sr] = time(0, np, 2);
+console.log(`bind MVC reference: ${tr.toFixed(0)} ms (checksum ${sr.toFixed(6)})`);
+const [to, so] = time(1, np, 3);
+console.log(`bind MVC optimised: ${to.toFixed(0)} ms (checksum ${so.toFixed(6)})  speed-up ${(tr / to).toFixed(2)}x`);
+const gn = Math.min(np, +(greenN ?? np));
+const [tg] = time(2, gn, 1);
+console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);

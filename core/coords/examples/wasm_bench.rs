@@ -1,0 +1,39 @@
+//! Bind timings inside wasm (run by `examples/wasm_bench.mjs` under Node):
+//! `cargo build --release --example wasm_bench --target wasm32-unknown-unknown`
+//! (add `RUSTFLAGS="-C target-feature=+simd128"` for the SIMD build), then
+//! `node core/coords/examples/wasm_bench.mjs <path to wasm_bench.wasm> <shared data dir>`.
+//! No bindings: the page-side harness copies positions into linear memory through `alloc`.
+
+use cagelab_coords::{green, mvc, Cage};
+use glam::DVec3;
+
+/// Allocates `n` bytes (8-aligned) that the caller fills; never freed (bench only).
+#[no_mangle]
+pub extern "C" fn alloc(n: usize) -> *mut u8 {
+    let v = vec![0u64; n.div_ceil(8)];
+    Box::leak(v.into_boxed_slice()).as_mut_ptr() as *mut u8
+}
+
+/// kind 0: mvc_reference, 1: mvc, 2: green. Returns the sum of all weights (a checksum) or −1 on error.
+///
+/// # Safety
+/// The pointers must point to `np`×3 / `nv`×3 f64 and `nt`×3 u32 values written by the caller.
+#[no_mangle]
+pub unsafe extern "C" fn bind(kind: u32, pts: *const f64, np: usize, cv: *const f64, nv: usize, tris: *const u32, nt: usize) -> f64 {
+    let p = std::slice::from_raw_parts(pts, np * 3);
+    let c = std::slice::from_raw_parts(cv, nv * 3);
+    let t = std::slice::from_raw_parts(tris, nt * 3);
+    let points: Vec<DVec3> = p.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let pos: Vec<DVec3> = c.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let polys: Vec<Vec<u32>> = t.chunks_exact(3).map(|q| q.to_vec()).collect();
+    let Ok(cage) = Cage::new(pos, polys) else { return -1.0 };
+    let r = match kind {
+        0 => mvc::mvc_reference(&cage, &points, &mut |_| {}),
+        1 => mvc::mvc(&cage, &points, &mut |_| {}),
+        _ => green::green(&cage, &points, &mut |_| {}),
+    };
+    match r {
+        Ok(w) => w.iter().sum(),
+        Err(_) => -1.0,
+    }
+}
