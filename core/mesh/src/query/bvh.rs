@@ -153,7 +153,15 @@ impl Bvh {
                 let (nl, nr) = (&self.nodes[l], &self.nodes[r]);
                 let dl = box_dist2(p, nl.lo, nl.hi);
                 let dr = box_dist2(p, nr.lo, nr.hi);
-                let (near, dn, far, df) = if dl <= dr { (l, dl, r, dr) } else { (r, dr, l, dl) };
+                // Ties (p inside both boxes) go to the box whose centre is nearer.
+                let left_first = if dl == dr {
+                    let cl = (nl.lo + nl.hi) * 0.5 - p;
+                    let cr = (nr.lo + nr.hi) * 0.5 - p;
+                    cl.length_squared() <= cr.length_squared()
+                } else {
+                    dl < dr
+                };
+                let (near, dn, far, df) = if left_first { (l, dl, r, dr) } else { (r, dr, l, dl) };
                 let ok = |d: f64, found: bool, bd: f64| d < bd || (inclusive && !found && d <= bd);
                 if ok(dn, best.is_some(), best_d2) {
                     if ok(df, best.is_some(), best_d2) {
@@ -212,7 +220,7 @@ impl Bvh {
                 for k in s..s + n.count as usize {
                     let [a, b, c] = self.tris[k];
                     if let Some(t) = ray_triangle(o, d, a, b, c) {
-                        if t <= best_t && best.map_or(true, |(_, bt)| t < bt) {
+                        if t <= best_t && best.is_none_or(|(_, bt)| t < bt) {
                             best_t = t;
                             best = Some((k, t));
                             if any {

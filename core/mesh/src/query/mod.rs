@@ -6,6 +6,9 @@
 //! winding-number expansion per node, Barill et al. 2018) and answers many queries in O(log F).
 //! [`naive`] holds the O(F) brute-force reference the accelerated versions are tested against.
 
+// `!(x > 0.0)` style tests are deliberate: they are also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod bvh;
 pub mod naive;
 mod tri_box;

@@ -30,7 +30,7 @@ pub fn ray_hit(mesh: &TriMesh, origin: DVec3, dir: DVec3, t_max: f64) -> Option<
     for f in 0..mesh.num_faces() {
         let [a, b, c] = mesh.tri(f);
         if let Some(t) = ray_triangle(origin, dir, a, b, c) {
-            if t <= t_max && best.map_or(true, |h| t < h.t) {
+            if t <= t_max && best.is_none_or(|h| t < h.t) {
                 best = Some(RayHit { t, face: f as u32, point: origin + dir * t });
             }
         }
