@@ -19,7 +19,10 @@ fn main() {
         .filter(|n| only.is_empty() || only.iter().any(|o| *o == n))
         .collect();
     names.sort();
-    println!("{:<13} {:>6} {:>9} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4}", "model", "faces", "total ms", "radii ms", "nodes", "br", "leaves", "branch", "out");
+    println!(
+        "{:<13} {:>6} {:>9} {:>22} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4}",
+        "model", "faces", "total ms", "vox/edt/thin/graph ms", "radii ms", "nodes", "br", "leaves", "branch", "out"
+    );
     for name in names {
         let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
         let q = MeshQuery::new(&mesh);
@@ -27,7 +30,16 @@ fn main() {
         let collapse_thin = std::env::var("COLLAPSE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().collapse_thin);
         let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, ..Default::default() };
         let t0 = Instant::now();
-        let s = auto::skeletonize_with(&mesh, &q, &opts, &mut |_| {}).unwrap();
+        // phase ends reported by the progress callback: voxelise 0.2, EDT 0.3, thinning 0.7, graph 0.8
+        let mut marks = [0.0f64; 4];
+        let s = auto::skeletonize_with(&mesh, &q, &opts, &mut |f| {
+            for (k, m) in [0.2, 0.3, 0.7, 0.8].iter().enumerate() {
+                if f >= *m && marks[k] == 0.0 {
+                    marks[k] = t0.elapsed().as_secs_f64() * 1e3;
+                }
+            }
+        })
+        .unwrap();
         let total = t0.elapsed().as_secs_f64() * 1e3;
         let t1 = Instant::now();
         let _ = cagelab_skeleton::radius::radii(&s, &q);
@@ -35,11 +47,13 @@ fn main() {
         let (leaves, branching) = branches::node_kinds(&s);
         let nb = branches::branches(&s).len();
         let out = s.nodes.iter().filter(|&&p| q.winding_number(p) <= 0.5 || q.distance(p) <= 0.0).count();
+        let phases = format!("{:.0}/{:.0}/{:.0}/{:.0}", marks[0], marks[1] - marks[0], marks[2] - marks[1], marks[3] - marks[2]);
         println!(
-            "{:<13} {:>6} {:>9.1} {:>9.1} {:>6} {:>5} {:>6} {:>6} {:>4}",
+            "{:<13} {:>6} {:>9.1} {:>22} {:>9.1} {:>6} {:>5} {:>6} {:>6} {:>4}",
             name,
             mesh.num_faces(),
             total,
+            phases,
             rad,
             s.nodes.len(),
             nb,
