@@ -17,6 +17,7 @@ pub mod deform;
 pub mod enclosure;
 pub mod error;
 pub mod green;
+mod lanes;
 pub mod mvc;
 pub mod weights_file;
 

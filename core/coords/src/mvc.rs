@@ -17,13 +17,14 @@
 //!
 //! Output: W, #P×#C row-major, each row sums to 1 (partition of unity) and Σ_i W_pi v_i = x_p.
 
+use crate::lanes::{self, V};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::ops::Range;
 
 /// Points per block in the vectorised kernel.
-pub const BLOCK: usize = 4;
+pub const BLOCK: usize = 2;
 
 /// A vertex closer than this × bbox diagonal to the point gets weight 1.
 const ON_VERTEX_REL: f64 = 1e-12;
@@ -91,9 +92,20 @@ struct Precomputed {
     tris: Vec<[u32; 3]>,
     /// Unique edges (a < b).
     edges: Vec<[u32; 2]>,
-    /// Per face, for k = 0..3: the edge opposite corner k, and +1/−1 if it is stored as (j → l)
-    /// with j = corner k+1, l = corner k+2, or reversed.
-    face_edges: Vec<[(u32, f64); 3]>,
+    /// Per face: corners and, for k = 0..3, the edge opposite corner k with its sign (+1 if stored as
+    /// (j → l) with j = corner k+1, l = corner k+2, −1 if reversed).
+    faces: Vec<Face>,
+}
+
+/// A face for the kernel: corners, the edge opposite each corner, the sign of edge 0 and the sign
+/// products of edge pairs.
+struct Face {
+    v: [u32; 3],
+    e: [u32; 3],
+    s0: f64,
+    s01: f64,
+    s12: f64,
+    s20: f64,
 }
 
 impl Precomputed {
@@ -115,33 +127,43 @@ impl Precomputed {
             }
             face_edges.push(fe);
         }
-        Precomputed { pos: cage.positions.clone(), diag: cage.bbox_diagonal(), tris, edges, face_edges }
+        let faces = tris
+            .iter()
+            .zip(&face_edges)
+            .map(|(t, fe)| Face {
+                v: *t,
+                e: [fe[0].0, fe[1].0, fe[2].0],
+                s0: fe[0].1,
+                s01: fe[0].1 * fe[1].1,
+                s12: fe[1].1 * fe[2].1,
+                s20: fe[2].1 * fe[0].1,
+            })
+            .collect();
+        Precomputed { pos: cage.positions.clone(), diag: cage.bbox_diagonal(), tris, edges, faces }
     }
 }
 
-type Lanes = [f64; BLOCK];
-
 struct Scratch {
-    // Per vertex: unit direction and 1/d.
-    ux: Vec<Lanes>,
-    uy: Vec<Lanes>,
-    uz: Vec<Lanes>,
-    inv_d: Vec<Lanes>,
+    // Per vertex: unit direction and 1/d (two points per V).
+    ux: Vec<V>,
+    uy: Vec<V>,
+    uz: Vec<V>,
+    inv_d: Vec<V>,
     // Per edge: unit normal of the plane (x, a, b), sin θ and θ.
-    nx: Vec<Lanes>,
-    ny: Vec<Lanes>,
-    nz: Vec<Lanes>,
-    sn: Vec<Lanes>,
-    th: Vec<Lanes>,
+    nx: Vec<V>,
+    ny: Vec<V>,
+    nz: Vec<V>,
+    sn: Vec<V>,
+    th: Vec<V>,
     // Per vertex: accumulated weights.
-    w: Vec<Lanes>,
+    w: Vec<V>,
 }
 
 impl Scratch {
     fn new(pre: &Precomputed) -> Self {
         let nv = pre.pos.len();
         let ne = pre.edges.len();
-        let z = [0.0; BLOCK];
+        let z = V::splat(0.0);
         Scratch {
             ux: vec![z; nv],
             uy: vec![z; nv],
@@ -157,96 +179,88 @@ impl Scratch {
     }
 }
 
-/// Computes `len` (≤ BLOCK) rows for the points `xs[..len]` into `out` (len×#C).
+/// Computes `len` (≤ BLOCK = 2) rows for the points `xs[..len]` into `out` (len×#C), both points at
+/// once in the two lanes of [`V`].
 fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f64], s: &mut Scratch) {
     let nv = pre.pos.len();
-    let eps_v = ON_VERTEX_REL * pre.diag;
-    let mut special = [false; BLOCK];
-    let px: Lanes = std::array::from_fn(|b| xs[b].x);
-    let py: Lanes = std::array::from_fn(|b| xs[b].y);
-    let pz: Lanes = std::array::from_fn(|b| xs[b].z);
+    let eps_v = V::splat(ON_VERTEX_REL * pre.diag);
+    let near = V::splat(NEAR_PLANE_DET);
+    let one = V::splat(1.0);
+    let half = V::splat(0.5);
+    // 1.0 in a lane that needs the careful scalar path.
+    let mut special = V::splat(0.0);
+    let px = V::new(xs[0].x, xs[1].x);
+    let py = V::new(xs[0].y, xs[1].y);
+    let pz = V::new(xs[0].z, xs[1].z);
     for i in 0..nv {
         let v = pre.pos[i];
-        let (ux, uy, uz, id) = (&mut s.ux[i], &mut s.uy[i], &mut s.uz[i], &mut s.inv_d[i]);
-        for b in 0..BLOCK {
-            let (ax, ay, az) = (v.x - px[b], v.y - py[b], v.z - pz[b]);
-            let d = (ax * ax + ay * ay + az * az).sqrt();
-            special[b] |= d < eps_v;
-            let inv = 1.0 / d;
-            ux[b] = ax * inv;
-            uy[b] = ay * inv;
-            uz[b] = az * inv;
-            id[b] = inv;
-        }
+        let ax = V::splat(v.x) - px;
+        let ay = V::splat(v.y) - py;
+        let az = V::splat(v.z) - pz;
+        let d = (ax * ax + ay * ay + az * az).sqrt();
+        special = V::select(d.ge(eps_v), special, one);
+        let inv = one / d;
+        s.ux[i] = ax * inv;
+        s.uy[i] = ay * inv;
+        s.uz[i] = az * inv;
+        s.inv_d[i] = inv;
     }
     for (e, &[a, c]) in pre.edges.iter().enumerate() {
         let (a, c) = (a as usize, c as usize);
-        let (ax, ay, az) = (&s.ux[a], &s.uy[a], &s.uz[a]);
-        let (cx, cy, cz) = (&s.ux[c], &s.uy[c], &s.uz[c]);
-        let (nx, ny, nz, sn, th) = (&mut s.nx[e], &mut s.ny[e], &mut s.nz[e], &mut s.sn[e], &mut s.th[e]);
-        for b in 0..BLOCK {
-            let qx = ay[b] * cz[b] - az[b] * cy[b];
-            let qy = az[b] * cx[b] - ax[b] * cz[b];
-            let qz = ax[b] * cy[b] - ay[b] * cx[b];
-            let l = (qx * qx + qy * qy + qz * qz).sqrt();
-            let dot = ax[b] * cx[b] + ay[b] * cy[b] + az[b] * cz[b];
-            let inv = 1.0 / l;
-            nx[b] = qx * inv;
-            ny[b] = qy * inv;
-            nz[b] = qz * inv;
-            sn[b] = l;
-            th[b] = atan2_pos(l, dot);
-        }
+        let (ax, ay, az) = (s.ux[a], s.uy[a], s.uz[a]);
+        let (cx, cy, cz) = (s.ux[c], s.uy[c], s.uz[c]);
+        let qx = ay * cz - az * cy;
+        let qy = az * cx - ax * cz;
+        let qz = ax * cy - ay * cx;
+        let l = (qx * qx + qy * qy + qz * qz).sqrt();
+        let dot = ax * cx + ay * cy + az * cz;
+        let inv = one / l;
+        s.nx[e] = qx * inv;
+        s.ny[e] = qy * inv;
+        s.nz[e] = qz * inv;
+        s.sn[e] = l;
+        s.th[e] = lanes::atan2_pos(l, dot);
     }
     for w in s.w.iter_mut() {
-        *w = [0.0; BLOCK];
+        *w = V::splat(0.0);
     }
-    for (t, fe) in pre.tris.iter().zip(&pre.face_edges) {
-        let (e0, s0) = (fe[0].0 as usize, fe[0].1);
-        let (e1, s1) = (fe[1].0 as usize, fe[1].1);
-        let (e2, s2) = (fe[2].0 as usize, fe[2].1);
-        let (v0, v1, v2) = (t[0] as usize, t[1] as usize, t[2] as usize);
-        let mut w0 = [0.0; BLOCK];
-        let mut w1 = [0.0; BLOCK];
-        let mut w2 = [0.0; BLOCK];
-        for b in 0..BLOCK {
-            // n_k with orientation (corner k+1 → corner k+2).
-            let n0 = [s0 * s.nx[e0][b], s0 * s.ny[e0][b], s0 * s.nz[e0][b]];
-            let n1 = [s1 * s.nx[e1][b], s1 * s.ny[e1][b], s1 * s.nz[e1][b]];
-            let n2 = [s2 * s.nx[e2][b], s2 * s.ny[e2][b], s2 * s.nz[e2][b]];
-            let d01 = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
-            let d12 = n1[0] * n2[0] + n1[1] * n2[1] + n1[2] * n2[2];
-            let d20 = n2[0] * n0[0] + n2[1] * n0[1] + n2[2] * n0[2];
-            let (t0, t1, t2) = (s.th[e0][b], s.th[e1][b], s.th[e2][b]);
-            // det[u0,u1,u2] = u0 · (u1 × u2) = sinθ0 (u0 · n0).
-            let det = s.sn[e0][b] * (s.ux[v0][b] * n0[0] + s.uy[v0][b] * n0[1] + s.uz[v0][b] * n0[2]);
-            special[b] |= !(det.abs() >= NEAR_PLANE_DET);
-            let k = 0.5 / det;
-            w0[b] = s.sn[e0][b] * (t0 + t1 * d01 + t2 * d20) * k * s.inv_d[v0][b];
-            w1[b] = s.sn[e1][b] * (t1 + t2 * d12 + t0 * d01) * k * s.inv_d[v1][b];
-            w2[b] = s.sn[e2][b] * (t2 + t0 * d20 + t1 * d12) * k * s.inv_d[v2][b];
-        }
-        for b in 0..BLOCK {
-            s.w[v0][b] += w0[b];
-            s.w[v1][b] += w1[b];
-            s.w[v2][b] += w2[b];
-        }
+    for f in &pre.faces {
+        let (e0, e1, e2) = (f.e[0] as usize, f.e[1] as usize, f.e[2] as usize);
+        let (v0, v1, v2) = (f.v[0] as usize, f.v[1] as usize, f.v[2] as usize);
+        let (n0x, n0y, n0z) = (s.nx[e0], s.ny[e0], s.nz[e0]);
+        let (n1x, n1y, n1z) = (s.nx[e1], s.ny[e1], s.nz[e1]);
+        let (n2x, n2y, n2z) = (s.nx[e2], s.ny[e2], s.nz[e2]);
+        // Dots of the oriented normals: σ_a σ_b (n_a · n_b), with the sign products precomputed.
+        let d01 = (n0x * n1x + n0y * n1y + n0z * n1z) * V::splat(f.s01);
+        let d12 = (n1x * n2x + n1y * n2y + n1z * n2z) * V::splat(f.s12);
+        let d20 = (n2x * n0x + n2y * n0y + n2z * n0z) * V::splat(f.s20);
+        let (t0, t1, t2) = (s.th[e0], s.th[e1], s.th[e2]);
+        // det[u0,u1,u2] = σ0 sinθ0 (u0 · n0).
+        let det = s.sn[e0] * (s.ux[v0] * n0x + s.uy[v0] * n0y + s.uz[v0] * n0z) * V::splat(f.s0);
+        special = V::select(det.abs().ge(near), special, one);
+        let k = half / det;
+        let w0 = s.sn[e0] * (t0 + t1 * d01 + t2 * d20) * k * s.inv_d[v0];
+        let w1 = s.sn[e1] * (t1 + t2 * d12 + t0 * d01) * k * s.inv_d[v1];
+        let w2 = s.sn[e2] * (t2 + t0 * d20 + t1 * d12) * k * s.inv_d[v2];
+        s.w[v0] = s.w[v0] + w0;
+        s.w[v1] = s.w[v1] + w1;
+        s.w[v2] = s.w[v2] + w2;
     }
-    let mut sum = [0.0; BLOCK];
+    let mut sum = V::splat(0.0);
     for w in &s.w {
-        for b in 0..BLOCK {
-            sum[b] += w[b];
-        }
+        sum = sum + *w;
     }
+    let special = special.to_array();
+    let sum = sum.to_array();
     for b in 0..len {
         let row = &mut out[b * nv..(b + 1) * nv];
-        if special[b] || !(sum[b].is_finite() && sum[b] != 0.0) {
+        if special[b] != 0.0 || !(sum[b].is_finite() && sum[b] != 0.0) {
             robust_point(pre, xs[b], row);
             continue;
         }
         let inv = 1.0 / sum[b];
         for (i, r) in row.iter_mut().enumerate() {
-            *r = s.w[i][b] * inv;
+            *r = s.w[i].to_array()[b] * inv;
         }
     }
 }
