@@ -26,7 +26,7 @@ fn main() {
     }
     println!(
         "{:<12} {:>6} {:>11} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",
-        "model", "faces", "wall/cpu_s", "dims", "h", "unknowns", "iters", "resid", "mem_MB", "trace_ms", "reach%", "own%", "maxd/dg"
+        "model", "faces", "wall/cpu_s", "dims", "h", "unknowns", "iters", "resid", "mem_MB", "trace_ms w/c", "reach%", "own%", "maxd/dg"
     );
     for name in models {
         // `name@k`: the model subdivided k times (4^k × the faces, same surface).
@@ -57,15 +57,21 @@ fn main() {
         let s = field.skeleton();
         let n = s.nodes.len();
         let nodes: Vec<usize> = (0..30).map(|k| k * n / 30).collect();
+        // 10 repetitions so the 10 ms CPU clock resolves it; figures are per repetition.
         let t1 = Instant::now();
+        let c1 = cpu_s();
         let mut cnt = 0;
-        for &i in &nodes {
-            cnt += cross_section::sample(&field, s, i, 0.2, 20).unwrap().len();
+        for _ in 0..10 {
+            cnt = 0;
+            for &i in &nodes {
+                cnt += cross_section::sample(&field, s, i, 0.2, 20).unwrap().len();
+            }
         }
-        let tt = t1.elapsed().as_secs_f64() * 1e3;
+        let tt = t1.elapsed().as_secs_f64() * 1e2;
+        let ct = (cpu_s() - c1) * 1e2;
         let rep = common::limb_check(&field, 0.2, 20);
         println!(
-            "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>8.1} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
+            "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>12} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
             name,
             mesh.num_faces(),
             format!("{tb:.2}/{cb:.2}"),
@@ -75,7 +81,7 @@ fn main() {
             st.cg_iterations,
             st.residual,
             st.memory_bytes.max(st.solver_bytes) as f64 / 1e6,
-            tt,
+            format!("{tt:.1}/{ct:.1}"),
             100.0 * rep.reached as f64 / rep.traces as f64,
             100.0 * rep.own_limb as f64 / rep.reached.max(1) as f64,
             rep.max_surface_dist / field.bbox_diagonal(),

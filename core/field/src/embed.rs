@@ -110,15 +110,20 @@ pub fn radius_samples(s: &Skeleton, q: &MeshQuery, spacing: f64) -> Vec<(DVec3, 
         .collect()
 }
 
-/// The thinnest radius the grid must resolve: min radius over samples away from leaf tips
-/// (or over all samples when every sample is near a leaf, e.g. a one-point skeleton).
+/// The thinnest radius the grid must resolve: the 5th percentile of the radius over samples
+/// away from leaf tips (or over all samples when every one is near a leaf, e.g. a one-point
+/// skeleton). A percentile, not the minimum, because single rig joints often sit against the
+/// skin (an elbow joint at the back of the elbow) without the limb being thin there.
 pub fn thinnest_radius(samples: &[(DVec3, f64, bool)]) -> f64 {
-    let away = samples.iter().filter(|s| !s.2 && s.1 > 0.0).map(|s| s.1).fold(f64::INFINITY, f64::min);
-    if away.is_finite() {
-        away
-    } else {
-        samples.iter().map(|s| s.1).filter(|&r| r > 0.0).fold(f64::INFINITY, f64::min)
+    let mut r: Vec<f64> = samples.iter().filter(|s| !s.2 && s.1 > 0.0).map(|s| s.1).collect();
+    if r.is_empty() {
+        r = samples.iter().map(|s| s.1).filter(|&x| x > 0.0).collect();
     }
+    if r.is_empty() {
+        return f64::INFINITY;
+    }
+    r.sort_by(|a, b| a.total_cmp(b));
+    r[(r.len() - 1) * 5 / 100]
 }
 
 /// Resample bones into polylines with pieces no longer than max(min radius of the ends, 2h).

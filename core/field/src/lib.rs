@@ -22,8 +22,9 @@
 //! * solve: CG with an SSOR preconditioner, ‖r‖ ≤ 1e-8‖b‖ by default, deterministic ([`solve`]).
 //!
 //! # Resolution
-//! h = r_thin / k with r_thin the smallest distance from skeleton samples to the skin (samples
-//! within two radii of a leaf joint are skipped: rig leaf joints often sit on the skin) and
+//! h = r_thin / k with r_thin the 5th percentile of the distance from skeleton samples to the
+//! skin (samples within two radii of a leaf joint are skipped: rig leaf joints often sit on the
+//! skin; a percentile because single joints may touch it too) and
 //! k = `cells_per_radius` (4). h is then raised to keep the unknowns ≤ `max_unknowns`
 //! (a [`FieldWarning::Coarsened`] says so). Skin crossings are exact at any h, and lines from a
 //! thin limb's bone stay in that limb because both its bone (f = 0) and its skin (f = 1) are
