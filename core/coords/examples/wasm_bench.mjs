@@ -38,3 +38,9 @@ console.log(`bind MVC optimised: ${to.toFixed(0)} ms (checksum ${so.toFixed(6)})
 const gn = Math.min(np, +(greenN ?? np));
 const [tg] = time(2, gn, 1);
 console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);
+e.deform_frames(100000, 200, 0, 0); // setup
+for (const [mode, what] of [[0, "full product"], [1, "delta, 10 handles moved"]]) {
+  const frames = 20, t0 = performance.now();
+  e.deform_frames(100000, 200, frames, mode);
+  console.log(`deform 100k × 200 f32, ${what}: ${((performance.now() - t0) / frames).toFixed(2)} ms/frame`);
+}

@@ -37,3 +37,39 @@ pub unsafe extern "C" fn bind(kind: u32, pts: *const f64, np: usize, cv: *const 
         Err(_) => -1.0,
     }
 }
+
+/// Runs `frames` full f32 products of a rows×cols random weight matrix; returns a checksum.
+/// (The JS side times it.) `mode` 0: full product, 1: delta update of 10 columns.
+#[no_mangle]
+pub extern "C" fn deform_frames(rows: usize, cols: usize, frames: usize, mode: u32) -> f64 {
+    use cagelab_coords::deform::DeformerF32;
+    thread_local!(static D: std::cell::RefCell<Option<DeformerF32>> = const { std::cell::RefCell::new(None) });
+    D.with(|d| {
+        let mut d = d.borrow_mut();
+        if d.as_ref().map(|x| (x.rows(), x.cols())) != Some((rows, cols)) {
+            let mut s = 1u32;
+            let wt: Vec<f32> = (0..rows * cols)
+                .map(|_| {
+                    s ^= s << 13;
+                    s ^= s >> 17;
+                    s ^= s << 5;
+                    (s as f32 / u32::MAX as f32) / cols as f32
+                })
+                .collect();
+            *d = Some(DeformerF32::from_columns(rows, cols, wt).unwrap());
+            return 0.0; // setup call, not timed
+        }
+        let d = d.as_ref().unwrap();
+        let ctrl: Vec<f32> = (0..cols * 3).map(|i| (i as f32 * 0.37).sin()).collect();
+        let mut out = vec![0f32; rows * 3];
+        let ten: Vec<(u32, [f32; 3])> = (0..10).map(|c| (c * 17 % cols as u32, [0.01f32, 0.0, -0.02])).collect();
+        for _ in 0..frames {
+            if mode == 0 {
+                d.apply(&ctrl, &mut out).unwrap();
+            } else {
+                d.apply_delta(&ten, &mut out).unwrap();
+            }
+        }
+        out.iter().map(|v| *v as f64).sum()
+    })
+}

@@ -138,7 +138,29 @@ impl DeformerF32 {
             ax.fill(0.0);
             ay.fill(0.0);
             az.fill(0.0);
-            for c in 0..self.cols {
+            // Eight columns per pass, so each accumulator load/store serves eight weights.
+            let mut c = 0;
+            while c + 8 <= self.cols {
+                let k: [[f32; 3]; 8] = std::array::from_fn(|q| {
+                    [controls[3 * (c + q)], controls[3 * (c + q) + 1], controls[3 * (c + q) + 2]]
+                });
+                let cols: [&[f32]; 8] =
+                    std::array::from_fn(|q| &self.wt[(c + q) * self.rows + r0..(c + q) * self.rows + r0 + n]);
+                for i in 0..n {
+                    let (mut x, mut y, mut z) = (ax[i], ay[i], az[i]);
+                    for q in 0..8 {
+                        let w = cols[q][i];
+                        x += w * k[q][0];
+                        y += w * k[q][1];
+                        z += w * k[q][2];
+                    }
+                    ax[i] = x;
+                    ay[i] = y;
+                    az[i] = z;
+                }
+                c += 8;
+            }
+            for c in c..self.cols {
                 let (kx, ky, kz) = (controls[3 * c], controls[3 * c + 1], controls[3 * c + 2]);
                 let col = &self.wt[c * self.rows + r0..c * self.rows + r0 + n];
                 for i in 0..n {
@@ -194,4 +216,19 @@ impl DeformerF32 {
         }
         Ok(())
     }
+}
+
+/// The controls that differ between two control lists (same length), as (column, new − old) for
+/// [`DeformerF32::apply_delta`]. Cheap (#C + #F comparisons): compute the pose's controls each frame,
+/// diff with the previous frame's, apply only those columns.
+pub fn changed_controls(old: &[DVec3], new: &[DVec3]) -> Vec<(u32, [f32; 3])> {
+    old.iter()
+        .zip(new)
+        .enumerate()
+        .filter(|(_, (a, b))| a != b)
+        .map(|(c, (a, b))| {
+            let d = *b - *a;
+            (c as u32, [d.x as f32, d.y as f32, d.z as f32])
+        })
+        .collect()
 }
