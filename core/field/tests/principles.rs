@@ -82,3 +82,20 @@ fn f_increases_strictly_along_lines_and_ends_at_one() {
         assert!(field.mesh_query().distance(t.hit) <= 1e-6 * field.bbox_diagonal());
     }
 }
+
+#[test]
+fn deterministic_and_progress_is_bounded_and_monotone() {
+    let mesh = common::icosphere(DVec3::ZERO, 1.0, 3);
+    let skel = cagelab_skeleton::Skeleton::new(vec![DVec3::new(-0.3, 0.0, 0.0), DVec3::new(0.3, 0.0, 0.0)], vec![[0, 1]]);
+    let o = FieldOptions { spacing: Some(0.04), ..Default::default() };
+    let mut calls = Vec::new();
+    let a = Field::build(&mesh, &skel, &o, &mut |f| calls.push(f)).unwrap();
+    let b = Field::build(&mesh, &skel, &o, &mut |_| {}).unwrap();
+    assert_eq!(a.node_values(), b.node_values(), "two builds differ");
+    println!("progress: {} calls", calls.len());
+    assert!(calls.len() <= 110);
+    assert!(calls.windows(2).all(|w| w[1] >= w[0]));
+    assert_eq!(*calls.last().unwrap(), 1.0);
+    let p = DVec3::new(0.1, 0.4, 0.2);
+    assert_eq!(a.trace(p), b.trace(p));
+}
