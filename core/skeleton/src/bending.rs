@@ -178,6 +178,33 @@ pub fn suggest(s: &Skeleton, opts: &SuggestOptions) -> Result<Vec<BendingNode>, 
     Ok(out)
 }
 
+/// [`suggest`], then each node outside the mesh (a skeleton edge cutting a corner of a thin part)
+/// moves to the nearest node of its branch that is inside, or is dropped if there is none.
+pub fn suggest_inside(
+    s: &Skeleton,
+    q: &cagelab_mesh::query::MeshQuery,
+    opts: &SuggestOptions,
+) -> Result<Vec<BendingNode>, SkeletonError> {
+    let bs = branches::branches(s);
+    let mut out = Vec::new();
+    for n in suggest(s, opts)? {
+        if q.is_inside(n.position) {
+            out.push(n);
+            continue;
+        }
+        let b = &bs[n.branch as usize];
+        let len = b.length();
+        let best = (0..b.nodes.len())
+            .filter(|&k| q.is_inside(s.nodes[b.nodes[k] as usize]))
+            .min_by(|&x, &y| (b.cum[x] - n.t * len).abs().total_cmp(&(b.cum[y] - n.t * len).abs()));
+        if let Some(k) = best {
+            let t = if len > 0.0 { b.cum[k] / len } else { 0.0 };
+            out.push(BendingNode { branch: n.branch, t, position: s.nodes[b.nodes[k] as usize] });
+        }
+    }
+    Ok(out)
+}
+
 /// The bending node at fraction `t` (clamped to [0, 1]) of branch `branch`.
 pub fn at(s: &Skeleton, bs: &[Branch], branch: u32, t: f64) -> Result<BendingNode, SkeletonError> {
     let b = bs

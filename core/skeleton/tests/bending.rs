@@ -124,7 +124,9 @@ fn per_model_suggestion_counts() {
         let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
         let q = MeshQuery::new(&mesh);
         let s = auto::skeletonize_with(&mesh, &q, &Default::default(), &mut |_| {}).unwrap();
-        let bn = bending::suggest(&s, &Default::default()).unwrap();
+        let raw = bending::suggest(&s, &Default::default()).unwrap();
+        let bn = bending::suggest_inside(&s, &q, &Default::default()).unwrap();
+        assert!(bn.len() <= raw.len());
         let bs = branches::branches(&s);
         for n in &bn {
             // each suggestion lies on its branch, inside the mesh

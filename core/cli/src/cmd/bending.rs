@@ -30,7 +30,7 @@ pub fn run(a: Args) -> Result<(), String> {
         // a rig: straight bones become polylines (spacing half the local radius), then r is sampled
         s = radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0);
     }
-    let bn = bending::suggest(&s, &opts).map_err(|e| e.to_string())?;
+    let bn = bending::suggest_inside(&s, &q, &opts).map_err(|e| e.to_string())?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
     std::fs::write(out, bending::write_txt(&bn)).map_err(|e| format!("cannot write `{out}`: {e}"))?;
     println!("skeleton        {skel_path} ({} nodes, {} branches)", s.nodes.len(), branches::branches(&s).len());

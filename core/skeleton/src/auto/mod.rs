@@ -146,13 +146,35 @@ pub fn skeletonize_with(
     };
     let (mut s, anchors) = graph::polylines(&gr, &g, &params, &inside_dist);
     progress(0.8);
-    // centring on the exact distance (mean-shift on the ridge): move each node within the plane
-    // normal to its branch, away from its closest skin point, while the distance grows
-    let adj = s.adjacency();
+    // exact radii; nodes that slipped outside (or onto the skin) fall back to their voxel centre
     let n = s.nodes.len();
+    let mut radii = Vec::with_capacity(n);
+    let mut inside = Vec::with_capacity(n);
+    for i in 0..n {
+        let p = s.nodes[i];
+        let mut d = q.distance(p);
+        let mut ok = q.winding_number(p) > 0.5;
+        // at least a quarter cell from the skin (extended leaf tips can end right at it)
+        if d <= 0.25 * h || !ok {
+            let a = anchors[i];
+            let da = q.distance(a);
+            if (da > d || !ok) && q.winding_number(a) > 0.5 {
+                s.nodes[i] = a;
+                d = da;
+                ok = true;
+            }
+        }
+        radii.push(d);
+        inside.push(ok);
+    }
+    progress(0.85);
+    // centring on the exact distance (mean-shift on the ridge): move each inside chain node within
+    // the plane normal to its branch, away from its closest skin point, while the distance grows.
+    // A step of d/4 stays in the empty ball of radius d around the node, so it stays inside.
+    let adj = s.adjacency();
     for it in 0..opts.center_iters {
         for i in 0..n {
-            if adj[i].len() != 2 {
+            if adj[i].len() != 2 || !inside[i] {
                 continue;
             }
             let p = s.nodes[i];
@@ -165,31 +187,15 @@ pub fn skeletonize_with(
             }
             let cand = p + dir * (0.25 * c.distance);
             let dc = q.distance(cand);
-            if dc > c.distance && q.winding_number(cand) > 0.5 {
+            if dc > c.distance {
                 s.nodes[i] = cand;
+                radii[i] = dc;
             }
         }
-        progress(0.8 + 0.1 * (it + 1) as f64 / opts.center_iters.max(1) as f64);
-    }
-    // exact radii; nodes that slipped outside fall back to their voxel centre
-    let mut radii = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut p = s.nodes[i];
-        let mut d = q.distance(p);
-        // at least a quarter cell from the skin (extended leaf tips can end right at it)
-        if d <= 0.25 * h || q.winding_number(p) <= 0.5 {
-            let a = anchors[i];
-            let da = q.distance(a);
-            if da > d && q.winding_number(a) > 0.5 {
-                p = a;
-                d = da;
-                s.nodes[i] = p;
-            }
-        }
-        radii.push(d);
+        progress(0.85 + 0.1 * (it + 1) as f64 / opts.center_iters.max(1) as f64);
     }
     s.radii = Some(radii);
-    trim_thin_tips(&mut s, q, 0.25 * h);
+    trim_thin_tips(&mut s, &inside, 0.25 * h);
     keep_edges_inside(&mut s, q, 0.25 * h);
     s.validate()?;
     progress(1.0);
@@ -245,10 +251,14 @@ fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, min_depth: f64) {
         let [a, b] = s.edges[e];
         let (pa, pb) = (s.nodes[a as usize], s.nodes[b as usize]);
         let m = pa.lerp(pb, 0.5);
-        if depth >= 3 || [0.25, 0.5, 0.75].iter().all(|&u| q.winding_number(pa.lerp(pb, u)) > 0.5) {
+        let r = s.radii.as_ref().unwrap();
+        // the empty balls at both ends cover the whole edge: inside without a query
+        let covered = (pb - pa).length() < r[a as usize] + r[b as usize];
+        let len = (pb - pa).length();
+        let samples = ((len / (0.5 * r[a as usize].min(r[b as usize]).max(min_depth))).ceil() as usize).clamp(4, 16);
+        if depth >= 3 || covered || (1..samples).all(|k| q.winding_number(pa.lerp(pb, k as f64 / samples as f64)) > 0.5) {
             continue;
         }
-        let r = s.radii.as_ref().unwrap();
         let depth_in = (0.5 * r[a as usize].min(r[b as usize])).max(min_depth);
         let c = q.closest_point(m);
         let dir = (c.point - m).normalize_or_zero();
@@ -270,9 +280,9 @@ fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, min_depth: f64) {
 /// Leaf branches that reach a node closer than `min_r` to the skin (or outside) are cut back to
 /// just before the bad node nearest their branching end: such tips are parts thinner than the
 /// voxels resolve (fingers at a coarse resolution) and would put cage sections on the skin.
-fn trim_thin_tips(s: &mut Skeleton, q: &MeshQuery, min_r: f64) {
+fn trim_thin_tips(s: &mut Skeleton, inside: &[bool], min_r: f64) {
     let r = s.radii.clone().unwrap();
-    let bad = |i: usize| r[i] <= min_r || q.winding_number(s.nodes[i]) <= 0.5;
+    let bad = |i: usize| r[i] <= min_r || !inside[i];
     let val = s.valences();
     let mut keep = vec![true; s.nodes.len()];
     for b in crate::branches::branches(s) {
