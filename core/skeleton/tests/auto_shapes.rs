@@ -1,0 +1,77 @@
+//! Automatic skeleton on analytic shapes: a torus keeps its loop, two boxes give two components
+//! each spanning its bar.
+
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::TriMesh;
+use cagelab_skeleton::{auto, branches};
+use glam::DVec3;
+use std::f64::consts::TAU;
+
+/// Torus with major radius R, minor radius r (outward oriented, genus 1).
+fn torus(big: f64, small: f64, nu: usize, nv: usize) -> TriMesh {
+    let mut p = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            let (u, v) = (TAU * i as f64 / nu as f64, TAU * j as f64 / nv as f64);
+            p.push(DVec3::new((big + small * v.cos()) * u.cos(), (big + small * v.cos()) * u.sin(), small * v.sin()));
+        }
+    }
+    let id = |i: usize, j: usize| ((i % nu) * nv + (j % nv)) as u32;
+    let mut t = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let m = TriMesh::new(p, t);
+    assert!(m.signed_volume() > 0.0);
+    m
+}
+
+/// Axis-aligned box [lo, hi], outward oriented.
+fn boxed(lo: DVec3, hi: DVec3, base: u32, p: &mut Vec<DVec3>, t: &mut Vec<[u32; 3]>) {
+    for k in 0..8 {
+        p.push(DVec3::new(if k & 1 == 0 { lo.x } else { hi.x }, if k & 2 == 0 { lo.y } else { hi.y }, if k & 4 == 0 { lo.z } else { hi.z }));
+    }
+    for f in [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
+        t.push([base + f[0], base + f[1], base + f[2]]);
+        t.push([base + f[0], base + f[2], base + f[3]]);
+    }
+}
+
+#[test]
+fn torus_keeps_its_loop() {
+    let m = torus(1.0, 0.3, 64, 24);
+    let s = auto::skeletonize(&m, &Default::default(), &mut |_| {}).unwrap();
+    let (_, comps) = s.components();
+    assert_eq!(comps, 1);
+    assert_eq!(s.edges.len() + comps - s.nodes.len(), 1, "one independent cycle (genus 1)");
+    // the loop is the core circle: every node at distance ≈ R from the axis, z ≈ 0, r ≈ 0.3
+    let q = MeshQuery::new(&m);
+    for (i, p) in s.nodes.iter().enumerate() {
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        assert!((rho - 1.0).abs() < 0.06 && p.z.abs() < 0.06, "node {i} at {p}");
+        assert!(q.is_inside(*p));
+    }
+    assert_eq!(branches::node_kinds(&s).0, 0, "no leaves on a torus");
+}
+
+#[test]
+fn two_boxes_give_two_components() {
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    boxed(DVec3::ZERO, DVec3::new(4.0, 1.0, 1.0), 0, &mut p, &mut t);
+    boxed(DVec3::new(0.0, 3.0, 0.0), DVec3::new(4.0, 4.0, 1.0), 8, &mut p, &mut t);
+    let m = TriMesh::new(p, t);
+    let s = auto::skeletonize(&m, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(s.components().1, 2, "one skeleton component per mesh component");
+    // each bar 4×1×1 gives a chain along x spanning most of its length, inside the bar
+    let q = MeshQuery::new(&m);
+    let (comp, _) = s.components();
+    for c in 0..2u32 {
+        let xs: Vec<f64> = s.nodes.iter().zip(&comp).filter(|(_, &k)| k == c).map(|(p, _)| p.x).collect();
+        let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(span >= 3.0, "component {c} spans {span}");
+    }
+    assert!(s.nodes.iter().all(|&p| q.is_inside(p)));
+}
