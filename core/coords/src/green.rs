@@ -61,6 +61,7 @@ pub struct GreenCage {
     normals: Vec<DVec3>,
     edges: Vec<[u32; 2]>,
     face_edges: Vec<[(u32, f64); 3]>,
+    diag: f64,
 }
 
 /// Reusable per-point buffers.
@@ -93,7 +94,7 @@ impl GreenCage {
                 fe
             })
             .collect();
-        GreenCage { pos: cage.positions.clone(), tris, normals, edges, face_edges }
+        GreenCage { pos: cage.positions.clone(), tris, normals, edges, face_edges, diag: cage.bbox_diagonal() }
     }
 
     /// Columns of a row: #C + #F.
@@ -104,7 +105,46 @@ impl GreenCage {
     /// φ (#C) and ψ (#F) of one point η (overwritten). Same values as [`green_point_reference`]; the
     /// edge integrals II (η, a, b) are computed once per edge, angles come from dot/cross products
     /// (no acos/sin/cos), and the two logarithms of each GCTriInt are merged into one.
+    ///
+    /// The closed forms lose accuracy very near the cage (Σφ off by up to 1e-2 within 1e-6·diag of a
+    /// vertex, 0·log 0 on it). When a row is non-finite or |Σφ − 1| > 1e-8 and η is within 1e-2·diag of
+    /// the nearest face j (closest point q), it is evaluated at η' = q + 1e-6 (centroid − q) − δ n_j just
+    /// inside, with δ = 1e-4, 1e-3, 1e-2 ·diag until Σφ(η') is accurate, and moved back with face j's
+    /// affine coordinates: φ += α(η) − α(η'), ψ_j += α_4(η) − α_4(η'). Σφ = 1 and the reproduction
+    /// of η stay exact; the weights are those of a point ≤ 1e-2·diag away, corrected to first order.
     pub fn point(&self, eta: DVec3, phi: &mut [f64], psi: &mut [f64], s: &mut GreenScratch) {
+        self.point_closed_form(eta, phi, psi, s);
+        if self.accurate(phi, psi) {
+            return;
+        }
+        let j = nearest_face(&self.pos, &self.tris, eta);
+        let t = self.tris[j];
+        let [a, b, c] = t.map(|i| self.pos[i as usize]);
+        let q = closest_point_on_triangle(eta, a, b, c);
+        if (q - eta).length() > 1e-2 * self.diag {
+            return; // Far from the cage: nothing better to offer.
+        }
+        let centroid = (a + b + c) / 3.0;
+        let mut inner = eta;
+        for delta in [1e-4, 1e-3, 1e-2] {
+            inner = q + (centroid - q) * 1e-6 - self.normals[j] * (delta * self.diag);
+            self.point_closed_form(inner, phi, psi, s);
+            if self.accurate(phi, psi) {
+                break;
+            }
+        }
+        let a_eta = affine_coords(&self.pos, t, self.normals[j], eta);
+        let a_in = affine_coords(&self.pos, t, self.normals[j], inner);
+        add_affine(t, j, a_eta, 1.0, phi, psi);
+        add_affine(t, j, a_in, -1.0, phi, psi);
+    }
+
+    fn accurate(&self, phi: &[f64], psi: &[f64]) -> bool {
+        let sum: f64 = phi.iter().sum();
+        (sum - 1.0).abs() <= 1e-8 && phi.iter().chain(psi.iter()).all(|v| v.is_finite())
+    }
+
+    fn point_closed_form(&self, eta: DVec3, phi: &mut [f64], psi: &mut [f64], s: &mut GreenScratch) {
         phi.fill(0.0);
         psi.fill(0.0);
         s.v.clear();
@@ -260,34 +300,44 @@ pub fn green_point_reference(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3]
 fn exterior_extension(pos: &[DVec3], tris: &[[u32; 3]], normals: &[DVec3], eta: DVec3, phi: &mut [f64], psi: &mut [f64]) {
     let sum: f64 = phi.iter().sum();
     if sum < 0.5 {
-        let mut best = (f64::INFINITY, 0);
-        for (j, t) in tris.iter().enumerate() {
-            let [a, b, c] = t.map(|i| pos[i as usize]);
-            let d = (closest_point_on_triangle(eta, a, b, c) - eta).length_squared();
-            if d < best.0 {
-                best = (d, j);
-            }
-        }
-        let j = best.1;
-        let t = tris[j];
-        let [a, b, c] = t.map(|i| pos[i as usize]);
-        let n = normals[j];
-        let e1 = b - a;
-        let e2 = c - a;
-        let q = eta - a;
-        let a4 = q.dot(n);
-        // Barycentric coordinates of the projection of η on the face's plane.
-        let nrm = e1.cross(e2);
-        let area2 = nrm.length_squared();
-        let qp = q - a4 * n;
-        let beta = e1.cross(qp).dot(nrm) / area2; // weight of c
-        let gamma = qp.cross(e2).dot(nrm) / area2; // weight of b
-        let alpha = 1.0 - beta - gamma;
-        phi[t[0] as usize] += alpha;
-        phi[t[1] as usize] += gamma;
-        phi[t[2] as usize] += beta;
-        psi[j] += a4;
+        let j = nearest_face(pos, tris, eta);
+        let a = affine_coords(pos, tris[j], normals[j], eta);
+        add_affine(tris[j], j, a, 1.0, phi, psi);
     }
+}
+
+/// The triangle closest to `x`.
+fn nearest_face(pos: &[DVec3], tris: &[[u32; 3]], x: DVec3) -> usize {
+    let mut best = (f64::INFINITY, 0);
+    for (j, t) in tris.iter().enumerate() {
+        let [a, b, c] = t.map(|i| pos[i as usize]);
+        let d = (closest_point_on_triangle(x, a, b, c) - x).length_squared();
+        if d < best.0 {
+            best = (d, j);
+        }
+    }
+    best.1
+}
+
+/// Affine coordinates of x w.r.t. a face and its unit normal: x = Σ_k α_k v_k + α_3 n, Σ_{k<3} α_k = 1.
+fn affine_coords(pos: &[DVec3], t: [u32; 3], n: DVec3, x: DVec3) -> [f64; 4] {
+    let [a, b, c] = t.map(|i| pos[i as usize]);
+    let (e1, e2) = (b - a, c - a);
+    let q = x - a;
+    let a4 = q.dot(n);
+    let nrm = e1.cross(e2);
+    let area2 = nrm.length_squared();
+    let qp = q - a4 * n;
+    let wc = e1.cross(qp).dot(nrm) / area2;
+    let wb = qp.cross(e2).dot(nrm) / area2;
+    [1.0 - wb - wc, wb, wc, a4]
+}
+
+fn add_affine(t: [u32; 3], j: usize, a: [f64; 4], sign: f64, phi: &mut [f64], psi: &mut [f64]) {
+    for k in 0..3 {
+        phi[t[k] as usize] += sign * a[k];
+    }
+    psi[j] += sign * a[3];
 }
 
 fn angle(a: DVec3, b: DVec3) -> f64 {

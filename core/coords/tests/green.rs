@@ -174,3 +174,30 @@ fn fast_path_matches_the_papers_algorithm() {
     // the definitions themselves are checked by the reproduction and quadrature tests.
     assert!(err < 1e-8, "fast vs paper: {err:e}");
 }
+
+/// Points near and on the cage (faces, edges, vertices): Green coordinates stay finite and still
+/// reproduce the point (the exterior extension takes over on the outside of each face).
+#[test]
+fn near_and_on_the_cage_stay_finite() {
+    let mut rng = Rng::new(16);
+    let cage = star_cage(&mut rng, 1);
+    let mut pts = Vec::new();
+    for _ in 0..100 {
+        let t = cage.triangles[rng.below(cage.triangles.len())];
+        let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
+        let (mut a, mut b) = (rng.f(), rng.f());
+        if a + b > 1.0 {
+            a = 1.0 - a;
+            b = 1.0 - b;
+        }
+        for s in [p0 + (p1 - p0) * a + (p2 - p0) * b, p0 + (p1 - p0) * rng.f(), p2] {
+            pts.push(s);
+            pts.push(s + rng.unit() * 10f64.powf(rng.range(-10.0, -6.0)));
+        }
+    }
+    let w = green::green(&cage, &pts, &mut noop()).unwrap();
+    let bad = w.iter().filter(|v| !v.is_finite()).count();
+    assert_eq!(bad, 0, "{bad} non-finite Green weights");
+    // Near the cage the closed forms (and the fallback's inner point) are accurate to ~1e-8 only.
+    check_linear_reproduction(&cage, &pts, 1e-7);
+}
