@@ -16,7 +16,7 @@ fn main() {
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|n| n.ends_with(".obj"))
         .map(|n| n.trim_end_matches(".obj").to_string())
-        .filter(|n| only.is_empty() || only.iter().any(|o| *o == n))
+        .filter(|n| only.is_empty() || only.contains(&n))
         .collect();
     names.sort();
     println!(

@@ -10,6 +10,9 @@
 //! * [`edit`] — move / delete / insert edits for the UI, outside-node flags.
 //! * [`resample`] — split long straight bones into polylines.
 
+// Index loops over parallel per-node arrays read better than zipped iterators here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod auto;
 pub mod bending;
 pub mod branches;

@@ -162,7 +162,7 @@ mod tests {
         // middle of a line (two opposite face neighbours) is not simple
         assert!(!simple(1 << 4 | 1 << 22));
         // full neighbourhood: interior point, not simple
-        assert!(!simple((1u32 << 27) - 1 & !(1 << 13)));
+        assert!(!simple(((1u32 << 27) - 1) & !(1 << 13)));
         // middle of a plane z = 0 (all 8 in-plane neighbours) is not simple (would punch a hole)
         let mut plane = 0;
         for b in 9..18 {

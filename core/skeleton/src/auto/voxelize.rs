@@ -31,6 +31,9 @@ impl Grid {
     pub fn len(&self) -> usize {
         self.dims[0] * self.dims[1] * self.dims[2]
     }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
         i + self.dims[0] * (j + self.dims[1] * k)
     }
