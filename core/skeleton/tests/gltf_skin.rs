@@ -59,3 +59,47 @@ fn cycles_where_a_tree_is_required() {
         }
     }
 }
+
+/// A GLB whose skin has inverse bind matrices: bind positions come from them, not from the
+/// (posed) node transforms.
+#[test]
+fn glb_inverse_bind_matrices_give_the_bind_pose() {
+    let binds = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(1.0, 5.0, 3.0)];
+    let mut bin = Vec::new();
+    for b in binds {
+        let m = glam::Mat4::from_translation(-b.as_vec3());
+        for v in m.to_cols_array() {
+            bin.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":{n}}}],
+        "bufferViews":[{{"buffer":0,"byteLength":{n}}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":2,"type":"MAT4"}}],
+        "nodes":[{{"translation":[0,0,0],"children":[1]}},{{"translation":[0,0,7]}}],
+        "skins":[{{"joints":[0,1],"inverseBindMatrices":0}}]}}"#,
+        n = bin.len()
+    );
+    let mut j = json.into_bytes();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    let total = 12 + 8 + j.len() + 8 + bin.len();
+    let mut glb = Vec::new();
+    glb.extend_from_slice(b"glTF");
+    glb.extend_from_slice(&2u32.to_le_bytes());
+    glb.extend_from_slice(&(total as u32).to_le_bytes());
+    glb.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    glb.extend_from_slice(&0x4E4F_534Au32.to_le_bytes());
+    glb.extend_from_slice(&j);
+    glb.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    glb.extend_from_slice(&0x004E_4942u32.to_le_bytes());
+    glb.extend_from_slice(&bin);
+    let s = io::read_bytes(&glb, "rig.glb").unwrap();
+    assert_eq!(s.edges, vec![[0, 1]]);
+    for (p, b) in s.nodes.iter().zip(binds) {
+        assert!((*p - b).length() < 1e-5, "{p} vs {b}");
+    }
+    // sniffed without an extension
+    assert_eq!(io::read_bytes(&glb, "noext").unwrap().nodes.len(), 2);
+}
