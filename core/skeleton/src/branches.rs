@@ -190,3 +190,50 @@ pub fn nearest_on_any(s: &Skeleton, bs: &[Branch], q: DVec3) -> Option<(u32, Bra
         .map(|(i, b)| (i as u32, b.nearest(s, q)))
         .min_by(|a, b| a.1.distance.total_cmp(&b.1.distance))
 }
+
+/// Picking with a view ray (screen-space click): the branch point closest to the ray
+/// origin + s·dir (s ≥ 0). Returns (branch id, point with `distance` = distance to the ray).
+/// The UI accepts the pick when that distance is below its pixel tolerance in world units.
+pub fn nearest_to_ray(s: &Skeleton, bs: &[Branch], origin: DVec3, dir: DVec3) -> Option<(u32, BranchPoint)> {
+    let d = dir.normalize_or_zero();
+    if d == DVec3::ZERO {
+        return None;
+    }
+    let mut best: Option<(u32, BranchPoint)> = None;
+    for (bi, b) in bs.iter().enumerate() {
+        let len = b.length();
+        for k in 0..b.nodes.len().saturating_sub(1) {
+            let (a, c) = (s.nodes[b.nodes[k] as usize], s.nodes[b.nodes[k + 1] as usize]);
+            let (u, p, dist) = segment_ray(a, c, origin, d);
+            if best.as_ref().is_none_or(|x| dist < x.1.distance) {
+                let arc = b.cum[k] + u * (b.cum[k + 1] - b.cum[k]);
+                let t = if len > 0.0 { arc / len } else { 0.0 };
+                best = Some((bi as u32, BranchPoint { t, position: p, distance: dist }));
+            }
+        }
+    }
+    best
+}
+
+/// Closest point of segment [a, c] to the ray o + s·d (d unit, s ≥ 0): (u along the segment,
+/// point, distance). Minimises over u ∈ [0, 1] by the closed form, then clamps.
+fn segment_ray(a: DVec3, c: DVec3, o: DVec3, d: DVec3) -> (f64, DVec3, f64) {
+    let e = c - a;
+    let w = a - o;
+    let (ee, ed, we, wd) = (e.dot(e), e.dot(d), w.dot(e), w.dot(d));
+    let den = ee - ed * ed; // |e|² sin² of the angle
+    let mut u = if den > 1e-18 * ee.max(1e-300) { ((ed * wd - we) / den).clamp(0.0, 1.0) } else { 0.0 };
+    let dist_at = |u: f64| {
+        let p = a + e * u;
+        let sr = (p - o).dot(d).max(0.0);
+        (p - (o + d * sr)).length()
+    };
+    // the ray's s ≥ 0 clamp can move the optimum: check the ends too
+    for cand in [0.0, 1.0] {
+        if dist_at(cand) < dist_at(u) {
+            u = cand;
+        }
+    }
+    let p = a + e * u;
+    (u, p, dist_at(u))
+}

@@ -71,6 +71,14 @@ fn branch_points_slide_and_pick() {
     let pick = bending::nearest_on_branch(&s, &bs, DVec3::new(1.2, 0.6, 0.3)).unwrap();
     assert!((pick.position - DVec3::new(1.0, 0.6, 0.0)).length() < 1e-12);
     assert!(bending::at(&s, &bs, 7, 0.5).is_err());
+    // a view ray looking down −z through (0.3, 0.1): hits branch 0 (the x axis) at x = 0.3
+    let (b, hit) = branches::nearest_to_ray(&s, &bs, DVec3::new(0.3, 0.1, 5.0), -DVec3::Z).unwrap();
+    assert_eq!(b, 0);
+    assert!((hit.position - DVec3::new(0.3, 0.0, 0.0)).length() < 1e-12 && (hit.distance - 0.1).abs() < 1e-12);
+    assert!((hit.t - 0.3).abs() < 1e-12);
+    // the ray starts beyond the skeleton pointing away: the origin end is what counts
+    let (_, away) = branches::nearest_to_ray(&s, &bs, DVec3::new(0.5, 0.0, 1.0), DVec3::Z).unwrap();
+    assert!((away.distance - 1.0).abs() < 1e-12);
     let txt = bending::write_txt(&[n, m, pick]);
     assert_eq!(bending::read_txt(&txt).unwrap(), vec![n, m, pick]);
     assert!(bending::read_txt("0 1.5 0 0 0").is_err());
