@@ -60,13 +60,11 @@ impl Default for SuggestOptions {
 }
 
 /// r(s) and smoothed r, r' sampled along one branch: (arc length #M, smoothed r #M, smoothed r' #M).
-/// σ = `smoothing ×` the branch's mean radius.
+/// σ = `smoothing ×` the branch's mean radius. Empty without radii.
 pub fn radius_profile(s: &Skeleton, b: &Branch, smoothing: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let len = b.length();
-    let rmean = {
-        let r = s.radii.as_ref().expect("radii");
-        b.nodes.iter().map(|&v| r[v as usize]).sum::<f64>() / b.nodes.len() as f64
-    };
+    let Some(rr) = s.radii.as_ref() else { return (Vec::new(), Vec::new(), Vec::new()) };
+    let rmean = b.nodes.iter().map(|&v| rr[v as usize]).sum::<f64>() / b.nodes.len() as f64;
     let m = if len > 0.0 { ((len / (0.1 * rmean.max(1e-12))).ceil() as usize).clamp(32, 4000) } else { 2 };
     let ds = len / (m - 1) as f64;
     let arc: Vec<f64> = (0..m).map(|i| i as f64 * ds).collect();
