@@ -2,7 +2,7 @@
 //! (`-C target-feature=+simd128`), SSE2 on x86_64 (always present), plain arrays elsewhere.
 //! Only the handful of operations the kernel needs.
 
-#![allow(clippy::missing_safety_doc)]
+#![allow(clippy::excessive_precision)]
 
 use std::ops::{Add, Div, Mul, Sub};
 

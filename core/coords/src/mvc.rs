@@ -17,6 +17,8 @@
 //!
 //! Output: W, #P×#C row-major, each row sums to 1 (partition of unity) and Σ_i W_pi v_i = x_p.
 
+#![allow(clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::lanes::{self, V};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
