@@ -12,7 +12,7 @@ type Command = (&'static str, &'static str, fn(Args) -> Result<(), String>);
 const COMMANDS: &[Command] = &[
     ("info", "cagelab info MESH                      counts, bbox, closed, manifold, genus", cmd::info::run),
     ("skeleton", "cagelab skeleton MESH -o OUT.{skel,cg,tgf} [--resolution N --prune S]  automatic curve skeleton", cmd::skeleton::run),
-    ("bending", "cagelab bending MESH SKELETON -o BN.txt [--smooth S --threshold T --steepest]  suggest bending nodes", cmd::bending::run),
+    ("bending", "cagelab bending MESH SKELETON -o BN.txt [--smooth S --threshold T --extrema|--steepest]  suggest bending nodes", cmd::bending::run),
     ("weights", "cagelab weights --coords mvc|green MESH CAGE -o W.txt  bind MESH to CAGE, write the weight file", cmd::weights::run),
     ("deform", "cagelab deform --coords mvc|green MESH CAGE DEFORMED_CAGE -o OUT.obj  pose MESH with a deformed cage", cmd::deform::run),
     ("trace", "cagelab trace MESH SKELETON POINTS.txt -o HITS.txt [--spacing H --max-unknowns N]  trace points to the skin along the guiding field", cmd::trace::run),
