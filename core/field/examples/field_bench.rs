@@ -71,7 +71,7 @@ fn main() {
         let ct = (cpu_s() - c1) * 1e2;
         let rep = common::limb_check(&field, 0.2, 20);
         println!(
-            "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>12} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {})",
+            "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>12} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {}; patches {} with {} unknowns, {} it, h_fine {:.4})",
             name,
             mesh.num_faces(),
             format!("{tb:.2}/{cb:.2}"),
@@ -89,7 +89,11 @@ fn main() {
             rep.nodes,
             st.r_thin,
             st.h_wanted,
-            rep.monotone_violations
+            rep.monotone_violations,
+            st.patches,
+            st.patch_unknowns,
+            st.patch_iterations,
+            st.h_fine
         );
     }
 }

@@ -1,29 +1,65 @@
 //! The guiding field f (thesis §4.1.1): Δf = 0 inside M, f = 0 on the skeleton, f = 1 on the
 //! skin, on an embedded-boundary Cartesian grid (see the crate docs for the choices).
 
-use crate::classify::{self, Cut, INSIDE, SKIN_NEAR, TUBE};
+use crate::classify::{INSIDE, TUBE};
 use crate::embed;
 use crate::grid::Grid;
+use crate::level::Level;
 use crate::options::{FieldError, FieldOptions, FieldStats, FieldWarning};
-use crate::solve::{self, System};
 use cagelab_mesh::{query::MeshQuery, topology, TriMesh};
 use cagelab_skeleton::Skeleton;
 use glam::DVec3;
 
-const NONE: u32 = u32::MAX;
+/// Capsules of the skeleton (end, end, ρ): ρ, but at most half the local radius so that where a
+/// limb is thinner than the grid resolves, the tube does not poke through the skin.
+fn tube_segments(sk: &Skeleton, rad: &[f64], rho: f64) -> Vec<(DVec3, DVec3, f64)> {
+    let val = sk.valences();
+    let mut segs: Vec<(DVec3, DVec3, f64)> = sk
+        .edges
+        .iter()
+        .map(|e| {
+            let (a, b) = (e[0] as usize, e[1] as usize);
+            (sk.nodes[a], sk.nodes[b], rho.min(0.5 * rad[a].min(rad[b])))
+        })
+        .collect();
+    segs.extend((0..sk.nodes.len()).filter(|&i| val[i] == 0).map(|i| (sk.nodes[i], sk.nodes[i], rho.min(0.5 * rad[i]))));
+    segs
+}
+
+/// Boxes (lo, hi, thinnest radius) around skeleton samples with radius < 2h (not at leaf tips),
+/// each p ± (2.5r + 2h), clipped to the mesh bbox, overlapping boxes merged.
+fn patch_boxes(samples: &[(DVec3, f64, bool)], h: f64, blo: DVec3, bhi: DVec3) -> Vec<(DVec3, DVec3, f64)> {
+    let mut boxes: Vec<(DVec3, DVec3, f64)> = samples
+        .iter()
+        .filter(|s| !s.2 && s.1 > 0.0 && s.1 < 2.0 * h)
+        .map(|&(p, r, _)| {
+            let e = DVec3::splat(2.5 * r + 2.0 * h);
+            ((p - e).max(blo), (p + e).min(bhi), r)
+        })
+        .collect();
+    loop {
+        let mut merged = false;
+        let mut out: Vec<(DVec3, DVec3, f64)> = Vec::new();
+        for b in boxes {
+            if let Some(o) = out.iter_mut().find(|o| (0..3).all(|a| o.0[a] <= b.1[a] && b.0[a] <= o.1[a])) {
+                *o = (o.0.min(b.0), o.1.max(b.1), o.2.min(b.2));
+                merged = true;
+            } else {
+                out.push(b);
+            }
+        }
+        boxes = out;
+        if !merged {
+            return boxes;
+        }
+    }
+}
 
 /// A solved guiding field with its grid, the mesh query used for exact hits, and the skeleton
 /// it was solved for.
 pub struct Field {
-    pub(crate) grid: Grid,
-    /// Per grid node: INSIDE | TUBE | SKIN_NEAR bits.
-    pub(crate) flags: Vec<u8>,
-    /// Per grid node: slot in `vals`/`grads`, or NONE (no value: far outside).
-    pub(crate) slot: Vec<u32>,
-    /// f at solved nodes, then extrapolated ("ghost") values just across the boundaries.
-    pub(crate) vals: Vec<f64>,
-    /// Node gradients (boundary-aware finite differences).
-    pub(crate) grads: Vec<[f32; 3]>,
+    /// levels[0] covers the whole mesh; later ones are fine patches around thin limbs.
+    pub(crate) levels: Vec<Level>,
     pub(crate) query: MeshQuery,
     pub(crate) skeleton: Skeleton,
     pub(crate) origin: Vec<Option<usize>>,
@@ -111,217 +147,86 @@ impl Field {
         let sk = embed::resample_by_radius(&emb.skeleton, &query, h);
         let mut origin: Vec<Option<usize>> = emb.origin.iter().map(|&i| Some(i)).collect();
         origin.resize(sk.nodes.len(), None);
-        let rho = (opts.tube_cells.max(0.75) * h).max(opts.tube_radius.unwrap_or(0.0));
-        let val = sk.valences();
-        // Tube radius per segment: ρ, but at most half the local radius so that where a limb is
-        // thinner than the grid resolves, the tube does not poke through the skin.
+        let rho_for = |h: f64| (opts.tube_cells.max(0.75) * h).max(opts.tube_radius.unwrap_or(0.0));
+        let rho = rho_for(h);
         let rad: Vec<f64> = sk.nodes.iter().map(|&p| query.distance(p)).collect();
-        let mut segs: Vec<(DVec3, DVec3, f64)> = sk
-            .edges
-            .iter()
-            .map(|e| {
-                let (a, b) = (e[0] as usize, e[1] as usize);
-                (sk.nodes[a], sk.nodes[b], rho.min(0.5 * rad[a].min(rad[b])))
-            })
-            .collect();
-        segs.extend((0..sk.nodes.len()).filter(|&i| val[i] == 0).map(|i| (sk.nodes[i], sk.nodes[i], rho.min(0.5 * rad[i]))));
+        let segs = tube_segments(&sk, &rad, rho);
 
-        // Inside/outside and skin crossings.
-        let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, &grid, a)).collect();
-        progress(0.12);
-        let mut votes = vec![0u8; grid.len()];
-        for s in &scans {
-            classify::add_votes(s, &grid, &mut votes);
-        }
-        let (inside, _ties) = classify::resolve_votes(&votes, &grid, &query);
-        drop(votes);
-        let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
-        drop(inside);
-        let mut cuts: Vec<Cut> = Vec::new();
-        for s in &scans {
-            classify::skin_cuts(s, &grid, &mut flags, &mut cuts);
-        }
-        drop(scans);
-        let skin_cuts = cuts.len();
-        crate::tube::mark(&grid, &segs, &mut flags);
-        crate::tube::cuts(&grid, &segs, &flags, &mut cuts);
-        let tube_cuts = cuts.len() - skin_cuts;
-        cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
-        cuts.dedup_by_key(|c| c.key);
-        progress(0.2);
-
-        // Unknowns and rows.
-        let is_domain = |f: u8| f & (INSIDE | TUBE) == INSIDE;
-        let mut slot = vec![NONE; grid.len()];
-        let mut node_of: Vec<u32> = Vec::new();
-        for (id, &f) in flags.iter().enumerate() {
-            if is_domain(f) {
-                slot[id] = node_of.len() as u32;
-                node_of.push(id as u32);
-            }
-        }
-        let nu = node_of.len();
-        if nu == 0 {
+        let Some((coarse, cst)) = Level::solve(mesh, &query, grid, &segs, None, opts, &mut |t| progress(0.05 + 0.6 * t))
+        else {
             return Err(FieldError::Grid("no grid node lies between the skeleton and the skin".into()));
-        }
-        let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
-        let mut inconsistent = 0;
-        let mut ci = 0usize;
-        // cut_start[u]: first cut of unknown u's node (cuts are sorted by node, then direction).
-        let mut cut_start = vec![0u32; nu];
-        for (u, &id) in node_of.iter().enumerate() {
-            let id = id as usize;
-            let c = grid.ijk(id);
-            while ci < cuts.len() && cuts[ci].key < id as u64 * 6 {
-                ci += 1;
-            }
-            cut_start[u] = ci as u32;
-            for dir in 0..6 {
-                let key = id as u64 * 6 + dir as u64;
-                while ci < cuts.len() && cuts[ci].key < key {
-                    ci += 1;
-                }
-                let (theta, value) = if ci < cuts.len() && cuts[ci].key == key {
-                    (cuts[ci].theta as f64, cuts[ci].value as f64)
-                } else {
-                    match grid.neighbour(id, c, dir) {
-                        Some(m) if slot[m] != NONE => {
-                            sys.diag[u] += 1.0;
-                            sys.nbr[u][dir] = slot[m];
-                            continue;
-                        }
-                        Some(m) => {
-                            inconsistent += 1;
-                            (0.5, if flags[m] & TUBE != 0 { 0.0 } else { 1.0 })
-                        }
-                        None => {
-                            inconsistent += 1;
-                            (0.5, 1.0)
-                        }
-                    }
-                };
-                let th = theta.max(1e-4);
-                sys.diag[u] += 1.0 / th;
-                sys.rhs[u] += value / th;
-            }
-        }
-        progress(0.25);
-        let solver_bytes = sys.bytes() + nu * 8 * 4;
-        let x0 = vec![0.5; nu];
-        let sol = solve::pcg(&sys, x0, opts.tol, opts.max_iters.max(1), &mut |t| progress(0.25 + 0.65 * t));
-        if !sol.converged {
-            warnings.push(FieldWarning::NotConverged { iterations: sol.iterations, residual: sol.residual });
-        }
-        drop(sys);
-
-        // Values, ghost values across the boundaries, node gradients.
-        let mut vals = sol.x;
-        // Cut of unknown u's node in direction dir.
-        let lookup = |u: usize, id: usize, dir: usize| -> Option<(f64, f64)> {
-            let key = id as u64 * 6 + dir as u64;
-            cuts[cut_start[u] as usize..]
-                .iter()
-                .take_while(|c| c.key < id as u64 * 6 + 6)
-                .find(|c| c.key == key)
-                .map(|c| (c.theta as f64, c.value as f64))
         };
-        let mut ghosts: Vec<(u32, f64)> = Vec::new();
-        for (u, &id) in node_of.iter().enumerate() {
-            let id = id as usize;
-            let c = grid.ijk(id);
-            for dir in 0..6 {
-                let Some(m) = grid.neighbour(id, c, dir) else { continue };
-                if slot[m] != NONE {
+        let mut levels = vec![coarse];
+        let mut lstats = vec![cst];
+
+        // Fine patches around limbs thinner than 2 coarse cells (radius), one-way coupled.
+        let mut h_fine = h;
+        if opts.refine {
+            let boxes = patch_boxes(&samples, h, blo, bhi);
+            let budget = (opts.max_unknowns as f64 * 0.5).max(1000.0);
+            let total_vol: f64 = boxes.iter().map(|b| (b.1 - b.0).element_product()).sum();
+            let _ = rho_for;
+            let nb = boxes.len().max(1) as f64;
+            for (bi, (lo, hi, r_min)) in boxes.iter().enumerate() {
+                let vol = (*hi - *lo).element_product();
+                let share = budget * vol / total_vol.max(1e-300);
+                // Roughly a third of a box around a limb is inside it.
+                // Fine unknowns ≈ coarse domain nodes in the box × (h/hf)³.
+                let co = &levels[0];
+                let inside = co.count_domain_in(*lo, *hi).max(1) as f64;
+                let hf = (r_min / k).max(0.25 * h).max(h * (inside / share).cbrt());
+                if hf > 0.67 * h {
                     continue;
                 }
-                let (th, v) = lookup(u, id, dir)
-                    .unwrap_or((0.5, if flags[m] & TUBE != 0 { 0.0 } else { 1.0 }));
-                let fa = vals[u];
-                ghosts.push((m as u32, fa + (v - fa) / th.max(1e-3)));
+                let g = Grid::covering(*lo, *hi, hf, 1);
+                // Same tube as the coarse level, so the two agree where both resolve it.
+                let segs_f: Vec<_> = tube_segments(&sk, &rad, rho)
+                    .into_iter()
+                    .filter(|(a, b, r)| {
+                        (0..3).all(|ax| a[ax].min(b[ax]) - r <= hi[ax] + hf && a[ax].max(b[ax]) + r >= lo[ax] - hf)
+                    })
+                    .collect();
+                let co = &levels[0];
+                let fx = |p: DVec3| co.value(p);
+                let base = 0.65 + 0.3 * bi as f64 / nb;
+                if let Some((lv, st)) =
+                    Level::solve(mesh, &query, g, &segs_f, Some(&fx), opts, &mut |t| progress(base + 0.3 / nb * t))
+                {
+                    h_fine = h_fine.min(hf);
+                    levels.push(lv);
+                    lstats.push(st);
+                }
             }
         }
-        ghosts.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        let mut k = 0;
-        while k < ghosts.len() {
-            let m = ghosts[k].0;
-            let mut s = 0.0;
-            let mut cnt = 0.0;
-            while k < ghosts.len() && ghosts[k].0 == m {
-                s += ghosts[k].1;
-                cnt += 1.0;
-                k += 1;
+        for st in &lstats {
+            if !st.converged {
+                warnings.push(FieldWarning::NotConverged { iterations: st.iterations, residual: st.residual });
             }
-            slot[m as usize] = vals.len() as u32;
-            vals.push(s / cnt);
         }
-        drop(ghosts);
-        progress(0.93);
-        let mut grads = vec![[0f32; 3]; vals.len()];
-        for id in 0..grid.len() {
-            let sl = slot[id];
-            if sl == NONE {
-                continue;
-            }
-            let c = grid.ijk(id);
-            let fa = vals[sl as usize];
-            let domain = (sl as usize) < nu;
-            let mut g = [0f32; 3];
-            for a in 0..3 {
-                let side = |dir: usize| -> Option<(f64, f64)> {
-                    if domain {
-                        if let Some(cv) = lookup(sl as usize, id, dir) {
-                            return Some((cv.0.max(1e-3), cv.1));
-                        }
-                    }
-                    let m = grid.neighbour(id, c, dir)?;
-                    (slot[m] != NONE).then(|| (1.0, vals[slot[m] as usize]))
-                };
-                let d = match (side(2 * a), side(2 * a + 1)) {
-                    (Some((dl, fl)), Some((dr, fr))) => {
-                        fr * dl / (dr * (dl + dr)) - fl * dr / (dl * (dl + dr)) + fa * (dr - dl) / (dl * dr)
-                    }
-                    (Some((dl, fl)), None) => (fa - fl) / dl,
-                    (None, Some((dr, fr))) => (fr - fa) / dr,
-                    (None, None) => 0.0,
-                };
-                g[a] = (d / h) as f32;
-            }
-            grads[sl as usize] = g;
-        }
-        progress(0.99);
-        let memory_bytes = flags.len() + slot.len() * 4 + vals.len() * 8 + grads.len() * 12;
+        let c = &lstats[0];
+        let memory_bytes = levels.iter().map(|l| l.bytes()).sum::<usize>();
         let stats = FieldStats {
-            dims: grid.n,
+            dims: levels[0].grid.n,
             h,
             h_wanted,
             r_thin,
             tube_radius: rho,
-            unknowns: nu,
-            skin_cuts,
-            tube_cuts,
-            inconsistent_edges: inconsistent,
-            cg_iterations: sol.iterations,
-            residual: sol.residual,
+            unknowns: c.unknowns,
+            skin_cuts: c.skin_cuts,
+            tube_cuts: c.tube_cuts,
+            inconsistent_edges: lstats.iter().map(|s| s.inconsistent).sum(),
+            cg_iterations: c.iterations,
+            residual: lstats.iter().map(|s| s.residual).fold(0.0, f64::max),
             memory_bytes,
-            solver_bytes: solver_bytes.max(memory_bytes),
+            solver_bytes: lstats.iter().map(|s| s.solver_bytes).max().unwrap_or(0).max(memory_bytes),
             skeleton_nodes: sk.nodes.len(),
+            patches: levels.len() - 1,
+            patch_unknowns: lstats[1..].iter().map(|s| s.unknowns).sum(),
+            patch_iterations: lstats[1..].iter().map(|s| s.iterations).sum(),
+            h_fine,
         };
-        drop(cuts);
         progress(1.0);
-        Ok(Field {
-            grid,
-            flags,
-            slot,
-            vals,
-            grads,
-            query,
-            skeleton: sk,
-            origin,
-            opts: opts.clone(),
-            diag,
-            stats,
-            warnings,
-        })
+        Ok(Field { levels, query, skeleton: sk, origin, opts: opts.clone(), diag, stats, warnings })
     }
 
     pub fn stats(&self) -> &FieldStats {
@@ -340,8 +245,13 @@ impl Field {
     pub fn input_node(&self, i: usize) -> Option<usize> {
         self.origin.get(i).copied().flatten()
     }
+    /// The coarse grid (covering the whole mesh).
     pub fn grid(&self) -> &Grid {
-        &self.grid
+        &self.levels[0].grid
+    }
+    /// Grids of the fine patches around thin limbs (may be empty).
+    pub fn patch_grids(&self) -> Vec<&Grid> {
+        self.levels[1..].iter().map(|l| &l.grid).collect()
     }
     pub fn mesh_query(&self) -> &MeshQuery {
         &self.query
@@ -350,69 +260,52 @@ impl Field {
         &self.opts
     }
 
-    /// f at the grid node `c`, if solved (None for nodes outside the domain, tube included).
+    /// f at node `c` of the coarse grid, if solved (None outside the domain, tube included).
     pub fn node_value(&self, c: [usize; 3]) -> Option<f64> {
-        let id = self.grid.id(c[0], c[1], c[2]);
-        let sl = self.slot[id];
-        (sl != NONE && self.flags[id] & (INSIDE | TUBE) == INSIDE).then(|| self.vals[sl as usize])
+        self.levels[0].node_value(c)
     }
 
-    /// All solved node values with their positions (#U).
+    /// All solved node values of all levels with their positions (#U).
     pub fn node_values(&self) -> Vec<(DVec3, f64)> {
-        (0..self.grid.len())
-            .filter_map(|id| self.node_value(self.grid.ijk(id)).map(|v| (self.grid.pos(self.grid.ijk(id)), v)))
-            .collect()
+        let mut out = Vec::new();
+        for l in &self.levels {
+            for id in 0..l.grid.len() {
+                let c = l.grid.ijk(id);
+                if let Some(v) = l.node_value(c) {
+                    out.push((l.grid.pos(c), v));
+                }
+            }
+        }
+        out
     }
 
-    /// Trilinear weights of the defined corners of p's cell, renormalised; None if none defined.
-    fn corners(&self, p: DVec3) -> Option<([(u32, f64); 8], usize)> {
-        let (c, t) = self.grid.cell(p)?;
-        let mut out = [(NONE, 0.0); 8];
-        let mut n = 0;
-        let mut wsum = 0.0;
-        for k in 0..8 {
-            let (dx, dy, dz) = (k & 1, (k >> 1) & 1, (k >> 2) & 1);
-            let id = self.grid.id(c[0] + dx, c[1] + dy, c[2] + dz);
-            let sl = self.slot[id];
-            if sl == NONE {
-                continue;
+    /// The level answering queries at p: the first fine patch covering p with a defined value
+    /// there, else the coarse grid.
+    pub(crate) fn level_at(&self, p: DVec3) -> &Level {
+        for l in &self.levels[1..] {
+            if l.covers(p) && l.corners(p).is_some() {
+                return l;
             }
-            let w = (if dx == 1 { t.x } else { 1.0 - t.x })
-                * (if dy == 1 { t.y } else { 1.0 - t.y })
-                * (if dz == 1 { t.z } else { 1.0 - t.z });
-            out[n] = (sl, w);
-            wsum += w;
-            n += 1;
         }
-        if n == 0 || wsum <= 1e-12 {
-            return None;
-        }
-        for o in out.iter_mut().take(n) {
-            o.1 /= wsum;
-        }
-        Some((out, n))
+        &self.levels[0]
     }
 
     /// f(p): trilinear in the grid cell (NaN far outside M). Inside M and outside the
     /// skeleton tube it is in [0, 1] up to interpolation overshoot in boundary cells, where
     /// corners carry values linearly extrapolated across the boundary (so f is smooth across it).
     pub fn value(&self, p: DVec3) -> f64 {
-        match self.corners(p) {
-            Some((c, n)) => c[..n].iter().map(|&(s, w)| w * self.vals[s as usize]).sum(),
-            None => f64::NAN,
-        }
+        self.level_at(p).value(p)
     }
 
     /// ∇f(p): trilinear interpolation of the node gradients (C0, so integral lines are smooth;
     /// the gradient of the trilinear f itself would jump at every cell face). NaN far outside.
     pub fn gradient(&self, p: DVec3) -> DVec3 {
-        match self.corners(p) {
-            Some((c, n)) => c[..n].iter().fold(DVec3::ZERO, |acc, &(s, w)| {
-                let g = self.grads[s as usize];
-                acc + DVec3::new(g[0] as f64, g[1] as f64, g[2] as f64) * w
-            }),
-            None => DVec3::splat(f64::NAN),
-        }
+        self.level_at(p).gradient(p)
+    }
+
+    /// Grid spacing of the level answering at p.
+    pub fn spacing_at(&self, p: DVec3) -> f64 {
+        self.level_at(p).grid.h
     }
 
     /// Radius of the maximal ball centred at p inside M: distance from p to the skin.
@@ -423,20 +316,26 @@ impl Field {
     /// Is p in a cell whose 8 corners are inside M and touch no skin-crossing edge?
     /// Such a cell is crossed by the skin only if a feature thinner than a cell hides in it.
     pub(crate) fn clear_cell(&self, p: DVec3) -> bool {
-        let Some((c, _)) = self.grid.cell(p) else { return false };
-        for k in 0..8 {
-            let id = self.grid.id(c[0] + (k & 1), c[1] + ((k >> 1) & 1), c[2] + ((k >> 2) & 1));
-            if self.flags[id] & (INSIDE | SKIN_NEAR) != INSIDE {
-                return false;
-            }
-        }
-        true
+        self.level_at(p).clear_cell(p)
     }
 
-    /// Is grid node `c` inside M / in the skeleton tube (for the app's view and tests).
+    /// Is coarse grid node `c` inside M / in the skeleton tube (for the app's view and tests).
     pub fn node_flags(&self, c: [usize; 3]) -> (bool, bool) {
-        let f = self.flags[self.grid.id(c[0], c[1], c[2])];
+        let l = &self.levels[0];
+        let f = l.flags[l.grid.id(c[0], c[1], c[2])];
         (f & INSIDE != 0, f & TUBE != 0)
+    }
+
+    /// Is p inside M and outside the skeleton tube, by the nearest node of the level at p?
+    pub fn in_domain(&self, p: DVec3) -> bool {
+        let l = self.level_at(p);
+        let q = (p - l.grid.lo) / l.grid.h;
+        let c = [q.x.round(), q.y.round(), q.z.round()];
+        if !(0..3).all(|a| c[a] >= 0.0 && c[a] < l.grid.n[a] as f64) {
+            return false;
+        }
+        let f = l.flags[l.grid.id(c[0] as usize, c[1] as usize, c[2] as usize)];
+        f & (INSIDE | TUBE) == INSIDE
     }
 
     /// Length of the mesh's bbox diagonal.

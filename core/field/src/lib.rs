@@ -41,6 +41,7 @@ pub mod cross_section;
 pub mod embed;
 pub mod field;
 pub mod grid;
+pub mod level;
 pub mod options;
 pub mod slice;
 pub mod solve;

@@ -24,6 +24,13 @@ pub struct FieldOptions {
     pub max_iters: usize,
     /// Tracing step in cells (RK4 along the normalised gradient). Default 0.5.
     pub step_cells: f64,
+    /// EXPERIMENTAL, default false. Add fine grid patches (≈ max_unknowns/2 unknowns in all)
+    /// around skeleton parts whose radius is under 2 coarse cells, with boundary values from the
+    /// coarse grid (one-way coupling). Known issue: f is discontinuous at patch borders, and on
+    /// the shared models 0.2–1 % of section lines then stop there (Stuck) instead of 0 %;
+    /// patches also form around rig joints that merely touch the skin. Needs two-way coupling
+    /// (or an octree) before it is the default.
+    pub refine: bool,
 }
 
 impl Default for FieldOptions {
@@ -37,6 +44,7 @@ impl Default for FieldOptions {
             tol: 1e-8,
             max_iters: 4000,
             step_cells: 0.5,
+            refine: false,
         }
     }
 }
@@ -69,6 +77,11 @@ pub struct FieldStats {
     pub solver_bytes: usize,
     /// Nodes of the processed (projected + resampled) skeleton.
     pub skeleton_nodes: usize,
+    /// Fine patches, their unknowns and CG iterations (summed), and the finest spacing used.
+    pub patches: usize,
+    pub patch_unknowns: usize,
+    pub patch_iterations: usize,
+    pub h_fine: f64,
 }
 
 /// Something the user should know; the field was still built.

@@ -11,15 +11,10 @@ use glam::DVec3;
 /// O(W·H) with no mesh queries.
 pub fn plane(field: &Field, origin: DVec3, u: DVec3, v: DVec3, w: usize, h: usize) -> Vec<f64> {
     let mut out = Vec::with_capacity(w * h);
-    let g = field.grid();
     for j in 0..h {
         for i in 0..w {
             let p = origin + u * ((i as f64 + 0.5) / w as f64) + v * ((j as f64 + 0.5) / h as f64);
-            let q = (p - g.lo) / g.h;
-            let c = [q.x.round(), q.y.round(), q.z.round()];
-            let ok = (0..3).all(|a| c[a] >= 0.0 && c[a] < g.n[a] as f64)
-                && field.node_flags([c[0] as usize, c[1] as usize, c[2] as usize]) == (true, false);
-            out.push(if ok { field.value(p).clamp(0.0, 1.0) } else { f64::NAN });
+            out.push(if field.in_domain(p) { field.value(p).clamp(0.0, 1.0) } else { f64::NAN });
         }
     }
     out

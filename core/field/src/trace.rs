@@ -49,7 +49,7 @@ impl Field {
 
     /// Follow +∇f from `p` to the skin (see [`Trace`]).
     pub fn trace(&self, p: DVec3) -> Trace {
-        let s = self.opts.step_cells.clamp(0.05, 2.0) * self.grid.h;
+        let cells = self.opts.step_cells.clamp(0.05, 2.0);
         let mut path = vec![p];
         let nan = DVec3::splat(f64::NAN);
         let done = |path: Vec<DVec3>, status| Trace { hit: nan, path, status };
@@ -57,13 +57,14 @@ impl Field {
         if !f.is_finite() || self.query.winding_number(p).abs() <= 0.5 {
             return done(path, TraceStatus::LeftVolume);
         }
-        let max_steps = (4.0 * self.diag / s).ceil() as usize + 16;
+        let max_steps = (4.0 * self.diag / (cells * self.stats().h_fine)).ceil() as usize + 16;
         if f >= 1.0 {
             // Already at the skin level (within interpolation error of M).
             let d = self.direction(p).unwrap_or(DVec3::ZERO);
             return self.finish(p, d, path);
         }
         let mut x = p;
+        let mut s = cells * self.spacing_at(p);
         let mut step = s;
         let mut d = DVec3::ZERO;
         let mut n = 0;
@@ -104,6 +105,7 @@ impl Field {
             path.push(y);
             x = y;
             f = fy;
+            s = cells * self.spacing_at(x);
             step = (step * 2.0).min(s);
         }
         done(path, TraceStatus::Stuck)
@@ -112,7 +114,7 @@ impl Field {
     /// From a point where f ≥ 1 but M was not crossed yet: a ray along the last direction, else
     /// the closest point on M if it is near.
     fn finish(&self, y: DVec3, d: DVec3, mut path: Vec<DVec3>) -> Trace {
-        let h = self.grid.h;
+        let h = self.spacing_at(y);
         if let Some(hit) = (d != DVec3::ZERO).then(|| self.query.ray_hit(y, d, 4.0 * h)).flatten() {
             path.push(hit.point);
             return Trace { hit: hit.point, path, status: TraceStatus::Reached };
@@ -128,7 +130,7 @@ impl Field {
     /// Where f stops increasing within two cells of the skin (an under-resolved thin part), the
     /// line is finished along its last direction; elsewhere it is Stuck.
     fn stuck(&self, x: DVec3, d: DVec3, path: Vec<DVec3>) -> Trace {
-        if d != DVec3::ZERO && !self.clear_cell(x) && self.query.distance(x) <= 2.0 * self.grid.h {
+        if d != DVec3::ZERO && !self.clear_cell(x) && self.query.distance(x) <= 2.0 * self.spacing_at(x) {
             let t = self.finish(x, d, path);
             if t.status == TraceStatus::Reached {
                 return t;
