@@ -32,75 +32,146 @@ pub(crate) struct WnNode {
     pub c3: [f64; 10],
 }
 
+/// Full moments of one node about its own centre (build-time only).
+#[derive(Clone, Copy)]
+struct Moments {
+    area: f64,
+    /// Σ A_t c_t.
+    ac: DVec3,
+    center: DVec3,
+    n: DVec3,
+    /// Rows C_i· of C_ij = ∫ n_i (x−p̃)_j dA.
+    c: [DVec3; 3],
+    /// D_i as [xx, yy, zz, xy, xz, yz], D_ijk = ∫ n_i (x−p̃)_j (x−p̃)_k dA.
+    d: [[f64; 6]; 3],
+}
+
 /// Precomputes the expansion of every node (#nodes entries, parallel to `bvh.nodes`).
+/// Moments are summed bottom-up with the parallel-axis shifts below, so the cost is O(F)
+/// plus one O(F log F) pass of corner distances for the radii.
 pub(crate) fn build(bvh: &Bvh) -> Vec<WnNode> {
-    // Per-triangle vector area and centroid.
-    let tri_n: Vec<DVec3> = bvh.tris.iter().map(|[a, b, c]| 0.5 * (*b - *a).cross(*c - *a)).collect();
-    let tri_c: Vec<DVec3> = bvh.tris.iter().map(|[a, b, c]| (*a + *b + *c) / 3.0).collect();
-    let mut out = Vec::with_capacity(bvh.nodes.len());
-    for (i, node) in bvh.nodes.iter().enumerate() {
-        let (s, e) = bvh.ranges[i];
-        let (s, e) = (s as usize, e as usize);
-        let mut area = 0.0;
-        let mut ac = DVec3::ZERO;
-        let mut n = DVec3::ZERO;
-        for k in s..e {
-            let a = tri_n[k].length();
-            area += a;
-            ac += a * tri_c[k];
-            n += tri_n[k];
-        }
-        let center = if area > 0.0 && (ac / area).is_finite() { ac / area } else { (node.lo + node.hi) * 0.5 };
-        let mut c = [DVec3::ZERO; 3];
-        let mut dm = [[0.0; 6]; 3];
-        let mut r2: f64 = 0.0;
-        for k in s..e {
-            let d = tri_c[k] - center;
-            let nt = tri_n[k];
-            c[0] += nt.x * d;
-            c[1] += nt.y * d;
-            c[2] += nt.z * d;
-            // (1/A)∫_T x xᵀ dA = (Σ v vᵀ + s sᵀ)/12 with v the corners relative to p̃, s = Σ v.
-            let [v0, v1, v2] = bvh.tris[k].map(|v| v - center);
-            let sv = v0 + v1 + v2;
-            let mut m = [0.0; 6];
-            for v in [v0, v1, v2, sv] {
-                m[0] += v.x * v.x;
-                m[1] += v.y * v.y;
-                m[2] += v.z * v.z;
-                m[3] += v.x * v.y;
-                m[4] += v.x * v.z;
-                m[5] += v.y * v.z;
+    let nn = bvh.nodes.len();
+    let zero = Moments { area: 0.0, ac: DVec3::ZERO, center: DVec3::ZERO, n: DVec3::ZERO, c: [DVec3::ZERO; 3], d: [[0.0; 6]; 3] };
+    let mut mom = vec![zero; nn];
+    // Children have larger indices than their parent (depth-first order): go backwards.
+    for i in (0..nn).rev() {
+        let node = &bvh.nodes[i];
+        let fallback = (node.lo + node.hi) * 0.5;
+        let m = if node.is_leaf() {
+            let (s, e) = (node.start as usize, (node.start + node.count) as usize);
+            let tn: Vec<(DVec3, DVec3)> = bvh.tris[s..e]
+                .iter()
+                .map(|[a, b, c]| (0.5 * (*b - *a).cross(*c - *a), (*a + *b + *c) / 3.0))
+                .collect();
+            let mut m = zero;
+            for &(nt, ct) in &tn {
+                let a = nt.length();
+                m.area += a;
+                m.ac += a * ct;
+                m.n += nt;
             }
-            for i in 0..3 {
-                for j in 0..6 {
-                    dm[i][j] += nt[i] * m[j] / 12.0;
+            m.center = centre(m.area, m.ac, fallback);
+            for (k, &(nt, ct)) in tn.iter().enumerate() {
+                let dc = ct - m.center;
+                for r in 0..3 {
+                    m.c[r] += nt[r] * dc;
+                }
+                // (1/A)∫_T x xᵀ dA = (Σ v vᵀ + s sᵀ)/12 with v the corners relative to p̃, s = Σ v.
+                let [v0, v1, v2] = bvh.tris[s + k].map(|v| v - m.center);
+                let mut sm = [0.0; 6];
+                for v in [v0, v1, v2, v0 + v1 + v2] {
+                    sm[0] += v.x * v.x;
+                    sm[1] += v.y * v.y;
+                    sm[2] += v.z * v.z;
+                    sm[3] += v.x * v.y;
+                    sm[4] += v.x * v.z;
+                    sm[5] += v.y * v.z;
+                }
+                for r in 0..3 {
+                    for (dj, sj) in m.d[r].iter_mut().zip(sm) {
+                        *dj += nt[r] * sj / 12.0;
+                    }
                 }
             }
-            for v in [v0, v1, v2] {
-                r2 = r2.max(v.length_squared());
+            m
+        } else {
+            let (l, r) = (mom[i + 1], mom[node.start as usize]);
+            let mut m = zero;
+            m.area = l.area + r.area;
+            m.ac = l.ac + r.ac;
+            m.n = l.n + r.n;
+            m.center = centre(m.area, m.ac, fallback);
+            for ch in [l, r] {
+                shift_add(&mut m, &ch);
+            }
+            m
+        };
+        mom[i] = m;
+    }
+    let mut out = Vec::with_capacity(nn);
+    for (i, m) in mom.iter().enumerate() {
+        let (s, e) = bvh.ranges[i];
+        let mut r2: f64 = 0.0;
+        for t in &bvh.tris[s as usize..e as usize] {
+            for v in t {
+                r2 = r2.max((*v - m.center).length_squared());
             }
         }
-        // Reduce C (rows c[i] = C_i·) and D_i ([xx, yy, zz, xy, xz, yz]) to coefficients.
-        let d = &dm;
-        let c2 = [c[0].x, c[1].y, c[2].z, c[0].y + c[1].x, c[0].z + c[2].x, c[1].z + c[2].y];
-        let u = DVec3::new(d[0][0] + d[1][3] + d[2][4], d[0][3] + d[1][1] + d[2][5], d[0][4] + d[1][5] + d[2][2]);
-        let t = DVec3::new(d[0][0] + d[0][1] + d[0][2], d[1][0] + d[1][1] + d[1][2], d[2][0] + d[2][1] + d[2][2]);
-        let c3 = [
-            d[0][0],
-            d[1][1],
-            d[2][2],
-            2.0 * d[0][3] + d[1][0],
-            2.0 * d[0][4] + d[2][0],
-            d[0][1] + 2.0 * d[1][3],
-            2.0 * d[1][5] + d[2][1],
-            d[0][2] + 2.0 * d[2][4],
-            d[1][2] + 2.0 * d[2][5],
-            2.0 * (d[0][5] + d[1][4] + d[2][3]),
-        ];
-        out.push(WnNode { center, r: r2.sqrt(), n, tr_c: c[0].x + c[1].y + c[2].z, c2, w2: 2.0 * u + t, c3 });
+        out.push(reduce(m, r2.sqrt()));
     }
     out
+}
+
+fn centre(area: f64, ac: DVec3, fallback: DVec3) -> DVec3 {
+    let c = ac / area;
+    if area > 0.0 && c.is_finite() {
+        c
+    } else {
+        fallback
+    }
+}
+
+/// Adds a child's moments, moved from its centre to `m.center`: with δ = p̃_c − p̃,
+/// C_ij += C_c,ij + N_c,i δ_j and D_ijk += D_c,ijk + C_c,ij δ_k + δ_j C_c,ik + N_c,i δ_j δ_k.
+fn shift_add(m: &mut Moments, ch: &Moments) {
+    let dl = ch.center - m.center;
+    for i in 0..3 {
+        let ci = ch.c[i];
+        let ni = ch.n[i];
+        m.c[i] += ci + ni * dl;
+        let add = [
+            2.0 * ci.x * dl.x + ni * dl.x * dl.x,
+            2.0 * ci.y * dl.y + ni * dl.y * dl.y,
+            2.0 * ci.z * dl.z + ni * dl.z * dl.z,
+            ci.x * dl.y + dl.x * ci.y + ni * dl.x * dl.y,
+            ci.x * dl.z + dl.x * ci.z + ni * dl.x * dl.z,
+            ci.y * dl.z + dl.y * ci.z + ni * dl.y * dl.z,
+        ];
+        for ((dj, cj), aj) in m.d[i].iter_mut().zip(ch.d[i]).zip(add) {
+            *dj += cj + aj;
+        }
+    }
+}
+
+/// Reduces C and D_i to the polynomial coefficients [`expansion`] uses.
+fn reduce(m: &Moments, r: f64) -> WnNode {
+    let (c, d) = (&m.c, &m.d);
+    let c2 = [c[0].x, c[1].y, c[2].z, c[0].y + c[1].x, c[0].z + c[2].x, c[1].z + c[2].y];
+    let u = DVec3::new(d[0][0] + d[1][3] + d[2][4], d[0][3] + d[1][1] + d[2][5], d[0][4] + d[1][5] + d[2][2]);
+    let t = DVec3::new(d[0][0] + d[0][1] + d[0][2], d[1][0] + d[1][1] + d[1][2], d[2][0] + d[2][1] + d[2][2]);
+    let c3 = [
+        d[0][0],
+        d[1][1],
+        d[2][2],
+        2.0 * d[0][3] + d[1][0],
+        2.0 * d[0][4] + d[2][0],
+        d[0][1] + 2.0 * d[1][3],
+        2.0 * d[1][5] + d[2][1],
+        d[0][2] + 2.0 * d[2][4],
+        d[1][2] + 2.0 * d[2][5],
+        2.0 * (d[0][5] + d[1][4] + d[2][3]),
+    ];
+    WnNode { center: m.center, r, n: m.n, tr_c: c[0].x + c[1].y + c[2].z, c2, w2: 2.0 * u + t, c3 }
 }
 
 /// Winding number at `q` with accuracy parameter `beta` (expansion used beyond β·r).
