@@ -132,10 +132,11 @@ impl Field {
         let k = if opts.cells_per_radius > 0.0 { opts.cells_per_radius } else { 4.0 };
         let h_wanted = opts.spacing.filter(|&s| s > 0.0 && s.is_finite()).unwrap_or(r_thin / k);
         let volume = mesh.signed_volume().abs().max(1e-300);
-        let max_u = opts.max_unknowns.max(1000) as f64;
+        // Hard caps keep memory sane whatever the options say (≈ 1 GB at the limits).
+        let max_u = opts.max_unknowns.clamp(1000, 20_000_000) as f64;
         let bbox_vol = (bhi - blo + DVec3::splat(4.0 * h_wanted)).element_product().max(1e-300);
         let h_min_u = (volume / max_u).cbrt();
-        let h_min_g = (bbox_vol / (24.0 * max_u).min(2.0e9)).cbrt();
+        let h_min_g = (bbox_vol / (24.0 * max_u).min(1.0e8)).cbrt();
         let h = h_wanted.max(h_min_u).max(h_min_g).max(diag * 1e-5);
         if h > h_wanted * 1.0001 {
             warnings.push(FieldWarning::Coarsened { wanted: h_wanted, used: h, cells_across_thinnest: r_thin / h });

@@ -8,7 +8,8 @@ pub struct FieldOptions {
     /// Grid cells across the thinnest skeleton radius (k in h = r_thin / k). Default 4.
     pub cells_per_radius: f64,
     /// Upper bound on the number of unknowns (interior grid nodes); h grows to respect it.
-    /// Default 300 000 (≈ 0.4 s native build, ≈ 25 MB).
+    /// Default 300 000 (≈ 0.3 s native build, ≈ 22 MB); at most 20 M; the grid itself is capped
+    /// at 24× this (and 10⁸ nodes).
     pub max_unknowns: usize,
     /// Fixed grid spacing (world units), overriding the radius rule (tests, experts). Still clamped
     /// by `max_unknowns`.
