@@ -156,12 +156,14 @@ pub enum FieldError {
 impl fmt::Display for FieldError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            FieldError::Mesh(m) => write!(f, "Cannot build the field on this mesh: {m}"),
-            FieldError::Skeleton(m) => write!(f, "Cannot build the field with this skeleton: {m}"),
+            FieldError::Mesh(m) => write!(f, "Cannot build the field on this mesh: {}.", m.trim_end_matches('.')),
+            FieldError::Skeleton(m) => {
+                write!(f, "Cannot build the field with this skeleton: {}.", m.trim_end_matches('.'))
+            }
             FieldError::SkeletonOutside => {
                 write!(f, "No skeleton node lies inside the mesh; is the skeleton in the mesh's frame?")
             }
-            FieldError::Grid(m) => write!(f, "Cannot build the field grid: {m}"),
+            FieldError::Grid(m) => write!(f, "Cannot build the field grid: {m}."),
             FieldError::Argument(m) => write!(f, "{m}"),
         }
     }
