@@ -5,7 +5,7 @@ import './style.css';
 import init, { createViewer, type Viewer } from '../pkg/cagelab_web.js';
 import { CancelledError } from './protocol';
 import { WorkerClient } from './worker-client';
-import { Viewport } from './viewport';
+import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
 
@@ -24,9 +24,27 @@ type MeshInfo = {
 };
 type ParsedMesh = { vertices: Float32Array; triangles: Uint32Array; edges: Uint32Array; bbox: Float32Array; info: MeshInfo };
 
+type ParsedCage = {
+  positions: Float64Array;
+  sizes: Uint32Array;
+  indices: Uint32Array;
+  vertices: number;
+  polygons: number;
+  triangles: number;
+  closedError: string | null;
+  outside: number | null;
+};
+type Weights = { weights: Float32Array; rows: number; cols: number };
+type Coords = 'mvc' | 'green' | 'none';
+
 /** The app state. */
 const state = {
-  model: null as null | { name: string; info: MeshInfo; loadMs: number },
+  /** `bytes`: a copy of the file, so the worker can be given the character again after a restart. */
+  model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer },
+  cage: null as null | { name: string; parsed: ParsedCage },
+  coords: 'mvc' as Coords,
+  /** Weights bound to the current rest cage, per coordinates. */
+  weights: {} as Partial<Record<'mvc' | 'green', Weights>>,
   samples: [] as Sample[],
   backend: '',
 };
@@ -57,7 +75,8 @@ const worker = new WorkerClient(() => new Worker(new URL('./worker.ts', import.m
 worker.onBusyChange = (busy, op) => {
   $('busy').hidden = !busy;
   if (busy) {
-    $('busy-text').textContent = op === 'parseMesh' ? 'Loading mesh…' : 'Working…';
+    $('busy-text').textContent =
+      op === 'parseMesh' ? 'Loading mesh…' : op === 'bindWeights' ? 'Binding coordinates…' : op === 'parseCage' ? 'Loading cage…' : 'Working…';
     $<HTMLProgressElement>('busy-progress').removeAttribute('value');
   }
 };
@@ -75,6 +94,7 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
   }
   hints.set(`Loading ${name}…`);
   const t0 = performance.now();
+  const keep = bytes.slice(0);
   try {
     const mesh = await worker.run<ParsedMesh>('parseMesh', { bytes, name }, {
       transfer: [bytes],
@@ -82,13 +102,16 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     });
     if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, true);
     const loadMs = performance.now() - t0;
-    state.model = { name, info: mesh.info, loadMs };
+    state.model = { name, info: mesh.info, loadMs, bytes: keep };
+    state.weights = {};
     hideMessage();
     renderInfo();
     $('dropzone').hidden = true;
     viewport?.request();
     if (mesh.info.warnings.length) showMessage(`${name} loaded with warnings: ${mesh.info.warnings.join('; ')}.`, 'warning');
     hints.set(`Loaded ${name}: ${formatCount(mesh.info.vertices)} vertices, ${formatCount(mesh.info.faces)} faces in ${formatMs(loadMs)}.`);
+    refreshCagePanel();
+    if (state.cage) void bindCurrent();
   } catch (e) {
     if (e instanceof CancelledError) {
       hints.set('Loading cancelled; the previous model is kept.');
@@ -112,16 +135,276 @@ async function loadFile(file: File): Promise<void> {
   }
 }
 
+async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
+  const r = await fetch(new URL(`samples/${file}`, document.baseURI));
+  if (!r.ok) throw new Error(`HTTP ${r.status}`);
+  return r.arrayBuffer();
+}
+
 async function loadSample(id: string): Promise<void> {
   const s = state.samples.find((x) => x.id === id);
   if (!s) return;
   try {
-    const r = await fetch(new URL(`samples/${s.file}`, document.baseURI));
-    if (!r.ok) throw new Error(`HTTP ${r.status}`);
-    await loadBytes(s.file, await r.arrayBuffer());
+    const bytes = await fetchSampleFile(s.file);
+    if (s.cage) {
+      // Load the cage first so the character binds once, when it arrives.
+      clearCage();
+    }
+    await loadBytes(s.file, bytes);
+    if (s.cage) await loadCageBytes(s.cage, await fetchSampleFile(s.cage));
   } catch (e) {
     showMessage(`Could not fetch the sample ${s.name}: ${errorMessage(e)}`);
   }
+}
+
+// ---------- cage ----------
+function clearCage(): void {
+  state.cage = null;
+  state.weights = {};
+  viewer?.clearCage();
+  refreshCagePanel();
+}
+
+async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<void> {
+  const problem = fileSizeProblem(bytes.byteLength);
+  if (problem) {
+    showMessage(`${name}: ${problem}`);
+    return;
+  }
+  try {
+    const mesh = state.model ? { meshBytes: state.model.bytes.slice(0), meshName: state.model.name } : {};
+    const parsed = await worker.run<ParsedCage>('parseCage', { bytes, name, ...mesh });
+    viewer?.setCage(parsed.positions, parsed.sizes, parsed.indices);
+    state.cage = { name, parsed };
+    state.weights = {};
+    hideMessage();
+    refreshCagePanel();
+    viewport?.request();
+    if (parsed.closedError) {
+      showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
+      return;
+    }
+    if (parsed.outside) {
+      showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
+    }
+    await bindCurrent();
+  } catch (e) {
+    if (e instanceof CancelledError) return;
+    showMessage(`${name}: ${errorMessage(e)}${state.cage ? ' The previous cage is kept.' : ''}`);
+  }
+}
+
+async function loadCageFile(file: File): Promise<void> {
+  try {
+    await loadCageBytes(file.name, await file.arrayBuffer());
+  } catch (e) {
+    showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
+  }
+}
+
+/** Bind the active coordinates to the current rest cage (cached per coordinates). */
+async function bindCurrent(): Promise<void> {
+  const v = viewer;
+  if (!v || !state.model || !state.cage || state.cage.parsed.closedError) return;
+  const kind = state.coords;
+  if (kind === 'none') {
+    v.clearWeights();
+    refreshCagePanel();
+    viewport?.request();
+    return;
+  }
+  let w = state.weights[kind];
+  if (!w) {
+    const t0 = performance.now();
+    const rest = new Float64Array(v.cageRestPositions());
+    try {
+      w = await worker.run<Weights>('bindWeights', {
+        meshBytes: state.model.bytes.slice(0),
+        meshName: state.model.name,
+        positions: rest,
+        sizes: state.cage.parsed.sizes,
+        indices: state.cage.parsed.indices,
+        kind,
+      }, { onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)) });
+    } catch (e) {
+      if (e instanceof CancelledError) {
+        hints.set('Binding cancelled.');
+        return;
+      }
+      showMessage(`Binding ${kind === 'mvc' ? 'Mean Value' : 'Green'} coordinates failed: ${errorMessage(e)}`);
+      return;
+    }
+    state.weights[kind] = w;
+    hints.set(`${kind === 'mvc' ? 'Mean Value' : 'Green'} coordinates bound in ${formatMs(performance.now() - t0)}.`);
+  }
+  if (state.coords !== kind) return; // switched while computing
+  try {
+    v.setWeights(kind, w.rows, w.cols, w.weights);
+  } catch (e) {
+    showMessage(`Could not use the weights: ${errorMessage(e)}`);
+  }
+  refreshCagePanel();
+  viewport?.request();
+}
+
+function refreshCagePanel(): void {
+  const v = viewer;
+  const c = state.cage;
+  $('cage-info').textContent = c ? `${c.name}: ${formatCount(c.parsed.vertices)} vertices, ${formatCount(c.parsed.polygons)} faces` : '—';
+  $('cage-outside').textContent = c && c.parsed.outside !== null ? `${formatCount(c.parsed.outside)} vertices` : '—';
+  $('cage-selected').textContent = v ? String(v.selectedCount()) : '0';
+  $<HTMLButtonElement>('btn-save-cage').disabled = !c;
+  $<HTMLButtonElement>('btn-bind').disabled = !c || !state.model || state.coords === 'none';
+  $<HTMLButtonElement>('btn-rebind').disabled = !c || !state.model;
+  const bound = v?.boundKind() ?? '';
+  $('cage-panel').dataset.bound = bound;
+}
+
+function refreshUndo(): void {
+  $<HTMLButtonElement>('btn-undo').disabled = !state.cage;
+  $<HTMLButtonElement>('btn-redo').disabled = !state.cage;
+}
+
+function setMode(m: Mode): void {
+  if (!viewport) return;
+  viewport.mode = m;
+  for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) b.classList.toggle('on', b.dataset.mode === m);
+  hints.set(viewport.idleHint());
+}
+
+function setupCagePanel(v: Viewer, vp: Viewport): void {
+  const redraw = () => {
+    refreshCagePanel();
+    refreshUndo();
+    vp.request();
+  };
+  vp.onCageChange = () => {
+    $('cage-selected').textContent = String(v.selectedCount());
+    refreshUndo();
+  };
+  const input = $<HTMLInputElement>('cage-input');
+  $('btn-open-cage').addEventListener('click', () => input.click());
+  input.addEventListener('change', () => {
+    const f = input.files?.[0];
+    if (f) void loadCageFile(f);
+    input.value = '';
+  });
+  $('btn-save-cage').addEventListener('click', () => {
+    if (!state.cage) return;
+    const p = v.cagePositions();
+    const { sizes, indices } = state.cage.parsed;
+    const lines: string[] = ['# CageLab Web cage (posed)'];
+    for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
+    let k = 0;
+    for (const n of sizes) {
+      lines.push('f ' + Array.from(indices.subarray(k, k + n), (x) => x + 1).join(' '));
+      k += n;
+    }
+    download(new Blob([lines.join('\n') + '\n'], { type: 'text/plain' }), state.cage.name.replace(/\.[^.]*$/, '') + '_posed.obj');
+  });
+  const coords = $<HTMLSelectElement>('coords');
+  coords.addEventListener('change', () => {
+    state.coords = coords.value as Coords;
+    void bindCurrent();
+  });
+  $('btn-bind').addEventListener('click', () => {
+    if (state.coords !== 'none') delete state.weights[state.coords];
+    void bindCurrent();
+  });
+  $('btn-rebind').addEventListener('click', () => {
+    try {
+      v.rebaseCage();
+    } catch (e) {
+      showMessage(errorMessage(e));
+      return;
+    }
+    state.weights = {};
+    if (state.coords === 'none') {
+      state.coords = 'mvc';
+      coords.value = 'mvc';
+    }
+    void bindCurrent();
+  });
+  const show = $<HTMLInputElement>('show-cage');
+  show.addEventListener('change', () => {
+    v.setShowCage(show.checked);
+    vp.request();
+  });
+  const lock = $<HTMLInputElement>('lock-cage');
+  lock.addEventListener('change', () => v.setLocked(lock.checked));
+  const hidden = $<HTMLInputElement>('select-hidden');
+  hidden.addEventListener('change', () => (vp.selectHidden = hidden.checked));
+  const size = $<HTMLInputElement>('handle-size');
+  size.addEventListener('input', () => {
+    v.setHandleSize(Number(size.value));
+    vp.request();
+  });
+  $('btn-nudge').addEventListener('click', () => {
+    const n = (id: string) => Number($<HTMLInputElement>(id).value) || 0;
+    if (!v.nudge(n('nudge-x'), n('nudge-y'), n('nudge-z'))) hints.set('Select handles first (or unlock the cage).');
+    redraw();
+  });
+  $('btn-reset-pose').addEventListener('click', () => {
+    v.resetPose();
+    redraw();
+  });
+  $('btn-undo').addEventListener('click', () => {
+    v.undo();
+    redraw();
+  });
+  $('btn-redo').addEventListener('click', () => {
+    v.redo();
+    redraw();
+  });
+  for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) {
+    b.addEventListener('click', () => setMode(b.dataset.mode as Mode));
+  }
+  window.addEventListener('keydown', (e) => {
+    const t = e.target as HTMLElement;
+    if (t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT')) return;
+    const k = e.key.toLowerCase();
+    if ((e.ctrlKey || e.metaKey) && k === 'z') {
+      e.preventDefault();
+      if (e.shiftKey) v.redo();
+      else v.undo();
+      redraw();
+    } else if ((e.ctrlKey || e.metaKey) && k === 'y') {
+      e.preventDefault();
+      v.redo();
+      redraw();
+    } else if (e.ctrlKey || e.metaKey || e.altKey) {
+      return;
+    } else if (k === 's') setMode('select');
+    else if (k === 'r') setMode('deselect');
+    else if (k === 'd') setMode('deform');
+    else if (k === 'escape') setMode('camera');
+    else if (k === 'a') {
+      v.selectAll(v.selectedCount() === 0);
+      redraw();
+    } else if (k === 'x' || k === 'y' || k === 'z') {
+      const a = 'xyz'.indexOf(k);
+      vp.axis = vp.axis === a ? -1 : a;
+      hints.set(vp.idleHint());
+    }
+  });
+  // Dropping a file while holding C, or onto the Cage panel, loads it as a cage.
+  const panel = $('cage-panel');
+  panel.addEventListener('dragover', (e) => e.preventDefault());
+  panel.addEventListener('drop', (e) => {
+    e.preventDefault();
+    const f = e.dataTransfer?.files?.[0];
+    if (f) void loadCageFile(f);
+  });
+  refreshCagePanel();
+  refreshUndo();
+}
+
+function download(blob: Blob, name: string): void {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
 }
 
 function renderInfo(): void {
@@ -299,6 +582,7 @@ async function start(): Promise<void> {
     viewport.onFrame = (ms) => ($('status-frame').textContent = `frame ${formatMs(ms)}`);
     viewport.onError = (e) => showMessage(`Drawing failed: ${errorMessage(e)}`);
     setupPanels(viewer, viewport);
+    setupCagePanel(viewer, viewport);
     viewport.request();
   } catch (e) {
     $('status-backend').textContent = 'no GPU';
@@ -315,6 +599,10 @@ async function start(): Promise<void> {
     return viewport;
   },
   loadBytes,
+  loadCageBytes,
+  get viewer() {
+    return viewer;
+  },
 };
 
 window.addEventListener('error', (e) => showMessage(`Unexpected error: ${e.message}`));

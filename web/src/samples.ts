@@ -1,6 +1,6 @@
 // Bundled sample models (public/samples/index.json).
 
-export type Sample = { id: string; name: string; file: string; credit: string; license: string; faces?: number };
+export type Sample = { id: string; name: string; file: string; credit: string; license: string; faces?: number; cage?: string };
 
 /** Validate the sample index: a list of entries with string fields and a file name without path tricks. */
 export function parseSampleIndex(json: unknown): Sample[] {
@@ -11,6 +11,9 @@ export function parseSampleIndex(json: unknown): Sample[] {
       if (typeof e[k] !== 'string' || !(e[k] as string).length) throw new Error(`sample ${i + 1}: missing ${k}`);
     }
     if (!/^[\w.-]+$/.test(e.file as string)) throw new Error(`sample ${i + 1}: bad file name`);
+    if (e.cage !== undefined && (typeof e.cage !== 'string' || !/^[\w.-]+$/.test(e.cage))) {
+      throw new Error(`sample ${i + 1}: bad cage file name`);
+    }
     return e as unknown as Sample;
   });
 }

@@ -5,10 +5,30 @@ import type { Viewer } from '../pkg/cagelab_web.js';
 
 export type Hints = { set(text: string): void; idle(): void };
 
+/** Tools (thesis §5.3.2): camera, select, deselect, deform. */
+export type Mode = 'camera' | 'select' | 'deselect' | 'deform';
+
+/** Mode for this event: Shift = select, Alt = deselect, Ctrl = deform, held from any mode. */
+export function effectiveMode(mode: Mode, e: { shiftKey: boolean; altKey: boolean; ctrlKey: boolean; metaKey?: boolean }): Mode {
+  if (e.ctrlKey || e.metaKey) return 'deform';
+  if (e.shiftKey) return 'select';
+  if (e.altKey) return 'deselect';
+  return mode;
+}
+
 export class Viewport {
   private dirty = false;
   private scheduled = false;
-  private drag: { button: number; x: number; y: number } | null = null;
+  private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode; editing: boolean } | null = null;
+  private lastWheelEdit = 0;
+  /** Current tool; see effectiveMode for the held modifiers. */
+  mode: Mode = 'camera';
+  /** Axis constraint in the camera frame for deform drags: -1 free, 0 x, 1 y, 2 z. */
+  axis = -1;
+  /** Whether a rubber band also takes handles hidden behind the character. */
+  selectHidden = false;
+  /** Called after any cage edit or selection change (panel refresh). */
+  onCageChange: () => void = () => {};
   /** CPU time of the last render() call, ms. */
   lastFrameMs = 0;
   onFrame: (ms: number) => void = () => {};
@@ -35,7 +55,17 @@ export class Viewport {
   }
 
   idleHint(): string {
-    return 'Left drag: rotate · Right drag: pan · Wheel: zoom to cursor · Double-click / F: frame';
+    const ax = this.axis < 0 ? '' : ` · constrained to camera ${'xyz'[this.axis]}`;
+    switch (this.mode) {
+      case 'select':
+        return 'Select: click a handle or drag a band · Right drag: pan · Esc: camera';
+      case 'deselect':
+        return 'Deselect: click a handle or drag a band · Esc: camera';
+      case 'deform':
+        return `Deform: left drag rotates, right drag moves, wheel scales the selection · x/y/z: axis${ax}`;
+      default:
+        return 'Left drag: rotate · Right drag: pan · Wheel: zoom to cursor · Double-click / F: frame · S/R/D: tools';
+    }
   }
 
   private fitCanvas(): void {
@@ -50,11 +80,23 @@ export class Viewport {
     }
   }
 
+  private local(e: { clientX: number; clientY: number }): [number, number] {
+    const r = this.canvas.getBoundingClientRect();
+    return [e.clientX - r.left, e.clientY - r.top];
+  }
+
   private onDown(e: PointerEvent): void {
     this.canvas.focus();
     this.canvas.setPointerCapture(e.pointerId);
-    this.drag = { button: e.button, x: e.clientX, y: e.clientY };
-    this.hints.set(e.button === 0 ? 'Rotating (turntable)…' : 'Panning…');
+    const mode = this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    this.drag = { button: e.button, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode, editing: false };
+    if (mode === 'deform' && e.button !== 1) {
+      // The undo step starts with the first movement, so a plain click records nothing.
+      this.hints.set(this.viewer.selectedCount() > 0 ? (e.button === 0 ? 'Rotating the selection…' : 'Moving the selection…')
+        : 'Nothing to deform: select handles first.');
+    } else if (mode === 'select' || mode === 'deselect') {
+      this.hints.set(e.button === 0 ? `Click a handle or drag a band to ${mode}` : 'Panning…');
+    } else this.hints.set(e.button === 0 ? 'Rotating the view (turntable)…' : 'Panning…');
   }
 
   private onMove(e: PointerEvent): void {
@@ -63,14 +105,52 @@ export class Viewport {
     const dy = e.clientY - this.drag.y;
     this.drag.x = e.clientX;
     this.drag.y = e.clientY;
-    if (this.drag.button === 0 && !e.shiftKey) this.viewer.orbit(dx, dy);
+    const d = this.drag;
+    if (d.mode === 'deform' && d.button !== 1) {
+      if (!d.editing) {
+        if (dx === 0 && dy === 0) return;
+        d.editing = this.viewer.beginEdit();
+        if (!d.editing) return;
+      }
+      if (d.button === 0) this.viewer.dragRotate(dx, dy, this.axis);
+      else this.viewer.dragTranslate(dx, dy, this.canvas.clientHeight, this.axis);
+      this.onCageChange();
+    } else if ((d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
+      this.showBand(d.x0, d.y0, e.clientX, e.clientY);
+      return;
+    } else if (d.button === 0 && !e.shiftKey) this.viewer.orbit(dx, dy);
     else this.viewer.pan(dx, dy, this.canvas.clientHeight);
     this.request();
   }
 
+  private showBand(x0: number, y0: number, x1: number, y1: number): void {
+    const band = document.getElementById('band');
+    if (!band) return;
+    const r = this.canvas.getBoundingClientRect();
+    band.hidden = false;
+    band.style.left = `${Math.min(x0, x1) - r.left}px`;
+    band.style.top = `${Math.min(y0, y1) - r.top}px`;
+    band.style.width = `${Math.abs(x1 - x0)}px`;
+    band.style.height = `${Math.abs(y1 - y0)}px`;
+  }
+
   private onUp(e: PointerEvent): void {
     if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId);
+    const d = this.drag;
     this.drag = null;
+    const band = document.getElementById('band');
+    if (band) band.hidden = true;
+    if (d && (d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
+      const op = d.mode === 'select' ? 'add' : 'remove';
+      const [x0, y0] = this.local({ clientX: d.x0, clientY: d.y0 });
+      const [x1, y1] = this.local(e);
+      const w = this.canvas.clientWidth;
+      const h = this.canvas.clientHeight;
+      if (Math.abs(x1 - x0) + Math.abs(y1 - y0) < 4) this.viewer.pickHandle(x1, y1, w, h, op);
+      else this.viewer.selectRect(x0, y0, x1, y1, w, h, op, this.selectHidden);
+      this.onCageChange();
+      this.request();
+    }
     this.hints.set(this.idleHint());
   }
 
@@ -79,7 +159,17 @@ export class Viewport {
     const r = this.canvas.getBoundingClientRect();
     // One notch ≈ 100 px of deltaY in Chromium; trackpads give smaller deltas.
     const steps = -e.deltaY / (e.deltaMode === 1 ? 3 : 100);
-    this.viewer.zoomAt(steps, e.clientX - r.left, e.clientY - r.top, r.width, r.height);
+    const mode = this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    if (mode === 'deform') {
+      // One undo step per burst of wheel events.
+      const now = performance.now();
+      const fresh = now - this.lastWheelEdit > 400;
+      this.lastWheelEdit = now;
+      if (!fresh || this.viewer.beginEdit()) {
+        this.viewer.scaleSelection(steps);
+        this.onCageChange();
+      }
+    } else this.viewer.zoomAt(steps, e.clientX - r.left, e.clientY - r.top, r.width, r.height);
     this.request();
   }
 

@@ -21,6 +21,30 @@ const handlers: Record<string, Handler> = {
     const r = wasm.parseMesh(new Uint8Array(args.bytes), args.name) as Record<string, unknown>;
     return { result: r, transfer: buffersOf(r) };
   },
+  parseCage(args: { bytes: ArrayBuffer; name: string; meshBytes?: ArrayBuffer; meshName?: string }) {
+    const r = wasm.parseCage(
+      new Uint8Array(args.bytes),
+      args.name,
+      args.meshBytes ? new Uint8Array(args.meshBytes) : undefined,
+      args.meshName,
+    ) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  bindWeights(
+    args: { meshBytes: ArrayBuffer; meshName: string; positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; kind: string },
+    progress,
+  ) {
+    const r = wasm.bindWeights(
+      new Uint8Array(args.meshBytes),
+      args.meshName,
+      args.positions,
+      args.sizes,
+      args.indices,
+      args.kind,
+      (f: number) => progress(f, 'Binding'),
+    ) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
   debugPanic() {
     wasm.debug_panic();
     return { result: null };

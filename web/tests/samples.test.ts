@@ -10,11 +10,16 @@ describe('sample index', () => {
     for (const s of list) {
       expect(existsSync(`public/samples/${s.file}`)).toBe(true);
       expect(credits).toContain(s.file);
+      if (s.cage) {
+        expect(existsSync(`public/samples/${s.cage}`)).toBe(true);
+        expect(credits).toContain(s.cage);
+      }
     }
   });
   it('rejects malformed entries', () => {
     expect(() => parseSampleIndex({})).toThrow(/not a list/);
     expect(() => parseSampleIndex([{ id: 'a', name: 'A', file: '../x.obj', credit: 'c', license: 'l' }])).toThrow(/bad file/);
     expect(() => parseSampleIndex([{ id: 'a', name: 'A', file: 'x.obj', credit: 'c' }])).toThrow(/license/);
+    expect(() => parseSampleIndex([{ id: 'a', name: 'A', file: 'x.obj', credit: 'c', license: 'l', cage: '/etc/x' }])).toThrow(/cage/);
   });
 });

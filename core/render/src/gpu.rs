@@ -36,10 +36,64 @@ pub struct Gpu {
     mesh_pipeline: wgpu::RenderPipeline,
     mesh_blend_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
+    colored_line_pipeline: wgpu::RenderPipeline,
+    sphere_pipeline: wgpu::RenderPipeline,
+    sphere_mesh: (wgpu::Buffer, wgpu::Buffer, u32),
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     mesh: Option<GpuMesh>,
+    /// Coloured line overlays by layer (e.g. "cage", "skeleton").
+    lines: Vec<(String, LineSet)>,
+    /// Instanced sphere overlays by layer (e.g. "handles").
+    spheres: Vec<(String, SphereSet)>,
     backend: &'static str,
+}
+
+/// Coloured lines: vertices #N×6 f32 (position, rgb), indices #E×2.
+struct LineSet {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+/// Spheres: instances #S×8 f32 (centre xyz, radius, rgb, unused).
+struct SphereSet {
+    instances: wgpu::Buffer,
+    count: u32,
+}
+
+/// Unit icosphere (one subdivision) as position+normal vertices and triangle indices.
+fn icosphere() -> (Vec<f32>, Vec<u32>) {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut v: Vec<glam::Vec3> = [
+        [-1.0, t, 0.0], [1.0, t, 0.0], [-1.0, -t, 0.0], [1.0, -t, 0.0],
+        [0.0, -1.0, t], [0.0, 1.0, t], [0.0, -1.0, -t], [0.0, 1.0, -t],
+        [t, 0.0, -1.0], [t, 0.0, 1.0], [-t, 0.0, -1.0], [-t, 0.0, 1.0],
+    ]
+    .iter()
+    .map(|p| glam::Vec3::from_array(*p).normalize())
+    .collect();
+    let base: [[u32; 3]; 20] = [
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6],
+        [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10],
+        [8, 6, 7], [9, 8, 1],
+    ];
+    let mut tris = Vec::new();
+    let mut mid = std::collections::HashMap::new();
+    let mut midpoint = |a: u32, b: u32, v: &mut Vec<glam::Vec3>| -> u32 {
+        *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            v.push(((v[a as usize] + v[b as usize]) * 0.5).normalize());
+            (v.len() - 1) as u32
+        })
+    };
+    for [a, b, c] in base {
+        let ab = midpoint(a, b, &mut v);
+        let bc = midpoint(b, c, &mut v);
+        let ca = midpoint(c, a, &mut v);
+        tris.extend_from_slice(&[a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca]);
+    }
+    let verts = v.iter().flat_map(|p| [p.x, p.y, p.z, p.x, p.y, p.z]).collect();
+    (verts, tris)
 }
 
 const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -186,6 +240,57 @@ impl Gpu {
         let mesh_blend_pipeline =
             make("mesh-see-through", "vs_mesh", "fs_mesh", tri, Some(wgpu::BlendState::ALPHA_BLENDING), false);
         let line_pipeline = make("wire", "vs_line", "fs_line", wgpu::PrimitiveTopology::LineList, None, true);
+        let colored_line_pipeline =
+            make("overlay-lines", "vs_colored", "fs_colored", wgpu::PrimitiveTopology::LineList, None, true);
+        let inst_attrs = wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4];
+        let sphere_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("spheres"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_sphere"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(vbl.clone()),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: 32,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &inst_attrs,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState { cull_mode: Some(wgpu::Face::Back), ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_sphere"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState { format: view_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let (sv, si) = icosphere();
+        let sphere_mesh = (
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sphere-v"),
+                contents: bytemuck::cast_slice(&sv),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("sphere-i"),
+                contents: bytemuck::cast_slice(&si),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            si.len() as u32,
+        );
         let depth = depth_view(&device, config.width, config.height);
         Ok(Gpu {
             surface,
@@ -197,9 +302,14 @@ impl Gpu {
             mesh_pipeline,
             mesh_blend_pipeline,
             line_pipeline,
+            colored_line_pipeline,
+            sphere_pipeline,
+            sphere_mesh,
             uniforms,
             bind_group,
             mesh: None,
+            lines: Vec::new(),
+            spheres: Vec::new(),
             backend,
         })
     }
@@ -250,6 +360,47 @@ impl Gpu {
                 self.queue.write_buffer(&m.vertices, 0, bytemuck::cast_slice(vertices));
             }
         }
+    }
+
+    /// Set (or replace, or with empty data remove) the coloured line layer `name`.
+    /// `vertices`: #N×6 f32 (x y z r g b, linear colour); `indices`: #E×2.
+    pub fn set_lines(&mut self, name: &str, vertices: &[f32], indices: &[u32]) {
+        self.lines.retain(|(n, _)| n != name);
+        if vertices.is_empty() || indices.is_empty() {
+            return;
+        }
+        let set = LineSet {
+            vertices: self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lines-v"),
+                contents: bytemuck::cast_slice(vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("lines-i"),
+                contents: bytemuck::cast_slice(indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: indices.len() as u32,
+        };
+        self.lines.push((name.to_string(), set));
+    }
+
+    /// Set (or replace, or with empty data remove) the sphere layer `name`.
+    /// `instances`: #S×8 f32 (centre xyz, radius, r g b linear, unused).
+    pub fn set_spheres(&mut self, name: &str, instances: &[f32]) {
+        self.spheres.retain(|(n, _)| n != name);
+        if instances.len() < 8 {
+            return;
+        }
+        let set = SphereSet {
+            instances: self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("spheres"),
+                contents: bytemuck::cast_slice(instances),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            count: (instances.len() / 8) as u32,
+        };
+        self.spheres.push((name.to_string(), set));
     }
 
     pub fn clear_mesh(&mut self) {
@@ -308,17 +459,39 @@ impl Gpu {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            let see_through = style.opacity < 0.999;
             if let Some(m) = &self.mesh {
-                pass.set_bind_group(0, &self.bind_group, &[]);
                 pass.set_vertex_buffer(0, m.vertices.slice(..));
                 if style.wireframe && m.edge_count > 0 {
                     pass.set_pipeline(&self.line_pipeline);
                     pass.set_index_buffer(m.edges.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..m.edge_count, 0, 0..1);
                 }
-                if style.show_mesh && m.triangle_count > 0 {
-                    let see_through = style.opacity < 0.999;
-                    pass.set_pipeline(if see_through { &self.mesh_blend_pipeline } else { &self.mesh_pipeline });
+                if style.show_mesh && m.triangle_count > 0 && !see_through {
+                    pass.set_pipeline(&self.mesh_pipeline);
+                    pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..m.triangle_count, 0, 0..1);
+                }
+            }
+            // Overlays after the opaque character, before a see-through one.
+            for (_, l) in &self.lines {
+                pass.set_pipeline(&self.colored_line_pipeline);
+                pass.set_vertex_buffer(0, l.vertices.slice(..));
+                pass.set_index_buffer(l.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..l.count, 0, 0..1);
+            }
+            for (_, sp) in &self.spheres {
+                pass.set_pipeline(&self.sphere_pipeline);
+                pass.set_vertex_buffer(0, self.sphere_mesh.0.slice(..));
+                pass.set_vertex_buffer(1, sp.instances.slice(..));
+                pass.set_index_buffer(self.sphere_mesh.1.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..self.sphere_mesh.2, 0, 0..sp.count);
+            }
+            if let Some(m) = &self.mesh {
+                if style.show_mesh && m.triangle_count > 0 && see_through {
+                    pass.set_pipeline(&self.mesh_blend_pipeline);
+                    pass.set_vertex_buffer(0, m.vertices.slice(..));
                     pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..m.triangle_count, 0, 0..1);
                 }

@@ -58,3 +58,55 @@ fn vs_line(@location(0) pos: vec3<f32>, @location(1) nrm: vec3<f32>) -> @builtin
 fn fs_line() -> @location(0) vec4<f32> {
     return vec4<f32>(u.wire.rgb, 1.0);
 }
+
+// ---- overlays: coloured lines (cage wireframe, skeleton) and instanced spheres (handles) ----
+
+struct LineOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec3<f32>,
+};
+
+@vertex
+fn vs_colored(@location(0) pos: vec3<f32>, @location(1) color: vec3<f32>) -> LineOut {
+    var o: LineOut;
+    o.clip = u.view_proj * vec4<f32>(pos, 1.0);
+    o.clip.z = o.clip.z - 0.0004 * o.clip.w;
+    o.color = color;
+    return o;
+}
+
+@fragment
+fn fs_colored(i: LineOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(i.color, 1.0);
+}
+
+struct SphereOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+};
+
+@vertex
+fn vs_sphere(
+    @location(0) pos: vec3<f32>,
+    @location(1) nrm: vec3<f32>,
+    @location(2) center_radius: vec4<f32>,
+    @location(3) color: vec4<f32>,
+) -> SphereOut {
+    var o: SphereOut;
+    let w = center_radius.xyz + pos * center_radius.w;
+    o.clip = u.view_proj * vec4<f32>(w, 1.0);
+    o.world = w;
+    o.normal = nrm;
+    o.color = color.rgb;
+    return o;
+}
+
+@fragment
+fn fs_sphere(i: SphereOut) -> @location(0) vec4<f32> {
+    let n = normalize(i.normal);
+    let l = normalize(u.eye.xyz - i.world);
+    let d = max(dot(n, l), 0.0);
+    return vec4<f32>(i.color * (0.35 + 0.65 * d) + vec3<f32>(pow(d, 32.0) * 0.25), 1.0);
+}

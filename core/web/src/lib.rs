@@ -13,3 +13,5 @@ pub mod viewer;
 pub mod worker;
 
 pub mod mesh_payload;
+pub mod cage_view;
+pub mod posing;

@@ -1,9 +1,13 @@
 //! The viewer: camera + renderer on the page's canvas. The front end forwards input to these
 //! methods and asks for a frame when something changed; it never computes geometry itself.
 
+use cagelab_coords::{Cage, CoordsKind};
 use cagelab_render::{gpu::Gpu, style, Camera, Shading, Style};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 use wasm_bindgen::prelude::*;
+
+use crate::cage_view::{interleave_with_normals, CageView};
+use crate::posing::{drag_rotation, drag_translation, SelectOp};
 
 #[wasm_bindgen]
 pub struct Viewer {
@@ -12,13 +16,31 @@ pub struct Viewer {
     style: Style,
     bbox: Option<(Vec3, Vec3)>,
     saved: Option<Camera>,
+    /// The character as given (#V×6 rest vertices, #F×3 triangles), to re-shade deformed poses.
+    rest_vertices: Vec<f32>,
+    triangles: Vec<u32>,
+    cage: Option<CageView>,
+    /// Handle sphere radius as a fraction of the cage's bbox diagonal.
+    handle_frac: f32,
+    show_cage: bool,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
 #[wasm_bindgen(js_name = createViewer)]
 pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -> Result<Viewer, JsError> {
     let gpu = Gpu::new(canvas, w, h).await.map_err(|e| JsError::new(&e))?;
-    Ok(Viewer { gpu, camera: Camera::default(), style: Style::default(), bbox: None, saved: None })
+    Ok(Viewer {
+        gpu,
+        camera: Camera::default(),
+        style: Style::default(),
+        bbox: None,
+        saved: None,
+        rest_vertices: Vec::new(),
+        triangles: Vec::new(),
+        cage: None,
+        handle_frac: 0.005,
+        show_cage: true,
+    })
 }
 
 #[wasm_bindgen]
@@ -37,6 +59,12 @@ impl Viewer {
     #[wasm_bindgen(js_name = setMesh)]
     pub fn set_mesh(&mut self, vertices: &[f32], triangles: &[u32], edges: &[u32], bbox: &[f32], frame: bool) {
         self.gpu.set_mesh(vertices, triangles, edges);
+        self.rest_vertices = vertices.to_vec();
+        self.triangles = triangles.to_vec();
+        // A new character invalidates any binding to the old one.
+        if let Some(c) = self.cage.as_mut() {
+            c.bound = None;
+        }
         if bbox.len() == 6 {
             let b = (Vec3::new(bbox[0], bbox[1], bbox[2]), Vec3::new(bbox[3], bbox[4], bbox[5]));
             self.bbox = Some(b);
@@ -50,6 +78,232 @@ impl Viewer {
     pub fn clear_mesh(&mut self) {
         self.gpu.clear_mesh();
         self.bbox = None;
+        self.rest_vertices.clear();
+        self.triangles.clear();
+    }
+
+    // ---- cage ----
+
+    /// Show a cage: `positions` #C×3 (f64), polygons as `sizes` (#P) and flat `indices`.
+    /// Replaces any previous cage (and its binding). Errors leave the previous cage.
+    #[wasm_bindgen(js_name = setCage)]
+    pub fn set_cage(&mut self, positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<(), JsError> {
+        let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+        self.cage = Some(CageView::new(cage));
+        self.update_cage_overlay();
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = clearCage)]
+    pub fn clear_cage(&mut self) {
+        self.cage = None;
+        self.update_cage_overlay();
+        self.show_rest_character();
+    }
+
+    #[wasm_bindgen(js_name = hasCage)]
+    pub fn has_cage(&self) -> bool {
+        self.cage.is_some()
+    }
+
+    /// Bind weights (`kind` "mvc" | "green"; `wt` column-major cols × rows f32).
+    #[wasm_bindgen(js_name = setWeights)]
+    pub fn set_weights(&mut self, kind: &str, rows: usize, cols: usize, wt: Vec<f32>) -> Result<(), JsError> {
+        let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates"))?;
+        let nv = self.rest_vertices.len() / 6;
+        let c = self.cage.as_mut().ok_or_else(|| JsError::new("no cage is loaded"))?;
+        c.bind(kind, rows, cols, wt, nv).map_err(|e| JsError::new(&e))?;
+        self.redeform();
+        Ok(())
+    }
+
+    /// "No coords": the cage can be edited without deforming the character.
+    #[wasm_bindgen(js_name = clearWeights)]
+    pub fn clear_weights(&mut self) {
+        if let Some(c) = self.cage.as_mut() {
+            c.bound = None;
+        }
+        self.show_rest_character();
+    }
+
+    /// The active coordinates: "mvc", "green" or "" (none).
+    #[wasm_bindgen(js_name = boundKind)]
+    pub fn bound_kind(&self) -> String {
+        match self.cage.as_ref().and_then(|c| c.bound.as_ref()) {
+            Some((CoordsKind::Mvc, _)) => "mvc".into(),
+            Some((CoordsKind::Green, _)) => "green".into(),
+            None => String::new(),
+        }
+    }
+
+    /// Rest cage positions (#C×3), e.g. to bind in the worker.
+    #[wasm_bindgen(js_name = cageRestPositions)]
+    pub fn cage_rest_positions(&self) -> Vec<f64> {
+        self.cage.as_ref().map(|c| c.cage.positions.iter().flat_map(|p| p.to_array()).collect()).unwrap_or_default()
+    }
+
+    /// Posed cage positions (#C×3).
+    #[wasm_bindgen(js_name = cagePositions)]
+    pub fn cage_positions(&self) -> Vec<f64> {
+        self.cage.as_ref().map(|c| c.pose.current.iter().flat_map(|p| p.to_array()).collect()).unwrap_or_default()
+    }
+
+    /// Make the posed cage the rest cage (Rebind after editing with no coordinates).
+    #[wasm_bindgen(js_name = rebaseCage)]
+    pub fn rebase_cage(&mut self) -> Result<(), JsError> {
+        if let Some(c) = self.cage.as_mut() {
+            c.rebase().map_err(|e| JsError::new(&e))?;
+        }
+        self.show_rest_character();
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = setHandleSize)]
+    pub fn set_handle_size(&mut self, frac: f32) {
+        self.handle_frac = frac.clamp(0.0005, 0.1);
+        self.update_cage_overlay();
+    }
+
+    #[wasm_bindgen(js_name = setShowCage)]
+    pub fn set_show_cage(&mut self, on: bool) {
+        self.show_cage = on;
+        self.update_cage_overlay();
+    }
+
+    #[wasm_bindgen(js_name = setLocked)]
+    pub fn set_locked(&mut self, on: bool) {
+        if let Some(c) = self.cage.as_mut() {
+            c.pose.locked = on;
+        }
+    }
+
+    /// Click: select (op "add") or deselect ("remove") the handle under (x, y) CSS px in a
+    /// w×h view. Returns whether a handle was hit.
+    #[wasm_bindgen(js_name = pickHandle)]
+    pub fn pick_handle(&mut self, x: f32, y: f32, w: f32, h: f32, op: &str) -> bool {
+        let Some(c) = self.cage.as_mut() else { return false };
+        let r = 10.0;
+        match c.pose.pick(&self.camera, w, h, x, y, r) {
+            Some(i) => {
+                c.pose.selected[i] = op != "remove";
+                self.update_cage_overlay();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Rubber band: apply op to handles inside the rectangle; hidden ones (behind the character)
+    /// only when `include_hidden`. Returns the number changed.
+    #[wasm_bindgen(js_name = selectRect)]
+    pub fn select_rect(&mut self, x0: f32, y0: f32, x1: f32, y1: f32, w: f32, h: f32, op: &str, include_hidden: bool) -> usize {
+        let op = if op == "remove" { SelectOp::Remove } else { SelectOp::Add };
+        let occluder = (!include_hidden && !self.triangles.is_empty()).then(|| self.current_character_query());
+        let eye = self.camera.eye().as_dvec3();
+        let Some(c) = self.cage.as_mut() else { return 0 };
+        let current = c.pose.current.clone();
+        let n = c.pose.select_rect(&self.camera, w, h, [x0, y0, x1, y1], op, |i| match &occluder {
+            None => true,
+            Some(q) => {
+                let d = current[i] - eye;
+                // Visible when nothing of the character lies between the eye and the handle.
+                q.ray_hit(eye, d, 0.999).is_none()
+            }
+        });
+        self.update_cage_overlay();
+        n
+    }
+
+    /// Screen position [x, y] (CSS px in a w×h view) of handle `i`, or empty when off-screen.
+    #[wasm_bindgen(js_name = handleScreen)]
+    pub fn handle_screen(&self, i: usize, w: f32, h: f32) -> Vec<f32> {
+        let Some(p) = self.cage.as_ref().and_then(|c| c.pose.current.get(i)) else { return Vec::new() };
+        match self.camera.project(p.as_vec3(), w, h) {
+            Some((x, y, _)) => vec![x, y],
+            None => Vec::new(),
+        }
+    }
+
+    #[wasm_bindgen(js_name = selectAll)]
+    pub fn select_all(&mut self, on: bool) {
+        if let Some(c) = self.cage.as_mut() {
+            c.pose.selected.iter_mut().for_each(|s| *s = on);
+        }
+        self.update_cage_overlay();
+    }
+
+    #[wasm_bindgen(js_name = selectedCount)]
+    pub fn selected_count(&self) -> usize {
+        self.cage.as_ref().map_or(0, |c| c.pose.selected.iter().filter(|s| **s).count())
+    }
+
+    /// Start a drag / wheel / nudge edit (one undo step). False when locked or nothing selected.
+    #[wasm_bindgen(js_name = beginEdit)]
+    pub fn begin_edit(&mut self) -> bool {
+        self.cage.as_mut().is_some_and(|c| c.pose.begin_edit())
+    }
+
+    /// Right drag in deform mode: translate the selection. `axis`: -1 free, 0/1/2 = camera x/y/z.
+    #[wasm_bindgen(js_name = dragTranslate)]
+    pub fn drag_translate(&mut self, dx: f32, dy: f32, h: f32, axis: i32) {
+        let Some(c) = self.cage.as_mut() else { return };
+        let Some(at) = c.pose.barycentre() else { return };
+        let d = drag_translation(&self.camera, h, at, dx, dy, (axis >= 0).then_some(axis as usize));
+        c.pose.translate(d);
+        self.after_edit();
+    }
+
+    /// Left drag in deform mode: rotate the selection about its barycentre.
+    #[wasm_bindgen(js_name = dragRotate)]
+    pub fn drag_rotate(&mut self, dx: f32, dy: f32, axis: i32) {
+        let Some(c) = self.cage.as_mut() else { return };
+        let (ax, angle) = drag_rotation(&self.camera, dx, dy, (axis >= 0).then_some(axis as usize));
+        c.pose.rotate(ax, angle);
+        self.after_edit();
+    }
+
+    /// Wheel in deform mode: scale the selection about its centroid by 1.05^steps.
+    #[wasm_bindgen(js_name = scaleSelection)]
+    pub fn scale_selection(&mut self, steps: f32) {
+        let Some(c) = self.cage.as_mut() else { return };
+        c.pose.scale(1.05f64.powf(steps as f64));
+        self.after_edit();
+    }
+
+    /// Exact move of the selection by (dx, dy, dz) in world units (one undo step).
+    pub fn nudge(&mut self, dx: f64, dy: f64, dz: f64) -> bool {
+        if !self.begin_edit() {
+            return false;
+        }
+        if let Some(c) = self.cage.as_mut() {
+            c.pose.translate(DVec3::new(dx, dy, dz));
+        }
+        self.after_edit();
+        true
+    }
+
+    pub fn undo(&mut self) -> bool {
+        let done = self.cage.as_mut().is_some_and(|c| c.pose.undo());
+        if done {
+            self.after_edit();
+        }
+        done
+    }
+
+    pub fn redo(&mut self) -> bool {
+        let done = self.cage.as_mut().is_some_and(|c| c.pose.redo());
+        if done {
+            self.after_edit();
+        }
+        done
+    }
+
+    #[wasm_bindgen(js_name = resetPose)]
+    pub fn reset_pose(&mut self) {
+        if let Some(c) = self.cage.as_mut() {
+            c.pose.reset();
+        }
+        self.after_edit();
     }
 
     /// Draw one frame.
@@ -135,5 +389,70 @@ impl Viewer {
             }
             None => false,
         }
+    }
+}
+
+/// Build a cage from flat arrays, with clear messages.
+fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<Cage, String> {
+    if positions.len() % 3 != 0 {
+        return Err("cage positions must come in triples".into());
+    }
+    let pos: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+    let total: u64 = sizes.iter().map(|&s| s as u64).sum();
+    if total != indices.len() as u64 {
+        return Err("cage polygon sizes do not match the index count".into());
+    }
+    let mut polys = Vec::with_capacity(sizes.len());
+    let mut k = 0;
+    for &s in sizes {
+        polys.push(indices[k..k + s as usize].to_vec());
+        k += s as usize;
+    }
+    Cage::new(pos, polys).map_err(|e| e.to_string())
+}
+
+impl Viewer {
+    fn update_cage_overlay(&mut self) {
+        match (&self.cage, self.show_cage) {
+            (Some(c), true) => {
+                let r = (c.bbox_diagonal() as f32 * self.handle_frac).max(1e-9);
+                self.gpu.set_lines("cage", &c.line_vertices(), &c.edges);
+                self.gpu.set_spheres("handles", &c.sphere_instances(r));
+            }
+            _ => {
+                self.gpu.set_lines("cage", &[], &[]);
+                self.gpu.set_spheres("handles", &[]);
+            }
+        }
+    }
+
+    /// After any pose change: redraw the cage and re-deform the character.
+    fn after_edit(&mut self) {
+        self.update_cage_overlay();
+        self.redeform();
+    }
+
+    fn redeform(&mut self) {
+        let Some(c) = &self.cage else { return };
+        if let Some(Ok(pos)) = c.deformed() {
+            let v = interleave_with_normals(&pos, &self.triangles);
+            self.gpu.update_vertices(&v);
+        }
+    }
+
+    fn show_rest_character(&mut self) {
+        if !self.rest_vertices.is_empty() {
+            self.gpu.update_vertices(&self.rest_vertices);
+        }
+    }
+
+    /// A spatial query on the character as currently drawn (for occlusion tests).
+    fn current_character_query(&self) -> cagelab_mesh::query::MeshQuery {
+        let pos: Vec<DVec3> = match self.cage.as_ref().and_then(|c| c.deformed()) {
+            Some(Ok(p)) => p.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect(),
+            _ => self.rest_vertices.chunks_exact(6).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect(),
+        };
+        let tris = self.triangles.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        cagelab_mesh::query::MeshQuery::new(&cagelab_mesh::TriMesh::new(pos, tris))
     }
 }

@@ -1,6 +1,7 @@
 //! The worker-side API: heavy work runs here, off the UI thread. Results are plain JS objects
 //! with typed arrays (transferable).
 
+use cagelab_coords::{enclosure, green, mvc, Cage, CoordsKind};
 use cagelab_mesh::{io, topology, TriMesh};
 use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
@@ -51,5 +52,94 @@ pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
         Float32Array::from(&[lo.x as f32, lo.y as f32, lo.z as f32, hi.x as f32, hi.y as f32, hi.z as f32][..]),
     );
     set(&o, "info", mesh_info(&mesh));
+    Ok(o)
+}
+
+/// Progress callback into JS (`f(fraction)`), called at most ~100 times.
+fn js_progress(f: &js_sys::Function) -> impl FnMut(f64) + '_ {
+    let mut last = -1.0;
+    move |x: f64| {
+        if x - last >= 0.01 || x >= 1.0 {
+            last = x;
+            let _ = f.call1(&JsValue::NULL, &JsValue::from_f64(x));
+        }
+    }
+}
+
+/// Parse a cage file. Returns `{ positions: Float64Array(#C×3), sizes: Uint32Array(#P),
+/// indices: Uint32Array, vertices, polygons, triangles, closedError: string|null,
+/// outside: number|null }`. `outside` counts character vertices outside the cage (generalized
+/// winding number < 0.5) when character bytes are given.
+#[wasm_bindgen(js_name = parseCage)]
+pub fn parse_cage(bytes: &[u8], name: &str, mesh_bytes: Option<Vec<u8>>, mesh_name: Option<String>) -> Result<Object, JsError> {
+    let cage = Cage::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
+    let o = Object::new();
+    let pos: Vec<f64> = cage.positions.iter().flat_map(|p| p.to_array()).collect();
+    set(&o, "positions", js_sys::Float64Array::from(&pos[..]));
+    let sizes: Vec<u32> = cage.polygons.iter().map(|p| p.len() as u32).collect();
+    let idx: Vec<u32> = cage.polygons.iter().flatten().copied().collect();
+    set(&o, "sizes", Uint32Array::from(&sizes[..]));
+    set(&o, "indices", Uint32Array::from(&idx[..]));
+    set(&o, "vertices", cage.num_vertices() as u32);
+    set(&o, "polygons", cage.polygons.len() as u32);
+    set(&o, "triangles", cage.num_triangles() as u32);
+    set(&o, "closedError", cage.check_closed().err().map(|e| JsValue::from_str(&e.to_string())).unwrap_or(JsValue::NULL));
+    let outside = match (mesh_bytes, mesh_name) {
+        (Some(b), Some(n)) => {
+            let mesh = io::read_bytes(&b, &n).map_err(|e| JsError::new(&e.to_string()))?;
+            JsValue::from_f64(enclosure::count_outside(&cage, &mesh.positions, &mut |_| {}) as f64)
+        }
+        _ => JsValue::NULL,
+    };
+    set(&o, "outside", outside);
+    Ok(o)
+}
+
+/// Bind coordinates of the character (`mesh_bytes`) to the cage (positions #C×3, polygon
+/// `sizes` and flat `indices`). `kind`: "mvc" | "green". Returns `{ weights: Float32Array
+/// (column-major cols × rows), rows, cols }`.
+#[wasm_bindgen(js_name = bindWeights)]
+pub fn bind_weights(
+    mesh_bytes: &[u8],
+    mesh_name: &str,
+    positions: &[f64],
+    sizes: &[u32],
+    indices: &[u32],
+    kind: &str,
+    progress: &js_sys::Function,
+) -> Result<Object, JsError> {
+    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let pos: Vec<cagelab_mesh::DVec3> = positions.chunks_exact(3).map(|c| cagelab_mesh::DVec3::new(c[0], c[1], c[2])).collect();
+    let mut polys = Vec::new();
+    let mut k = 0usize;
+    for &s in sizes {
+        let end = k + s as usize;
+        if end > indices.len() {
+            return Err(JsError::new("cage polygon sizes do not match the index count"));
+        }
+        polys.push(indices[k..end].to_vec());
+        k = end;
+    }
+    let cage = Cage::new(pos, polys).map_err(|e| JsError::new(&e.to_string()))?;
+    cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
+    let mut cb = js_progress(progress);
+    let w = match kind {
+        CoordsKind::Mvc => mvc::mvc(&cage, &mesh.positions, &mut cb),
+        CoordsKind::Green => green::green(&cage, &mesh.positions, &mut cb),
+    }
+    .map_err(|e| JsError::new(&e.to_string()))?;
+    let rows = mesh.num_vertices();
+    let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
+    let mut wt = vec![0f32; rows * cols];
+    for r in 0..rows {
+        for c in 0..cols {
+            wt[c * rows + r] = w[r * cols + c] as f32;
+        }
+    }
+    let o = Object::new();
+    set(&o, "weights", Float32Array::from(&wt[..]));
+    set(&o, "rows", rows as u32);
+    set(&o, "cols", cols as u32);
     Ok(o)
 }
