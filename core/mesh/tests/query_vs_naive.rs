@@ -191,3 +191,43 @@ fn triangles_in_box_match_brute_force() {
         }
     }
 }
+
+#[test]
+fn random_triangle_soup_matches_naive() {
+    for seed in [0xdeadbeef, 1, 2, 3] {
+        check_soup(seed);
+    }
+}
+
+/// Overlapping triangles of very different sizes, long slivers and some degenerate ones:
+/// stresses the SAH split and the pruning bounds (the shared meshes are all well shaped).
+fn check_soup(seed: u64) {
+    let mut rng = Rng(seed);
+    let mut m = TriMesh::default();
+    for i in 0..1500u32 {
+        let c = rng.v() * 10.0;
+        let s = 10f64.powf(-2.0 + 3.0 * rng.f());
+        let a = c + rng.dir() * s;
+        let b = if i % 7 == 0 { a } else { c + rng.dir() * s * (0.01 + rng.f()) };
+        let d = if i % 5 == 0 { a + (b - a) * 2.0 } else { c + rng.dir() * s };
+        m.positions.extend([a, b, d]);
+        m.triangles.push([3 * i, 3 * i + 1, 3 * i + 2]);
+    }
+    let q = MeshQuery::new(&m);
+    for _ in 0..400 {
+        let p = rng.v() * 14.0 - 2.0;
+        let want = naive::closest_point(&m, p).distance;
+        assert!((q.distance(p) - want).abs() <= 1e-12 * want, "p={p:?}");
+        let d = rng.dir();
+        let (w, g) = (naive::ray_hit(&m, p, d, f64::INFINITY), q.ray_hit(p, d, f64::INFINITY));
+        assert_eq!(w.is_some(), g.is_some());
+        if let (Some(w), Some(g)) = (w, g) {
+            assert!((w.t - g.t).abs() <= 1e-12 * w.t);
+        }
+        let r = 0.3 * rng.f();
+        assert_eq!(q.closest_point_within(p, r).is_some(), want <= r);
+        // A soup has no inside; the fast sum still tracks the exact one.
+        let we = naive::winding_number(&m, p);
+        assert!((q.winding_number(p) - we).abs() < 2e-2, "winding at {p:?}");
+    }
+}

@@ -40,9 +40,10 @@ pub(crate) struct Bvh {
     pub tris: Vec<[DVec3; 3]>,
     /// Original face index of each entry of `tris`.
     pub ids: Vec<u32>,
-    /// Unit normal of each entry of `tris` (zero when degenerate): the plane distance is a
-    /// cheap lower bound that skips most closest-point-on-triangle evaluations in leaves.
-    pub normals: Vec<DVec3>,
+    /// Unit normal n of each entry of `tris` (zero when degenerate) and the triangle's
+    /// thickness along it, max |n·(v − a)| (rounding, slivers): |n·(p − a)| − thickness is a
+    /// cheap lower bound of the distance that skips most closest-point evaluations in leaves.
+    pub normals: Vec<(DVec3, f64)>,
     /// For each node, the triangle range (first, end) of its subtree.
     pub ranges: Vec<(u32, u32)>,
 }
@@ -108,7 +109,14 @@ impl Bvh {
         build_rec(&mut bvh, &mut prims, 0, n, 0);
         bvh.ids = prims.iter().map(|p| p.face).collect();
         bvh.tris = bvh.ids.iter().map(|&f| mesh.tri(f as usize)).collect();
-        bvh.normals = bvh.tris.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).normalize_or_zero()).collect();
+        bvh.normals = bvh
+            .tris
+            .iter()
+            .map(|&[a, b, c]| {
+                let n = (b - a).cross(c - a).normalize_or_zero();
+                (n, n.dot(b - a).abs().max(n.dot(c - a).abs()))
+            })
+            .collect();
         bvh
     }
 
@@ -137,7 +145,8 @@ impl Bvh {
                     // Plane distance minus a slack for rounding (of it and of the closest-point
                     // distance), so ties with the true closest triangle are never skipped.
                     let slack = 1e-13 * (ap.abs().max_element() + p.abs().max_element());
-                    let pd = self.normals[k].dot(ap).abs() - slack;
+                    let (nrm, thick) = self.normals[k];
+                    let pd = nrm.dot(ap).abs() - thick - slack;
                     if pd > 0.0 && pd * pd > best_d2 {
                         continue;
                     }
