@@ -241,3 +241,58 @@ fn cube_box_queries() {
     // Touching a face exactly counts (closed sets).
     assert!(q.box_intersects_surface(DVec3::new(1.0, 0.2, 0.2), DVec3::new(2.0, 0.8, 0.8)));
 }
+
+/// Sutherland–Hodgman: the triangle clipped to the box; empty iff they do not overlap.
+fn clip_to_box(tri: [DVec3; 3], lo: DVec3, hi: DVec3) -> Vec<DVec3> {
+    let mut poly: Vec<DVec3> = tri.to_vec();
+    for axis in 0..3 {
+        for (bound, keep_below) in [(lo[axis], false), (hi[axis], true)] {
+            let inside = |p: &DVec3| if keep_below { p[axis] <= bound } else { p[axis] >= bound };
+            let mut out = Vec::new();
+            for i in 0..poly.len() {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                if inside(&a) {
+                    out.push(a);
+                }
+                if inside(&a) != inside(&b) {
+                    let t = (bound - a[axis]) / (b[axis] - a[axis]);
+                    out.push(a + (b - a) * t);
+                }
+            }
+            poly = out;
+            if poly.is_empty() {
+                return poly;
+            }
+        }
+    }
+    poly
+}
+
+#[test]
+fn tri_box_overlap_agrees_with_clipping() {
+    use cagelab_mesh::query::tri_box_overlap;
+    let mut rng = Rng(31);
+    let (mut hit, mut miss) = (0, 0);
+    for i in 0..20000 {
+        let c = rng.v();
+        let h = DVec3::new(0.05 + 0.2 * rng.f(), 0.05 + 0.2 * rng.f(), 0.05 + 0.2 * rng.f());
+        let mut tri = [rng.v() * 1.6 - 0.3, rng.v() * 1.6 - 0.3, rng.v() * 1.6 - 0.3];
+        if i % 5 == 0 {
+            tri[2] = tri[0].lerp(tri[1], rng.f()); // degenerate: a segment
+        }
+        let got = tri_box_overlap(c, h, tri[0], tri[1], tri[2]);
+        let clipped = clip_to_box(tri, c - h, c + h);
+        // Clipping is exact up to rounding at touching contacts: skip near-ties by shrinking and
+        // growing the box a little.
+        let inner = !clip_to_box(tri, c - h * 0.999, c + h * 0.999).is_empty();
+        let outer = !clip_to_box(tri, c - h * 1.001, c + h * 1.001).is_empty();
+        if inner {
+            assert!(got, "overlap missed: {tri:?} box {c:?} ± {h:?}");
+        }
+        if !outer {
+            assert!(!got, "false overlap: {tri:?} box {c:?} ± {h:?}");
+        }
+        if clipped.is_empty() { miss += 1 } else { hit += 1 }
+    }
+    assert!(hit > 2000 && miss > 2000, "hit {hit} miss {miss}");
+}

@@ -226,6 +226,16 @@ fn check_soup(seed: u64) {
         }
         let r = 0.3 * rng.f();
         assert_eq!(q.closest_point_within(p, r).is_some(), want <= r);
+        let h = DVec3::splat(0.5 * rng.f());
+        let mut got = q.triangles_intersecting_box(p - h, p + h);
+        got.sort_unstable();
+        let want_box: Vec<u32> = (0..m.num_faces() as u32)
+            .filter(|&f| {
+                let [a, b, c] = m.tri(f as usize);
+                tri_box_overlap(p, h, a, b, c)
+            })
+            .collect();
+        assert_eq!(got, want_box);
         // A soup has no inside; the fast sum still tracks the exact one.
         let we = naive::winding_number(&m, p);
         assert!((q.winding_number(p) - we).abs() < 2e-2, "winding at {p:?}");
