@@ -41,9 +41,13 @@ pub fn tri_box_overlap(c0: DVec3, h: DVec3, a: DVec3, b: DVec3, c: DVec3) -> boo
             }
         }
     }
-    // Triangle plane against the box.
+    // Triangle normal. Projecting all three corners (not just one) keeps this a valid
+    // separating-axis test even when n is rounding noise of a (near-)degenerate triangle.
     let n = edges[0].cross(edges[1]);
-    let d = n.dot(v0);
+    let (p0, p1, p2) = (n.dot(v0), n.dot(v1), n.dot(v2));
     let r = h.x * n.x.abs() + h.y * n.y.abs() + h.z * n.z.abs();
-    d.abs() <= r * (1.0 + 1e-12)
+    let mn = p0.min(p1).min(p2);
+    let mx = p0.max(p1).max(p2);
+    let eps = 1e-12 * (r + mx.abs().max(mn.abs()));
+    !(mn > r + eps || mx < -r - eps)
 }
