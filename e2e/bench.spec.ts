@@ -39,3 +39,24 @@ test('bench: 200k-face OBJ parse + upload, frame time at 52k faces', async ({ pa
       `(${(1000 / f.meanIntervalMs).toFixed(1)} fps), CPU ${f.meanCpuMs.toFixed(2)} ms/frame`,
   );
 });
+
+test('bench: bind MVC (reference vs optimised) and Green for the beast in the browser worker', async ({ page }, info) => {
+  test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
+  await openApp(page);
+  const r = await page.evaluate(async () => {
+    const get = async (f: string) => (await fetch(`samples/${f}`)).arrayBuffer();
+    const app = (window as any).__cagelab;
+    return app.worker.run('benchBind', {
+      meshBytes: await get('beast.obj'),
+      meshName: 'beast.obj',
+      cageBytes: await get('beast_cage.obj'),
+      cageName: 'beast_cage.obj',
+      green: true,
+    });
+  });
+  expect(r.rows).toBe(28388);
+  console.log(
+    `[bench webgl2] bind beast (28,388 vertices, 152-vertex cage) in one worker: MVC reference ${r.reference.toFixed(0)} ms, ` +
+      `MVC optimised ${r.mvc.toFixed(0)} ms (${(r.reference / r.mvc).toFixed(1)}x), Green ${r.green.toFixed(0)} ms`,
+  );
+});

@@ -130,3 +130,38 @@ test('an open cage loads with a warning and is not bound', async ({ page }) => {
   await expect(page.locator('#message-text')).toContainText(/closed/i);
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', '');
 });
+
+test('weight view shows colour; a weight file with wrong counts is refused and the binding kept', async ({ page }) => {
+  await openApp(page);
+  await loadBeast(page);
+  const box = (await page.locator('#canvas').boundingBox())!;
+  const h = await rightmostHandle(page);
+  await page.locator('#canvas').focus();
+  await page.keyboard.press('s');
+  await page.mouse.click(box.x + h.x, box.y + h.y);
+  await expect(page.locator('#cage-selected')).toHaveText('1');
+  await page.uncheck('#show-cage');
+  const plain = await canvasImage(page);
+  await page.check('#show-weights');
+  await expect(page.locator('#legend')).toBeVisible();
+  const weights = await canvasImage(page);
+  // The character turns (mostly) grey-white with red near the handle: count strongly red pixels.
+  const red = (img: typeof plain) => {
+    let n = 0;
+    for (let i = 0; i < img.data.length; i += 4) if (img.data[i] > 120 && img.data[i] > img.data[i + 1] + 60) n++;
+    return n;
+  };
+  expect(red(plain)).toBe(0);
+  expect(red(weights)).toBeGreaterThan(50);
+  const max = Number(await page.locator('#legend-max').textContent());
+  expect(max).toBeGreaterThan(0.1);
+  expect(max).toBeLessThanOrEqual(1.0001);
+
+  // A weight file with 2 rows for a 28,388-vertex character: refused, binding kept.
+  await page.locator('#weights-input').setInputFiles({ name: 'w.txt', mimeType: 'text/plain', buffer: Buffer.from('0.5 0.5\n0.5 0.5\n') });
+  await expect(page.locator('#message-text')).toContainText('w.txt');
+  await expect(page.locator('#message-text')).toContainText(/rows|columns|row|vertices/i);
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');
+  await page.click('#message-close');
+  expect(diffFraction(weights, await canvasImage(page))).toBeLessThan(0.001);
+});

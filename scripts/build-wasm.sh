@@ -8,7 +8,7 @@ source scripts/env.sh
 
 OUT=web/pkg
 WASM="$OUT/cagelab_web_bg.wasm"
-if [ -f "$WASM" ] && [ -z "$(find core Cargo.toml Cargo.lock -newer "$WASM" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then
+if [ -f "$WASM" ] && [ -z "$(find core .cargo Cargo.toml Cargo.lock -newer "$WASM" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then
   echo "[wasm] up to date"
 else
   echo "[wasm] cargo build (profile wasm)"

@@ -258,6 +258,25 @@ function refreshCagePanel(): void {
   $<HTMLButtonElement>('btn-rebind').disabled = !c || !state.model;
   const bound = v?.boundKind() ?? '';
   $('cage-panel').dataset.bound = bound;
+  $<HTMLButtonElement>('btn-save-weights').disabled = !bound;
+  $<HTMLButtonElement>('btn-load-weights').disabled = !c || !state.model || state.coords === 'none';
+  refreshLegend();
+}
+
+function refreshLegend(): void {
+  const r = viewer?.weightRange() ?? [];
+  $('legend').hidden = r.length !== 2;
+  if (r.length === 2) {
+    $('legend-min').textContent = r[0].toPrecision(3);
+    $('legend-max').textContent = r[1].toPrecision(3);
+  }
+}
+
+/** Rows and columns a weight file must have for the loaded character, cage and coordinates. */
+function weightShape(kind: 'mvc' | 'green'): { rows: number; cols: number } | null {
+  if (!state.model || !state.cage) return null;
+  const p = state.cage.parsed;
+  return { rows: state.model.info.vertices, cols: kind === 'mvc' ? p.vertices : p.vertices + p.triangles };
 }
 
 function refreshUndo(): void {
@@ -281,7 +300,49 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   vp.onCageChange = () => {
     $('cage-selected').textContent = String(v.selectedCount());
     refreshUndo();
+    refreshLegend();
   };
+  const showW = $<HTMLInputElement>('show-weights');
+  showW.addEventListener('change', () => {
+    v.setShowWeights(showW.checked);
+    redraw();
+  });
+  $('btn-save-weights').addEventListener('click', async () => {
+    const kind = v.boundKind() as 'mvc' | 'green';
+    const w = state.weights[kind];
+    if (!w) {
+      showMessage('These weights were not computed here; bind them first.');
+      return;
+    }
+    try {
+      const text = await worker.run<string>('weightsText', { weights: w.weights.slice(), rows: w.rows, cols: w.cols });
+      download(new Blob([text], { type: 'text/plain' }), `${(state.model?.name ?? 'mesh').replace(/\.[^.]*$/, '')}_${kind}.txt`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Saving weights failed: ${errorMessage(e)}`);
+    }
+  });
+  const wInput = $<HTMLInputElement>('weights-input');
+  $('btn-load-weights').addEventListener('click', () => wInput.click());
+  wInput.addEventListener('change', async () => {
+    const f = wInput.files?.[0];
+    wInput.value = '';
+    if (!f || state.coords === 'none') return;
+    const kind = state.coords;
+    const shape = weightShape(kind);
+    if (!shape) return;
+    try {
+      const text = await f.text();
+      const weights = await worker.run<Float32Array>('parseWeights', { text, ...shape, kind });
+      v.setWeights(kind, shape.rows, shape.cols, weights);
+      state.weights[kind] = { weights, ...shape };
+      hideMessage();
+      hints.set(`Loaded ${kind === 'mvc' ? 'Mean Value' : 'Green'} weights from ${f.name}.`);
+      redraw();
+    } catch (e) {
+      if (e instanceof CancelledError) return;
+      showMessage(`${f.name}: ${errorMessage(e)} The current binding is kept.`);
+    }
+  });
   const input = $<HTMLInputElement>('cage-input');
   $('btn-open-cage').addEventListener('click', () => input.click());
   input.addEventListener('change', () => {

@@ -45,6 +45,18 @@ const handlers: Record<string, Handler> = {
     ) as Record<string, unknown>;
     return { result: r, transfer: buffersOf(r) };
   },
+  weightsText(args: { weights: Float32Array; rows: number; cols: number }) {
+    return { result: wasm.weightsText(args.weights, args.rows, args.cols) };
+  },
+  parseWeights(args: { text: string; rows: number; cols: number; kind: string }) {
+    const w = wasm.parseWeights(args.text, args.rows, args.cols, args.kind);
+    return { result: w, transfer: [w.buffer as ArrayBuffer] };
+  },
+  benchBind(args: { meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean }) {
+    return {
+      result: wasm.benchBind(new Uint8Array(args.meshBytes), args.meshName, new Uint8Array(args.cageBytes), args.cageName, args.green),
+    };
+  },
   debugPanic() {
     wasm.debug_panic();
     return { result: null };

@@ -24,6 +24,8 @@ struct GpuMesh {
     triangle_count: u32,
     edges: wgpu::Buffer,
     edge_count: u32,
+    /// One f32 per vertex (weight view).
+    scalars: wgpu::Buffer,
 }
 
 pub struct Gpu {
@@ -197,12 +199,21 @@ impl Gpu {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &attrs,
         };
+        let scalar_attrs = wgpu::vertex_attr_array![2 => Float32];
+        let scalar_layout =
+            wgpu::VertexBufferLayout { array_stride: 4, step_mode: wgpu::VertexStepMode::Vertex, attributes: &scalar_attrs };
         let make = |label: &str,
                     vs: &str,
                     fs: &str,
                     topology: wgpu::PrimitiveTopology,
                     blend: Option<wgpu::BlendState>,
                     depth_write: bool| {
+            let with_scalars = vs == "vs_mesh";
+            let buffers: Vec<Option<wgpu::VertexBufferLayout>> = if with_scalars {
+                vec![Some(vbl.clone()), Some(scalar_layout.clone())]
+            } else {
+                vec![Some(vbl.clone())]
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -210,7 +221,7 @@ impl Gpu {
                     module: &shader,
                     entry_point: Some(vs),
                     compilation_options: Default::default(),
-                    buffers: &[Some(vbl.clone())],
+                    buffers: &buffers,
                 },
                 primitive: wgpu::PrimitiveState { topology, cull_mode: None, ..Default::default() },
                 depth_stencil: Some(wgpu::DepthStencilState {
@@ -350,6 +361,7 @@ impl Gpu {
             triangle_count: triangles.len() as u32,
             edges: buf("edges", bytemuck::cast_slice(&pad(edges)), i),
             edge_count: edges.len() as u32,
+            scalars: buf("scalars", bytemuck::cast_slice(&vec![0f32; (vertices.len() / 6).max(1)]), v),
         });
     }
 
@@ -403,6 +415,15 @@ impl Gpu {
         self.spheres.push((name.to_string(), set));
     }
 
+    /// Per-vertex scalars for the weight view (#V f32; other lengths are ignored).
+    pub fn set_scalars(&mut self, s: &[f32]) {
+        if let Some(m) = &self.mesh {
+            if (s.len() * 4) as u64 == m.scalars.size() {
+                self.queue.write_buffer(&m.scalars, 0, bytemuck::cast_slice(s));
+            }
+        }
+    }
+
     pub fn clear_mesh(&mut self) {
         self.mesh = None;
     }
@@ -433,7 +454,12 @@ impl Gpu {
             eye: [eye.x, eye.y, eye.z, 1.0],
             color: [r, g, b, style.opacity.clamp(0.05, 1.0)],
             wire: [wr, wg, wb, 1.0],
-            params: [style.shading.code(), 0.22, 0.0, 0.0],
+            params: [
+                style.shading.code(),
+                0.22,
+                if style.weight_scale > 0.0 { 1.0 } else { 0.0 },
+                style.weight_scale,
+            ],
         };
         self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let [br, bg, bb] = lin(style.background);
@@ -470,6 +496,7 @@ impl Gpu {
                 }
                 if style.show_mesh && m.triangle_count > 0 && !see_through {
                     pass.set_pipeline(&self.mesh_pipeline);
+                    pass.set_vertex_buffer(1, m.scalars.slice(..));
                     pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..m.triangle_count, 0, 0..1);
                 }
@@ -492,6 +519,7 @@ impl Gpu {
                 if style.show_mesh && m.triangle_count > 0 && see_through {
                     pass.set_pipeline(&self.mesh_blend_pipeline);
                     pass.set_vertex_buffer(0, m.vertices.slice(..));
+                    pass.set_vertex_buffer(1, m.scalars.slice(..));
                     pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..m.triangle_count, 0, 0..1);
                 }

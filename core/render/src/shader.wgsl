@@ -5,7 +5,7 @@ struct Uniforms {
     eye: vec4<f32>,
     color: vec4<f32>,      // linear rgb, alpha = opacity
     wire: vec4<f32>,       // linear rgb
-    params: vec4<f32>,     // x = shading (0 smooth, 1 flat, 2 unlit), y = ambient
+    params: vec4<f32>,     // x = shading (0 smooth, 1 flat, 2 unlit), y = ambient, z = weight view on, w = 1/max|weight|
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -14,15 +14,27 @@ struct VOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) scalar: f32,
 };
 
 @vertex
-fn vs_mesh(@location(0) pos: vec3<f32>, @location(1) nrm: vec3<f32>) -> VOut {
+fn vs_mesh(@location(0) pos: vec3<f32>, @location(1) nrm: vec3<f32>, @location(2) s: f32) -> VOut {
     var o: VOut;
     o.clip = u.view_proj * vec4<f32>(pos, 1.0);
     o.world = pos;
     o.normal = nrm;
+    o.scalar = s;
     return o;
+}
+
+// Diverging map for weights: blue (negative) - white (0) - red (positive); t in [-1, 1].
+fn diverging(t: f32) -> vec3<f32> {
+    let a = clamp(abs(t), 0.0, 1.0);
+    let white = vec3<f32>(0.86, 0.86, 0.86);
+    if (t < 0.0) {
+        return mix(white, vec3<f32>(0.02, 0.15, 0.75), a);
+    }
+    return mix(white, vec3<f32>(0.75, 0.02, 0.02), a);
 }
 
 @fragment
@@ -39,9 +51,13 @@ fn fs_mesh(i: VOut) -> @location(0) vec4<f32> {
     let diff = abs(dot(n, l));
     let spec = pow(diff, 48.0) * 0.18;
     let amb = u.params.y;
-    var rgb = u.color.rgb * (amb + (1.0 - amb) * diff) + vec3<f32>(spec);
+    var base = u.color.rgb;
+    if (u.params.z > 0.5) {
+        base = diverging(i.scalar * u.params.w);
+    }
+    var rgb = base * (amb + (1.0 - amb) * diff) + vec3<f32>(spec);
     if (mode > 1.5) {
-        rgb = u.color.rgb;
+        rgb = base;
     }
     return vec4<f32>(rgb, u.color.a);
 }

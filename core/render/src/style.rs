@@ -40,6 +40,9 @@ pub struct Style {
     pub background: [f32; 3],
     /// Character opacity (1 = opaque); below 1 the character is drawn see-through.
     pub opacity: f32,
+    /// Weight view: 0 = off; otherwise the character is coloured by its per-vertex scalar
+    /// times this factor (1 / max |weight|) on a diverging map.
+    pub weight_scale: f32,
 }
 
 impl Default for Style {
@@ -52,6 +55,7 @@ impl Default for Style {
             wire_color: [0.10, 0.10, 0.12],
             background: [0.22, 0.23, 0.25],
             opacity: 1.0,
+            weight_scale: 0.0,
         }
     }
 }

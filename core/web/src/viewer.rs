@@ -20,6 +20,8 @@ pub struct Viewer {
     rest_vertices: Vec<f32>,
     triangles: Vec<u32>,
     cage: Option<CageView>,
+    /// Weight view on/off.
+    show_weights: bool,
     /// Handle sphere radius as a fraction of the cage's bbox diagonal.
     handle_frac: f32,
     show_cage: bool,
@@ -40,6 +42,7 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         cage: None,
         handle_frac: 0.005,
         show_cage: true,
+        show_weights: false,
     })
 }
 
@@ -114,6 +117,7 @@ impl Viewer {
         let c = self.cage.as_mut().ok_or_else(|| JsError::new("no cage is loaded"))?;
         c.bind(kind, rows, cols, wt, nv).map_err(|e| JsError::new(&e))?;
         self.redeform();
+        self.update_weight_view();
         Ok(())
     }
 
@@ -124,6 +128,7 @@ impl Viewer {
             c.bound = None;
         }
         self.show_rest_character();
+        self.update_weight_view();
     }
 
     /// The active coordinates: "mvc", "green" or "" (none).
@@ -156,6 +161,26 @@ impl Viewer {
         }
         self.show_rest_character();
         Ok(())
+    }
+
+    /// Colour the character by the summed weight of the selected handles (active coordinates).
+    #[wasm_bindgen(js_name = setShowWeights)]
+    pub fn set_show_weights(&mut self, on: bool) {
+        self.show_weights = on;
+        self.update_weight_view();
+    }
+
+    /// [min, max] of the weight view's values (empty when the view is off or unbound).
+    #[wasm_bindgen(js_name = weightRange)]
+    pub fn weight_range(&self) -> Vec<f32> {
+        match self.weight_values() {
+            Some(v) if self.show_weights => {
+                let lo = v.iter().copied().fold(f32::INFINITY, f32::min);
+                let hi = v.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                vec![lo, hi]
+            }
+            _ => Vec::new(),
+        }
     }
 
     #[wasm_bindgen(js_name = setHandleSize)]
@@ -412,7 +437,34 @@ fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result
 }
 
 impl Viewer {
+    /// Per-vertex sum of the selected handles' columns (Green: φ columns), or None when unbound.
+    fn weight_values(&self) -> Option<Vec<f32>> {
+        let c = self.cage.as_ref()?;
+        let (_, d) = c.bound.as_ref()?;
+        let mut v = vec![0f32; d.rows()];
+        for (i, &s) in c.pose.selected.iter().enumerate() {
+            if s {
+                for (a, w) in v.iter_mut().zip(d.column(i)) {
+                    *a += *w;
+                }
+            }
+        }
+        Some(v)
+    }
+
+    fn update_weight_view(&mut self) {
+        match self.weight_values().filter(|_| self.show_weights) {
+            Some(v) => {
+                let m = v.iter().fold(0f32, |m, x| m.max(x.abs()));
+                self.gpu.set_scalars(&v);
+                self.style.weight_scale = if m > 0.0 { 1.0 / m } else { 1.0 };
+            }
+            None => self.style.weight_scale = 0.0,
+        }
+    }
+
     fn update_cage_overlay(&mut self) {
+        self.update_weight_view();
         match (&self.cage, self.show_cage) {
             (Some(c), true) => {
                 let r = (c.bbox_diagonal() as f32 * self.handle_frac).max(1e-9);

@@ -143,3 +143,58 @@ pub fn bind_weights(
     set(&o, "cols", cols as u32);
     Ok(o)
 }
+
+/// CageLab weight text (one row per character vertex) from column-major f32 weights (cols × rows).
+#[wasm_bindgen(js_name = weightsText)]
+pub fn weights_text(wt: &[f32], rows: usize, cols: usize) -> Result<String, JsError> {
+    if wt.len() != rows * cols {
+        return Err(JsError::new("weight matrix size does not match rows × columns"));
+    }
+    let mut w = vec![0f64; rows * cols];
+    for r in 0..rows {
+        for c in 0..cols {
+            w[r * cols + c] = wt[c * rows + r] as f64;
+        }
+    }
+    Ok(cagelab_coords::weights_file::write(&w, cols))
+}
+
+/// Read a CageLab weight file for a character with `rows` vertices and the given coordinates
+/// (`cols` columns). Returns column-major f32 (cols × rows); clear message on wrong counts.
+#[wasm_bindgen(js_name = parseWeights)]
+pub fn parse_weights(text: &str, rows: usize, cols: usize, kind: &str) -> Result<Float32Array, JsError> {
+    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates"))?;
+    let w = cagelab_coords::weights_file::read(text, rows, cols, kind).map_err(|e| JsError::new(&e.to_string()))?;
+    let mut wt = vec![0f32; rows * cols];
+    for r in 0..rows {
+        for c in 0..cols {
+            wt[c * rows + r] = w[r * cols + c] as f32;
+        }
+    }
+    Ok(Float32Array::from(&wt[..]))
+}
+
+/// Benchmark: bind the character to the cage with the scalar reference MVC (Ju et al. 2005, the
+/// baseline), the optimised MVC and Green, in this worker, one thread. Returns milliseconds
+/// `{ rows, reference, mvc, green }`; `green` only when `with_green`.
+#[wasm_bindgen(js_name = benchBind)]
+pub fn bench_bind(mesh_bytes: &[u8], mesh_name: &str, cage_bytes: &[u8], cage_name: &str, with_green: bool) -> Result<Object, JsError> {
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let cage = Cage::read_bytes(cage_bytes, cage_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let now = js_sys::Date::now;
+    let o = Object::new();
+    set(&o, "rows", mesh.num_vertices() as u32);
+    let t = now();
+    let r = mvc::mvc_reference(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
+    set(&o, "reference", now() - t);
+    let t = now();
+    let m = mvc::mvc(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
+    set(&o, "mvc", now() - t);
+    set(&o, "entries", (r.len() + m.len()) as u32 / 2);
+    if with_green {
+        let t = now();
+        let _ = green::green(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
+        set(&o, "green", now() - t);
+    }
+    Ok(o)
+}
