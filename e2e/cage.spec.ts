@@ -165,3 +165,52 @@ test('weight view shows colour; a weight file with wrong counts is refused and t
   await page.click('#message-close');
   expect(diffFraction(weights, await canvasImage(page))).toBeLessThan(0.001);
 });
+
+test('split view: two coordinates side by side, linked cameras, edits applied to both', async ({ page }) => {
+  await openApp(page);
+  await loadBeast(page);
+  await page.locator('#compare-panel summary').click();
+  await page.selectOption('#compare', 'coords');
+  await expect(page.locator('#canvas2')).toBeVisible();
+  await expect(page.locator('#compare-panel')).toHaveAttribute('data-bound2', 'green', { timeout: 90_000 });
+  await settle(page);
+  const shot = async (id: string) => {
+    await settle(page);
+    const { PNG } = await import('pngjs');
+    const png = PNG.sync.read(await page.locator(id).screenshot());
+    return { width: png.width, height: png.height, data: png.data };
+  };
+  const left0 = await shot('#canvas');
+  const right0 = await shot('#canvas2');
+  // Same camera in both views: the rest poses look alike (Green differs only where the cage
+  // does not enclose the character).
+  expect(diffFraction(left0, right0)).toBeLessThan(0.02);
+
+  // Orbiting the left view moves the right one too.
+  const box = (await page.locator('#canvas').boundingBox())!;
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 30, box.y + box.height / 2, { steps: 3 });
+  await page.mouse.up();
+  const right1 = await shot('#canvas2');
+  expect(diffFraction(right0, right1)).toBeGreaterThan(0.01);
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 - 30, box.y + box.height / 2, { steps: 3 });
+  await page.mouse.up();
+
+  // Select all handles and nudge: both views' characters move.
+  await page.locator('#canvas').focus();
+  await page.keyboard.press('a');
+  await page.locator('#nudge-y').fill('0.1');
+  await page.click('#btn-nudge');
+  const left2 = await shot('#canvas');
+  const right2 = await shot('#canvas2');
+  expect(diffFraction(left0, left2)).toBeGreaterThan(0.01);
+  expect(diffFraction(right0, right2)).toBeGreaterThan(0.01);
+  const pose = await page.evaluate(() => {
+    const app = (window as any).__cagelab;
+    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+  });
+  expect(pose[1]).toEqual(pose[0]);
+});

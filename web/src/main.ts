@@ -84,6 +84,22 @@ $('btn-cancel').addEventListener('click', () => worker.cancel());
 
 let viewer: Viewer | null = null;
 let viewport: Viewport | null = null;
+/** The last parsed character, to show it in the right view of a split. */
+let lastMesh: ParsedMesh | null = null;
+
+// ---------- compare (split view) ----------
+type CompareMode = 'off' | 'coords' | 'cages';
+const compare = {
+  mode: 'off' as CompareMode,
+  coords2: 'green' as 'mvc' | 'green',
+  cage2: null as null | { name: string; parsed: ParsedCage },
+  weights2: {} as Partial<Record<'mvc' | 'green', Weights>>,
+};
+let viewer2: Viewer | null = null;
+let viewport2: Viewport | null = null;
+/** The view that last got pointer input; in two-cages mode edits go to it. */
+let active: 'left' | 'right' = 'left';
+const act = (): Viewer => (active === 'right' && compare.mode === 'cages' && viewer2 ? viewer2 : viewer!);
 
 // ---------- loading ----------
 async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
@@ -101,6 +117,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
       onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)),
     });
     if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, true);
+    lastMesh = mesh;
+    compare.weights2 = {};
     const loadMs = performance.now() - t0;
     state.model = { name, info: mesh.info, loadMs, bytes: keep };
     state.weights = {};
@@ -111,7 +129,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     if (mesh.info.warnings.length) showMessage(`${name} loaded with warnings: ${mesh.info.warnings.join('; ')}.`, 'warning');
     hints.set(`Loaded ${name}: ${formatCount(mesh.info.vertices)} vertices, ${formatCount(mesh.info.faces)} faces in ${formatMs(loadMs)}.`);
     refreshCagePanel();
-    if (state.cage) void bindCurrent();
+    if (state.cage) await bindCurrent();
+    await refreshCompare();
   } catch (e) {
     if (e instanceof CancelledError) {
       hints.set('Loading cancelled; the previous model is kept.');
@@ -188,6 +207,7 @@ async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<void> {
       showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
     }
     await bindCurrent();
+    await refreshCompare();
   } catch (e) {
     if (e instanceof CancelledError) return;
     showMessage(`${name}: ${errorMessage(e)}${state.cage ? ' The previous cage is kept.' : ''}`);
@@ -213,30 +233,8 @@ async function bindCurrent(): Promise<void> {
     viewport?.request();
     return;
   }
-  let w = state.weights[kind];
-  if (!w) {
-    const t0 = performance.now();
-    const rest = new Float64Array(v.cageRestPositions());
-    try {
-      w = await worker.run<Weights>('bindWeights', {
-        meshBytes: state.model.bytes.slice(0),
-        meshName: state.model.name,
-        positions: rest,
-        sizes: state.cage.parsed.sizes,
-        indices: state.cage.parsed.indices,
-        kind,
-      }, { onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)) });
-    } catch (e) {
-      if (e instanceof CancelledError) {
-        hints.set('Binding cancelled.');
-        return;
-      }
-      showMessage(`Binding ${kind === 'mvc' ? 'Mean Value' : 'Green'} coordinates failed: ${errorMessage(e)}`);
-      return;
-    }
-    state.weights[kind] = w;
-    hints.set(`${kind === 'mvc' ? 'Mean Value' : 'Green'} coordinates bound in ${formatMs(performance.now() - t0)}.`);
-  }
+  const w = await weightsFor(kind, v, state.cage.parsed, state.weights);
+  if (!w) return;
   if (state.coords !== kind) return; // switched while computing
   try {
     v.setWeights(kind, w.rows, w.cols, w.weights);
@@ -245,6 +243,119 @@ async function bindCurrent(): Promise<void> {
   }
   refreshCagePanel();
   viewport?.request();
+}
+
+/** Weights of `kind` for the rest cage of `v` (cached in `cache`); null when cancelled or failed. */
+async function weightsFor(
+  kind: 'mvc' | 'green',
+  v: Viewer,
+  cage: ParsedCage,
+  cache: Partial<Record<'mvc' | 'green', Weights>>,
+): Promise<Weights | null> {
+  const hit = cache[kind];
+  if (hit) return hit;
+  if (!state.model) return null;
+  const t0 = performance.now();
+  const name = kind === 'mvc' ? 'Mean Value' : 'Green';
+  try {
+    const w = await worker.run<Weights>('bindWeights', {
+      meshBytes: state.model.bytes.slice(0),
+      meshName: state.model.name,
+      positions: new Float64Array(v.cageRestPositions()),
+      sizes: cage.sizes,
+      indices: cage.indices,
+      kind,
+    }, { onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)) });
+    cache[kind] = w;
+    hints.set(`${name} coordinates bound in ${formatMs(performance.now() - t0)}.`);
+    return w;
+  } catch (e) {
+    if (e instanceof CancelledError) hints.set('Binding cancelled.');
+    else showMessage(`Binding ${name} coordinates failed: ${errorMessage(e)}`);
+    return null;
+  }
+}
+
+/** Link the other view's camera to `from`'s (split view). */
+function linkCameras(from: Viewer | null): void {
+  if (compare.mode === 'off' || !viewer || !viewer2 || !from) return;
+  const [to, vp] = from === viewer ? [viewer2, viewport2] : [viewer, viewport];
+  try {
+    to.setCameraText(from.cameraText());
+  } catch {
+    /* same format on both sides */
+  }
+  vp?.request();
+}
+
+/** In two-coordinates mode the right view shows the left view's pose and selection. */
+function mirrorEdits(): void {
+  if (compare.mode !== 'coords' || !viewer || !viewer2 || !viewer2.hasCage()) return;
+  viewer2.mirrorPose(new Float64Array(viewer.cagePositions()));
+  viewer2.setSelection(new Uint8Array(viewer.selection()));
+  viewport2?.request();
+}
+
+async function ensureViewer2(): Promise<boolean> {
+  if (viewer2) return true;
+  const c = $<HTMLCanvasElement>('canvas2');
+  c.hidden = false;
+  const dpr = Math.min(window.devicePixelRatio || 1, 2);
+  try {
+    viewer2 = await createViewer(c, Math.max(1, c.clientWidth * dpr), Math.max(1, c.clientHeight * dpr));
+  } catch (e) {
+    showMessage(`The second view could not start: ${errorMessage(e)}`);
+    c.hidden = true;
+    return false;
+  }
+  viewer2.setColor($<HTMLInputElement>('color').value);
+  viewport2 = new Viewport(c, viewer2, hints);
+  viewport2.mode = viewport?.mode ?? 'camera';
+  viewport2.onCameraChange = () => linkCameras(viewer2);
+  viewport2.onActivate = () => (active = 'right');
+  viewport2.onCageChange = () => refreshCagePanel();
+  return true;
+}
+
+/** Set up the right view for the current compare mode (after any change of mesh, cage or mode). */
+async function refreshCompare(): Promise<void> {
+  const c2 = $<HTMLCanvasElement>('canvas2');
+  $<HTMLButtonElement>('btn-open-cage2').disabled = compare.mode !== 'cages';
+  if (compare.mode === 'off') {
+    c2.hidden = true;
+    $('compare-panel').dataset.bound2 = '';
+    return;
+  }
+  if (!(await ensureViewer2()) || !viewer || !viewer2) return;
+  c2.hidden = false;
+  if (lastMesh) viewer2.setMesh(lastMesh.vertices, lastMesh.triangles, lastMesh.edges, lastMesh.bbox, false);
+  linkCameras(viewer);
+  let kind: 'mvc' | 'green' | null = null;
+  let w: Weights | null = null;
+  if (compare.mode === 'coords') {
+    if (state.cage) {
+      const p = state.cage.parsed;
+      viewer2.setCage(new Float64Array(viewer.cageRestPositions()), p.sizes, p.indices);
+      mirrorEdits();
+      kind = compare.coords2;
+      if (!p.closedError) w = await weightsFor(kind, viewer2, p, state.weights);
+    } else viewer2.clearCage();
+  } else if (compare.cage2) {
+    const p = compare.cage2.parsed;
+    if (!viewer2.hasCage()) viewer2.setCage(p.positions, p.sizes, p.indices);
+    kind = state.coords === 'none' ? null : state.coords;
+    if (kind && !p.closedError) w = await weightsFor(kind, viewer2, p, compare.weights2);
+    if (!kind) viewer2.clearWeights();
+  } else viewer2.clearCage();
+  if (kind && w && viewer2) {
+    try {
+      viewer2.setWeights(kind, w.rows, w.cols, w.weights);
+    } catch (e) {
+      showMessage(`Right view: ${errorMessage(e)}`);
+    }
+  }
+  $('compare-panel').dataset.bound2 = viewer2.boundKind();
+  viewport2?.request();
 }
 
 function refreshCagePanel(): void {
@@ -287,21 +398,68 @@ function refreshUndo(): void {
 function setMode(m: Mode): void {
   if (!viewport) return;
   viewport.mode = m;
+  if (viewport2) viewport2.mode = m;
   for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) b.classList.toggle('on', b.dataset.mode === m);
   hints.set(viewport.idleHint());
 }
 
 function setupCagePanel(v: Viewer, vp: Viewport): void {
   const redraw = () => {
+    mirrorEdits();
     refreshCagePanel();
     refreshUndo();
     vp.request();
+    viewport2?.request();
   };
   vp.onCageChange = () => {
     $('cage-selected').textContent = String(v.selectedCount());
+    mirrorEdits();
     refreshUndo();
     refreshLegend();
   };
+  vp.onActivate = () => (active = 'left');
+  vp.onCameraChange = () => linkCameras(v);
+  const compareSel = $<HTMLSelectElement>('compare');
+  compareSel.addEventListener('change', () => {
+    const was = compare.mode;
+    compare.mode = compareSel.value as CompareMode;
+    active = 'left';
+    void refreshCompare().then(() => {
+      if ((was === 'off') === (compare.mode === 'off')) return;
+      // The views changed width: re-frame once the canvases have their new size.
+      requestAnimationFrame(() =>
+        requestAnimationFrame(() => {
+          v.frame();
+          linkCameras(v);
+          vp.request();
+        }),
+      );
+    });
+  });
+  const coords2 = $<HTMLSelectElement>('coords2');
+  coords2.addEventListener('change', () => {
+    compare.coords2 = coords2.value as 'mvc' | 'green';
+    void refreshCompare();
+  });
+  const cage2Input = $<HTMLInputElement>('cage2-input');
+  $('btn-open-cage2').addEventListener('click', () => cage2Input.click());
+  cage2Input.addEventListener('change', async () => {
+    const f = cage2Input.files?.[0];
+    cage2Input.value = '';
+    if (!f) return;
+    try {
+      const parsed = await worker.run<ParsedCage>('parseCage', { bytes: await f.arrayBuffer(), name: f.name });
+      if (!(await ensureViewer2()) || !viewer2) return;
+      viewer2.setCage(parsed.positions, parsed.sizes, parsed.indices);
+      compare.cage2 = { name: f.name, parsed };
+      compare.weights2 = {};
+      $('cage2-info').textContent = `Right cage: ${f.name}, ${formatCount(parsed.vertices)} vertices. Each view is posed on its own.`;
+      if (parsed.closedError) showMessage(`${f.name}: ${parsed.closedError}`, 'warning');
+      await refreshCompare();
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)}`);
+    }
+  });
   const showW = $<HTMLInputElement>('show-weights');
   showW.addEventListener('change', () => {
     v.setShowWeights(showW.checked);
@@ -366,7 +524,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   const coords = $<HTMLSelectElement>('coords');
   coords.addEventListener('change', () => {
     state.coords = coords.value as Coords;
-    void bindCurrent();
+    void bindCurrent().then(() => (compare.mode === 'cages' ? refreshCompare() : undefined));
   });
   $('btn-bind').addEventListener('click', () => {
     if (state.coords !== 'none') delete state.weights[state.coords];
@@ -384,7 +542,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
       state.coords = 'mvc';
       coords.value = 'mvc';
     }
-    void bindCurrent();
+    void bindCurrent().then(refreshCompare);
   });
   const show = $<HTMLInputElement>('show-cage');
   show.addEventListener('change', () => {
@@ -402,19 +560,19 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   });
   $('btn-nudge').addEventListener('click', () => {
     const n = (id: string) => Number($<HTMLInputElement>(id).value) || 0;
-    if (!v.nudge(n('nudge-x'), n('nudge-y'), n('nudge-z'))) hints.set('Select handles first (or unlock the cage).');
+    if (!act().nudge(n('nudge-x'), n('nudge-y'), n('nudge-z'))) hints.set('Select handles first (or unlock the cage).');
     redraw();
   });
   $('btn-reset-pose').addEventListener('click', () => {
-    v.resetPose();
+    act().resetPose();
     redraw();
   });
   $('btn-undo').addEventListener('click', () => {
-    v.undo();
+    act().undo();
     redraw();
   });
   $('btn-redo').addEventListener('click', () => {
-    v.redo();
+    act().redo();
     redraw();
   });
   for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) {
@@ -426,12 +584,12 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     const k = e.key.toLowerCase();
     if ((e.ctrlKey || e.metaKey) && k === 'z') {
       e.preventDefault();
-      if (e.shiftKey) v.redo();
-      else v.undo();
+      if (e.shiftKey) act().redo();
+      else act().undo();
       redraw();
     } else if ((e.ctrlKey || e.metaKey) && k === 'y') {
       e.preventDefault();
-      v.redo();
+      act().redo();
       redraw();
     } else if (e.ctrlKey || e.metaKey || e.altKey) {
       return;
@@ -440,7 +598,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     else if (k === 'd') setMode('deform');
     else if (k === 'escape') setMode('camera');
     else if (k === 'a') {
-      v.selectAll(v.selectedCount() === 0);
+      act().selectAll(act().selectedCount() === 0);
       redraw();
     } else if (k === 'x' || k === 'y' || k === 'z') {
       const a = 'xyz'.indexOf(k);
@@ -547,7 +705,10 @@ async function setupSamples(): Promise<void> {
 
 // ---------- display and camera panels ----------
 function setupPanels(v: Viewer, vp: Viewport): void {
-  const redraw = () => vp.request();
+  const redraw = () => {
+    vp.request();
+    linkCameras(v);
+  };
   const shading = $<HTMLSelectElement>('shading');
   shading.addEventListener('change', () => {
     v.setShading(shading.value);
@@ -663,6 +824,9 @@ async function start(): Promise<void> {
   loadCageBytes,
   get viewer() {
     return viewer;
+  },
+  get viewer2() {
+    return viewer2;
   },
 };
 

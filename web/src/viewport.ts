@@ -29,6 +29,10 @@ export class Viewport {
   selectHidden = false;
   /** Called after any cage edit or selection change (panel refresh). */
   onCageChange: () => void = () => {};
+  /** Called after the camera moved (to link split views). */
+  onCameraChange: () => void = () => {};
+  /** Called on pointer down (to know which view is active). */
+  onActivate: () => void = () => {};
   /** CPU time of the last render() call, ms. */
   lastFrameMs = 0;
   onFrame: (ms: number) => void = () => {};
@@ -49,6 +53,7 @@ export class Viewport {
     canvas.addEventListener('wheel', (e) => this.onWheel(e), { passive: false });
     canvas.addEventListener('dblclick', () => {
       this.viewer.frame();
+      this.onCameraChange();
       this.request();
     });
     canvas.addEventListener('pointerenter', () => this.hints.set(this.idleHint()));
@@ -87,6 +92,7 @@ export class Viewport {
 
   private onDown(e: PointerEvent): void {
     this.canvas.focus();
+    this.onActivate();
     this.canvas.setPointerCapture(e.pointerId);
     const mode = this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
     this.drag = { button: e.button, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode, editing: false };
@@ -118,8 +124,11 @@ export class Viewport {
     } else if ((d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
       this.showBand(d.x0, d.y0, e.clientX, e.clientY);
       return;
-    } else if (d.button === 0 && !e.shiftKey) this.viewer.orbit(dx, dy);
-    else this.viewer.pan(dx, dy, this.canvas.clientHeight);
+    } else {
+      if (d.button === 0 && !e.shiftKey) this.viewer.orbit(dx, dy);
+      else this.viewer.pan(dx, dy, this.canvas.clientHeight);
+      this.onCameraChange();
+    }
     this.request();
   }
 
@@ -169,7 +178,10 @@ export class Viewport {
         this.viewer.scaleSelection(steps);
         this.onCageChange();
       }
-    } else this.viewer.zoomAt(steps, e.clientX - r.left, e.clientY - r.top, r.width, r.height);
+    } else {
+      this.viewer.zoomAt(steps, e.clientX - r.left, e.clientY - r.top, r.width, r.height);
+      this.onCameraChange();
+    }
     this.request();
   }
 

@@ -6,7 +6,7 @@
 //! use cagelab_render::Camera;
 //! use glam::Vec3;
 //! let mut c = Camera::default();
-//! c.frame(Vec3::splat(-1.0), Vec3::splat(1.0));
+//! c.frame(Vec3::splat(-1.0), Vec3::splat(1.0), 1.5);
 //! let text = c.to_text();
 //! assert_eq!(Camera::from_text(&text).unwrap().to_text(), text);
 //! ```
@@ -87,19 +87,22 @@ impl Camera {
         self.distance = (self.distance * factor).max(1e-6 * self.scene_radius.max(1e-12));
     }
 
-    /// Frame the box [lo, hi]: centre it and fit its bounding sphere in the view.
-    pub fn frame(&mut self, lo: Vec3, hi: Vec3) {
+    /// Frame the box [lo, hi] in a view of the given aspect (width / height): centre it and fit
+    /// its bounding sphere within both the vertical and the horizontal field of view.
+    pub fn frame(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
         let r = ((hi - lo).length() * 0.5).max(1e-9);
         self.target = (lo + hi) * 0.5;
         self.scene_radius = r;
-        self.distance = r / (self.fov_y * 0.5).sin() * 1.05;
+        let half_x = ((self.fov_y * 0.5).tan() * aspect.max(1e-3)).atan();
+        let half = (self.fov_y * 0.5).min(half_x);
+        self.distance = r / half.sin() * 1.05;
     }
 
-    /// Standard front view of the box (yaw 0, slight elevation), then frame.
-    pub fn reset_view(&mut self, lo: Vec3, hi: Vec3) {
+    /// Front view of the box (yaw 0, pitch 0), then frame.
+    pub fn reset_view(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
         self.yaw = 0.0;
         self.pitch = 0.0;
-        self.frame(lo, hi);
+        self.frame(lo, hi, aspect);
     }
 
     pub fn view(&self) -> Mat4 {
@@ -182,7 +185,7 @@ mod tests {
     fn framing_puts_box_centre_at_screen_centre_and_box_inside_view() {
         let mut c = Camera::default();
         let (lo, hi) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(3.0, 5.0, 4.0));
-        c.frame(lo, hi);
+        c.frame(lo, hi, 800.0 / 600.0);
         let (x, y, z) = c.project((lo + hi) * 0.5, 800.0, 600.0).unwrap();
         assert!((x - 400.0).abs() < 1e-2 && (y - 300.0).abs() < 1e-2 && (0.0..1.0).contains(&z));
         for i in 0..8 {
@@ -195,12 +198,23 @@ mod tests {
             assert!((0.0..=800.0).contains(&x) && (0.0..=600.0).contains(&y), "corner off screen");
             assert!((0.0..=1.0).contains(&z), "corner clipped by near/far");
         }
+        // A tall, narrow view fits the box horizontally too.
+        c.frame(lo, hi, 0.4);
+        for i in 0..8 {
+            let p = Vec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            );
+            let (x, _, _) = c.project(p, 200.0, 500.0).unwrap();
+            assert!((0.0..=200.0).contains(&x), "corner off a narrow screen: {x}");
+        }
     }
 
     #[test]
     fn zoom_keeps_point_under_cursor() {
         let mut c = Camera::default();
-        c.frame(Vec3::splat(-1.0), Vec3::splat(1.0));
+        c.frame(Vec3::splat(-1.0), Vec3::splat(1.0), 1.0);
         c.orbit(40.0, -25.0);
         let (w, h) = (800.0, 600.0);
         let (ndc_x, ndc_y) = (0.5, -0.3);
@@ -218,7 +232,7 @@ mod tests {
     #[test]
     fn pan_moves_target_point_with_cursor() {
         let mut c = Camera::default();
-        c.frame(Vec3::splat(-1.0), Vec3::splat(1.0));
+        c.frame(Vec3::splat(-1.0), Vec3::splat(1.0), 1.0);
         let t0 = c.target;
         let (x0, y0, _) = c.project(t0, 800.0, 600.0).unwrap();
         c.pan(50.0, 20.0, 600.0);
@@ -242,7 +256,7 @@ mod tests {
     #[test]
     fn text_round_trip_and_errors() {
         let mut c = Camera::default();
-        c.frame(Vec3::new(-0.3, 0.1, 2.0), Vec3::new(5.0, 7.0, 9.5));
+        c.frame(Vec3::new(-0.3, 0.1, 2.0), Vec3::new(5.0, 7.0, 9.5), 1.0);
         c.orbit(17.0, -33.0);
         let d = Camera::from_text(&c.to_text()).unwrap();
         assert!(approx(d.eye(), c.eye(), 1e-4) && approx(d.target, c.target, 1e-6));

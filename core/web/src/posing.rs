@@ -263,7 +263,7 @@ mod tests {
     fn pick_and_rubber_band_use_the_camera_projection() {
         let mut p = square();
         let mut cam = Camera::default();
-        cam.frame(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0));
+        cam.frame(Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 1.0, 0.0), 1.0);
         let (w, h) = (400.0, 400.0);
         let (x, y, _) = cam.project(Vec3::new(1.0, 1.0, 0.0), w, h).unwrap();
         assert_eq!(p.pick(&cam, w, h, x + 2.0, y - 1.0, 8.0), Some(2));
@@ -280,7 +280,7 @@ mod tests {
     #[test]
     fn drag_translation_follows_the_cursor_at_handle_depth() {
         let mut cam = Camera::default();
-        cam.frame(Vec3::splat(-1.0), Vec3::splat(1.0));
+        cam.frame(Vec3::splat(-1.0), Vec3::splat(1.0), 800.0 / 600.0);
         let at = DVec3::new(0.2, 0.1, 0.3);
         let (w, h) = (800.0, 600.0);
         let (x0, y0, _) = cam.project(at.as_vec3(), w, h).unwrap();

@@ -72,7 +72,7 @@ impl Viewer {
             let b = (Vec3::new(bbox[0], bbox[1], bbox[2]), Vec3::new(bbox[3], bbox[4], bbox[5]));
             self.bbox = Some(b);
             if frame {
-                self.camera.reset_view(b.0, b.1);
+                self.camera.reset_view(b.0, b.1, self.aspect());
             }
         }
     }
@@ -249,6 +249,34 @@ impl Viewer {
         }
     }
 
+    /// Mirror another view's pose: set the posed cage positions (#C×3) without an undo step.
+    /// Ignored when the vertex count differs.
+    #[wasm_bindgen(js_name = mirrorPose)]
+    pub fn mirror_pose(&mut self, positions: &[f64]) {
+        let Some(c) = self.cage.as_mut() else { return };
+        if positions.len() != c.pose.current.len() * 3 {
+            return;
+        }
+        c.pose.current = positions.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
+        self.after_edit();
+    }
+
+    /// Selection flags (#C, 1 = selected).
+    pub fn selection(&self) -> Vec<u8> {
+        self.cage.as_ref().map(|c| c.pose.selected.iter().map(|s| *s as u8).collect()).unwrap_or_default()
+    }
+
+    /// Set the selection flags (#C); ignored when the count differs.
+    #[wasm_bindgen(js_name = setSelection)]
+    pub fn set_selection(&mut self, flags: &[u8]) {
+        if let Some(c) = self.cage.as_mut() {
+            if flags.len() == c.pose.selected.len() {
+                c.pose.selected = flags.iter().map(|f| *f != 0).collect();
+            }
+        }
+        self.update_cage_overlay();
+    }
+
     #[wasm_bindgen(js_name = selectAll)]
     pub fn select_all(&mut self, on: bool) {
         if let Some(c) = self.cage.as_mut() {
@@ -380,14 +408,14 @@ impl Viewer {
     /// Frame the current mesh (keeps the viewing direction).
     pub fn frame(&mut self) {
         if let Some((lo, hi)) = self.bbox {
-            self.camera.frame(lo, hi);
+            self.camera.frame(lo, hi, self.aspect());
         }
     }
     /// Front view, framed.
     #[wasm_bindgen(js_name = resetView)]
     pub fn reset_view(&mut self) {
         if let Some((lo, hi)) = self.bbox {
-            self.camera.reset_view(lo, hi);
+            self.camera.reset_view(lo, hi, self.aspect());
         }
     }
     #[wasm_bindgen(js_name = cameraText)]
@@ -437,6 +465,11 @@ fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result
 }
 
 impl Viewer {
+    fn aspect(&self) -> f32 {
+        let (w, h) = self.gpu.size();
+        w as f32 / h.max(1) as f32
+    }
+
     /// Per-vertex sum of the selected handles' columns (Green: φ columns), or None when unbound.
     fn weight_values(&self) -> Option<Vec<f32>> {
         let c = self.cage.as_ref()?;
