@@ -214,3 +214,23 @@ test('split view: two coordinates side by side, linked cameras, edits applied to
   });
   expect(pose[1]).toEqual(pose[0]);
 });
+
+test('the posed cage saves as OBJ / OFF / PLY and loads back with the same pose', async ({ page }) => {
+  await openApp(page);
+  await loadBeast(page);
+  await page.locator('#canvas').focus();
+  await page.keyboard.press('a');
+  await page.locator('#nudge-x').fill('0.05');
+  await page.click('#btn-nudge');
+  const posed = await page.evaluate(() => Array.from((window as any).__cagelab.viewer.cagePositions() as Float64Array));
+  for (const format of ['obj', 'off', 'ply']) {
+    await page.selectOption('#cage-format', format);
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-save-cage')]);
+    expect(dl.suggestedFilename()).toMatch(new RegExp(`_posed\\.${format}$`));
+    const text = await (await import('node:fs/promises')).readFile(await dl.path(), 'utf8');
+    await page.locator('#cage-input').setInputFiles({ name: `back.${format}`, mimeType: 'text/plain', buffer: Buffer.from(text) });
+    await expect(page.locator('#cage-info')).toContainText(`back.${format}: 152 vertices, 165 faces`);
+    const back = await page.evaluate(() => Array.from((window as any).__cagelab.viewer.cageRestPositions() as Float64Array));
+    expect(back).toEqual(posed);
+  }
+});

@@ -8,17 +8,22 @@ source scripts/env.sh
 
 OUT=web/pkg
 WASM="$OUT/cagelab_web_bg.wasm"
-if [ -f "$WASM" ] && [ -z "$(find core .cargo Cargo.toml Cargo.lock -newer "$WASM" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then
+# The stamp is taken when a build starts, so sources edited during a build trigger the next one.
+STAMP="$OUT/.built-from"
+if [ -f "$WASM" ] && [ -f "$STAMP" ] && [ -z "$(find core .cargo Cargo.toml Cargo.lock -newer "$STAMP" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then
   echo "[wasm] up to date"
 else
+  mkdir -p "$OUT"
+  touch "$OUT/.build-started"
   echo "[wasm] cargo build (profile wasm)"
   cargo build -p cagelab-web --target wasm32-unknown-unknown --profile wasm
   echo "[wasm] wasm-bindgen"
   wasm-bindgen --target web --out-dir "$OUT" "$CARGO_TARGET_DIR/wasm32-unknown-unknown/wasm/cagelab_web.wasm"
   echo "[wasm] wasm-opt -Os"
   node_modules/.bin/wasm-opt -Os --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
-    --enable-mutable-globals --enable-reference-types --enable-multivalue "$WASM" -o "$WASM.opt"
+    --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd "$WASM" -o "$WASM.opt"
   mv "$WASM.opt" "$WASM"
+  mv "$OUT/.build-started" "$STAMP"
 fi
 raw=$(stat -c %s "$WASM")
 gz=$(gzip -9 -c "$WASM" | wc -c)

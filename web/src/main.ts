@@ -508,18 +508,16 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     if (f) void loadCageFile(f);
     input.value = '';
   });
-  $('btn-save-cage').addEventListener('click', () => {
+  $('btn-save-cage').addEventListener('click', async () => {
     if (!state.cage) return;
-    const p = v.cagePositions();
+    const format = $<HTMLSelectElement>('cage-format').value;
     const { sizes, indices } = state.cage.parsed;
-    const lines: string[] = ['# CageLab Web cage (posed)'];
-    for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i]} ${p[i + 1]} ${p[i + 2]}`);
-    let k = 0;
-    for (const n of sizes) {
-      lines.push('f ' + Array.from(indices.subarray(k, k + n), (x) => x + 1).join(' '));
-      k += n;
+    try {
+      const text = await worker.run<string>('cageText', { positions: new Float64Array(v.cagePositions()), sizes, indices, format });
+      download(new Blob([text], { type: 'text/plain' }), `${state.cage.name.replace(/\.[^.]*$/, '')}_posed.${format}`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Saving the cage failed: ${errorMessage(e)}`);
     }
-    download(new Blob([lines.join('\n') + '\n'], { type: 'text/plain' }), state.cage.name.replace(/\.[^.]*$/, '') + '_posed.obj');
   });
   const coords = $<HTMLSelectElement>('coords');
   coords.addEventListener('change', () => {

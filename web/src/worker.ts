@@ -57,6 +57,9 @@ const handlers: Record<string, Handler> = {
       result: wasm.benchBind(new Uint8Array(args.meshBytes), args.meshName, new Uint8Array(args.cageBytes), args.cageName, args.green),
     };
   },
+  cageText(args: { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; format: string }) {
+    return { result: wasm.cageText(args.positions, args.sizes, args.indices, args.format) };
+  },
   debugPanic() {
     wasm.debug_panic();
     return { result: null };

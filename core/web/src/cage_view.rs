@@ -19,7 +19,13 @@ pub struct CageView {
     pub edges: Vec<u32>,
     /// Bound coordinates, if any.
     pub bound: Option<(CoordsKind, DeformerF32)>,
+    /// Last controls and output, for delta updates while dragging (and how many deltas since
+    /// the last full product, to bound f32 drift).
+    last: Option<(Vec<DVec3>, Vec<f32>, u32)>,
 }
+
+/// Full product after this many delta updates, so f32 round-off cannot accumulate.
+const MAX_DELTAS: u32 = 64;
 
 impl CageView {
     pub fn new(cage: Cage) -> CageView {
@@ -33,7 +39,7 @@ impl CageView {
         e.sort_unstable();
         e.dedup();
         let pose = Pose::new(cage.positions.clone());
-        CageView { cage, pose, edges: e.into_iter().flatten().collect(), bound: None }
+        CageView { cage, pose, edges: e.into_iter().flatten().collect(), bound: None, last: None }
     }
 
     /// Bind weights: `wt` column-major f32 (cols × rows). Checks the counts against the
@@ -48,10 +54,12 @@ impl CageView {
         }
         let d = DeformerF32::from_columns(rows, cols, wt).map_err(|e| e.to_string())?;
         self.bound = Some((kind, d));
+        self.last = None;
         Ok(())
     }
 
     /// Deformed character positions (#V×3 f32) for the current pose, or None when unbound.
+    /// Full product W·K.
     pub fn deformed(&self) -> Option<Result<Vec<f32>, String>> {
         let (kind, d) = self.bound.as_ref()?;
         Some((|| {
@@ -63,11 +71,51 @@ impl CageView {
         })())
     }
 
+    /// Forget the previous result so the next update is a full product (after undo / redo /
+    /// reset, which must reproduce earlier poses bit for bit).
+    pub fn invalidate(&mut self) {
+        self.last = None;
+    }
+
+    /// Like [`CageView::deformed`], but when only a few controls changed since the last call it
+    /// updates the previous result with those columns only (a drag of a few handles costs
+    /// O(#V × changed) instead of O(#V × #controls)).
+    pub fn deformed_incremental(&mut self) -> Option<Result<&[f32], String>> {
+        let (kind, d) = self.bound.as_ref()?;
+        let k = match deform::controls(*kind, &self.cage, &self.pose.current) {
+            Ok(k) => k,
+            Err(e) => return Some(Err(e.to_string())),
+        };
+        let delta = match &self.last {
+            Some((old, _, n)) if old.len() == k.len() && *n < MAX_DELTAS => {
+                let ch = deform::changed_controls(old, &k);
+                (ch.len() * 4 <= k.len()).then_some(ch)
+            }
+            _ => None,
+        };
+        let result = match (delta, self.last.take()) {
+            (Some(ch), Some((_, mut out, n))) => d.apply_delta(&ch, &mut out).map(|_| (out, n + 1)),
+            _ => {
+                let kf: Vec<f32> = k.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32]).collect();
+                let mut out = vec![0f32; d.rows() * 3];
+                d.apply(&kf, &mut out).map(|_| (out, 0))
+            }
+        };
+        match result {
+            Ok((out, n)) => {
+                self.last = Some((k, out, n));
+                Some(Ok(&self.last.as_ref().unwrap().1))
+            }
+            Err(e) => Some(Err(e.to_string())),
+        }
+    }
+
     /// Make the current pose the rest cage (after editing with no coordinates); drops the binding.
     pub fn rebase(&mut self) -> Result<(), String> {
         self.cage = self.cage.with_positions(self.pose.current.clone()).map_err(|e| e.to_string())?;
         self.pose.rebase();
         self.bound = None;
+        self.last = None;
         Ok(())
     }
 
@@ -100,6 +148,26 @@ impl CageView {
     }
 }
 
+/// Build a cage from flat arrays (what JS passes): `positions` #C×3, polygon `sizes` #P and flat
+/// `indices`. Clear messages for bad counts.
+pub fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<Cage, String> {
+    if positions.len() % 3 != 0 {
+        return Err("cage positions must come in triples".into());
+    }
+    let pos: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+    let total: u64 = sizes.iter().map(|&s| s as u64).sum();
+    if total != indices.len() as u64 {
+        return Err("cage polygon sizes do not match the index count".into());
+    }
+    let mut polys = Vec::with_capacity(sizes.len());
+    let mut k = 0;
+    for &s in sizes {
+        polys.push(indices[k..k + s as usize].to_vec());
+        k += s as usize;
+    }
+    Cage::new(pos, polys).map_err(|e| e.to_string())
+}
+
 /// Recompute #V×6 interleaved position+normal from #V×3 positions and #F×3 triangles.
 pub fn interleave_with_normals(pos: &[f32], triangles: &[u32]) -> Vec<f32> {
     let nv = pos.len() / 3;
@@ -128,6 +196,17 @@ mod tests {
     use super::*;
     use cagelab_coords::mvc;
 
+    /// Row-major f64 (rows × cols) to column-major f32, as the worker sends weights.
+    fn columns(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
+        let mut wt = vec![0f32; cols * rows];
+        for r in 0..rows {
+            for c in 0..cols {
+                wt[c * rows + r] = w[r * cols + c] as f32;
+            }
+        }
+        wt
+    }
+
     fn cube_cage() -> Cage {
         let p: Vec<DVec3> = (0..8)
             .map(|i| DVec3::new((i & 1) as f64 * 2.0 - 1.0, ((i >> 1) & 1) as f64 * 2.0 - 1.0, ((i >> 2) & 1) as f64 * 2.0 - 1.0))
@@ -150,12 +229,7 @@ mod tests {
         let pts = vec![DVec3::new(0.1, -0.2, 0.3), DVec3::new(-0.5, 0.4, 0.0)];
         let w = mvc::mvc(&v.cage, &pts, &mut |_| {}).unwrap();
         let cols = v.cage.num_vertices();
-        let mut wt = vec![0f32; cols * pts.len()];
-        for r in 0..pts.len() {
-            for c in 0..cols {
-                wt[c * pts.len() + r] = w[r * cols + c] as f32;
-            }
-        }
+        let wt = columns(&w, pts.len(), cols);
         assert!(v.bind(CoordsKind::Mvc, pts.len(), cols + 1, wt.clone(), pts.len()).is_err());
         assert!(v.bind(CoordsKind::Mvc, pts.len(), cols, wt.clone(), 99).is_err());
         v.bind(CoordsKind::Mvc, pts.len(), cols, wt, pts.len()).unwrap();
@@ -166,6 +240,25 @@ mod tests {
         for (i, p) in pts.iter().enumerate() {
             let q = DVec3::new(out[i * 3] as f64, out[i * 3 + 1] as f64, out[i * 3 + 2] as f64);
             assert!((q - (*p + DVec3::new(1.0, 2.0, 3.0))).length() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn incremental_deformation_matches_the_full_product() {
+        let mut v = CageView::new(cube_cage());
+        let pts: Vec<DVec3> = (0..50).map(|i| DVec3::new((i as f64 * 0.37).sin() * 0.8, (i as f64 * 0.71).cos() * 0.8, (i as f64 * 0.13).sin() * 0.8)).collect();
+        let w = mvc::mvc(&v.cage, &pts, &mut |_| {}).unwrap();
+        let cols = v.cage.num_vertices();
+        let wt = columns(&w, pts.len(), cols);
+        v.bind(CoordsKind::Mvc, pts.len(), cols, wt, pts.len()).unwrap();
+        v.pose.selected[3] = true;
+        for step in 0..100 {
+            v.pose.begin_edit();
+            v.pose.translate(DVec3::new(0.01, -0.02, 0.015 * (step % 3) as f64));
+            let inc = v.deformed_incremental().unwrap().unwrap().to_vec();
+            let full = v.deformed().unwrap().unwrap();
+            let err = inc.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0f32, f32::max);
+            assert!(err < 1e-5, "step {step}: {err}");
         }
     }
 

@@ -1,12 +1,12 @@
 //! The viewer: camera + renderer on the page's canvas. The front end forwards input to these
 //! methods and asks for a frame when something changed; it never computes geometry itself.
 
-use cagelab_coords::{Cage, CoordsKind};
+use cagelab_coords::CoordsKind;
 use cagelab_render::{gpu::Gpu, style, Camera, Shading, Style};
 use glam::{DVec3, Vec3};
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::{interleave_with_normals, CageView};
+use crate::cage_view::{cage_from_arrays, interleave_with_normals, CageView};
 use crate::posing::{drag_rotation, drag_translation, SelectOp};
 
 #[wasm_bindgen]
@@ -258,6 +258,7 @@ impl Viewer {
             return;
         }
         c.pose.current = positions.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
+        c.invalidate();
         self.after_edit();
     }
 
@@ -336,7 +337,10 @@ impl Viewer {
     }
 
     pub fn undo(&mut self) -> bool {
-        let done = self.cage.as_mut().is_some_and(|c| c.pose.undo());
+        let done = self.cage.as_mut().is_some_and(|c| {
+            c.invalidate();
+            c.pose.undo()
+        });
         if done {
             self.after_edit();
         }
@@ -344,7 +348,10 @@ impl Viewer {
     }
 
     pub fn redo(&mut self) -> bool {
-        let done = self.cage.as_mut().is_some_and(|c| c.pose.redo());
+        let done = self.cage.as_mut().is_some_and(|c| {
+            c.invalidate();
+            c.pose.redo()
+        });
         if done {
             self.after_edit();
         }
@@ -354,6 +361,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = resetPose)]
     pub fn reset_pose(&mut self) {
         if let Some(c) = self.cage.as_mut() {
+            c.invalidate();
             c.pose.reset();
         }
         self.after_edit();
@@ -445,25 +453,6 @@ impl Viewer {
     }
 }
 
-/// Build a cage from flat arrays, with clear messages.
-fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<Cage, String> {
-    if positions.len() % 3 != 0 {
-        return Err("cage positions must come in triples".into());
-    }
-    let pos: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
-    let total: u64 = sizes.iter().map(|&s| s as u64).sum();
-    if total != indices.len() as u64 {
-        return Err("cage polygon sizes do not match the index count".into());
-    }
-    let mut polys = Vec::with_capacity(sizes.len());
-    let mut k = 0;
-    for &s in sizes {
-        polys.push(indices[k..k + s as usize].to_vec());
-        k += s as usize;
-    }
-    Cage::new(pos, polys).map_err(|e| e.to_string())
-}
-
 impl Viewer {
     fn aspect(&self) -> f32 {
         let (w, h) = self.gpu.size();
@@ -518,9 +507,9 @@ impl Viewer {
     }
 
     fn redeform(&mut self) {
-        let Some(c) = &self.cage else { return };
-        if let Some(Ok(pos)) = c.deformed() {
-            let v = interleave_with_normals(&pos, &self.triangles);
+        let Some(c) = self.cage.as_mut() else { return };
+        if let Some(Ok(pos)) = c.deformed_incremental() {
+            let v = interleave_with_normals(pos, &self.triangles);
             self.gpu.update_vertices(&v);
         }
     }

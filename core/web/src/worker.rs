@@ -6,6 +6,7 @@ use cagelab_mesh::{io, topology, TriMesh};
 use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
+use crate::cage_view::cage_from_arrays;
 use crate::mesh_payload::MeshPayload;
 
 fn set(o: &Object, k: &str, v: impl Into<JsValue>) {
@@ -53,6 +54,17 @@ pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
     );
     set(&o, "info", mesh_info(&mesh));
     Ok(o)
+}
+
+/// Row-major f64 weights (rows × cols) to column-major f32, the layout the viewer deforms with.
+fn to_columns_f32(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
+    let mut wt = vec![0f32; rows * cols];
+    for r in 0..rows {
+        for c in 0..cols {
+            wt[c * rows + r] = w[r * cols + c] as f32;
+        }
+    }
+    wt
 }
 
 /// Progress callback into JS (`f(fraction)`), called at most ~100 times.
@@ -110,18 +122,7 @@ pub fn bind_weights(
 ) -> Result<Object, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
-    let pos: Vec<cagelab_mesh::DVec3> = positions.chunks_exact(3).map(|c| cagelab_mesh::DVec3::new(c[0], c[1], c[2])).collect();
-    let mut polys = Vec::new();
-    let mut k = 0usize;
-    for &s in sizes {
-        let end = k + s as usize;
-        if end > indices.len() {
-            return Err(JsError::new("cage polygon sizes do not match the index count"));
-        }
-        polys.push(indices[k..end].to_vec());
-        k = end;
-    }
-    let cage = Cage::new(pos, polys).map_err(|e| JsError::new(&e.to_string()))?;
+    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
     let mut cb = js_progress(progress);
     let w = match kind {
@@ -131,12 +132,7 @@ pub fn bind_weights(
     .map_err(|e| JsError::new(&e.to_string()))?;
     let rows = mesh.num_vertices();
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
-    let mut wt = vec![0f32; rows * cols];
-    for r in 0..rows {
-        for c in 0..cols {
-            wt[c * rows + r] = w[r * cols + c] as f32;
-        }
-    }
+    let wt = to_columns_f32(&w, rows, cols);
     let o = Object::new();
     set(&o, "weights", Float32Array::from(&wt[..]));
     set(&o, "rows", rows as u32);
@@ -165,12 +161,7 @@ pub fn weights_text(wt: &[f32], rows: usize, cols: usize) -> Result<String, JsEr
 pub fn parse_weights(text: &str, rows: usize, cols: usize, kind: &str) -> Result<Float32Array, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates"))?;
     let w = cagelab_coords::weights_file::read(text, rows, cols, kind).map_err(|e| JsError::new(&e.to_string()))?;
-    let mut wt = vec![0f32; rows * cols];
-    for r in 0..rows {
-        for c in 0..cols {
-            wt[c * rows + r] = w[r * cols + c] as f32;
-        }
-    }
+    let wt = to_columns_f32(&w, rows, cols);
     Ok(Float32Array::from(&wt[..]))
 }
 
@@ -197,4 +188,34 @@ pub fn bench_bind(mesh_bytes: &[u8], mesh_name: &str, cage_bytes: &[u8], cage_na
         set(&o, "green", now() - t);
     }
     Ok(o)
+}
+
+/// A posed cage as text, keeping its polygons: `format` "obj" | "off" | "ply" (ASCII).
+#[wasm_bindgen(js_name = cageText)]
+pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str) -> Result<String, JsError> {
+    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+    Ok(match format {
+        "obj" => cage.to_obj(),
+        "off" => cage.to_off(),
+        "ply" => {
+            use std::fmt::Write;
+            let mut s = format!(
+                "ply\nformat ascii 1.0\ncomment CageLab Web cage\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+                cage.num_vertices(),
+                cage.polygons.len()
+            );
+            for p in &cage.positions {
+                let _ = writeln!(s, "{:?} {:?} {:?}", p.x, p.y, p.z);
+            }
+            for poly in &cage.polygons {
+                let _ = write!(s, "{}", poly.len());
+                for i in poly {
+                    let _ = write!(s, " {i}");
+                }
+                s.push('\n');
+            }
+            s
+        }
+        _ => return Err(JsError::new("cage format must be obj, off or ply")),
+    })
 }
