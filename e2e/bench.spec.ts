@@ -60,3 +60,39 @@ test('bench: bind MVC (reference vs optimised) and Green for the beast in the br
       `MVC optimised ${r.mvc.toFixed(0)} ms (${(r.reference / r.mvc).toFixed(1)}x), Green ${r.green.toFixed(0)} ms`,
   );
 });
+
+test('bench: frame time while dragging a beast handle (MVC and Green)', async ({ page }, info) => {
+  await openApp(page);
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
+  const run = () =>
+    page.evaluate(async () => {
+      const app = (window as any).__cagelab;
+      const v = app.viewer;
+      v.selectAll(false);
+      v.setSelection(new Uint8Array(v.selection().length).map((_: number, i: number) => (i === 7 ? 1 : 0)));
+      const c = document.getElementById('canvas')!;
+      v.beginEdit();
+      const frames = 40;
+      let cpu = 0;
+      const t0 = await new Promise<number>((r) => requestAnimationFrame(r));
+      for (let i = 0; i < frames; i++) {
+        const t = performance.now();
+        v.dragTranslate(i % 2 ? 3 : -3, 2, c.clientHeight, -1);
+        v.render();
+        cpu += performance.now() - t;
+        await new Promise<number>((r) => requestAnimationFrame(r));
+      }
+      v.undo();
+      return { interval: (performance.now() - t0) / frames, cpu: cpu / frames };
+    });
+  const mvc = await run();
+  await page.selectOption('#coords', 'green');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'green', { timeout: 90_000 });
+  const green = await run();
+  expect(mvc.interval).toBeGreaterThan(0);
+  console.log(
+    `[bench ${info.project.name}] dragging one beast handle on SwiftShader: MVC ${mvc.interval.toFixed(1)} ms/frame ` +
+      `(deform + draw call ${mvc.cpu.toFixed(2)} ms), Green ${green.interval.toFixed(1)} ms/frame (${green.cpu.toFixed(2)} ms)`,
+  );
+});
