@@ -35,6 +35,16 @@ type ParsedCage = {
   outside: number | null;
 };
 type Weights = { weights: Float32Array; rows: number; cols: number };
+type ParsedSkeleton = {
+  nodes: Float64Array;
+  edges: Uint32Array;
+  radii: Float64Array;
+  valences: Uint32Array;
+  leaves: number;
+  branching: number;
+  bending: Float64Array;
+  outside: number;
+};
 type Coords = 'mvc' | 'green' | 'none';
 
 /** The app state. */
@@ -43,6 +53,7 @@ const state = {
   model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer },
   cage: null as null | { name: string; parsed: ParsedCage },
   coords: 'mvc' as Coords,
+  skeleton: null as null | { name: string; parsed: ParsedSkeleton },
   /** Weights bound to the current rest cage, per coordinates. */
   weights: {} as Partial<Record<'mvc' | 'green', Weights>>,
   samples: [] as Sample[],
@@ -75,8 +86,14 @@ const worker = new WorkerClient(() => new Worker(new URL('./worker.ts', import.m
 worker.onBusyChange = (busy, op) => {
   $('busy').hidden = !busy;
   if (busy) {
-    $('busy-text').textContent =
-      op === 'parseMesh' ? 'Loading mesh…' : op === 'bindWeights' ? 'Binding coordinates…' : op === 'parseCage' ? 'Loading cage…' : 'Working…';
+    const labels: Record<string, string> = {
+      parseMesh: 'Loading mesh…',
+      bindWeights: 'Binding coordinates…',
+      parseCage: 'Loading cage…',
+      autoSkeleton: 'Computing skeleton…',
+      parseSkeleton: 'Loading skeleton…',
+    };
+    $('busy-text').textContent = labels[op ?? ''] ?? 'Working…';
     $<HTMLProgressElement>('busy-progress').removeAttribute('value');
   }
 };
@@ -119,9 +136,12 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, true);
     lastMesh = mesh;
     compare.weights2 = {};
+    state.skeleton = null;
+    viewer?.clearSkeleton();
     const loadMs = performance.now() - t0;
     state.model = { name, info: mesh.info, loadMs, bytes: keep };
     state.weights = {};
+    refreshSkeletonPanel();
     hideMessage();
     renderInfo();
     $('dropzone').hidden = true;
@@ -616,6 +636,71 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   refreshUndo();
 }
 
+// ---------- skeleton ----------
+function refreshSkeletonPanel(): void {
+  $<HTMLButtonElement>('btn-auto-skeleton').disabled = !state.model;
+  $<HTMLButtonElement>('btn-load-skeleton').disabled = !state.model;
+  const k = state.skeleton;
+  $('skel-info').textContent = k
+    ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
+    : '—';
+}
+
+function showSkeleton(name: string, parsed: ParsedSkeleton): void {
+  if (!viewer) return;
+  viewer.setSkeleton(parsed.nodes, parsed.edges, parsed.valences, parsed.bending);
+  state.skeleton = { name, parsed };
+  refreshSkeletonPanel();
+  if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
+  viewport?.request();
+}
+
+function setupSkeletonPanel(v: Viewer, vp: Viewport): void {
+  $('btn-auto-skeleton').addEventListener('click', async () => {
+    if (!state.model) return;
+    const t0 = performance.now();
+    try {
+      const parsed = await worker.run<ParsedSkeleton>('autoSkeleton', {
+        meshBytes: state.model.bytes.slice(0),
+        meshName: state.model.name,
+        resolution: Math.round(Number($<HTMLInputElement>('skel-res').value) || 96),
+        prune: Number($<HTMLInputElement>('skel-prune').value) || 0,
+      }, { onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)) });
+      showSkeleton('automatic', parsed);
+      hints.set(`Skeleton computed in ${formatMs(performance.now() - t0)}.`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Skeleton: ${errorMessage(e)}`);
+    }
+  });
+  const input = $<HTMLInputElement>('skeleton-input');
+  $('btn-load-skeleton').addEventListener('click', () => input.click());
+  input.addEventListener('change', async () => {
+    const f = input.files?.[0];
+    input.value = '';
+    if (!f || !state.model) return;
+    try {
+      const parsed = await worker.run<ParsedSkeleton>('parseSkeleton', {
+        bytes: await f.arrayBuffer(),
+        name: f.name,
+        meshBytes: state.model.bytes.slice(0),
+        meshName: state.model.name,
+      });
+      showSkeleton(f.name, parsed);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)}${state.skeleton ? ' The previous skeleton is kept.' : ''}`);
+    }
+  });
+  const show = $<HTMLInputElement>('show-skeleton');
+  show.addEventListener('change', () => {
+    if (show.checked && state.skeleton) {
+      const p = state.skeleton.parsed;
+      v.setSkeleton(p.nodes, p.edges, p.valences, p.bending);
+    } else v.clearSkeleton();
+    vp.request();
+  });
+  refreshSkeletonPanel();
+}
+
 function download(blob: Blob, name: string): void {
   const a = document.createElement('a');
   a.href = URL.createObjectURL(blob);
@@ -803,6 +888,7 @@ async function start(): Promise<void> {
     viewport.onError = (e) => showMessage(`Drawing failed: ${errorMessage(e)}`);
     setupPanels(viewer, viewport);
     setupCagePanel(viewer, viewport);
+    setupSkeletonPanel(viewer, viewport);
     viewport.request();
   } catch (e) {
     $('status-backend').textContent = 'no GPU';

@@ -60,6 +60,19 @@ const handlers: Record<string, Handler> = {
   cageText(args: { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; format: string }) {
     return { result: wasm.cageText(args.positions, args.sizes, args.indices, args.format) };
   },
+  autoSkeleton(args: { meshBytes: ArrayBuffer; meshName: string; resolution: number; prune: number }, progress) {
+    const r = wasm.autoSkeleton(new Uint8Array(args.meshBytes), args.meshName, args.resolution, args.prune, (f: number) =>
+      progress(f, 'Skeleton'),
+    ) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  parseSkeleton(args: { bytes: ArrayBuffer; name: string; meshBytes: ArrayBuffer; meshName: string }) {
+    const r = wasm.parseSkeleton(new Uint8Array(args.bytes), args.name, new Uint8Array(args.meshBytes), args.meshName) as Record<
+      string,
+      unknown
+    >;
+    return { result: r, transfer: buffersOf(r) };
+  },
   debugPanic() {
     wasm.debug_panic();
     return { result: null };

@@ -39,7 +39,9 @@ pub struct Gpu {
     mesh_blend_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     colored_line_pipeline: wgpu::RenderPipeline,
+    xray_line_pipeline: wgpu::RenderPipeline,
     sphere_pipeline: wgpu::RenderPipeline,
+    xray_sphere_pipeline: wgpu::RenderPipeline,
     sphere_mesh: (wgpu::Buffer, wgpu::Buffer, u32),
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -56,12 +58,14 @@ struct LineSet {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     count: u32,
+    xray: bool,
 }
 
 /// Spheres: instances #S×8 f32 (centre xyz, radius, rgb, unused).
 struct SphereSet {
     instances: wgpu::Buffer,
     count: u32,
+    xray: bool,
 }
 
 /// Unit icosphere (one subdivision) as position+normal vertices and triangle indices.
@@ -207,7 +211,8 @@ impl Gpu {
                     fs: &str,
                     topology: wgpu::PrimitiveTopology,
                     blend: Option<wgpu::BlendState>,
-                    depth_write: bool| {
+                    depth_write: bool,
+                    depth_compare: wgpu::CompareFunction| {
             let with_scalars = vs == "vs_mesh";
             let buffers: Vec<Option<wgpu::VertexBufferLayout>> = if with_scalars {
                 vec![Some(vbl.clone()), Some(scalar_layout.clone())]
@@ -227,7 +232,7 @@ impl Gpu {
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH,
                     depth_write_enabled: Some(depth_write),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    depth_compare: Some(depth_compare),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -247,14 +252,17 @@ impl Gpu {
             })
         };
         let tri = wgpu::PrimitiveTopology::TriangleList;
-        let mesh_pipeline = make("mesh", "vs_mesh", "fs_mesh", tri, None, true);
+        let lines = wgpu::PrimitiveTopology::LineList;
+        let always = wgpu::CompareFunction::Always;
+        let mesh_pipeline = make("mesh", "vs_mesh", "fs_mesh", tri, None, true, wgpu::CompareFunction::LessEqual);
         let mesh_blend_pipeline =
-            make("mesh-see-through", "vs_mesh", "fs_mesh", tri, Some(wgpu::BlendState::ALPHA_BLENDING), false);
-        let line_pipeline = make("wire", "vs_line", "fs_line", wgpu::PrimitiveTopology::LineList, None, true);
-        let colored_line_pipeline =
-            make("overlay-lines", "vs_colored", "fs_colored", wgpu::PrimitiveTopology::LineList, None, true);
+            make("mesh-see-through", "vs_mesh", "fs_mesh", tri, Some(wgpu::BlendState::ALPHA_BLENDING), false, wgpu::CompareFunction::LessEqual);
+        let line_pipeline = make("wire", "vs_line", "fs_line", lines, None, true, wgpu::CompareFunction::LessEqual);
+        let colored_line_pipeline = make("overlay-lines", "vs_colored", "fs_colored", lines, None, true, wgpu::CompareFunction::LessEqual);
+        // X-ray overlays (the skeleton inside the character) ignore depth.
+        let xray_line_pipeline = make("overlay-lines-xray", "vs_colored", "fs_colored", lines, None, false, always);
         let inst_attrs = wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4];
-        let sphere_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        let make_spheres = |write: bool, compare: wgpu::CompareFunction| device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("spheres"),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
@@ -273,8 +281,8 @@ impl Gpu {
             primitive: wgpu::PrimitiveState { cull_mode: Some(wgpu::Face::Back), ..Default::default() },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                depth_write_enabled: Some(write),
+                depth_compare: Some(compare),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
@@ -288,6 +296,8 @@ impl Gpu {
             multiview_mask: None,
             cache: None,
         });
+        let sphere_pipeline = make_spheres(true, wgpu::CompareFunction::LessEqual);
+        let xray_sphere_pipeline = make_spheres(false, always);
         let (sv, si) = icosphere();
         let sphere_mesh = (
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -314,7 +324,9 @@ impl Gpu {
             mesh_blend_pipeline,
             line_pipeline,
             colored_line_pipeline,
+            xray_line_pipeline,
             sphere_pipeline,
+            xray_sphere_pipeline,
             sphere_mesh,
             uniforms,
             bind_group,
@@ -375,7 +387,8 @@ impl Gpu {
     }
 
     /// Set (or replace, or with empty data remove) the coloured line layer `name`.
-    /// `vertices`: #N×6 f32 (x y z r g b, linear colour); `indices`: #E×2.
+    /// `vertices`: #N×6 f32 (x y z r g b, linear colour); `indices`: #E×2. Layers whose name
+    /// starts with "xray" are drawn through the character (no depth test), after it.
     pub fn set_lines(&mut self, name: &str, vertices: &[f32], indices: &[u32]) {
         self.lines.retain(|(n, _)| n != name);
         if vertices.is_empty() || indices.is_empty() {
@@ -393,6 +406,7 @@ impl Gpu {
                 usage: wgpu::BufferUsages::INDEX,
             }),
             count: indices.len() as u32,
+            xray: name.starts_with("xray"),
         };
         self.lines.push((name.to_string(), set));
     }
@@ -411,6 +425,7 @@ impl Gpu {
                 usage: wgpu::BufferUsages::VERTEX,
             }),
             count: (instances.len() / 8) as u32,
+            xray: name.starts_with("xray"),
         };
         self.spheres.push((name.to_string(), set));
     }
@@ -502,13 +517,13 @@ impl Gpu {
                 }
             }
             // Overlays after the opaque character, before a see-through one.
-            for (_, l) in &self.lines {
+            for (_, l) in self.lines.iter().filter(|(_, l)| !l.xray) {
                 pass.set_pipeline(&self.colored_line_pipeline);
                 pass.set_vertex_buffer(0, l.vertices.slice(..));
                 pass.set_index_buffer(l.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..l.count, 0, 0..1);
             }
-            for (_, sp) in &self.spheres {
+            for (_, sp) in self.spheres.iter().filter(|(_, s)| !s.xray) {
                 pass.set_pipeline(&self.sphere_pipeline);
                 pass.set_vertex_buffer(0, self.sphere_mesh.0.slice(..));
                 pass.set_vertex_buffer(1, sp.instances.slice(..));
@@ -523,6 +538,19 @@ impl Gpu {
                     pass.set_index_buffer(m.triangles.slice(..), wgpu::IndexFormat::Uint32);
                     pass.draw_indexed(0..m.triangle_count, 0, 0..1);
                 }
+            }
+            for (_, l) in self.lines.iter().filter(|(_, l)| l.xray) {
+                pass.set_pipeline(&self.xray_line_pipeline);
+                pass.set_vertex_buffer(0, l.vertices.slice(..));
+                pass.set_index_buffer(l.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..l.count, 0, 0..1);
+            }
+            for (_, sp) in self.spheres.iter().filter(|(_, s)| s.xray) {
+                pass.set_pipeline(&self.xray_sphere_pipeline);
+                pass.set_vertex_buffer(0, self.sphere_mesh.0.slice(..));
+                pass.set_vertex_buffer(1, sp.instances.slice(..));
+                pass.set_index_buffer(self.sphere_mesh.1.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..self.sphere_mesh.2, 0, 0..sp.count);
             }
         }
         self.queue.submit([enc.finish()]);

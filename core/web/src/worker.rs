@@ -219,3 +219,51 @@ pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str
         _ => return Err(JsError::new("cage format must be obj, off or ply")),
     })
 }
+
+/// Skeleton result for the viewer: `{ nodes: Float64Array(#N×3), edges: Uint32Array(#E×2),
+/// radii: Float64Array(#N), valences: Uint32Array(#N), leaves, branching, bending: Float64Array
+/// (#B×3 suggested bending nodes), outside: number }`.
+fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<Object, JsError> {
+    use cagelab_skeleton::{bending, branches, radius};
+    // A rig: straight bones become polylines (spacing half the local radius), then r is sampled.
+    let s = if s.radii.is_some() { s.clone() } else { radius::resample_by_radius(s, q, 0.5, q.mesh().bbox_diagonal() / 400.0) };
+    let s = if s.radii.is_some() { s } else { radius::with_radii(&s, q) };
+    let o = Object::new();
+    let nodes: Vec<f64> = s.nodes.iter().flat_map(|p| p.to_array()).collect();
+    let edges: Vec<u32> = s.edges.iter().flatten().copied().collect();
+    set(&o, "nodes", js_sys::Float64Array::from(&nodes[..]));
+    set(&o, "edges", Uint32Array::from(&edges[..]));
+    set(&o, "radii", js_sys::Float64Array::from(&s.radii.clone().unwrap_or_default()[..]));
+    set(&o, "valences", Uint32Array::from(&s.valences()[..]));
+    let (leaves, branching) = branches::node_kinds(&s);
+    set(&o, "leaves", leaves as u32);
+    set(&o, "branching", branching as u32);
+    let outside = s.nodes.iter().filter(|p| !q.is_inside(**p)).count();
+    set(&o, "outside", outside as u32);
+    let bn = bending::suggest_inside(&s, q, &bending::SuggestOptions::default()).unwrap_or_default();
+    let b: Vec<f64> = bn.iter().flat_map(|n| n.position.to_array()).collect();
+    set(&o, "bending", js_sys::Float64Array::from(&b[..]));
+    Ok(o)
+}
+
+/// Automatic curve skeleton of the character (`resolution` voxels along the longest side,
+/// `prune` spur scale), with radii and suggested bending nodes.
+#[wasm_bindgen(js_name = autoSkeleton)]
+pub fn auto_skeleton(mesh_bytes: &[u8], mesh_name: &str, resolution: usize, prune: f64, progress: &js_sys::Function) -> Result<Object, JsError> {
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let q = cagelab_mesh::query::MeshQuery::new(&mesh);
+    let opts = cagelab_skeleton::auto::AutoOptions { resolution, prune, ..Default::default() };
+    let mut cb = js_progress(progress);
+    let s = cagelab_skeleton::auto::skeletonize_with(&mesh, &q, &opts, &mut cb).map_err(|e| JsError::new(&e.to_string()))?;
+    skeleton_object(&s, &q)
+}
+
+/// Import a skeleton file (.tgf, .skel, .cg, glTF skin) for the character; rig bones are
+/// resampled by the local radius.
+#[wasm_bindgen(js_name = parseSkeleton)]
+pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &str) -> Result<Object, JsError> {
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let q = cagelab_mesh::query::MeshQuery::new(&mesh);
+    let s = cagelab_skeleton::io::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
+    skeleton_object(&s, &q)
+}
