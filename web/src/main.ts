@@ -54,6 +54,8 @@ const state = {
   cage: null as null | { name: string; parsed: ParsedCage },
   coords: 'mvc' as Coords,
   skeleton: null as null | { name: string; parsed: ParsedSkeleton },
+  /** Whether the worker holds a field for the current character and skeleton. */
+  field: false,
   /** Weights bound to the current rest cage, per coordinates. */
   weights: {} as Partial<Record<'mvc' | 'green', Weights>>,
   samples: [] as Sample[],
@@ -91,6 +93,9 @@ worker.onBusyChange = (busy, op) => {
       bindWeights: 'Binding coordinates…',
       parseCage: 'Loading cage…',
       autoSkeleton: 'Computing skeleton…',
+      fieldBuild: 'Computing field…',
+      fieldSlice: 'Slicing…',
+      fieldTrace: 'Tracing…',
       parseSkeleton: 'Loading skeleton…',
     };
     $('busy-text').textContent = labels[op ?? ''] ?? 'Working…';
@@ -137,7 +142,9 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     lastMesh = mesh;
     compare.weights2 = {};
     state.skeleton = null;
+    state.field = false;
     viewer?.clearSkeleton();
+    viewer?.clearSlice();
     const loadMs = performance.now() - t0;
     state.model = { name, info: mesh.info, loadMs, bytes: keep };
     state.weights = {};
@@ -637,9 +644,93 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
 }
 
 // ---------- skeleton ----------
+// ---------- field view ----------
+type SliceData = { triVertices: Float32Array; triIndices: Uint32Array; isoVertices: Float32Array; isoIndices: Uint32Array; plane: Float32Array };
+
+async function updateSlice(): Promise<void> {
+  const v = viewer;
+  if (!v || !state.field) return;
+  if (!$<HTMLInputElement>('show-slice').checked) {
+    v.clearSlice();
+    viewport?.request();
+    return;
+  }
+  try {
+    const s = await worker.run<SliceData>('fieldSlice', {
+      axis: Number($<HTMLSelectElement>('slice-axis').value),
+      t: Number($<HTMLInputElement>('slice-pos').value),
+      res: 160,
+    });
+    v.setSlice(s.triVertices, s.triIndices, s.isoVertices, s.isoIndices, s.plane);
+    viewport?.request();
+  } catch (e) {
+    if (e instanceof CancelledError) return;
+    state.field = false; // e.g. the worker restarted: the field must be computed again
+    showMessage(`Field: ${errorMessage(e)}`);
+  }
+}
+
+function setupFieldPanel(v: Viewer, vp: Viewport): void {
+  $('btn-field').addEventListener('click', async () => {
+    if (!state.model) return;
+    if (!state.skeleton) {
+      showMessage('The field needs a skeleton: compute or load one in the Skeleton panel first.', 'info');
+      return;
+    }
+    const t0 = performance.now();
+    try {
+      const r = await worker.run<{ stats: string; warnings: string[] }>('fieldBuild', {
+        meshBytes: state.model.bytes.slice(0),
+        meshName: state.model.name,
+        nodes: state.skeleton.parsed.nodes,
+        edges: state.skeleton.parsed.edges,
+      }, { onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)) });
+      state.field = true;
+      $('field-info').textContent = `computed in ${formatMs(performance.now() - t0)}`;
+      $('field-info').title = r.stats;
+      if (r.warnings.length) showMessage(`Field: ${r.warnings.join(' ')}`, 'warning');
+      await updateSlice();
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Field: ${errorMessage(e)}`);
+    }
+  });
+  // Slider drags ask for many slices: keep only the latest request in flight.
+  let pending = false;
+  let again = false;
+  const reslice = async () => {
+    if (pending) {
+      again = true;
+      return;
+    }
+    pending = true;
+    do {
+      again = false;
+      await updateSlice();
+    } while (again);
+    pending = false;
+  };
+  $('slice-pos').addEventListener('input', () => void reslice());
+  $('slice-axis').addEventListener('change', () => void reslice());
+  $('show-slice').addEventListener('change', () => void reslice());
+  vp.onClick = async (x, y) => {
+    if (!state.field) return;
+    const p = v.slicePoint(x, y, vp.canvas.clientWidth, vp.canvas.clientHeight);
+    if (p.length !== 3) return;
+    try {
+      const r = await worker.run<{ path: Float64Array; status: string }>('fieldTrace', { p: Array.from(p) });
+      v.setTrace(r.path);
+      $('trace-info').textContent = `${r.status}, ${r.path.length / 3} points`;
+      vp.request();
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Trace: ${errorMessage(e)}`);
+    }
+  };
+}
+
 function refreshSkeletonPanel(): void {
   $<HTMLButtonElement>('btn-auto-skeleton').disabled = !state.model;
   $<HTMLButtonElement>('btn-load-skeleton').disabled = !state.model;
+  $<HTMLButtonElement>('btn-field').disabled = !state.model;
   const k = state.skeleton;
   $('skel-info').textContent = k
     ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
@@ -650,6 +741,9 @@ function showSkeleton(name: string, parsed: ParsedSkeleton): void {
   if (!viewer) return;
   viewer.setSkeleton(parsed.nodes, parsed.edges, parsed.valences, parsed.bending);
   state.skeleton = { name, parsed };
+  state.field = false;
+  viewer.clearSlice();
+  $('field-info').textContent = '—';
   refreshSkeletonPanel();
   if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
   viewport?.request();
@@ -889,6 +983,7 @@ async function start(): Promise<void> {
     setupPanels(viewer, viewport);
     setupCagePanel(viewer, viewport);
     setupSkeletonPanel(viewer, viewport);
+    setupFieldPanel(viewer, viewport);
     viewport.request();
   } catch (e) {
     $('status-backend').textContent = 'no GPU';

@@ -31,6 +31,8 @@ export class Viewport {
   onCageChange: () => void = () => {};
   /** Called after the camera moved (to link split views). */
   onCameraChange: () => void = () => {};
+  /** Called for a left click without drag in camera mode (x, y in CSS px of the canvas). */
+  onClick: (x: number, y: number) => void = () => {};
   /** Called on pointer down (to know which view is active). */
   onActivate: () => void = () => {};
   /** CPU time of the last render() call, ms. */
@@ -159,6 +161,9 @@ export class Viewport {
       else this.viewer.selectRect(x0, y0, x1, y1, w, h, op, this.selectHidden);
       this.onCageChange();
       this.request();
+    } else if (d && d.mode === 'camera' && d.button === 0 && Math.abs(e.clientX - d.x0) + Math.abs(e.clientY - d.y0) < 4) {
+      const [x, y] = this.local(e);
+      this.onClick(x, y);
     }
     this.hints.set(this.idleHint());
   }

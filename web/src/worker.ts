@@ -73,6 +73,19 @@ const handlers: Record<string, Handler> = {
     >;
     return { result: r, transfer: buffersOf(r) };
   },
+  fieldBuild(args: { meshBytes: ArrayBuffer; meshName: string; nodes: Float64Array; edges: Uint32Array }, progress) {
+    return {
+      result: wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, (f: number) => progress(f, 'Field')),
+    };
+  },
+  fieldSlice(args: { axis: number; t: number; res: number }) {
+    const r = wasm.fieldSlice(args.axis, args.t, args.res) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  fieldTrace(args: { p: number[] }) {
+    const r = wasm.fieldTrace(args.p[0], args.p[1], args.p[2]) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
   debugPanic() {
     wasm.debug_panic();
     return { result: null };

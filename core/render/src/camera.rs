@@ -131,6 +131,16 @@ impl Camera {
         Some(((n.x + 1.0) * 0.5 * w, (1.0 - n.y) * 0.5 * h, n.z))
     }
 
+    /// The ray (origin = eye, unit direction) through pixel (x, y) of a w×h view.
+    pub fn ray(&self, x: f32, y: f32, w: f32, h: f32) -> (Vec3, Vec3) {
+        let ndc_x = 2.0 * x / w.max(1.0) - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / h.max(1.0);
+        let (right, up) = self.axes();
+        let hh = (self.fov_y * 0.5).tan();
+        let dir = (-self.back() + right * ndc_x * hh * (w / h.max(1.0)) + up * ndc_y * hh).normalize();
+        (self.eye(), dir)
+    }
+
     /// Text form for copy / paste: `cagelab-camera 1 tx ty tz distance yaw° pitch° fov° radius`.
     pub fn to_text(&self) -> String {
         format!(
@@ -240,6 +250,18 @@ mod tests {
         // The old target moves on screen by the drag amount.
         assert!((x1 - x0 - 50.0).abs() < 0.1, "{x0} {x1}");
         assert!((y1 - y0 - 20.0).abs() < 0.1, "{y0} {y1}");
+    }
+
+    #[test]
+    fn ray_through_a_projected_point_passes_through_it() {
+        let mut c = Camera::default();
+        c.frame(Vec3::splat(-1.0), Vec3::splat(1.0), 1.5);
+        c.orbit(30.0, 12.0);
+        let p = Vec3::new(0.3, -0.2, 0.5);
+        let (x, y, _) = c.project(p, 900.0, 600.0).unwrap();
+        let (o, d) = c.ray(x, y, 900.0, 600.0);
+        let closest = o + d * (p - o).dot(d);
+        assert!((closest - p).length() < 1e-4);
     }
 
     #[test]

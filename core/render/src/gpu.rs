@@ -15,6 +15,8 @@ struct Uniforms {
     color: [f32; 4],
     wire: [f32; 4],
     params: [f32; 4],
+    clip: [f32; 4],
+    clip_on: [f32; 4],
 }
 
 /// One triangle mesh on the GPU: interleaved position+normal (6 f32), triangle and edge indices.
@@ -40,6 +42,7 @@ pub struct Gpu {
     line_pipeline: wgpu::RenderPipeline,
     colored_line_pipeline: wgpu::RenderPipeline,
     xray_line_pipeline: wgpu::RenderPipeline,
+    colored_tri_pipeline: wgpu::RenderPipeline,
     sphere_pipeline: wgpu::RenderPipeline,
     xray_sphere_pipeline: wgpu::RenderPipeline,
     sphere_mesh: (wgpu::Buffer, wgpu::Buffer, u32),
@@ -48,6 +51,8 @@ pub struct Gpu {
     mesh: Option<GpuMesh>,
     /// Coloured line overlays by layer (e.g. "cage", "skeleton").
     lines: Vec<(String, LineSet)>,
+    /// Coloured, unlit triangle overlays by layer (e.g. the field slice).
+    tris: Vec<(String, LineSet)>,
     /// Instanced sphere overlays by layer (e.g. "handles").
     spheres: Vec<(String, SphereSet)>,
     backend: &'static str,
@@ -261,6 +266,7 @@ impl Gpu {
         let colored_line_pipeline = make("overlay-lines", "vs_colored", "fs_colored", lines, None, true, wgpu::CompareFunction::LessEqual);
         // X-ray overlays (the skeleton inside the character) ignore depth.
         let xray_line_pipeline = make("overlay-lines-xray", "vs_colored", "fs_colored", lines, None, false, always);
+        let colored_tri_pipeline = make("overlay-tris", "vs_colored", "fs_colored", tri, None, true, wgpu::CompareFunction::LessEqual);
         let inst_attrs = wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4];
         let make_spheres = |write: bool, compare: wgpu::CompareFunction| device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("spheres"),
@@ -325,6 +331,7 @@ impl Gpu {
             line_pipeline,
             colored_line_pipeline,
             xray_line_pipeline,
+            colored_tri_pipeline,
             sphere_pipeline,
             xray_sphere_pipeline,
             sphere_mesh,
@@ -332,6 +339,7 @@ impl Gpu {
             bind_group,
             mesh: None,
             lines: Vec::new(),
+            tris: Vec::new(),
             spheres: Vec::new(),
             backend,
         })
@@ -411,6 +419,30 @@ impl Gpu {
         self.lines.push((name.to_string(), set));
     }
 
+    /// Set (or replace, or with empty data remove) the unlit coloured triangle layer `name`.
+    /// `vertices`: #N×6 f32 (x y z r g b, linear colour); `indices`: #F×3.
+    pub fn set_triangles(&mut self, name: &str, vertices: &[f32], indices: &[u32]) {
+        self.tris.retain(|(n, _)| n != name);
+        if vertices.is_empty() || indices.is_empty() {
+            return;
+        }
+        let set = LineSet {
+            vertices: self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("tris-v"),
+                contents: bytemuck::cast_slice(vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: self.device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("tris-i"),
+                contents: bytemuck::cast_slice(indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: indices.len() as u32,
+            xray: false,
+        };
+        self.tris.push((name.to_string(), set));
+    }
+
     /// Set (or replace, or with empty data remove) the sphere layer `name`.
     /// `instances`: #S×8 f32 (centre xyz, radius, r g b linear, unused).
     pub fn set_spheres(&mut self, name: &str, instances: &[f32]) {
@@ -475,6 +507,8 @@ impl Gpu {
                 if style.weight_scale > 0.0 { 1.0 } else { 0.0 },
                 style.weight_scale,
             ],
+            clip: style.clip.unwrap_or([0.0; 4]),
+            clip_on: [if style.clip.is_some() { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         };
         self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let [br, bg, bb] = lin(style.background);
@@ -517,6 +551,12 @@ impl Gpu {
                 }
             }
             // Overlays after the opaque character, before a see-through one.
+            for (_, t) in &self.tris {
+                pass.set_pipeline(&self.colored_tri_pipeline);
+                pass.set_vertex_buffer(0, t.vertices.slice(..));
+                pass.set_index_buffer(t.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..t.count, 0, 0..1);
+            }
             for (_, l) in self.lines.iter().filter(|(_, l)| !l.xray) {
                 pass.set_pipeline(&self.colored_line_pipeline);
                 pass.set_vertex_buffer(0, l.vertices.slice(..));

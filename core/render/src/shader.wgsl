@@ -6,6 +6,8 @@ struct Uniforms {
     color: vec4<f32>,      // linear rgb, alpha = opacity
     wire: vec4<f32>,       // linear rgb
     params: vec4<f32>,     // x = shading (0 smooth, 1 flat, 2 unlit), y = ambient, z = weight view on, w = 1/max|weight|
+    clip: vec4<f32>,       // clipping plane: points with dot(xyz, p) > w are cut away (when clip_on.x > 0.5)
+    clip_on: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
@@ -41,6 +43,9 @@ fn diverging(t: f32) -> vec3<f32> {
 fn fs_mesh(i: VOut) -> @location(0) vec4<f32> {
     // Derivatives first: they must be taken in uniform control flow.
     let face_n = cross(dpdx(i.world), dpdy(i.world));
+    if (u.clip_on.x > 0.5 && dot(u.clip.xyz, i.world) > u.clip.w) {
+        discard;
+    }
     let mode = u.params.x;
     var n = normalize(i.normal);
     if (mode > 0.5) {

@@ -43,6 +43,8 @@ pub struct Style {
     /// Weight view: 0 = off; otherwise the character is coloured by its per-vertex scalar
     /// times this factor (1 / max |weight|) on a diverging map.
     pub weight_scale: f32,
+    /// Clipping plane (n, d): the character is cut where n·p > d (the Field view).
+    pub clip: Option<[f32; 4]>,
 }
 
 impl Default for Style {
@@ -56,6 +58,7 @@ impl Default for Style {
             background: [0.22, 0.23, 0.25],
             opacity: 1.0,
             weight_scale: 0.0,
+            clip: None,
         }
     }
 }

@@ -14,4 +14,5 @@ pub mod worker;
 
 pub mod mesh_payload;
 pub mod cage_view;
+pub mod field_view;
 pub mod posing;

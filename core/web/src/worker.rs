@@ -267,3 +267,65 @@ pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &s
     let s = cagelab_skeleton::io::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
     skeleton_object(&s, &q)
 }
+
+thread_local! {
+    /// The last guiding field built in this worker, with the character's bbox (for slices).
+    static FIELD: std::cell::RefCell<Option<(cagelab_field::Field, cagelab_mesh::DVec3, cagelab_mesh::DVec3)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Build the harmonic guiding field of the character for the skeleton (`nodes` #N×3, `edges`
+/// #E×2) and keep it in this worker. Returns `{ unknowns, iterations, spacing, warnings: [..] }`.
+#[wasm_bindgen(js_name = fieldBuild)]
+pub fn field_build(mesh_bytes: &[u8], mesh_name: &str, nodes: &[f64], edges: &[u32], progress: &js_sys::Function) -> Result<Object, JsError> {
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let s = cagelab_skeleton::Skeleton::new(
+        nodes.chunks_exact(3).map(|c| cagelab_mesh::DVec3::new(c[0], c[1], c[2])).collect(),
+        edges.chunks_exact(2).map(|e| [e[0], e[1]]).collect(),
+    );
+    let mut cb = js_progress(progress);
+    let f = cagelab_field::Field::build(&mesh, &s, &cagelab_field::FieldOptions::default(), &mut cb)
+        .map_err(|e| JsError::new(&e.to_string()))?;
+    let o = Object::new();
+    let st = f.stats();
+    set(&o, "stats", JsValue::from_str(&format!("{st:?}")));
+    let warnings = Array::new();
+    for w in f.warnings() {
+        warnings.push(&JsValue::from_str(&w.to_string()));
+    }
+    set(&o, "warnings", warnings);
+    let (lo, hi) = mesh.bbox();
+    FIELD.with(|c| *c.borrow_mut() = Some((f, lo, hi)));
+    Ok(o)
+}
+
+/// Slice of the stored field orthogonal to `axis` at fraction `t` (see `field_view`).
+#[wasm_bindgen(js_name = fieldSlice)]
+pub fn field_slice(axis: usize, t: f64, res: usize) -> Result<Object, JsError> {
+    FIELD.with(|c| {
+        let c = c.borrow();
+        let (f, lo, hi) = c.as_ref().ok_or_else(|| JsError::new("compute the field first"))?;
+        let v = crate::field_view::slice_view(f, *lo, *hi, axis, t, res.clamp(16, 1024));
+        let o = Object::new();
+        set(&o, "triVertices", Float32Array::from(&v.tri_vertices[..]));
+        set(&o, "triIndices", Uint32Array::from(&v.tri_indices[..]));
+        set(&o, "isoVertices", Float32Array::from(&v.iso_vertices[..]));
+        set(&o, "isoIndices", Uint32Array::from(&v.iso_indices[..]));
+        set(&o, "plane", Float32Array::from(&v.plane[..]));
+        Ok(o)
+    })
+}
+
+/// Integral line of the stored field from `p` to the skin: `{ path: Float64Array(#P×3), status }`.
+#[wasm_bindgen(js_name = fieldTrace)]
+pub fn field_trace(x: f64, y: f64, z: f64) -> Result<Object, JsError> {
+    FIELD.with(|c| {
+        let c = c.borrow();
+        let (f, _, _) = c.as_ref().ok_or_else(|| JsError::new("compute the field first"))?;
+        let tr = f.trace(cagelab_mesh::DVec3::new(x, y, z));
+        let o = Object::new();
+        let path: Vec<f64> = tr.path.iter().flat_map(|p| p.to_array()).collect();
+        set(&o, "path", js_sys::Float64Array::from(&path[..]));
+        set(&o, "status", JsValue::from_str(&format!("{:?}", tr.status)));
+        Ok(o)
+    })
+}

@@ -1,0 +1,48 @@
+// The Field view (issue 5, app part): slice coloured by f with isolines, draggable; click traces.
+import { expect, test } from '@playwright/test';
+import { canvasImage, diffFraction, openApp, pickSample } from './helpers';
+
+test('field slice shows f, follows the slider, and a click traces an integral line', async ({ page }) => {
+  await openApp(page);
+  await pickSample(page, 'dinopet', '4,500');
+  await page.locator('#skeleton-panel summary').click();
+  await page.click('#btn-auto-skeleton');
+  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
+  await page.uncheck('#show-skeleton');
+  const plain = await canvasImage(page);
+  await page.locator('#field-panel summary').click();
+  // Z slice: faces the default front camera.
+  await page.selectOption('#slice-axis', '2');
+  await page.click('#btn-field');
+  await expect(page.locator('#field-info')).toContainText('computed', { timeout: 90_000 });
+  await page.waitForTimeout(500);
+  if (await page.locator('#message').isVisible()) await page.click('#message-close'); // e.g. a resolution warning
+  const sliced = await canvasImage(page);
+  // Field colours: yellow near the skin (f → 1), dark blue near the skeleton (f → 0).
+  const count = (img: typeof plain, test: (r: number, g: number, b: number) => boolean) => {
+    let n = 0;
+    for (let i = 0; i < img.data.length; i += 4) if (test(img.data[i], img.data[i + 1], img.data[i + 2])) n++;
+    return n;
+  };
+  const yellow = (r: number, g: number, b: number) => r > 180 && g > 160 && b < 90;
+  const blue = (r: number, g: number, b: number) => b > r + 30 && b > g + 10 && r < 60;
+  expect(count(plain, yellow)).toBe(0);
+  expect(count(sliced, yellow)).toBeGreaterThan(100);
+  expect(count(sliced, blue)).toBeGreaterThan(20);
+
+  await page.locator('#slice-pos').fill('0.3');
+  await page.waitForTimeout(800);
+  const moved = await canvasImage(page);
+  expect(diffFraction(sliced, moved)).toBeGreaterThan(0.005);
+
+  // Click the middle of the view (on the slice): an integral line is traced to the skin.
+  const box = (await page.locator('#canvas').boundingBox())!;
+  await page.locator('#slice-pos').fill('0.5');
+  await page.waitForTimeout(800);
+  const before = await canvasImage(page);
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  await expect(page.locator('#trace-info')).toContainText(/Reached|Stuck|LeftVolume/);
+  await expect(page.locator('#trace-info')).toContainText('Reached');
+  const traced = await canvasImage(page);
+  expect(diffFraction(before, traced)).toBeGreaterThan(0);
+});
