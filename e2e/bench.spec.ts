@@ -96,3 +96,31 @@ test('bench: frame time while dragging a beast handle (MVC and Green)', async ({
       `(deform + draw call ${mvc.cpu.toFixed(2)} ms), Green ${green.interval.toFixed(1)} ms/frame (${green.cpu.toFixed(2)} ms)`,
   );
 });
+
+test('bench: guiding field build in the browser worker for the shared rigged models', async ({ page }, info) => {
+  test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
+  test.setTimeout(300_000);
+  await openApp(page);
+  const { readFileSync, existsSync } = await import('node:fs');
+  const { join } = await import('node:path');
+  const { SHARED } = await import('./helpers');
+  for (const name of ['arm', 'cow', 'animal', 'elephant', 'cheburashka']) {
+    const meshPath = join(SHARED, 'meshes', `${name}.obj`);
+    if (!existsSync(meshPath)) continue;
+    const mesh = readFileSync(meshPath).toString('base64');
+    const tgf = readFileSync(join(SHARED, 'skeletons', `${name}.tgf`)).toString('base64');
+    const r = await page.evaluate(
+      async ({ name, mesh, tgf }) => {
+        const bin = (b: string) => Uint8Array.from(atob(b), (c) => c.charCodeAt(0)).buffer;
+        const w = (window as any).__cagelab.worker;
+        const s = await w.run('parseSkeleton', { bytes: bin(tgf), name: `${name}.tgf`, meshBytes: bin(mesh), meshName: `${name}.obj` });
+        const t0 = performance.now();
+        const f = await w.run('fieldBuild', { meshBytes: bin(mesh), meshName: `${name}.obj`, nodes: s.nodes, edges: s.edges });
+        return { ms: performance.now() - t0, stats: f.stats as string };
+      },
+      { name, mesh, tgf },
+    );
+    expect(r.ms).toBeGreaterThan(0);
+    console.log(`[bench webgl2] field ${name}: ${r.ms.toFixed(0)} ms in the worker (includes re-parsing the mesh); ${r.stats}`);
+  }
+});
