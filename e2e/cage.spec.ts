@@ -234,3 +234,40 @@ test('the posed cage saves as OBJ / OFF / PLY and loads back with the same pose'
     expect(back).toEqual(posed);
   }
 });
+
+test('split view with two cages: each view is posed on its own', async ({ page }) => {
+  await openApp(page);
+  await loadBeast(page);
+  await page.locator('#compare-panel summary').click();
+  await page.selectOption('#compare', 'cages');
+  await expect(page.locator('#canvas2')).toBeVisible();
+  const { readFileSync } = await import('node:fs');
+  const { join } = await import('node:path');
+  const { SHARED } = await import('./helpers');
+  await page.locator('#cage2-input').setInputFiles({
+    name: 'beast_cage_deformed_poly.obj',
+    mimeType: 'text/plain',
+    buffer: readFileSync(join(SHARED, 'cages', 'beast_cage_deformed_poly.obj')),
+  });
+  await expect(page.locator('#cage2-info')).toContainText('beast_cage_deformed_poly.obj');
+  await expect(page.locator('#compare-panel')).toHaveAttribute('data-bound2', 'mvc', { timeout: 90_000 });
+  if (await page.locator('#message').isVisible()) await page.click('#message-close');
+  const before = await page.evaluate(() => {
+    const app = (window as any).__cagelab;
+    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+  });
+  // The two views show different cages.
+  expect(before[1]).not.toEqual(before[0]);
+  // Edit the right view only: select all there and nudge.
+  await page.locator('#canvas2').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('a');
+  await page.locator('#nudge-z').fill('0.05');
+  await page.click('#btn-nudge');
+  const after = await page.evaluate(() => {
+    const app = (window as any).__cagelab;
+    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+  });
+  expect(after[0]).toEqual(before[0]);
+  const moved = (after[1] as number[]).map((x, i) => x - (before[1] as number[])[i]);
+  for (let i = 2; i < moved.length; i += 3) expect(moved[i]).toBeCloseTo(0.05, 9);
+});
