@@ -5,26 +5,8 @@ use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{DVec3, TriMesh};
 use std::collections::HashMap;
 
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn v(&mut self) -> DVec3 {
-        DVec3::new(self.f(), self.f(), self.f())
-    }
-    fn dir(&mut self) -> DVec3 {
-        loop {
-            let d = self.v() * 2.0 - 1.0;
-            if d.length_squared() > 1e-4 && d.length_squared() <= 1.0 {
-                return d.normalize();
-            }
-        }
-    }
-}
+mod common;
+use common::{Rng};
 
 /// Axis-aligned box [lo, hi], 12 outward triangles.
 fn cube(lo: DVec3, hi: DVec3) -> TriMesh {

@@ -1,37 +1,10 @@
 //! Accelerated queries (BVH) against the O(F) brute force of `query::naive` on the shared meshes.
 
 use cagelab_mesh::query::{naive, tri_box_overlap, MeshQuery};
-use cagelab_mesh::{io, DVec3, TriMesh};
+use cagelab_mesh::{DVec3, TriMesh};
 
-fn load(name: &str) -> Option<TriMesh> {
-    let path = format!("{}/../../../shared/data/meshes/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-    if !std::path::Path::new(&path).exists() {
-        println!("shared data missing ({path}); skipping");
-        return None;
-    }
-    Some(io::read_path(&path).expect("shared mesh reads"))
-}
-
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn v(&mut self) -> DVec3 {
-        DVec3::new(self.f(), self.f(), self.f())
-    }
-    fn dir(&mut self) -> DVec3 {
-        loop {
-            let d = self.v() * 2.0 - 1.0;
-            if d.length_squared() > 1e-4 && d.length_squared() <= 1.0 {
-                return d.normalize();
-            }
-        }
-    }
-}
+mod common;
+use common::{Rng, load};
 
 /// `n` points in the bbox grown by 20%, plus `n` points just off the surface (face centroids and
 /// vertices moved by ±1e-4..1e-2 of the diagonal) and some exactly on vertices.

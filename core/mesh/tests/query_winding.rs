@@ -2,29 +2,10 @@
 //! signed distance built on it.
 
 use cagelab_mesh::query::{naive, MeshQuery};
-use cagelab_mesh::{io, DVec3, TriMesh};
+use cagelab_mesh::{DVec3, TriMesh};
 
-fn load(name: &str) -> Option<TriMesh> {
-    let path = format!("{}/../../../shared/data/meshes/{name}.obj", env!("CARGO_MANIFEST_DIR"));
-    if !std::path::Path::new(&path).exists() {
-        println!("shared data missing ({path}); skipping");
-        return None;
-    }
-    Some(io::read_path(&path).expect("shared mesh reads"))
-}
-
-struct Rng(u64);
-impl Rng {
-    fn f(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn v(&mut self) -> DVec3 {
-        DVec3::new(self.f(), self.f(), self.f())
-    }
-}
+mod common;
+use common::{Rng, load};
 
 /// Points in the bbox grown by 10% plus points 1e-3..1e-1·diag off random face centroids.
 fn sample(m: &TriMesh, n: usize, rng: &mut Rng) -> Vec<DVec3> {
