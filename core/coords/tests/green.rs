@@ -183,14 +183,7 @@ fn near_and_on_the_cage_stay_finite() {
     let cage = star_cage(&mut rng, 1);
     let mut pts = Vec::new();
     for _ in 0..100 {
-        let t = cage.triangles[rng.below(cage.triangles.len())];
-        let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
-        let (mut a, mut b) = (rng.f(), rng.f());
-        if a + b > 1.0 {
-            a = 1.0 - a;
-            b = 1.0 - b;
-        }
-        for s in [p0 + (p1 - p0) * a + (p2 - p0) * b, p0 + (p1 - p0) * rng.f(), p2] {
+        for s in points_on_cage(&mut rng, &cage) {
             pts.push(s);
             pts.push(s + rng.unit() * 10f64.powf(rng.range(-10.0, -6.0)));
         }

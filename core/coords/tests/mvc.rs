@@ -71,17 +71,7 @@ fn near_and_on_the_cage() {
     let mut near = Vec::new();
     let mut on = Vec::new();
     for _ in 0..200 {
-        let t = cage.triangles[rng.below(cage.triangles.len())];
-        let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
-        let (mut a, mut b) = (rng.f(), rng.f());
-        if a + b > 1.0 {
-            a = 1.0 - a;
-            b = 1.0 - b;
-        }
-        let face = p0 + (p1 - p0) * a + (p2 - p0) * b;
-        let edge = p0 + (p1 - p0) * rng.f();
-        let vert = p2;
-        for s in [face, edge, vert] {
+        for s in points_on_cage(&mut rng, &cage) {
             on.push(s);
             let d = 10f64.powf(rng.range(-12.0, -8.0));
             near.push(s + rng.unit() * d);
@@ -137,46 +127,15 @@ fn quadrature_sphere(cage: &Cage, x: DVec3, n: usize) -> Vec<f64> {
 /// The same integral as a surface integral (dω = n·(ξ−x)/|ξ−x|³ dA), Dunavant degree-5 rule on
 /// 4^5 sub-triangles per face: a much more accurate independent evaluation.
 fn quadrature_surface(cage: &Cage, x: DVec3) -> Vec<f64> {
-    const R: [(f64, f64, f64, f64); 7] = [
-        (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.225),
-        (0.059715871789770, 0.470142064105115, 0.470142064105115, 0.132394152788506),
-        (0.470142064105115, 0.059715871789770, 0.470142064105115, 0.132394152788506),
-        (0.470142064105115, 0.470142064105115, 0.059715871789770, 0.132394152788506),
-        (0.797426985353087, 0.101286507323456, 0.101286507323456, 0.125939180544827),
-        (0.101286507323456, 0.797426985353087, 0.101286507323456, 0.125939180544827),
-        (0.101286507323456, 0.101286507323456, 0.797426985353087, 0.125939180544827),
-    ];
     let mut w = vec![0.0; cage.num_vertices()];
-    let m = 32usize;
-    for t in &cage.triangles {
-        let [a, b, c] = t.map(|i| cage.positions[i as usize]);
-        let n2 = (b - a).cross(c - a);
-        let sub_area = n2.length() / 2.0 / (m * m) as f64;
-        let nrm = n2.normalize();
-        // Sub-triangles of a regular m×m split, in barycentric coordinates.
-        let mut tri = |q: [(f64, f64); 3]| {
-            for &(r0, r1, r2, wt) in &R {
-                let (s, tt) = (r0 * q[0].0 + r1 * q[1].0 + r2 * q[2].0, r0 * q[0].1 + r1 * q[1].1 + r2 * q[2].1);
-                let p = a + (b - a) * s + (c - a) * tt;
-                let d = p - x;
-                let r = d.length();
-                let f = nrm.dot(d) / (r * r * r) / r * wt * sub_area;
-                w[t[0] as usize] += f * (1.0 - s - tt);
-                w[t[1] as usize] += f * s;
-                w[t[2] as usize] += f * tt;
-            }
-        };
-        let h = 1.0 / m as f64;
-        for i in 0..m {
-            for j in 0..m - i {
-                let (s, tt) = (i as f64 * h, j as f64 * h);
-                tri([(s, tt), (s + h, tt), (s, tt + h)]);
-                if i + j + 1 < m {
-                    tri([(s + h, tt), (s + h, tt + h), (s, tt + h)]);
-                }
-            }
+    surface_quadrature(cage, 32, |face, bary, p, nrm, wa| {
+        let d = p - x;
+        let r = d.length();
+        let f = nrm.dot(d) / (r * r * r) / r * wa;
+        for (k, &v) in cage.triangles[face].iter().enumerate() {
+            w[v as usize] += f * bary[k];
         }
-    }
+    });
     let s: f64 = w.iter().sum();
     w.iter().map(|v| v / s).collect()
 }
@@ -262,14 +221,7 @@ fn beast_cage_near_surface_points() {
     let mut rng = Rng::new(9);
     let mut pts = Vec::new();
     for _ in 0..700 {
-        let t = cage.triangles[rng.below(cage.triangles.len())];
-        let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
-        let (mut a, mut b) = (rng.f(), rng.f());
-        if a + b > 1.0 {
-            a = 1.0 - a;
-            b = 1.0 - b;
-        }
-        for s in [p0 + (p1 - p0) * a + (p2 - p0) * b, p0 + (p1 - p0) * rng.f(), p2] {
+        for s in points_on_cage(&mut rng, &cage) {
             pts.push(s + rng.unit() * 10f64.powf(rng.range(-14.0, -6.0)));
         }
     }

@@ -161,6 +161,19 @@ pub fn surface_quadrature(cage: &Cage, m: usize, mut f: impl FnMut(usize, [f64; 
     }
 }
 
+/// Points exactly on a random triangle of `cage`: [inside the face, on its first edge, its third corner].
+pub fn points_on_cage(rng: &mut Rng, cage: &Cage) -> [DVec3; 3] {
+    let t = cage.triangles[rng.below(cage.triangles.len())];
+    let [p0, p1, p2] = t.map(|i| cage.positions[i as usize]);
+    let (mut a, mut b) = (rng.f(), rng.f());
+    if a + b > 1.0 {
+        a = 1.0 - a;
+        b = 1.0 - b;
+    }
+    let face = p0 + (p1 - p0) * a + (p2 - p0) * b;
+    [face, p0 + (p1 - p0) * rng.f(), p2]
+}
+
 pub fn octahedron() -> Cage {
     Cage::new(
         vec![DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z],
