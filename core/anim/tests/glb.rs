@@ -176,12 +176,13 @@ fn export_all(name: &str, mesh: TriMesh, cage: Cage, keys: Vec<Vec<DVec3>>, cage
 fn small_mesh_cube_cage_three_keys() {
     let (mesh, cage) = small();
     let poses = small_poses(&cage);
-    let keys = bake(&mesh.positions, &cage, Some(CoordsKind::Mvc), Weights::Compute, &poses, &mut |_| {}).unwrap();
+    // Green: the baked keys are not linear in the cage; the glTF curve still equals sample() of the keys.
+    let keys = bake(&mesh.positions, &cage, Some(CoordsKind::Green), Weights::Compute, &poses, &mut |_| {}).unwrap();
     export_all("octahedron", mesh, cage, keys, poses, vec![0.0, 0.4, 1.5]);
 }
 
 #[test]
-fn beast_three_keys_green() {
+fn beast_three_keys_mvc() {
     let mesh_path = format!("{DATA}/meshes/beast.obj");
     if !Path::new(&mesh_path).exists() {
         println!("skip: shared data missing at {DATA}");
@@ -193,7 +194,7 @@ fn beast_three_keys_green() {
     let rest = cage.positions.clone();
     let half: Vec<DVec3> = rest.iter().zip(&posed.positions).map(|(a, b)| a.lerp(*b, 0.5)).collect();
     let poses = vec![rest, half, posed.positions.clone()];
-    let keys = bake(&mesh.positions, &cage, Some(CoordsKind::Green), Weights::Compute, &poses, &mut |_| {}).unwrap();
+    let keys = bake(&mesh.positions, &cage, Some(CoordsKind::Mvc), Weights::Compute, &poses, &mut |_| {}).unwrap();
     export_all("beast", mesh, cage, keys, poses, vec![0.0, 0.75, 2.0]);
 }
 

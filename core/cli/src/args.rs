@@ -13,7 +13,7 @@ impl Args {
     /// Flags whose value is the next argument. Everything else starting with `--` is a switch.
     const VALUED: &'static [&'static str] = &[
         "-o", "--out", "--coords", "--node", "--radius-frac", "--seeds", "--resolution", "--prune", "--smooth",
-        "--threshold", "--spacing", "--tol", "--max-unknowns",
+        "--threshold", "--spacing", "--tol", "--max-unknowns", "--interp", "--format", "--prefix",
     ];
 
     pub fn parse(argv: Vec<String>) -> Result<Args, String> {

@@ -17,6 +17,8 @@ const COMMANDS: &[Command] = &[
     ("deform", "cagelab deform --coords mvc|green MESH CAGE DEFORMED_CAGE -o OUT.obj  pose MESH with a deformed cage", cmd::deform::run),
     ("trace", "cagelab trace MESH SKELETON POINTS.txt -o HITS.txt [--spacing H --max-unknowns N]  trace points to the skin along the guiding field", cmd::trace::run),
     ("section", "cagelab section MESH SKELETON --node I [--radius-frac 0.2 --seeds 20] -o G.txt  cutting-section points G_p", cmd::section::run),
+    ("export-gltf", "cagelab export-gltf --coords mvc|green|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth --with-cage --no-normals]  animation as glTF morph targets", cmd::export_gltf::run),
+    ("anim-frames", "cagelab anim-frames --coords mvc|green|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR  one file per keyframe (character + cage)", cmd::anim_frames::run),
 ];
 
 fn usage() -> String {

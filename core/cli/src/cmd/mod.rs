@@ -7,3 +7,5 @@ pub mod weights;
 pub mod deform;
 pub mod trace;
 pub mod section;
+pub mod export_gltf;
+pub mod anim_frames;
