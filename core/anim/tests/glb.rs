@@ -35,8 +35,9 @@ fn small_poses(cage: &Cage) -> Vec<Vec<DVec3>> {
     vec![rest, a, b]
 }
 
-fn out_dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("cagelab-anim-glb-{}", std::process::id()));
+/// A temp folder per test (tests run in parallel and each removes its own).
+fn out_dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cagelab-anim-glb-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -149,7 +150,7 @@ fn gltf_weights(input: &[f32], out: &[f32], k: usize, cubic: bool, t: f32) -> Ve
 }
 
 fn export_all(name: &str, mesh: TriMesh, cage: Cage, keys: Vec<Vec<DVec3>>, cage_keys: Vec<Vec<DVec3>>, times: Vec<f64>) {
-    let dir = out_dir();
+    let dir = out_dir(name);
     for interp in [Interpolation::Linear, Interpolation::CatmullRom] {
         for with_cage in [false, true] {
             let scene = GlbScene {
@@ -222,7 +223,7 @@ fn refusals() {
     let one = scene(vec![0.5], vec![mesh.positions.clone()]);
     let bytes = write_glb(&one).unwrap();
     check_structure(&bytes, &one);
-    let dir = out_dir();
+    let dir = out_dir("one_key");
     let p = dir.join("one_key.glb");
     std::fs::write(&p, &bytes).unwrap();
     validate(&p);
