@@ -8,6 +8,12 @@ import { WorkerClient } from './worker-client';
 import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
+import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData } from './project';
+import { Storage, sha256Hex } from './storage';
+import { decodeShare, encodeShare, ShareLinkError } from './share';
+import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
+import { Animator } from './animator';
+import { Exports } from './exports';
 
 type MeshInfo = {
   vertices: number;
@@ -50,7 +56,7 @@ type Coords = 'mvc' | 'green' | 'none';
 /** The app state. */
 const state = {
   /** `bytes`: a copy of the file, so the worker can be given the character again after a restart. */
-  model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer },
+  model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer; ref: ModelRef; hash: string | null },
   cage: null as null | { name: string; parsed: ParsedCage },
   coords: 'mvc' as Coords,
   skeleton: null as null | { name: string; parsed: ParsedSkeleton },
@@ -60,6 +66,8 @@ const state = {
   weights: {} as Partial<Record<'mvc' | 'green', Weights>>,
   samples: [] as Sample[],
   backend: '',
+  /** The project's identity and animation; the rest of a Project is read live (see snapshot()). */
+  project: newProject(),
 };
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -97,6 +105,9 @@ worker.onBusyChange = (busy, op) => {
       fieldSlice: 'Slicing…',
       fieldTrace: 'Tracing…',
       parseSkeleton: 'Loading skeleton…',
+      skeletonFromArrays: 'Restoring skeleton…',
+      exportGlb: 'Exporting glTF…',
+      exportFrames: 'Exporting frames…',
     };
     $('busy-text').textContent = labels[op ?? ''] ?? 'Working…';
     $<HTMLProgressElement>('busy-progress').removeAttribute('value');
@@ -124,12 +135,21 @@ let active: 'left' | 'right' = 'left';
 const act = (): Viewer => (active === 'right' && compare.mode === 'cages' && viewer2 ? viewer2 : viewer!);
 
 // ---------- loading ----------
-async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
+/** Load a character. `ref` says where it came from (a local file when omitted); `frame` frames the
+ * camera on it. Returns false (the previous model kept, the error shown) when it fails. */
+async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef, frame = true): Promise<boolean> {
   const problem = fileSizeProblem(bytes.byteLength);
   if (problem) {
     showMessage(`${name}: ${problem}`);
-    return;
+    return false;
   }
+  let hash: string | null = null;
+  try {
+    hash = ref?.kind === 'sample' ? null : await sha256Hex(bytes);
+  } catch {
+    /* no WebCrypto (insecure context): the model is not stored, share links use the sample/URL only */
+  }
+  const modelRef: ModelRef = ref ?? { kind: 'local', name, size: bytes.byteLength, hash: hash ?? '0'.repeat(64) };
   hints.set(`Loading ${name}…`);
   const t0 = performance.now();
   const keep = bytes.slice(0);
@@ -138,7 +158,7 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
       transfer: [bytes],
       onProgress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)),
     });
-    if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, true);
+    if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, frame);
     lastMesh = mesh;
     compare.weights2 = {};
     state.skeleton = null;
@@ -146,7 +166,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     viewer?.clearSkeleton();
     viewer?.clearSlice();
     const loadMs = performance.now() - t0;
-    state.model = { name, info: mesh.info, loadMs, bytes: keep };
+    state.model = { name, info: mesh.info, loadMs, bytes: keep, ref: modelRef, hash };
+    if (hash && storage.available) storage.putModel({ hash, name, bytes: keep.slice(0) }).catch(() => storageFailed());
     state.weights = {};
     refreshSkeletonPanel();
     hideMessage();
@@ -156,15 +177,19 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     if (mesh.info.warnings.length) showMessage(`${name} loaded with warnings: ${mesh.info.warnings.join('; ')}.`, 'warning');
     hints.set(`Loaded ${name}: ${formatCount(mesh.info.vertices)} vertices, ${formatCount(mesh.info.faces)} faces in ${formatMs(loadMs)}.`);
     refreshCagePanel();
+    refreshAnim();
+    projectChanged();
     if (state.cage) await bindCurrent();
     await refreshCompare();
+    return true;
   } catch (e) {
     if (e instanceof CancelledError) {
       hints.set('Loading cancelled; the previous model is kept.');
-      return;
+      return false;
     }
     showMessage(`${name}: ${errorMessage(e)}${state.model ? ' The previous model is still loaded.' : ''}`);
     hints.idle();
+    return false;
   }
 }
 
@@ -175,7 +200,13 @@ async function loadFile(file: File): Promise<void> {
     return;
   }
   try {
-    await loadBytes(file.name, await file.arrayBuffer());
+    const bytes = await file.arrayBuffer();
+    if (pending) {
+      await offerPendingFile(file.name, bytes);
+      return;
+    }
+    await forkIfKeyed(file.name);
+    await loadBytes(file.name, bytes);
   } catch (e) {
     showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
   }
@@ -192,15 +223,475 @@ async function loadSample(id: string): Promise<void> {
   if (!s) return;
   try {
     const bytes = await fetchSampleFile(s.file);
-    if (s.cage) {
-      // Load the cage first so the character binds once, when it arrives.
-      clearCage();
-    }
-    await loadBytes(s.file, bytes);
+    pending = null;
+    await forkIfKeyed(s.name);
+    // Drop the old cage first so the character binds once, when its own cage arrives.
+    if (s.cage) clearCage();
+    if (!(await loadBytes(s.file, bytes, { kind: 'sample', id: s.id, name: s.file }))) return;
     if (s.cage) await loadCageBytes(s.cage, await fetchSampleFile(s.cage));
   } catch (e) {
     showMessage(`Could not fetch the sample ${s.name}: ${errorMessage(e)}`);
   }
+}
+
+// ---------- project: persistence, project files, share links ----------
+const storage = new Storage();
+let saveTimer: ReturnType<typeof setTimeout> | undefined;
+/** True while a project is being restored: its own steps must not be saved half-way. */
+let restoring = false;
+/** A project waiting for its local model file (from a share link or a project without it). */
+let pending: Project | null = null;
+let animator: Animator | null = null;
+let exportsPanel: Exports | null = null;
+/** Share fragments this tab made itself (a reload must not import them as new projects). */
+const OWN_LINK_KEY = 'cagelab-own-link';
+
+/** Inputs whose values are part of the project (display settings). */
+const DISPLAY_INPUTS = ['shading', 'show-mesh', 'wireframe', 'color', 'opacity', 'show-cage', 'handle-size', 'show-skeleton', 'show-weights'];
+
+function displaySettings(): Record<string, string | boolean> {
+  const d: Record<string, string | boolean> = {};
+  for (const id of DISPLAY_INPUTS) {
+    const e = $<HTMLInputElement | HTMLSelectElement>(id);
+    if (!e) continue;
+    d[id] = e instanceof HTMLInputElement && e.type === 'checkbox' ? e.checked : e.value;
+  }
+  return d;
+}
+
+function applyDisplaySettings(d: unknown): void {
+  if (!d || typeof d !== 'object') return;
+  for (const id of DISPLAY_INPUTS) {
+    const v = (d as Record<string, unknown>)[id];
+    const e = $<HTMLInputElement | HTMLSelectElement>(id);
+    if (!e || v === undefined) continue;
+    if (e instanceof HTMLInputElement && e.type === 'checkbox') {
+      if (typeof v !== 'boolean' || e.checked === v) continue;
+      e.checked = v;
+    } else {
+      if (typeof v !== 'string' || v.length > 32 || e.value === v) continue;
+      e.value = v; // an unknown option leaves the select unchanged
+    }
+    e.dispatchEvent(new Event(e instanceof HTMLInputElement && e.type === 'range' ? 'input' : 'change'));
+    if (e.id === 'color') e.dispatchEvent(new Event('input'));
+  }
+}
+
+function skeletonData(): SkeletonData | null {
+  const k = state.skeleton;
+  if (!k) return null;
+  const p = k.parsed as ParsedSkeleton & { bendingParams?: ArrayLike<number> };
+  return {
+    name: k.name,
+    nodes: Array.from(p.nodes),
+    edges: Array.from(p.edges),
+    radii: Array.from(p.radii ?? []),
+    bending: Array.from(p.bending ?? []),
+    bendingParams: Array.from(p.bendingParams ?? []),
+  };
+}
+
+/** The whole project as plain data, read from the live app state. */
+function snapshot(): Project & { display: Record<string, string | boolean> } {
+  const v = viewer;
+  const c = state.cage;
+  const cage =
+    c && v && v.hasCage()
+      ? { name: c.name, rest: Array.from(v.cageRestPositions()), sizes: Array.from(c.parsed.sizes), indices: Array.from(c.parsed.indices), pose: Array.from(v.cagePositions()) }
+      : null;
+  return {
+    ...state.project,
+    modified: Date.now(),
+    model: state.model?.ref ?? null,
+    modelHash: state.model?.hash ?? null,
+    cage,
+    coords: state.coords,
+    camera: v && state.model ? v.cameraText() : null,
+    skeleton: skeletonData(),
+    display: displaySettings(),
+  };
+}
+
+/** Something the user made changed: save soon (debounced; also on tab hide). */
+function projectChanged(): void {
+  if (restoring) return;
+  clearTimeout(saveTimer);
+  saveTimer = setTimeout(() => void saveNow(), 300);
+}
+
+let storageWarned = false;
+function storageFailed(): void {
+  const st = $('storage-status');
+  st.dataset.failed = 'true';
+  st.textContent = `Not saved: ${storage.failure ?? 'browser storage is unavailable'}. Your work stays in this tab; use Download project to keep it.`;
+  $('btn-project-download').classList.add('attention');
+  if (!storageWarned) {
+    storageWarned = true;
+    showMessage(`Your work cannot be saved in this browser (${storage.failure ?? 'storage unavailable'}). It is kept in this tab: use “Download project” in the Project panel to keep a copy.`, 'warning');
+  }
+}
+
+async function saveNow(): Promise<boolean> {
+  clearTimeout(saveTimer);
+  if (restoring) return false;
+  // An empty project is not worth a row in the list.
+  if (!state.model && !state.cage && !state.project.anim.keys.length) return true;
+  if (!storage.available) {
+    storageFailed();
+    return false;
+  }
+  const p = snapshot();
+  try {
+    await storage.saveProject(p);
+    state.project.modified = p.modified;
+    const st = $('storage-status');
+    st.dataset.failed = 'false';
+    st.textContent = `Saved in this browser at ${new Date(p.modified).toLocaleTimeString()}.`;
+    $('btn-project-download').classList.remove('attention');
+    storageWarned = false;
+    void refreshProjectList();
+    return true;
+  } catch {
+    storageFailed();
+    return false;
+  }
+}
+
+/** Before a new character or cage replaces a keyed project, keep that project and start another. */
+async function forkIfKeyed(name: string): Promise<void> {
+  if (!state.project.anim.keys.length) {
+    if (state.project.name === 'Untitled') state.project.name = name.replace(/\.[^.]*$/, '');
+    return;
+  }
+  await saveNow();
+  const old = state.project.name;
+  state.project = newProject(name.replace(/\.[^.]*$/, ''));
+  refreshProjectPanel();
+  hints.set(`Started a new project; “${old}” and its keyframes are kept in the project list.`);
+}
+
+function refreshAnim(): void {
+  animator?.refresh();
+  exportsPanel?.refresh(state.project.anim.keys.length > 0 && !!state.cage, !!state.model);
+}
+
+function refreshProjectPanel(): void {
+  $<HTMLInputElement>('project-name').value = state.project.name;
+  void refreshProjectList();
+}
+
+async function refreshProjectList(): Promise<void> {
+  const sel = $<HTMLSelectElement>('project-list');
+  if (!storage.available) {
+    sel.replaceChildren();
+    sel.disabled = true;
+    return;
+  }
+  try {
+    const list = await storage.listProjects();
+    sel.disabled = false;
+    sel.replaceChildren(
+      ...list.map((p) => {
+        const o = document.createElement('option');
+        o.value = p.id;
+        o.textContent = `${p.name}${p.id === state.project.id ? ' (open)' : ''} · ${new Date(p.modified).toLocaleString()}`;
+        return o;
+      }),
+    );
+    sel.value = state.project.id;
+  } catch {
+    storageFailed();
+  }
+}
+
+async function modelBytesFor(p: Project): Promise<ArrayBuffer | null> {
+  const m = p.model;
+  if (!m) return null;
+  if (m.kind === 'sample') {
+    const s = state.samples.find((x) => x.id === m.id);
+    if (!s) throw new Error(`the sample “${m.id}” is not bundled with this version`);
+    return fetchSampleFile(s.file);
+  }
+  const hash = m.kind === 'local' ? m.hash : p.modelHash;
+  if (hash && storage.available) {
+    try {
+      const stored = await storage.getModel(hash);
+      if (stored) return stored.bytes;
+    } catch {
+      storageFailed();
+    }
+  }
+  if (m.kind === 'url') {
+    const r = await fetch(m.url);
+    if (!r.ok) throw new Error(`could not fetch ${m.url} (HTTP ${r.status})`);
+    return r.arrayBuffer();
+  }
+  return null;
+}
+
+/** Show project `p` (validated) as the current project. The model comes from `bytes`, the sample
+ * list, the stored models, or its URL; a local model that is not stored makes it pending: the
+ * user is asked to drop that file. Returns false when it could not be opened (current work kept). */
+async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<boolean> {
+  if (!viewer) return false;
+  let modelBytes: ArrayBuffer | null = bytes ?? null;
+  try {
+    if (!modelBytes) modelBytes = await modelBytesFor(p);
+  } catch (e) {
+    showMessage(`Cannot open “${p.name}”: ${errorMessage(e)}. The current work is kept.`);
+    return false;
+  }
+  if (p.model && !modelBytes) {
+    const m = p.model as Extract<ModelRef, { kind: 'local' }>;
+    pending = p;
+    showMessage(`“${p.name}” uses the local file ${m.name} (${formatCount(m.size)} bytes). Drop that file here (or use Open…) to continue.`, 'info');
+    return false;
+  }
+  if (modelBytes && p.model?.kind === 'local' && (await sha256Hex(modelBytes.slice(0))) !== p.model.hash) {
+    showMessage(`That file is not ${p.model.name}: its content differs (SHA-256 mismatch). Drop the file this project was made with.`);
+    return false;
+  }
+  await saveNow();
+  restoring = true;
+  animator?.pause();
+  try {
+    pending = null;
+    clearCage();
+    state.skeleton = null;
+    viewer.clearSkeleton();
+    state.project = { ...state.project, id: p.id, name: p.name, created: p.created, modified: p.modified, anim: p.anim };
+    state.coords = p.coords;
+    $<HTMLSelectElement>('coords').value = p.coords;
+    applyDisplaySettings((p as { display?: unknown }).display);
+    if (modelBytes && p.model) {
+      if (!(await loadBytes(p.model.name, modelBytes, p.model, !p.camera))) return false;
+    }
+    if (p.cage) {
+      const c = p.cage;
+      const text = await worker.run<string>('cageText', { positions: Float64Array.from(c.rest), sizes: Uint32Array.from(c.sizes), indices: Uint32Array.from(c.indices), format: 'obj' });
+      if (await loadCageBytes(c.name, new TextEncoder().encode(text).buffer as ArrayBuffer)) {
+        viewer.mirrorPose(Float64Array.from(c.pose));
+        mirrorEdits();
+      }
+    }
+    if (p.skeleton && state.model) await restoreSkeleton(p.skeleton);
+    if (p.camera) {
+      try {
+        viewer.setCameraText(p.camera);
+      } catch {
+        viewer.frame();
+      }
+    }
+    linkCameras(viewer);
+    refreshCagePanel();
+    refreshProjectPanel();
+    refreshAnim();
+    viewport?.request();
+    hints.set(`Opened “${p.name}”${p.anim.keys.length ? ` with ${p.anim.keys.length} keyframes` : ''}.`);
+  } finally {
+    restoring = false;
+  }
+  await saveNow();
+  return true;
+}
+
+async function restoreSkeleton(k: SkeletonData): Promise<void> {
+  if (!state.model) return;
+  try {
+    const parsed = await worker.run<ParsedSkeleton & { bendingParams?: Float64Array }>('skeletonFromArrays', {
+      nodes: Float64Array.from(k.nodes),
+      edges: Uint32Array.from(k.edges),
+      radii: Float64Array.from(k.radii),
+      meshBytes: state.model.bytes.slice(0),
+      meshName: state.model.name,
+    });
+    // The user's bending nodes, not a fresh suggestion.
+    parsed.bending = Float64Array.from(k.bending);
+    parsed.bendingParams = Float64Array.from(k.bendingParams);
+    showSkeleton(k.name, parsed);
+  } catch (e) {
+    if (!(e instanceof CancelledError)) showMessage(`The project's skeleton could not be restored: ${errorMessage(e)}`, 'warning');
+  }
+}
+
+/** A file dropped while a project waits for its local model: accepted only if the hash matches. */
+async function offerPendingFile(name: string, bytes: ArrayBuffer): Promise<void> {
+  const p = pending;
+  if (!p || p.model?.kind !== 'local') return;
+  const h = await sha256Hex(bytes.slice(0));
+  if (h !== p.model.hash) {
+    showMessage(`${name} is not the file this project was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
+    return;
+  }
+  hideMessage();
+  await openProject(p, bytes);
+}
+
+/** Import a share link fragment as a new project. Errors leave the current work alone. */
+async function openShareLink(fragment: string): Promise<boolean> {
+  let p: Project;
+  try {
+    p = decodeShare(fragment);
+  } catch (e) {
+    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)}`);
+    return false;
+  }
+  p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;
+  const ok = await openProject(p);
+  if (ok || pending) history.replaceState(null, '', location.pathname + location.search);
+  return ok;
+}
+
+function modelForFile(): { name: string; bytes: Uint8Array } | null {
+  const m = state.model;
+  if (!m || m.ref.kind === 'sample') return null;
+  return { name: m.name, bytes: new Uint8Array(m.bytes) };
+}
+
+function setupProjectPanel(): void {
+  const nameInput = $<HTMLInputElement>('project-name');
+  nameInput.addEventListener('change', () => {
+    state.project.name = nameInput.value.trim().slice(0, 200) || 'Untitled';
+    nameInput.value = state.project.name;
+    void saveNow();
+  });
+  const list = $<HTMLSelectElement>('project-list');
+  $('btn-project-open').addEventListener('click', async () => {
+    const id = list.value;
+    if (!id || id === state.project.id) return;
+    try {
+      const raw = await storage.loadProject(id);
+      if (!raw) throw new Error('it is no longer stored');
+      await openProject(validateProject(raw));
+    } catch (e) {
+      showMessage(`Cannot open the project: ${errorMessage(e)}`);
+    }
+  });
+  $('btn-project-new').addEventListener('click', async () => {
+    await saveNow();
+    animator?.pause();
+    state.project = newProject();
+    pending = null;
+    clearCage();
+    state.skeleton = null;
+    state.model = null;
+    lastMesh = null;
+    viewer?.clearSkeleton();
+    viewer?.clearSlice();
+    viewer?.clearMesh();
+    $('dropzone').hidden = false;
+    refreshSkeletonPanel();
+    refreshProjectPanel();
+    refreshAnim();
+    viewport?.request();
+    hints.set('New project: drop a mesh or pick a sample.');
+    void saveNow();
+  });
+  $('btn-project-dup').addEventListener('click', async () => {
+    await saveNow();
+    const old = state.project.name;
+    state.project = { ...snapshot(), id: newProject().id, name: `${old} copy`, created: Date.now(), anim: structuredClone(state.project.anim) };
+    refreshProjectPanel();
+    await saveNow();
+    hints.set(`Duplicated “${old}”; you are now working in the copy.`);
+  });
+  $('btn-project-delete').addEventListener('click', async () => {
+    const id = list.value;
+    if (!id) return;
+    const name = list.selectedOptions[0]?.textContent ?? id;
+    if (!confirm(`Delete the project ${name}? This cannot be undone.`)) return;
+    try {
+      await storage.deleteProject(id);
+      if (id === state.project.id) {
+        // Keep showing the work, as a new unsaved-until-changed project.
+        state.project = { ...state.project, id: newProject().id };
+      }
+      await refreshProjectList();
+      hints.set('Project deleted.');
+    } catch {
+      storageFailed();
+    }
+  });
+  $('btn-project-download').addEventListener('click', () => {
+    const p = snapshot();
+    const bytes = writeProjectFile(p, modelForFile());
+    download(new Blob([bytes as BlobPart], { type: 'application/zip' }), `${p.name.replace(/[^\w.-]+/g, '_') || 'project'}${PROJECT_EXT}`);
+    hints.set(`Project file saved (${(bytes.length / 1e6).toFixed(2)} MB).`);
+  });
+  const input = $<HTMLInputElement>('project-input');
+  $('btn-project-load').addEventListener('click', () => input.click());
+  input.addEventListener('change', async () => {
+    const f = input.files?.[0];
+    input.value = '';
+    if (!f) return;
+    try {
+      const { project, model } = readProjectFile(new Uint8Array(await f.arrayBuffer()));
+      // Opened files become new projects: they never overwrite a stored one.
+      project.id = newProject().id;
+      await openProject(project, model ? (model.bytes.slice().buffer as ArrayBuffer) : null);
+    } catch (e) {
+      showMessage(`${f.name}: ${errorMessage(e)} The current work is kept.`);
+    }
+  });
+  $('btn-share').addEventListener('click', async () => {
+    const p = snapshot();
+    if (p.model?.kind === 'local' && !state.model?.hash) {
+      showMessage('This browser cannot hash files here (no WebCrypto), so a link to a local file cannot be made.');
+      return;
+    }
+    const frag = encodeShare(p);
+    const url = `${location.origin}${location.pathname}${location.search}#${frag}`;
+    sessionStorage.setItem(OWN_LINK_KEY, frag);
+    history.replaceState(null, '', `#${frag}`);
+    const box = $<HTMLInputElement>('share-link');
+    box.value = url;
+    $('share-info').textContent = `${(url.length / 1024).toFixed(1)} KB`;
+    try {
+      await navigator.clipboard.writeText(url);
+      hints.set(`Link copied (${formatCount(url.length)} characters).${p.model?.kind === 'local' ? ' The recipient will be asked for the same model file.' : ''}`);
+    } catch {
+      box.select();
+      hints.set('The link is in the box: copy it from there.');
+    }
+  });
+  window.addEventListener('hashchange', () => {
+    const h = location.hash.slice(1);
+    if (h && h !== sessionStorage.getItem(OWN_LINK_KEY)) void openShareLink(h);
+  });
+  document.addEventListener('visibilitychange', () => {
+    if (document.visibilityState === 'hidden') void saveNow();
+  });
+  window.addEventListener('pagehide', () => void saveNow());
+}
+
+/** Start-up: open storage, then a share link in the URL, else the last project. */
+async function restoreSession(): Promise<void> {
+  await storage.open();
+  if (!storage.available) storageFailed();
+  const h = location.hash.slice(1);
+  const own = h && h === sessionStorage.getItem(OWN_LINK_KEY);
+  let lastId: string | null = null;
+  try {
+    lastId = storage.available ? await storage.currentId() : null;
+  } catch {
+    storageFailed();
+  }
+  if (h && !own) {
+    if (await openShareLink(h)) return;
+    if (pending) return;
+  }
+  if (lastId) {
+    try {
+      const raw = await storage.loadProject(lastId);
+      if (raw) {
+        await openProject(validateProject(raw));
+        return;
+      }
+    } catch (e) {
+      showMessage(`The last project could not be restored: ${errorMessage(e)}`, 'warning');
+    }
+  }
+  refreshProjectPanel();
 }
 
 // ---------- cage ----------
@@ -211,33 +702,40 @@ function clearCage(): void {
   refreshCagePanel();
 }
 
-async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<void> {
+async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<boolean> {
   const problem = fileSizeProblem(bytes.byteLength);
   if (problem) {
     showMessage(`${name}: ${problem}`);
-    return;
+    return false;
   }
   try {
     const mesh = state.model ? { meshBytes: state.model.bytes.slice(0), meshName: state.model.name } : {};
     const parsed = await worker.run<ParsedCage>('parseCage', { bytes, name, ...mesh });
+    // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
+    // otherwise the keyed project is kept as it was and the new cage starts a new one.
+    if (!restoring && state.cage?.parsed.vertices !== parsed.vertices) await forkIfKeyed(name);
     viewer?.setCage(parsed.positions, parsed.sizes, parsed.indices);
     state.cage = { name, parsed };
     state.weights = {};
     hideMessage();
     refreshCagePanel();
+    refreshAnim();
+    projectChanged();
     viewport?.request();
     if (parsed.closedError) {
       showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
-      return;
+      return true;
     }
     if (parsed.outside) {
       showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
     }
     await bindCurrent();
     await refreshCompare();
+    return true;
   } catch (e) {
-    if (e instanceof CancelledError) return;
+    if (e instanceof CancelledError) return false;
     showMessage(`${name}: ${errorMessage(e)}${state.cage ? ' The previous cage is kept.' : ''}`);
+    return false;
   }
 }
 
@@ -437,15 +935,22 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     refreshUndo();
     vp.request();
     viewport2?.request();
+    projectChanged();
   };
   vp.onCageChange = () => {
     $('cage-selected').textContent = String(v.selectedCount());
     mirrorEdits();
     refreshUndo();
     refreshLegend();
+    // Editing the cage during playback stops it (the edit would be overwritten next frame).
+    animator?.pause();
+    projectChanged();
   };
   vp.onActivate = () => (active = 'left');
-  vp.onCameraChange = () => linkCameras(v);
+  vp.onCameraChange = () => {
+    linkCameras(v);
+    projectChanged();
+  };
   const compareSel = $<HTMLSelectElement>('compare');
   compareSel.addEventListener('change', () => {
     const was = compare.mode;
@@ -549,6 +1054,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   const coords = $<HTMLSelectElement>('coords');
   coords.addEventListener('change', () => {
     state.coords = coords.value as Coords;
+    projectChanged();
     void bindCurrent().then(() => (compare.mode === 'cages' ? refreshCompare() : undefined));
   });
   $('btn-bind').addEventListener('click', () => {
@@ -556,12 +1062,18 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     void bindCurrent();
   });
   $('btn-rebind').addEventListener('click', () => {
+    const oldRest = new Float64Array(v.cageRestPositions());
     try {
       v.rebaseCage();
     } catch (e) {
       showMessage(errorMessage(e));
       return;
     }
+    // Keyframes keep their absolute poses: re-express their offsets from the new rest cage.
+    const newRest = new Float64Array(v.cageRestPositions());
+    for (const k of state.project.anim.keys) k.offsets = offsetsOf(poseOf(k.offsets, oldRest), newRest);
+    refreshAnim();
+    projectChanged();
     state.weights = {};
     if (state.coords === 'none') {
       state.coords = 'mvc';
@@ -747,6 +1259,7 @@ function showSkeleton(name: string, parsed: ParsedSkeleton): void {
   refreshSkeletonPanel();
   if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
   viewport?.request();
+  projectChanged();
 }
 
 function setupSkeletonPanel(v: Viewer, vp: Viewport): void {
@@ -966,10 +1479,113 @@ function setupPanels(v: Viewer, vp: Viewport): void {
   });
 }
 
+// ---------- animator and exports ----------
+function baseName(): string {
+  return (state.project.name || state.model?.name || 'cagelab').replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_');
+}
+
+/** Show the cage at rest + offsets (playback, scrubbing, a clicked key); no undo step. */
+function showOffsets(off: Float64Array): void {
+  const v = viewer;
+  if (!v || !v.hasCage()) return;
+  const rest = v.cageRestPositions();
+  if (rest.length !== off.length) return;
+  v.mirrorPose(poseOf(off, rest));
+  mirrorEdits();
+  viewport?.request();
+}
+
+function setupAnimator(v: Viewer): void {
+  animator = new Animator({
+    anim: () => state.project.anim,
+    currentOffsets: () => (state.cage && v.hasCage() ? offsetsOf(v.cagePositions(), v.cageRestPositions()) : null),
+    showOffsets,
+    changed: () => {
+      exportsPanel?.refresh(state.project.anim.keys.length > 0 && !!state.cage, !!state.model);
+      projectChanged();
+    },
+    message: showMessage,
+    hint: (t) => hints.set(t),
+  });
+  exportsPanel = new Exports({
+    worker,
+    viewer: () => viewer,
+    canvas: $<HTMLCanvasElement>('canvas'),
+    inputs: () => {
+      const keys = animator?.packedKeys();
+      if (!state.model || !state.cage || !v.hasCage() || !keys) return null;
+      const rest = new Float64Array(v.cageRestPositions());
+      const poses = new Float64Array(keys.offsets.length);
+      for (let i = 0; i < poses.length; i++) poses[i] = rest[i % rest.length] + keys.offsets[i];
+      const kind = state.cage.parsed.closedError ? 'none' : state.coords;
+      const w = kind === 'none' ? null : state.weights[kind];
+      return {
+        meshBytes: state.model.bytes.slice(0),
+        meshName: state.model.name,
+        weights: w ? w.weights.slice() : null,
+        kind,
+        rest,
+        sizes: state.cage.parsed.sizes,
+        indices: state.cage.parsed.indices,
+        times: keys.times.slice(),
+        poses,
+      };
+    },
+    anim: () => state.project.anim,
+    offsetsAt: (t) => animator?.offsetsAt(t) ?? null,
+    showOffsets,
+    baseName,
+    download,
+    message: showMessage,
+    hint: (t) => hints.set(t),
+    progress: (f) => {
+      $('busy').hidden = f === null && !worker.busy;
+      if (f !== null) {
+        $('busy-text').textContent = 'Recording…';
+        $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f));
+      }
+    },
+  });
+  $('btn-anim-save').addEventListener('click', async () => {
+    const keys = animator?.packedKeys();
+    if (!keys) return;
+    try {
+      const text = await worker.run<string>('animText', { times: keys.times.slice(), offsets: keys.offsets.slice(), cageVertices: keys.c });
+      download(new Blob([text], { type: 'text/plain' }), `${baseName()}_anim.txt`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Saving the animation failed: ${errorMessage(e)}`);
+    }
+  });
+  const input = $<HTMLInputElement>('anim-input');
+  $('btn-anim-load').addEventListener('click', () => input.click());
+  input.addEventListener('change', async () => {
+    const f = input.files?.[0];
+    input.value = '';
+    if (!f || !state.cage) return;
+    try {
+      const c = state.cage.parsed.vertices;
+      const r = await worker.run<{ times: Float64Array; offsets: Float64Array }>('parseAnim', { text: await f.text(), cageVertices: c });
+      const n = 3 * c;
+      state.project.anim.keys = Array.from(r.times, (time, i) => ({ time, offsets: Array.from(r.offsets.subarray(i * n, (i + 1) * n)) }));
+      state.project.anim.time = 0;
+      animator!.selected = -1;
+      refreshAnim();
+      animator?.seek(0);
+      projectChanged();
+      hideMessage();
+      hints.set(`Loaded ${r.times.length} keyframes from ${f.name}.`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)} The current keyframes are kept.`);
+    }
+  });
+  refreshAnim();
+}
+
 // ---------- start ----------
 async function start(): Promise<void> {
   setupInputs();
-  void setupSamples();
+  setupProjectPanel();
+  const samples = setupSamples();
   try {
     await init();
     const canvas = $<HTMLCanvasElement>('canvas');
@@ -984,12 +1600,16 @@ async function start(): Promise<void> {
     setupCagePanel(viewer, viewport);
     setupSkeletonPanel(viewer, viewport);
     setupFieldPanel(viewer, viewport);
+    setupAnimator(viewer);
     viewport.request();
   } catch (e) {
     $('status-backend').textContent = 'no GPU';
     showMessage(`3D view unavailable: ${errorMessage(e)}. Files can still be inspected.`);
   }
+  await samples;
   document.body.dataset.ready = 'true';
+  if (viewer) await restoreSession();
+  document.body.dataset.restored = 'true';
 }
 
 // Test and benchmark hooks (read-only views of state plus helpers); harmless for users.
@@ -1001,6 +1621,12 @@ async function start(): Promise<void> {
   },
   loadBytes,
   loadCageBytes,
+  storage,
+  snapshot,
+  saveNow,
+  get animator() {
+    return animator;
+  },
   get viewer() {
     return viewer;
   },

@@ -6,6 +6,23 @@ import type { Request } from './protocol';
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
 const ctx = self as unknown as Ctx;
 
+type ExportArgs = {
+  meshBytes: ArrayBuffer;
+  meshName: string;
+  weights: Float32Array | null;
+  kind: string;
+  rest: Float64Array;
+  sizes: Uint32Array;
+  indices: Uint32Array;
+  times: Float64Array;
+  poses: Float64Array;
+};
+
+/** The leading arguments exportGlb and exportFrames share. */
+function exportInputs(a: ExportArgs) {
+  return [new Uint8Array(a.meshBytes), a.meshName, a.weights ?? undefined, a.kind, a.rest, a.sizes, a.indices, a.times, a.poses] as const;
+}
+
 type Handler = (args: any, progress: (f: number, label?: string) => void) => { result: unknown; transfer?: Transferable[] };
 
 /** Buffers of the typed arrays in `o` (one level deep), to transfer instead of copy. */
@@ -85,6 +102,35 @@ const handlers: Record<string, Handler> = {
   fieldTrace(args: { p: number[] }) {
     const r = wasm.fieldTrace(args.p[0], args.p[1], args.p[2]) as Record<string, unknown>;
     return { result: r, transfer: buffersOf(r) };
+  },
+  skeletonFromArrays(args: { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; meshBytes: ArrayBuffer; meshName: string }) {
+    const r = wasm.skeletonFromArrays(args.nodes, args.edges, args.radii, new Uint8Array(args.meshBytes), args.meshName) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  animText(args: { times: Float64Array; offsets: Float64Array; cageVertices: number }) {
+    return { result: wasm.animText(args.times, args.offsets, args.cageVertices) };
+  },
+  parseAnim(args: { text: string; cageVertices: number }) {
+    const r = wasm.parseAnim(args.text, args.cageVertices) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
+  exportGlb(args: ExportArgs & { interp: string; withCage: boolean }, progress) {
+    const b = wasm.exportGlb(
+      ...exportInputs(args),
+      args.interp,
+      args.withCage,
+      (f: number) => progress(f, 'glTF'),
+    );
+    return { result: b, transfer: [b.buffer as ArrayBuffer] };
+  },
+  exportFrames(args: ExportArgs & { format: string; prefix: string }, progress) {
+    const files = wasm.exportFrames(
+      ...exportInputs(args),
+      args.format,
+      args.prefix,
+      (f: number) => progress(f, 'Frames'),
+    ) as { name: string; bytes: Uint8Array }[];
+    return { result: files, transfer: files.map((f) => f.bytes.buffer as ArrayBuffer) };
   },
   debugPanic() {
     wasm.debug_panic();

@@ -268,6 +268,30 @@ pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &s
     skeleton_object(&s, &q)
 }
 
+/// A skeleton restored from a project: nodes (#N×3), edges (#E×2) and radii (#N, or empty to
+/// measure them on the character). Checked like a file (indices in range, finite numbers).
+#[wasm_bindgen(js_name = skeletonFromArrays)]
+pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_bytes: &[u8], mesh_name: &str) -> Result<Object, JsError> {
+    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
+    let q = cagelab_mesh::query::MeshQuery::new(&mesh);
+    let n = nodes.len() / 3;
+    if nodes.len() % 3 != 0 || n == 0 || edges.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n) {
+        return Err(JsError::new("skeleton arrays have inconsistent sizes"));
+    }
+    if nodes.iter().chain(radii).any(|x| !x.is_finite()) {
+        return Err(JsError::new("skeleton has a number that is not finite"));
+    }
+    if let Some(&e) = edges.iter().find(|&&e| e as usize >= n) {
+        return Err(JsError::new(&format!("skeleton edge refers to node {e}, but there are {n} nodes")));
+    }
+    let s = cagelab_skeleton::Skeleton {
+        nodes: nodes.chunks_exact(3).map(|p| cagelab_mesh::DVec3::new(p[0], p[1], p[2])).collect(),
+        edges: edges.chunks_exact(2).map(|e| [e[0], e[1]]).collect(),
+        radii: (!radii.is_empty()).then(|| radii.to_vec()),
+    };
+    skeleton_object(&s, &q)
+}
+
 thread_local! {
     /// The last guiding field built in this worker, with the character's bbox (for slices).
     static FIELD: std::cell::RefCell<Option<(cagelab_field::Field, cagelab_mesh::DVec3, cagelab_mesh::DVec3)>> = const { std::cell::RefCell::new(None) };
