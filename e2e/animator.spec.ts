@@ -5,7 +5,7 @@ import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
-import { canvasImage, diffFraction, openApp, settle } from './helpers';
+import { canvasImage, diffFraction, dropFile, openApp, settle, sharedMesh } from './helpers';
 
 /** Close the message box if one is shown (it overlays the canvas in screenshots). */
 async function dismiss(page: Page): Promise<void> {
@@ -240,4 +240,27 @@ test('storage failure is shown and the work stays downloadable; project files ro
   await page.click('#btn-project-open');
   await expect(page.locator('#anim-panel')).toHaveAttribute('data-keys', '3', { timeout: 90_000 });
   await expect(page.locator('#project-name')).toHaveValue('walk');
+});
+
+test('a link to a local file asks for that file and refuses a different one', async ({ page, browser }) => {
+  await openApp(page);
+  await dropFile(page, 'knight.obj', sharedMesh('knight.obj'));
+  await expect(page.locator('#info-name')).toHaveText('knight.obj');
+  await page.click('#btn-share');
+  const link = await page.inputValue('#share-link');
+
+  const ctx = await browser.newContext({ viewport: { width: 1100, height: 720 }, deviceScaleFactor: 1 });
+  const other = await ctx.newPage();
+  await other.goto(link);
+  await expect(other.locator('body')).toHaveAttribute('data-restored', 'true', { timeout: 60_000 });
+  await expect(other.locator('#message-text')).toContainText('uses the local file knight.obj');
+  // A different file with the same name: refused by its hash, nothing loaded.
+  await dropFile(other, 'knight.obj', sharedMesh('homer_simple.obj'));
+  await expect(other.locator('#message-text')).toContainText('SHA-256 mismatch');
+  await expect(other.locator('#info-name')).toHaveText('—');
+  // The right file opens the shared project.
+  await dropFile(other, 'knight.obj', sharedMesh('knight.obj'));
+  await expect(other.locator('#info-name')).toHaveText('knight.obj');
+  await expect(other.locator('#project-name')).toHaveValue(/^Shared: /);
+  await ctx.close();
 });
