@@ -85,7 +85,7 @@ pub fn export_glb_bytes(
         keys: b.keys,
         times: times.to_vec(),
         interpolation,
-        cage: with_cage.then(|| GlbCage { rest: b.cage, keys: b.poses }),
+        cage: with_cage.then_some(GlbCage { rest: b.cage, keys: b.poses }),
         normals: true,
     };
     write_glb(&scene).map_err(|e| e.to_string())

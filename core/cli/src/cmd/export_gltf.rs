@@ -57,7 +57,7 @@ pub fn run(a: Args) -> Result<(), String> {
         keys: b.keys,
         times: b.times,
         interpolation,
-        cage: a.switch("--with-cage").then(|| GlbCage { rest: b.cage, keys: b.poses }),
+        cage: a.switch("--with-cage").then_some(GlbCage { rest: b.cage, keys: b.poses }),
         normals: !a.switch("--no-normals"),
     };
     let bytes = write_glb(&scene).map_err(|e| e.to_string())?;
