@@ -9,10 +9,15 @@
 //! c 1 dx dy dz
 //! ```
 //!
-//! The thesis documents only what the file holds (keyframe times and the cage keyframes); the layout
-//! above is the one CageLab users have. Reading also accepts `#` comments, blank lines, CRLF, and `c`
-//! lines of different keyframes interleaved (each keyframe's lines stay in vertex order). Keyframes
-//! whose times are out of order are sorted by time (see [`Animation::new`]).
+//! The thesis only says what the file holds (keyframe times and cage keyframes). The layout is
+//! CageLab's own `saveAnimation` / `loadAnimation` (github.com/cordafab/Cagelab, common/exportFiles.cpp
+//! and importFiles.cpp): all `k` lines first, then `c i dx dy dz` with i counted from 0, offsets =
+//! posed − rest cage (common/animatorOperations.cpp), numbers written fixed with 6 decimals.
+//! Reading also accepts `#` comments, blank lines, CRLF, any number syntax Rust parses, and `c` lines
+//! of different keyframes interleaved (each keyframe's lines stay in vertex order). Keyframes whose
+//! times are out of order are sorted by time; two keyframes at the same time are refused (see
+//! [`Animation::new`]). Writing uses shortest round-trip numbers instead of 6 fixed decimals, so a
+//! save / load cycle is exact.
 
 use crate::animation::vertex_count_error;
 use crate::{AnimError, Animation};
@@ -149,6 +154,14 @@ mod tests {
         assert_eq!(a.times, vec![0.0, 1.5]);
         assert_eq!(a.offsets[0], vec![DVec3::new(1.0, 2.0, 3.0), DVec3::ZERO]);
         assert_eq!(a.offsets[1], vec![DVec3::new(-1.0, 0.5, 0.001), DVec3::new(4.0, 5.0, 6.0)]);
+    }
+
+    #[test]
+    fn reads_what_cagelab_writes() {
+        // CageLab's saveAnimation: fixed, 6 decimals.
+        let a = read("k 0.000000\nk 2.500000\nc 0 0.100000 -0.200000 0.000000\nc 1 -1.000000 0.000000 3.250000\n", 1).unwrap();
+        assert_eq!(a.times, vec![0.0, 2.5]);
+        assert_eq!(a.offsets, vec![vec![DVec3::new(0.1, -0.2, 0.0)], vec![DVec3::new(-1.0, 0.0, 3.25)]]);
     }
 
     #[test]

@@ -39,7 +39,7 @@ fn bake_inputs(
 ) -> Result<Baked, String> {
     let kind = parse_coords(kind).map_err(|e| e.to_string())?;
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| e.to_string())?;
-    let cage = cage_from_arrays(cage_positions, sizes, indices)?;
+    let cage = cage_from_arrays(cage_positions, sizes, indices).map_err(|e| cagelab_anim::AnimError::invalid(e).to_string())?;
     let c = cage.num_vertices();
     if times.is_empty() {
         return Err("The animation has no keyframes: add one first.".into());
