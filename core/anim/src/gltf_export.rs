@@ -17,7 +17,9 @@
 //!   for Green it agrees at the keys only, the app deforms the interpolated cage).
 //!
 //! One bufferView per accessor (tightly packed, no byteStride needed), every view 4-byte aligned,
-//! min/max on every POSITION accessor (targets too) and on the animation input.
+//! min/max on every POSITION accessor (targets too) and on the animation input. A key at the rest pose
+//! still stores its zero deltas: the spec allows a view-less (all-zero) accessor, but the `gltf` crate
+//! (used by `cagelab_mesh` to read .glb back) refuses one.
 
 use crate::interp::tangent_coefficients;
 use crate::{AnimError, Interpolation};
