@@ -50,7 +50,7 @@ impl Branch {
     }
 
     /// (segment k, fraction u in the segment) for arc-length fraction t.
-    fn locate(&self, t: f64) -> (usize, f64) {
+    pub fn locate(&self, t: f64) -> (usize, f64) {
         let nseg = self.nodes.len().saturating_sub(1).max(1);
         let len = self.length();
         if len <= 0.0 || self.nodes.len() < 2 {
@@ -217,7 +217,7 @@ pub fn nearest_to_ray(s: &Skeleton, bs: &[Branch], origin: DVec3, dir: DVec3) ->
 
 /// Closest point of segment [a, c] to the ray o + s·d (d unit, s ≥ 0): (u along the segment,
 /// point, distance). Minimises over u ∈ [0, 1] by the closed form, then clamps.
-fn segment_ray(a: DVec3, c: DVec3, o: DVec3, d: DVec3) -> (f64, DVec3, f64) {
+pub fn segment_ray(a: DVec3, c: DVec3, o: DVec3, d: DVec3) -> (f64, DVec3, f64) {
     let e = c - a;
     let w = a - o;
     let (ee, ed, we, wd) = (e.dot(e), e.dot(d), w.dot(e), w.dot(d));

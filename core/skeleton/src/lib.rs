@@ -9,6 +9,7 @@
 //! * [`bending`] — bending nodes on branches; automatic suggestion (thesis §4.2).
 //! * [`edit`] — move / delete / insert edits for the UI, outside-node flags.
 //! * [`resample`] — split long straight bones into polylines.
+//! * [`pick`] — screen-space picking and dragging on branches; [`rebind`] — bending nodes follow edits.
 
 // Index loops over parallel per-node arrays read better than zipped iterators here.
 #![allow(clippy::needless_range_loop)]
@@ -21,7 +22,9 @@ pub mod edit;
 pub mod error;
 pub mod gltf_skin;
 pub mod io;
+pub mod pick;
 pub mod radius;
+pub mod rebind;
 pub mod resample;
 pub mod skel;
 pub mod tgf;
