@@ -16,3 +16,4 @@ pub mod mesh_payload;
 pub mod cage_view;
 pub mod field_view;
 pub mod posing;
+pub mod skeleton_edit;
