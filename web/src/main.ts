@@ -8,6 +8,7 @@ import { WorkerClient } from './worker-client';
 import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
+import { SkeletonTool, type SkeletonData } from './skeleton-edit';
 
 type MeshInfo = {
   vertices: number;
@@ -35,16 +36,8 @@ type ParsedCage = {
   outside: number | null;
 };
 type Weights = { weights: Float32Array; rows: number; cols: number };
-type ParsedSkeleton = {
-  nodes: Float64Array;
-  edges: Uint32Array;
-  radii: Float64Array;
-  valences: Uint32Array;
-  leaves: number;
-  branching: number;
-  bending: Float64Array;
-  outside: number;
-};
+/** The skeleton (kept current by the Skeleton tool after every edit; see skeleton-edit.ts). */
+type ParsedSkeleton = SkeletonData;
 type Coords = 'mvc' | 'green' | 'none';
 
 /** The app state. */
@@ -61,6 +54,9 @@ const state = {
   samples: [] as Sample[],
   backend: '',
 };
+
+/** Called after every edit of the project (skeleton, bending nodes); replaced by persistence. */
+function projectChanged(): void {}
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -105,6 +101,7 @@ worker.onBusyChange = (busy, op) => {
 $('btn-cancel').addEventListener('click', () => worker.cancel());
 
 let viewer: Viewer | null = null;
+let skelTool: SkeletonTool | null = null;
 let viewport: Viewport | null = null;
 /** The last parsed character, to show it in the right view of a split. */
 let lastMesh: ParsedMesh | null = null;
@@ -427,6 +424,7 @@ function setMode(m: Mode): void {
   viewport.mode = m;
   if (viewport2) viewport2.mode = m;
   for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) b.classList.toggle('on', b.dataset.mode === m);
+  skelTool?.modeChanged(m);
   hints.set(viewport.idleHint());
 }
 
@@ -735,12 +733,13 @@ function refreshSkeletonPanel(): void {
   $('skel-info').textContent = k
     ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
     : '—';
+  skelTool?.refresh();
 }
 
 function showSkeleton(name: string, parsed: ParsedSkeleton): void {
   if (!viewer) return;
-  viewer.setSkeleton(parsed.nodes, parsed.edges, parsed.valences, parsed.bending);
   state.skeleton = { name, parsed };
+  skelTool?.load(parsed);
   state.field = false;
   viewer.clearSlice();
   $('field-info').textContent = '—';
@@ -786,10 +785,8 @@ function setupSkeletonPanel(v: Viewer, vp: Viewport): void {
   });
   const show = $<HTMLInputElement>('show-skeleton');
   show.addEventListener('change', () => {
-    if (show.checked && state.skeleton) {
-      const p = state.skeleton.parsed;
-      v.setSkeleton(p.nodes, p.edges, p.valences, p.bending);
-    } else v.clearSkeleton();
+    if (skelTool) skelTool.setShown(show.checked);
+    else if (!show.checked) v.clearSkeleton();
     vp.request();
   });
   refreshSkeletonPanel();
@@ -983,6 +980,17 @@ async function start(): Promise<void> {
     setupPanels(viewer, viewport);
     setupCagePanel(viewer, viewport);
     setupSkeletonPanel(viewer, viewport);
+    skelTool = new SkeletonTool(viewer, viewport, {
+      skeleton: () => state.skeleton,
+      changed: () => {
+        state.field = false;
+        refreshSkeletonPanel();
+        projectChanged();
+      },
+      setMode,
+      hint: (t) => hints.set(t),
+      message: showMessage,
+    });
     setupFieldPanel(viewer, viewport);
     viewport.request();
   } catch (e) {

@@ -5,8 +5,19 @@ import type { Viewer } from '../pkg/cagelab_web.js';
 
 export type Hints = { set(text: string): void; idle(): void };
 
-/** Tools (thesis §5.3.2): camera, select, deselect, deform. */
-export type Mode = 'camera' | 'select' | 'deselect' | 'deform';
+/** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
+export type Mode = 'camera' | 'select' | 'deselect' | 'deform' | 'skeleton';
+
+/** A tool that takes left-button input in its mode first (see skeleton-edit.ts). */
+export type PointerTool = {
+  /** Press at (x, y) CSS px; true = the tool takes this drag (else the camera orbits). */
+  down(x: number, y: number, e: PointerEvent): boolean;
+  move(x: number, y: number, e: PointerEvent): void;
+  up(x: number, y: number, e: PointerEvent): void;
+  /** Pointer moving with no button down. */
+  hover(x: number, y: number): void;
+  hint(): string;
+};
 
 /** Mode for this event: Shift = select, Alt = deselect, Ctrl = deform, held from any mode. */
 export function effectiveMode(mode: Mode, e: { shiftKey: boolean; altKey: boolean; ctrlKey: boolean; metaKey?: boolean }): Mode {
@@ -20,6 +31,8 @@ export class Viewport {
   private dirty = false;
   private scheduled = false;
   private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode; editing: boolean } | null = null;
+  /** The Skeleton tool's input handler (mode 'skeleton'). */
+  tool: PointerTool | null = null;
   private lastWheelEdit = 0;
   /** Current tool; see effectiveMode for the held modifiers. */
   mode: Mode = 'camera';
@@ -68,10 +81,12 @@ export class Viewport {
         return 'Select: click a handle or drag a band · Right drag: pan · Esc: camera';
       case 'deselect':
         return 'Deselect: click a handle or drag a band · Esc: camera';
+      case 'skeleton':
+        return this.tool?.hint() ?? '';
       case 'deform':
         return `Deform: left drag rotates, right drag moves, wheel scales the selection · x/y/z: axis${ax}`;
       default:
-        return 'Left drag: rotate · Right drag: pan · Wheel: zoom to cursor · Double-click / F: frame · S/R/D: tools';
+        return 'Left drag: rotate · Right drag: pan · Wheel: zoom to cursor · Double-click / F: frame · S/R/D/K: tools';
     }
   }
 
@@ -96,7 +111,15 @@ export class Viewport {
     this.canvas.focus();
     this.onActivate();
     this.canvas.setPointerCapture(e.pointerId);
-    const mode = this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    if (this.mode === 'skeleton' && e.button === 0 && this.tool) {
+      const [x, y] = this.local(e);
+      if (this.tool.down(x, y, e)) {
+        this.drag = { button: 0, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode: 'skeleton', editing: true };
+        this.request();
+        return;
+      }
+    }
+    const mode = this.mode === 'skeleton' ? 'camera' : this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
     this.drag = { button: e.button, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode, editing: false };
     if (mode === 'deform' && e.button !== 1) {
       // The undo step starts with the first movement, so a plain click records nothing.
@@ -108,7 +131,15 @@ export class Viewport {
   }
 
   private onMove(e: PointerEvent): void {
-    if (!this.drag) return;
+    if (!this.drag) {
+      if (this.mode === 'skeleton' && this.tool) this.tool.hover(...this.local(e));
+      return;
+    }
+    if (this.drag.mode === 'skeleton') {
+      this.tool?.move(...this.local(e), e);
+      this.request();
+      return;
+    }
     const dx = e.clientX - this.drag.x;
     const dy = e.clientY - this.drag.y;
     this.drag.x = e.clientX;
@@ -151,7 +182,10 @@ export class Viewport {
     this.drag = null;
     const band = document.getElementById('band');
     if (band) band.hidden = true;
-    if (d && (d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
+    if (d && d.mode === 'skeleton') {
+      this.tool?.up(...this.local(e), e);
+      this.request();
+    } else if (d && (d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
       const op = d.mode === 'select' ? 'add' : 'remove';
       const [x0, y0] = this.local({ clientX: d.x0, clientY: d.y0 });
       const [x1, y1] = this.local(e);
@@ -173,7 +207,7 @@ export class Viewport {
     const r = this.canvas.getBoundingClientRect();
     // One notch ≈ 100 px of deltaY in Chromium; trackpads give smaller deltas.
     const steps = -e.deltaY / (e.deltaMode === 1 ? 3 : 100);
-    const mode = this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    const mode = this.viewer.hasCage() && this.mode !== 'skeleton' ? effectiveMode(this.mode, e) : 'camera';
     if (mode === 'deform') {
       // One undo step per burst of wheel events.
       const now = performance.now();

@@ -9,6 +9,8 @@ use wasm_bindgen::prelude::*;
 use crate::cage_view::{cage_from_arrays, interleave_with_normals, CageView};
 use crate::posing::{drag_rotation, drag_translation, SelectOp};
 
+mod skel_bindings;
+
 #[wasm_bindgen]
 pub struct Viewer {
     gpu: Gpu,
@@ -25,6 +27,8 @@ pub struct Viewer {
     /// Handle sphere radius as a fraction of the cage's bbox diagonal.
     handle_frac: f32,
     show_cage: bool,
+    /// The Skeleton edit tool (see `skel_bindings`).
+    skel_ui: skel_bindings::SkelUi,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -43,6 +47,7 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         handle_frac: 0.005,
         show_cage: true,
         show_weights: false,
+        skel_ui: Default::default(),
     })
 }
 
@@ -118,8 +123,8 @@ impl Viewer {
 
     #[wasm_bindgen(js_name = clearSkeleton)]
     pub fn clear_skeleton(&mut self) {
-        self.gpu.set_lines("xray-skeleton", &[], &[]);
-        self.gpu.set_spheres("xray-skeleton-nodes", &[]);
+        self.skel_ui.edit = None;
+        self.skel_clear_layers();
     }
 
     // ---- field view ----
