@@ -103,7 +103,7 @@ export class SkeletonTool {
   /** A new skeleton was computed or loaded: start editing it. Fills `parsed.bendingParams`. */
   load(parsed: SkeletonData): void {
     try {
-      this.v.skelLoad(parsed.nodes, parsed.edges, parsed.radii ?? new Float64Array(), parsed.bending);
+      this.v.skelLoad(parsed.nodes, parsed.edges, parsed.radii ?? new Float64Array(), parsed.bending, parsed.outsideNodes ?? new Uint32Array());
       this.v.skelSetShown($<HTMLInputElement>('show-skeleton').checked);
       this.v.skelSetTool(this.active(), this.sub);
     } catch (e) {

@@ -7,18 +7,44 @@
 //! node or (on a curve) its branch. Both: dragging a node moves it in the view plane (depth kept),
 //! Ctrl+click on a curve inserts a node there, Alt+click on a curve selects the branch.
 //! Every change is one undo step (a drag is one step, taken at its first movement).
+//!
+//! Inside tests and radii use the exact O(F) queries ([`Character`]): this runs on the UI
+//! thread, where building a BVH + winding-number tree for a 50k-face character takes ~150 ms,
+//! while one exact winding number (one node per drag event) takes a few ms. Initial outside
+//! flags come from the worker.
 
-use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::query::naive;
+use cagelab_mesh::TriMesh;
 use cagelab_skeleton::bending::{self, BendingNode, SuggestOptions};
 use cagelab_skeleton::branches::{self, Branch};
 use cagelab_skeleton::{edit, pick, rebind, Skeleton};
 use glam::{DVec2, DVec3};
 
-/// What the tool edits: the skeleton and its bending nodes (sorted by branch, then t).
+/// What the tool edits: the skeleton, its bending nodes (sorted by branch, then t) and the
+/// per-node outside flags (#N; kept with the snapshot so undo restores them without queries).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Doc {
     pub skel: Skeleton,
     pub bending: Vec<BendingNode>,
+    pub outside: Vec<bool>,
+}
+
+/// The character for inside tests (generalized winding number > 0.5) and radii (distance to
+/// the skin), by exact sums over all F faces: no acceleration structure to build.
+pub struct Character {
+    mesh: TriMesh,
+}
+
+impl Character {
+    pub fn new(mesh: TriMesh) -> Self {
+        Character { mesh }
+    }
+    pub fn is_inside(&self, p: DVec3) -> bool {
+        naive::winding_number(&self.mesh, p) > 0.5
+    }
+    pub fn distance(&self, p: DVec3) -> f64 {
+        naive::closest_point(&self.mesh, p).distance
+    }
 }
 
 /// Snapshot undo/redo (a skeleton is small: a few hundred nodes).
@@ -123,8 +149,7 @@ pub struct SkeletonEdit {
     doc: Doc,
     bs: Vec<Branch>,
     history: History<Doc>,
-    query: Option<MeshQuery>,
-    outside: Vec<bool>,
+    query: Option<Character>,
     press: Option<Press>,
     /// Tolerance of bending-node re-projection after topology edits (world units).
     tol: f64,
@@ -135,18 +160,18 @@ pub struct SkeletonEdit {
 
 impl SkeletonEdit {
     /// Start editing `skel` with bending nodes at `bending` (#B positions, re-addressed to the
-    /// nearest branch point). `query`: the character, for radii of moved nodes and outside flags.
-    pub fn new(skel: Skeleton, bending: &[DVec3], query: Option<MeshQuery>) -> Self {
+    /// nearest branch point). `outside`: #N flags when known (else computed, O(N·F)); `query`:
+    /// the character, for radii of moved nodes and outside flags of edited ones.
+    pub fn new(skel: Skeleton, bending: &[DVec3], outside: Option<Vec<bool>>, query: Option<Character>) -> Self {
         let bs = branches::branches(&skel);
         let bn = bending.iter().filter_map(|p| bending::nearest_on_branch(&skel, &bs, *p)).collect();
         let (lo, hi) = skel.nodes.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
         let diag = if skel.nodes.is_empty() { 1.0 } else { (hi - lo).length() };
         let mut e = SkeletonEdit {
-            doc: Doc { skel, bending: bn },
+            doc: Doc { skel, bending: bn, outside: Vec::new() },
             bs,
             history: History::new(200),
             query,
-            outside: Vec::new(),
             press: None,
             tol: 0.05 * diag,
             selected: None,
@@ -154,7 +179,11 @@ impl SkeletonEdit {
             sub: SubMode::Bending,
         };
         e.sort_bending();
-        e.refresh_outside();
+        let n = e.doc.skel.nodes.len();
+        e.doc.outside = match outside.filter(|o| o.len() == n) {
+            Some(o) => o,
+            None => (0..n).map(|i| e.node_outside(e.doc.skel.nodes[i])).collect(),
+        };
         e
     }
 
@@ -166,10 +195,10 @@ impl SkeletonEdit {
     }
     /// Per node (#N): outside the character (winding number ≤ 0.5).
     pub fn outside(&self) -> &[bool] {
-        &self.outside
+        &self.doc.outside
     }
     pub fn outside_count(&self) -> usize {
-        self.outside.iter().filter(|o| **o).count()
+        self.doc.outside.iter().filter(|o| **o).count()
     }
     pub fn can_undo(&self) -> bool {
         self.history.can_undo()
@@ -181,11 +210,8 @@ impl SkeletonEdit {
         self.press.as_ref().is_some_and(|p| p.moved)
     }
 
-    fn refresh_outside(&mut self) {
-        self.outside = match &self.query {
-            Some(q) => self.doc.skel.nodes.iter().map(|p| !q.is_inside(*p)).collect(),
-            None => vec![false; self.doc.skel.nodes.len()],
-        };
+    fn node_outside(&self, p: DVec3) -> bool {
+        self.query.as_ref().is_some_and(|q| !q.is_inside(p))
     }
 
     fn sort_bending(&mut self) {
@@ -196,7 +222,6 @@ impl SkeletonEdit {
     fn changed(&mut self) {
         self.bs = branches::branches(&self.doc.skel);
         self.sort_bending();
-        self.refresh_outside();
         self.selected = None;
         self.hover = None;
         self.press = None;
@@ -226,7 +251,7 @@ impl SkeletonEdit {
         let val = self.doc.skel.valences();
         let all = self.sub == SubMode::Nodes;
         let best_n = (0..self.doc.skel.nodes.len())
-            .filter(|&i| all || val[i] != 2 || self.outside[i])
+            .filter(|&i| all || val[i] != 2 || self.doc.outside[i])
             .filter_map(|i| near(self.doc.skel.nodes[i]).map(|d| (i, d)))
             .min_by(|a, b| a.1.total_cmp(&b.1));
         if let Some((i, _)) = best_n {
@@ -316,15 +341,13 @@ impl SkeletonEdit {
             Target::Node(i) => {
                 let Some(p) = pick::ray_plane(o, d, press.origin, scr.back) else { return false };
                 let (old_bs, old_bn) = press.before.clone().unwrap_or_default();
-                let Ok(s) = edit::move_node(&self.doc.skel, i, p, self.query.as_ref()) else { return false };
+                let Ok(s) = edit::move_node(&self.doc.skel, i, p, None) else { return false };
                 self.doc.skel = s;
                 self.bs = branches::branches(&self.doc.skel);
                 let map: Vec<Option<u32>> = (0..self.doc.skel.nodes.len() as u32).map(Some).collect();
                 self.doc.bending = rebind::rebind(&old_bs, &old_bn, &self.doc.skel, &self.bs, &map, None, f64::INFINITY);
-                if let Some(q) = &self.query {
-                    // one winding number per drag event (BVH): well under a millisecond
-                    self.outside[i as usize] = !q.is_inside(p);
-                }
+                // one exact winding number per drag event (the radius is updated at the end)
+                self.doc.outside[i as usize] = self.node_outside(p);
                 self.selected = Some(Item::Node(i));
                 true
             }
@@ -343,7 +366,13 @@ impl SkeletonEdit {
                     self.hover = None;
                     "slid"
                 }
-                _ => "moved",
+                Target::Node(i) => {
+                    if let (Some(q), Some(r)) = (&self.query, self.doc.skel.radii.as_mut()) {
+                        r[i as usize] = q.distance(self.doc.skel.nodes[i as usize]);
+                    }
+                    "moved"
+                }
+                Target::Curve { .. } => "",
             };
         }
         match press.target {
@@ -395,11 +424,8 @@ impl SkeletonEdit {
 
     /// Replace the bending nodes by the §4.2 suggestion (one undo step); returns how many.
     pub fn suggest(&mut self, opts: &SuggestOptions) -> Result<usize, String> {
-        let bn = match &self.query {
-            Some(q) => bending::suggest_inside(&self.doc.skel, q, opts),
-            None => bending::suggest(&self.doc.skel, opts),
-        }
-        .map_err(|e| e.to_string())?;
+        let bn = bending::suggest(&self.doc.skel, opts).map_err(|e| e.to_string())?;
+        let bn = self.keep_inside(bn);
         self.record();
         self.doc.bending = bn;
         self.changed();
@@ -417,11 +443,42 @@ impl SkeletonEdit {
         true
     }
 
+    /// Like [`bending::suggest_inside`] with the known flags: a suggestion on a segment whose
+    /// ends are both inside is kept; otherwise it is tested, and if outside moved to the nearest
+    /// inside node of its branch (or dropped).
+    fn keep_inside(&self, bn: Vec<BendingNode>) -> Vec<BendingNode> {
+        let s = &self.doc.skel;
+        let out = &self.doc.outside;
+        bn.into_iter()
+            .filter_map(|n| {
+                let b = &self.bs[n.branch as usize];
+                let (k, _) = b.locate(n.t);
+                if !out[b.nodes[k] as usize] && !out[b.nodes[k + 1] as usize] || !self.node_outside(n.position) {
+                    return Some(n);
+                }
+                let len = b.length();
+                let best = (0..b.nodes.len())
+                    .filter(|&j| !out[b.nodes[j] as usize])
+                    .min_by(|&x, &y| (b.cum[x] - n.t * len).abs().total_cmp(&(b.cum[y] - n.t * len).abs()))?;
+                let t = if len > 0.0 { b.cum[best] / len } else { 0.0 };
+                Some(BendingNode { branch: n.branch, t, position: s.nodes[b.nodes[best] as usize] })
+            })
+            .collect()
+    }
+
     fn apply_topology(&mut self, new: Skeleton, map: Vec<Option<u32>>, deleted_branch: Option<u32>) {
         self.record();
         let old_bs = std::mem::take(&mut self.bs);
         let new_bs = branches::branches(&new);
         self.doc.bending = rebind::rebind(&old_bs, &self.doc.bending, &new, &new_bs, &map, deleted_branch, self.tol);
+        // surviving nodes keep their flag; new ones (inserted) are tested
+        let mut outside: Vec<Option<bool>> = vec![None; new.nodes.len()];
+        for (i, m) in map.iter().enumerate() {
+            if let Some(j) = m {
+                outside[*j as usize] = self.doc.outside.get(i).copied();
+            }
+        }
+        self.doc.outside = outside.iter().enumerate().map(|(j, o)| o.unwrap_or_else(|| self.node_outside(new.nodes[j]))).collect();
         self.doc.skel = new;
         self.changed();
     }
@@ -436,10 +493,6 @@ impl SkeletonEdit {
         let u = if l2 > 0.0 { ((p - pa).dot(pb - pa) / l2).clamp(0.05, 0.95) } else { 0.5 };
         let Ok((s, id)) = edit::insert_on_edge(&self.doc.skel, e as u32, u) else { return false };
         let map = (0..self.doc.skel.nodes.len() as u32).map(Some).collect();
-        let mut s = s;
-        if let (Some(r), Some(q)) = (s.radii.as_mut(), &self.query) {
-            r[id as usize] = q.distance(s.nodes[id as usize]);
-        }
         self.apply_topology(s, map, None);
         self.selected = Some(Item::Node(id));
         true
@@ -540,7 +593,7 @@ impl SkeletonEdit {
         let mut inst = Vec::new();
         let mut put = |p: DVec3, r: f32, c: [f32; 3]| inst.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32, r, c[0], c[1], c[2], 0.0]);
         for (i, p) in self.doc.skel.nodes.iter().enumerate() {
-            if self.outside.get(i).copied().unwrap_or(false) {
+            if self.doc.outside.get(i).copied().unwrap_or(false) {
                 put(*p, r * 1.3, [1.0, 0.05, 0.05]);
                 continue;
             }
@@ -614,7 +667,7 @@ mod tests {
     }
 
     fn editor() -> SkeletonEdit {
-        SkeletonEdit::new(tee(), &[], Some(cagelab_mesh::query::MeshQuery::new(&box_mesh())))
+        SkeletonEdit::new(tee(), &[], None, Some(Character::new(box_mesh())))
     }
 
     #[test]
@@ -711,6 +764,25 @@ mod tests {
     }
 
     #[test]
+    fn outside_flags_survive_topology_edits_and_an_inserted_node_is_tested() {
+        let mut s = tee();
+        s.nodes[6] = DVec3::new(0.0, 4.0, 0.0); // the +y tip sticks out of the box
+        let mut e = SkeletonEdit::new(s, &[], None, Some(Character::new(box_mesh())));
+        assert_eq!(e.outside(), &[false, false, false, false, false, false, true]);
+        e.delete_node(1).unwrap(); // dissolve a −x node: ids shift down by one
+        assert_eq!(e.outside_count(), 1);
+        assert!(e.outside()[5]);
+        // insert on the edge into the tip, beyond the box (y = 3.5): outside
+        let b = e.branches().iter().position(|b| b.nodes.contains(&5)).unwrap() as u32;
+        let k = e.branches()[b as usize].nodes.iter().position(|&v| v == 5).unwrap();
+        let seg = if k > 0 { k - 1 } else { 0 };
+        e.insert_node(b, seg, DVec3::new(0.0, 3.5, 0.0));
+        assert_eq!(e.outside_count(), 2);
+        assert!(e.undo() && e.undo());
+        assert_eq!(e.outside(), &[false, false, false, false, false, false, true]);
+    }
+
+    #[test]
     fn a_bending_node_follows_a_moved_node_of_its_branch() {
         let mut e = editor();
         let bx = e.branches().iter().position(|b| b.nodes.contains(&4)).unwrap() as u32;
@@ -778,7 +850,7 @@ mod tests {
         let edges = (1..n as u32).map(|i| [i - 1, i]).collect();
         let mut s = Skeleton::new(nodes, edges);
         s.radii = Some((0..n).map(|i| if i < 20 { 0.4 } else { 0.15 }).collect());
-        let mut e = SkeletonEdit::new(s, &[], None);
+        let mut e = SkeletonEdit::new(s, &[], None, None);
         e.add_bending(0, 0.1);
         let k = e.suggest(&SuggestOptions { smoothing: 0.5, ..Default::default() }).unwrap();
         assert!(k >= 1);

@@ -222,7 +222,7 @@ pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str
 
 /// Skeleton result for the viewer: `{ nodes: Float64Array(#N×3), edges: Uint32Array(#E×2),
 /// radii: Float64Array(#N), valences: Uint32Array(#N), leaves, branching, bending: Float64Array
-/// (#B×3 suggested bending nodes), outside: number }`.
+/// (#B×3 suggested bending nodes), outside: number, outsideNodes: Uint32Array (ids) }`.
 fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<Object, JsError> {
     use cagelab_skeleton::{bending, branches, radius};
     // A rig: straight bones become polylines (spacing half the local radius), then r is sampled.
@@ -238,8 +238,9 @@ fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::Mesh
     let (leaves, branching) = branches::node_kinds(&s);
     set(&o, "leaves", leaves as u32);
     set(&o, "branching", branching as u32);
-    let outside = s.nodes.iter().filter(|p| !q.is_inside(**p)).count();
-    set(&o, "outside", outside as u32);
+    let outside: Vec<u32> = (0..s.nodes.len() as u32).filter(|&i| !q.is_inside(s.nodes[i as usize])).collect();
+    set(&o, "outside", outside.len() as u32);
+    set(&o, "outsideNodes", Uint32Array::from(&outside[..]));
     let bn = bending::suggest_inside(&s, q, &bending::SuggestOptions::default()).unwrap_or_default();
     let b: Vec<f64> = bn.iter().flat_map(|n| n.position.to_array()).collect();
     set(&o, "bending", js_sys::Float64Array::from(&b[..]));

@@ -3,7 +3,7 @@
 //! and exports it. Coordinates are CSS px in a w×h view, like the cage tools.
 
 use super::Viewer;
-use crate::skeleton_edit::{Item, Screen, SkeletonEdit, SubMode};
+use crate::skeleton_edit::{Character, Item, Screen, SkeletonEdit, SubMode};
 use cagelab_render::Camera;
 use cagelab_skeleton::{bending, Skeleton};
 use glam::{DVec2, DVec3};
@@ -41,10 +41,11 @@ fn screen_of(cam: &Camera, p: Option<DVec3>, w: f32, h: f32) -> Vec<f32> {
 #[wasm_bindgen]
 impl Viewer {
     /// Start editing a skeleton: `nodes` #N×3, `edges` #E×2, `radii` #N (or empty), `bending`
-    /// #B×3 bending node positions (re-addressed as (branch, t) on the nearest branch). Builds a
-    /// spatial query of the character (rest pose) for outside flags and radii, and draws it.
+    /// #B×3 bending node positions (re-addressed as (branch, t) on the nearest branch),
+    /// `outside` ids of the nodes outside the character (from the worker). Keeps the character
+    /// (rest pose) for the inside tests and radii of edited nodes, and draws.
     #[wasm_bindgen(js_name = skelLoad)]
-    pub fn skel_load(&mut self, nodes: &[f64], edges: &[u32], radii: &[f64], bending: &[f64]) -> Result<(), JsError> {
+    pub fn skel_load(&mut self, nodes: &[f64], edges: &[u32], radii: &[f64], bending: &[f64], outside: &[u32]) -> Result<(), JsError> {
         let n = nodes.len() / 3;
         if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 3 != 0 || !(radii.is_empty() || radii.len() == n) {
             return Err(JsError::new("skeleton arrays do not match"));
@@ -60,11 +61,17 @@ impl Viewer {
         let q = (!self.triangles.is_empty()).then(|| {
             let pos = self.rest_vertices.chunks_exact(6).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect();
             let tris = self.triangles.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-            cagelab_mesh::query::MeshQuery::new(&cagelab_mesh::TriMesh::new(pos, tris))
+            Character::new(cagelab_mesh::TriMesh::new(pos, tris))
         });
+        let mut flags = vec![false; n];
+        for &i in outside {
+            if let Some(f) = flags.get_mut(i as usize) {
+                *f = true;
+            }
+        }
         let bn: Vec<DVec3> = bending.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
         let sub = self.skel_ui.edit.as_ref().map(|e| e.sub).unwrap_or_default();
-        let mut e = SkeletonEdit::new(s, &bn, q);
+        let mut e = SkeletonEdit::new(s, &bn, Some(flags), q);
         e.sub = sub;
         self.skel_ui.edit = Some(e);
         self.skel_redraw();
