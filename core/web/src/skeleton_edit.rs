@@ -587,7 +587,8 @@ impl SkeletonEdit {
     }
 
     /// Node spheres (#S×8: centre, radius, rgb, 0): leaves green, branching yellow, bending
-    /// magenta, outside nodes red; valence-2 nodes small orange dots in the Nodes sub-mode.
+    /// magenta, outside nodes red, isolated nodes grey; valence-2 nodes small orange dots in the
+    /// Nodes sub-mode.
     pub fn sphere_instances(&self, r: f32, tool_on: bool) -> Vec<f32> {
         let val = self.doc.skel.valences();
         let mut inst = Vec::new();
@@ -598,9 +599,11 @@ impl SkeletonEdit {
                 continue;
             }
             match val[i] {
+                // an isolated node (left by deletions) grey, so it can still be picked and deleted
+                0 => put(*p, r, [0.6, 0.6, 0.6]),
                 1 => put(*p, r, [0.05, 0.8, 0.1]),
                 2 if tool_on && self.sub == SubMode::Nodes => put(*p, r * 0.6, [0.98, 0.55, 0.05]),
-                0 | 2 => {}
+                2 => {}
                 _ => put(*p, r, [0.95, 0.85, 0.05]),
             }
         }
