@@ -214,6 +214,32 @@ test('suggest bending nodes is one undoable step and the saved files reflect edi
   await expect(page.locator('#skel-bending')).toHaveText('0');
   await page.keyboard.press('Control+Shift+z');
   await expect(page.locator('#skel-bending')).toHaveText(String(k));
+  // Ctrl+click on a curve inserts a node (selected); X dissolves it again.
+  await page.click('#btn-skel-clear');
+  const nodes = () => view(page, ({ s }) => s.skeleton.parsed.nodes.length / 3, null);
+  const n0 = await nodes();
+  const box = await canvasBox(page);
+  const m = await view(page, ({ v, w, h }) => {
+    let best = { len: 0, p: [0, 0] };
+    for (let b = 0; b < v.skelBranchCount(); b++) {
+      const a = v.skelBranchScreen(b, 0, w, h);
+      const z = v.skelBranchScreen(b, 1, w, h);
+      const len = Math.hypot(a[0] - z[0], a[1] - z[1]);
+      if (len > best.len) best = { len, p: Array.from(v.skelBranchScreen(b, 0.5, w, h) as number[]) };
+    }
+    return best.p;
+  }, null);
+  await page.keyboard.down('Control');
+  await page.mouse.click(box.x + m[0], box.y + m[1]);
+  await page.keyboard.up('Control');
+  await expect.poll(nodes).toBe(n0 + 1);
+  await expect(page.locator('#skel-selection')).toHaveText(`node ${n0}`);
+  await page.keyboard.press('x');
+  await expect.poll(nodes).toBe(n0);
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await expect(page.locator('#skel-bending')).toHaveText(String(k));
   // Save bending nodes: `branch_id t x y z`, one per node.
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-skel-save-bending')]);
   const lines = (await (await import('node:fs/promises')).readFile((await dl.path())!, 'utf8')).trim().split('\n');
