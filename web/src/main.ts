@@ -8,12 +8,13 @@ import { WorkerClient } from './worker-client';
 import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
-import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData } from './project';
+import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData as ProjectSkeleton } from './project';
 import { Storage, sha256Hex } from './storage';
 import { decodeShare, encodeShare, ShareLinkError } from './share';
 import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
 import { Animator } from './animator';
 import { Exports } from './exports';
+import { SkeletonTool, type SkeletonData } from './skeleton-edit';
 
 type MeshInfo = {
   vertices: number;
@@ -41,16 +42,8 @@ type ParsedCage = {
   outside: number | null;
 };
 type Weights = { weights: Float32Array; rows: number; cols: number };
-type ParsedSkeleton = {
-  nodes: Float64Array;
-  edges: Uint32Array;
-  radii: Float64Array;
-  valences: Uint32Array;
-  leaves: number;
-  branching: number;
-  bending: Float64Array;
-  outside: number;
-};
+/** The skeleton (kept current by the Skeleton tool after every edit; see skeleton-edit.ts). */
+type ParsedSkeleton = SkeletonData;
 type Coords = 'mvc' | 'green' | 'none';
 
 /** The app state. */
@@ -116,6 +109,7 @@ worker.onBusyChange = (busy, op) => {
 $('btn-cancel').addEventListener('click', () => worker.cancel());
 
 let viewer: Viewer | null = null;
+let skelTool: SkeletonTool | null = null;
 let viewport: Viewport | null = null;
 /** The last parsed character, to show it in the right view of a split. */
 let lastMesh: ParsedMesh | null = null;
@@ -277,7 +271,7 @@ function applyDisplaySettings(d: unknown): void {
   }
 }
 
-function skeletonData(): SkeletonData | null {
+function skeletonData(): ProjectSkeleton | null {
   const k = state.skeleton;
   if (!k) return null;
   const p = k.parsed as ParsedSkeleton & { bendingParams?: ArrayLike<number> };
@@ -495,7 +489,7 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
   return true;
 }
 
-async function restoreSkeleton(k: SkeletonData): Promise<void> {
+async function restoreSkeleton(k: ProjectSkeleton): Promise<void> {
   if (!state.model) return;
   try {
     const parsed = await worker.run<ParsedSkeleton & { bendingParams?: Float64Array }>('skeletonFromArrays', {
@@ -925,6 +919,7 @@ function setMode(m: Mode): void {
   viewport.mode = m;
   if (viewport2) viewport2.mode = m;
   for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) b.classList.toggle('on', b.dataset.mode === m);
+  skelTool?.modeChanged(m);
   hints.set(viewport.idleHint());
 }
 
@@ -1247,12 +1242,13 @@ function refreshSkeletonPanel(): void {
   $('skel-info').textContent = k
     ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
     : '—';
+  skelTool?.refresh();
 }
 
 function showSkeleton(name: string, parsed: ParsedSkeleton): void {
   if (!viewer) return;
-  viewer.setSkeleton(parsed.nodes, parsed.edges, parsed.valences, parsed.bending);
   state.skeleton = { name, parsed };
+  skelTool?.load(parsed);
   state.field = false;
   viewer.clearSlice();
   $('field-info').textContent = '—';
@@ -1299,10 +1295,8 @@ function setupSkeletonPanel(v: Viewer, vp: Viewport): void {
   });
   const show = $<HTMLInputElement>('show-skeleton');
   show.addEventListener('change', () => {
-    if (show.checked && state.skeleton) {
-      const p = state.skeleton.parsed;
-      v.setSkeleton(p.nodes, p.edges, p.valences, p.bending);
-    } else v.clearSkeleton();
+    if (skelTool) skelTool.setShown(show.checked);
+    else if (!show.checked) v.clearSkeleton();
     vp.request();
   });
   refreshSkeletonPanel();
@@ -1599,6 +1593,17 @@ async function start(): Promise<void> {
     setupPanels(viewer, viewport);
     setupCagePanel(viewer, viewport);
     setupSkeletonPanel(viewer, viewport);
+    skelTool = new SkeletonTool(viewer, viewport, {
+      skeleton: () => state.skeleton,
+      changed: () => {
+        state.field = false;
+        refreshSkeletonPanel();
+        projectChanged();
+      },
+      setMode,
+      hint: (t) => hints.set(t),
+      message: showMessage,
+    });
     setupFieldPanel(viewer, viewport);
     setupAnimator(viewer);
     viewport.request();

@@ -17,3 +17,4 @@ pub mod cage_view;
 pub mod field_view;
 pub mod posing;
 pub mod anim;
+pub mod skeleton_edit;
