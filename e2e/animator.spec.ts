@@ -264,3 +264,28 @@ test('a link to a local file asks for that file and refuses a different one', as
   await expect(other.locator('#project-name')).toHaveValue(/^Shared: /);
   await ctx.close();
 });
+
+test('the skeleton and its bending nodes are part of the project: kept across a reload', async ({ page }) => {
+  await openApp(page);
+  await page.selectOption('#sample-select', 'dinopet');
+  await expect(page.locator('#info-vertices')).toHaveText('4,500');
+  await page.locator('#skeleton-panel summary').click();
+  await page.click('#btn-auto-skeleton');
+  await expect(page.locator('#skel-info')).toContainText(/leaves/, { timeout: 60_000 });
+  // Keep only the first suggested bending node: an edit the suggestion would not reproduce.
+  const before = await page.evaluate(() => {
+    const s = (window as any).__cagelab.state.skeleton.parsed;
+    return { nodes: Array.from(s.nodes as Float64Array), bending: Array.from(s.bending as Float64Array) };
+  });
+  expect(before.bending.length).toBeGreaterThan(3);
+  await page.click('#btn-skel-clear');
+  await expect(page.locator('#skel-bending')).toHaveText('0');
+  await page.evaluate(() => (window as any).__cagelab.saveNow());
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-restored', 'true', { timeout: 60_000 });
+  await expect(page.locator('#skel-info')).toContainText(/leaves/);
+  await expect(page.locator('#skel-bending')).toHaveText('0');
+  const after = await page.evaluate(() => Array.from((window as any).__cagelab.state.skeleton.parsed.nodes as Float64Array));
+  expect(after.length).toBe(before.nodes.length);
+  for (let i = 0; i < after.length; i++) expect(Math.abs(after[i] - before.nodes[i])).toBeLessThan(1e-9);
+});
