@@ -2,7 +2,7 @@
 import { expect, test } from '@playwright/test';
 import { canvasImage, diffFraction, openApp, pickSample } from './helpers';
 
-test('field slice shows f, follows the slider, and a click traces an integral line', async ({ page }) => {
+test('field slice shows f, follows the slider and a drag in the view, and a click traces an integral line', async ({ page }) => {
   await openApp(page);
   await pickSample(page, 'dinopet', '4,500');
   await page.locator('#skeleton-panel summary').click();
@@ -45,4 +45,21 @@ test('field slice shows f, follows the slider, and a click traces an integral li
   await expect(page.locator('#trace-info')).toContainText('Reached');
   const traced = await canvasImage(page);
   expect(diffFraction(before, traced)).toBeGreaterThan(0);
+
+  // Dragging the slice in the view moves it (the Z axis faces the camera: vertical motion does),
+  // and the camera stays where it was.
+  const cam = await page.evaluate(() => (window as any).__cagelab.viewer.cameraText());
+  const cx = box.x + box.width / 2;
+  const cy = box.y + box.height / 2;
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx, cy - 40, { steps: 5 });
+  await page.mouse.move(cx, cy - 80, { steps: 5 });
+  await page.mouse.up();
+  await page.waitForTimeout(800);
+  const pos = Number(await page.inputValue('#slice-pos'));
+  console.log(`[field] slice dragged 80 px up: position 0.5 -> ${pos.toFixed(3)}`);
+  expect(pos).toBeGreaterThan(0.55);
+  expect(await page.evaluate(() => (window as any).__cagelab.viewer.cameraText())).toBe(cam);
+  expect(diffFraction(traced, await canvasImage(page))).toBeGreaterThan(0.005);
 });

@@ -1219,7 +1219,48 @@ function setupFieldPanel(v: Viewer, vp: Viewport): void {
   $('slice-pos').addEventListener('input', () => void reslice());
   $('slice-axis').addEventListener('change', () => void reslice());
   $('show-slice').addEventListener('change', () => void reslice());
-  vp.onClick = async (x, y) => {
+  // Dragging the slice in the view moves it along its axis (the mouse motion projected on the
+  // axis' screen direction); a press on the slice without motion traces from that point.
+  let grab: { x: number; y: number; t0: number; s: [number, number]; moved: boolean } | null = null;
+  vp.grab = {
+    down(x, y) {
+      if (!state.field || !state.model || !$<HTMLInputElement>('show-slice').checked) return false;
+      const w = vp.canvas.clientWidth;
+      const h = vp.canvas.clientHeight;
+      const p = v.slicePoint(x, y, w, h);
+      if (p.length !== 3) return false;
+      const axis = Number($<HTMLSelectElement>('slice-axis').value);
+      const i = state.model.info;
+      const q = [p[0], p[1], p[2]];
+      q[axis] += i.bboxMax[axis] - i.bboxMin[axis];
+      const a = v.projectPoint(p[0], p[1], p[2], w, h);
+      const b = v.projectPoint(q[0], q[1], q[2], w, h);
+      // An axis seen end-on gives no screen direction: then vertical motion moves the slice.
+      const s: [number, number] = a.length === 2 && b.length === 2 && Math.hypot(b[0] - a[0], b[1] - a[1]) > 20 ? [b[0] - a[0], b[1] - a[1]] : [0, -h];
+      grab = { x, y, t0: Number($<HTMLInputElement>('slice-pos').value), s, moved: false };
+      return true;
+    },
+    move(x, y) {
+      if (!grab) return;
+      const dx = x - grab.x;
+      const dy = y - grab.y;
+      if (!grab.moved && Math.abs(dx) + Math.abs(dy) < 4) return;
+      grab.moved = true;
+      const t = grab.t0 + (dx * grab.s[0] + dy * grab.s[1]) / (grab.s[0] ** 2 + grab.s[1] ** 2);
+      const pos = $<HTMLInputElement>('slice-pos');
+      pos.value = String(Math.min(1, Math.max(0, t)));
+      void reslice();
+    },
+    up(x, y) {
+      const g = grab;
+      grab = null;
+      if (g && !g.moved) void traceAt(x, y);
+      else hints.idle();
+    },
+    hover() {},
+    hint: () => 'Moving the slice: drag along its axis · release to stop',
+  };
+  const traceAt = async (x: number, y: number) => {
     if (!state.field) return;
     const p = v.slicePoint(x, y, vp.canvas.clientWidth, vp.canvas.clientHeight);
     if (p.length !== 3) return;
@@ -1232,6 +1273,7 @@ function setupFieldPanel(v: Viewer, vp: Viewport): void {
       if (!(e instanceof CancelledError)) showMessage(`Trace: ${errorMessage(e)}`);
     }
   };
+  vp.onClick = (x, y) => void traceAt(x, y);
 }
 
 function refreshSkeletonPanel(): void {

@@ -30,9 +30,11 @@ export function effectiveMode(mode: Mode, e: { shiftKey: boolean; altKey: boolea
 export class Viewport {
   private dirty = false;
   private scheduled = false;
-  private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode; editing: boolean } | null = null;
+  private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode | 'grab'; editing: boolean } | null = null;
   /** The Skeleton tool's input handler (mode 'skeleton'). */
   tool: PointerTool | null = null;
+  /** Something draggable in camera mode (the field slice): offered every left press first. */
+  grab: PointerTool | null = null;
   private lastWheelEdit = 0;
   /** Current tool; see effectiveMode for the held modifiers. */
   mode: Mode = 'camera';
@@ -120,6 +122,14 @@ export class Viewport {
       }
     }
     const mode = this.mode === 'skeleton' ? 'camera' : this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    if (mode === 'camera' && e.button === 0 && this.grab) {
+      const [x, y] = this.local(e);
+      if (this.grab.down(x, y, e)) {
+        this.drag = { button: 0, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode: 'grab', editing: true };
+        this.hints.set(this.grab.hint());
+        return;
+      }
+    }
     this.drag = { button: e.button, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode, editing: false };
     if (mode === 'deform' && e.button !== 1) {
       // The undo step starts with the first movement, so a plain click records nothing.
@@ -138,6 +148,10 @@ export class Viewport {
     if (this.drag.mode === 'skeleton') {
       this.tool?.move(...this.local(e), e);
       this.request();
+      return;
+    }
+    if (this.drag.mode === 'grab') {
+      this.grab?.move(...this.local(e), e);
       return;
     }
     const dx = e.clientX - this.drag.x;
@@ -185,6 +199,8 @@ export class Viewport {
     if (d && d.mode === 'skeleton') {
       this.tool?.up(...this.local(e), e);
       this.request();
+    } else if (d && d.mode === 'grab') {
+      this.grab?.up(...this.local(e), e);
     } else if (d && (d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
       const op = d.mode === 'select' ? 'add' : 'remove';
       const [x0, y0] = this.local({ clientX: d.x0, clientY: d.y0 });

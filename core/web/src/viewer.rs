@@ -332,6 +332,16 @@ impl Viewer {
         n
     }
 
+    /// Screen position [x, y] (CSS px in a w×h view) of the point (x, y, z), or empty when it is
+    /// behind the camera.
+    #[wasm_bindgen(js_name = projectPoint)]
+    pub fn project_point(&self, x: f64, y: f64, z: f64, w: f32, h: f32) -> Vec<f32> {
+        match self.camera.project(glam::Vec3::new(x as f32, y as f32, z as f32), w, h) {
+            Some((sx, sy, _)) => vec![sx, sy],
+            None => Vec::new(),
+        }
+    }
+
     /// Screen position [x, y] (CSS px in a w×h view) of handle `i`, or empty when off-screen.
     #[wasm_bindgen(js_name = handleScreen)]
     pub fn handle_screen(&self, i: usize, w: f32, h: f32) -> Vec<f32> {
