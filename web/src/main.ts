@@ -1600,7 +1600,7 @@ function setupAnimator(v: Viewer): void {
     if (!f || !state.cage) return;
     try {
       const c = state.cage.parsed.vertices;
-      const r = await worker.run<{ times: Float64Array; offsets: Float64Array }>('parseAnim', { text: await f.text(), cageVertices: c });
+      const r = await worker.run<{ times: Float64Array; offsets: Float64Array; notes: string[] }>('parseAnim', { text: await f.text(), cageVertices: c });
       const n = 3 * c;
       state.project.anim.keys = Array.from(r.times, (time, i) => ({ time, offsets: Array.from(r.offsets.subarray(i * n, (i + 1) * n)) }));
       state.project.anim.time = 0;
@@ -1609,6 +1609,7 @@ function setupAnimator(v: Viewer): void {
       animator?.seek(0);
       projectChanged();
       hideMessage();
+      if (r.notes.length) showMessage(`${f.name}: ${r.notes.join('; ')}.`, 'info');
       hints.set(`Loaded ${r.times.length} keyframes from ${f.name}.`);
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)} The current keyframes are kept.`);

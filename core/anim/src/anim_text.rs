@@ -15,8 +15,8 @@
 //! posed − rest cage (common/animatorOperations.cpp), numbers written fixed with 6 decimals.
 //! Reading also accepts `#` comments, blank lines, CRLF, any number syntax Rust parses, and `c` lines
 //! of different keyframes interleaved (each keyframe's lines stay in vertex order). Keyframes whose
-//! times are out of order are sorted by time; two keyframes at the same time are refused (see
-//! [`Animation::new`]). Writing uses shortest round-trip numbers instead of 6 fixed decimals, so a
+//! times are out of order are sorted by time; keyframes sharing a time (CageLab writes 1.0 for
+//! every key) are re-timed one second apart by [`read_with_notes`]. Writing uses shortest round-trip numbers instead of 6 fixed decimals, so a
 //! save / load cycle is exact.
 
 use crate::animation::vertex_count_error;
@@ -28,6 +28,13 @@ use std::fmt::Write;
 /// malformed line, a non-finite number, an unknown keyframe index, no keyframes, or a vertex count
 /// that does not match the cage.
 pub fn read(text: &str, cage_vertices: usize) -> Result<Animation, AnimError> {
+    read_with_notes(text, cage_vertices).map(|(a, _)| a)
+}
+
+/// [`read`], but files whose keyframes share a time are accepted and re-timed one second apart in
+/// file order (CageLab's `addKeyframe` stamps every key 1.0 s, so its files often look like that);
+/// the returned notes say so, for the user.
+pub fn read_with_notes(text: &str, cage_vertices: usize) -> Result<(Animation, Vec<String>), AnimError> {
     let text = text.trim_start_matches('\u{feff}');
     let mut times: Vec<(f64, usize)> = Vec::new();
     // Per keyframe index: its offsets and the line of its first `c` (for messages).
@@ -116,7 +123,22 @@ pub fn read(text: &str, cage_vertices: usize) -> Result<Animation, AnimError> {
             )));
         }
     }
-    Animation::new(times.into_iter().map(|(t, _)| t).collect(), offsets)
+    let mut t: Vec<f64> = times.into_iter().map(|(t, _)| t).collect();
+    let mut notes = Vec::new();
+    let mut sorted = t.clone();
+    sorted.sort_by(f64::total_cmp);
+    if sorted.windows(2).any(|w| w[0] == w[1]) {
+        let t0 = t[0];
+        notes.push(format!(
+            "keyframes share times in this file; they were re-timed one second apart in file order ({} s to {} s)",
+            t0,
+            t0 + (t.len() - 1) as f64
+        ));
+        for (i, x) in t.iter_mut().enumerate() {
+            *x = t0 + i as f64;
+        }
+    }
+    Animation::new(t, offsets).map(|a| (a, notes))
 }
 
 /// The animation as text. Numbers use Rust's shortest round-trip formatting, so [`read`] gives back
@@ -147,6 +169,18 @@ fn number(tok: Option<&str>, what: &str) -> Result<f64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cagelab_files_with_equal_times_are_retimed() {
+        let text = "k 1.000000\nk 1.000000\nk 1.000000\nc 0 0 0 0\nc 1 1 0 0\nc 2 2 0 0\n";
+        let (a, notes) = read_with_notes(text, 1).unwrap();
+        assert_eq!(a.times, vec![1.0, 2.0, 3.0]);
+        // File order is kept: key i has offset i.
+        assert_eq!(a.offsets.iter().map(|o| o[0].x).collect::<Vec<_>>(), vec![0.0, 1.0, 2.0]);
+        assert_eq!(notes.len(), 1);
+        let (_, none) = read_with_notes("k 0\nk 2\nc 0 0 0 0\nc 1 0 0 0\n", 1).unwrap();
+        assert!(none.is_empty());
+    }
 
     #[test]
     fn reads_the_documented_layout() {
@@ -182,7 +216,6 @@ mod tests {
         assert!(msg("k 0\nc 0 1 2\n", 1).contains("line 2: missing dz"));
         assert!(msg("k 0\nc 3 1 2 3\n", 1).contains("line 2: keyframe 3 does not exist"));
         assert!(msg("k 0\nk 1\nc 0 1 2 3\n", 1).contains("line 2: keyframe 1 has no"));
-        assert!(msg("k 0\nk 0\nc 0 1 2 3\nc 1 1 2 3\n", 1).contains("same time"));
         assert!(msg("k 0\nx 1\n", 1).contains("line 2: expected"));
         assert!(msg("k -1\nc 0 0 0 0\n", 1).contains("negative"));
         assert!(msg("k 0\nk 1\nc 0 0 0 0\nc 0 0 0 0\nc 1 0 0 0\n", 2).contains("Keyframe 1 has 1 vertices"));

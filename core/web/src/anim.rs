@@ -160,11 +160,16 @@ mod bindings {
     /// Float64Array(K), offsets: Float64Array(K×C×3) }`, sorted by time; throws a line-numbered message.
     #[wasm_bindgen(js_name = parseAnim)]
     pub fn parse_anim(text: &str, cage_vertices: usize) -> Result<Object, JsError> {
-        let a = anim_text::read(text, cage_vertices).map_err(err)?;
+        let (a, notes) = anim_text::read_with_notes(text, cage_vertices).map_err(err)?;
         let flat: Vec<f64> = a.offsets.iter().flatten().flat_map(|d| d.to_array()).collect();
         let o = Object::new();
         set(&o, "times", Float64Array::from(&a.times[..]));
         set(&o, "offsets", Float64Array::from(&flat[..]));
+        let js_notes = js_sys::Array::new();
+        for n in &notes {
+            js_notes.push(&JsValue::from_str(n));
+        }
+        set(&o, "notes", js_notes);
         Ok(o)
     }
 
