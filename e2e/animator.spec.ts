@@ -97,6 +97,7 @@ test('keys survive a reload; playback moves; scrubbing to a key shows its pose; 
   await page.locator('#canvas').focus();
   // The restored session shows the same picture as before the reload.
   const restored = await canvasImage(page);
+  console.log(`[anim] after a reload ${(diffFraction(key2, restored) * 100).toFixed(4)} % of pixels differ`);
   expect(diffFraction(key2, restored)).toBeLessThan(0.0005);
 
   // Playback: successive frames differ.
