@@ -130,3 +130,38 @@ pub fn thinnest_radius(samples: &[(DVec3, f64, bool)]) -> f64 {
 pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, h: f64) -> Skeleton {
     resample(s, |a, b| q.distance(a).min(q.distance(b)).max(2.0 * h))
 }
+
+/// Local radius of the part at skeleton point `p` with unit skeleton direction `t`: half the
+/// narrowest chord of M through p within the cross-section (8 chords orthogonal to t). It is the
+/// radius function (distance to M) where the skeleton is centred in a round part, the
+/// half-thickness of a flat part (an ear), and stays the part's radius where a rig joint sits
+/// off-centre or against the skin (a finger-tip joint, the back of an elbow), where the plain
+/// distance to M goes to 0. Never below the distance to M. `diag`: bbox diagonal.
+pub fn section_radius(q: &MeshQuery, p: DVec3, t: DVec3, diag: f64) -> f64 {
+    let dirs = crate::cross_section::circle(DVec3::ZERO, t, 1.0, 16);
+    let hit = |u: DVec3| q.ray_hit(p, u * diag, 1.0).map(|h| h.t * diag);
+    let dist = q.distance(p);
+    let mut best = f64::INFINITY;
+    for k in 0..8 {
+        if let (Some(a), Some(b)) = (hit(dirs[k]), hit(dirs[k + 8])) {
+            best = best.min(0.5 * (a + b));
+        }
+    }
+    if best.is_finite() {
+        best.max(dist)
+    } else {
+        dist
+    }
+}
+
+/// Section-radius samples along the skeleton (#S positions and local radii, [`section_radius`]),
+/// at most `spacing` apart.
+pub fn section_samples(s: &Skeleton, q: &MeshQuery, spacing: f64, diag: f64) -> Vec<(DVec3, f64)> {
+    let dense = resample(s, |_, _| spacing);
+    (0..dense.nodes.len())
+        .map(|i| {
+            let p = dense.nodes[i];
+            (p, section_radius(q, p, crate::cross_section::tangent(&dense, i), diag))
+        })
+        .collect()
+}

@@ -26,15 +26,17 @@ fn tube_segments(sk: &Skeleton, rad: &[f64], rho: f64) -> Vec<(DVec3, DVec3, f64
     segs
 }
 
-/// Boxes (lo, hi, thinnest radius) around skeleton samples with radius < 2h (not at leaf tips),
-/// each p ± (2.5r + 2h), clipped to the mesh bbox, overlapping boxes merged.
-fn patch_boxes(samples: &[(DVec3, f64, bool)], h: f64, blo: DVec3, bhi: DVec3) -> Vec<(DVec3, DVec3, f64)> {
+/// Boxes (lo, hi, thinnest local radius) around section samples (p, r) with r < `below`·h,
+/// each p ± (1.5r + 2h) (the part's cross-section plus two coarse cells, so the patch border
+/// lies where the coarse grid resolves the shape), clipped to the mesh bbox; overlapping boxes
+/// are merged, so patches are disjoint.
+fn patch_boxes(samples: &[(DVec3, f64)], h: f64, below: f64, blo: DVec3, bhi: DVec3) -> Vec<(DVec3, DVec3, f64)> {
     let mut boxes: Vec<(DVec3, DVec3, f64)> = samples
         .iter()
-        .filter(|s| !s.2 && s.1 > 0.0 && s.1 < 2.0 * h)
-        .map(|&(p, r, _)| {
-            let e = DVec3::splat(2.5 * r + 2.0 * h);
-            ((p - e).max(blo), (p + e).min(bhi), r)
+        .filter(|s| s.1 > 0.0 && s.1 < below * h)
+        .map(|&(p, r)| {
+            let e = DVec3::splat(1.5 * r + 2.0 * h);
+            ((p - e).max(blo - DVec3::splat(h)), (p + e).min(bhi + DVec3::splat(h)), r)
         })
         .collect();
     loop {
@@ -54,6 +56,8 @@ fn patch_boxes(samples: &[(DVec3, f64, bool)], h: f64, blo: DVec3, bhi: DVec3) -
         }
     }
 }
+
+type Patch = (crate::level::Prepared, Vec<f64>, Vec<(u32, DVec3)>);
 
 /// A solved guiding field with its grid, the mesh query used for exact hits, and the skeleton
 /// it was solved for.
@@ -153,52 +157,130 @@ impl Field {
         let rad: Vec<f64> = sk.nodes.iter().map(|&p| query.distance(p)).collect();
         let segs = tube_segments(&sk, &rad, rho);
 
-        let Some((coarse, cst)) = Level::solve(mesh, &query, grid, &segs, None, opts, &mut |t| progress(0.05 + 0.6 * t))
-        else {
+        let Some(mut cp) = Level::prepare(mesh, &query, grid, &segs, None, &mut |t| progress(0.05 + 0.25 * t)) else {
             return Err(FieldError::Grid("no grid node lies between the skeleton and the skin".into()));
         };
-        let mut levels = vec![coarse];
-        let mut lstats = vec![cst];
+        let refine = opts.refine && opts.patch_unknowns > 0;
+        let first = if refine { 0.3 } else { 0.65 };
+        let x0 = vec![0.5; cp.unknowns()];
+        let mut xc = cp.solve(&[], x0, opts, &mut |t| progress(0.3 + first * t));
+        let mut coarse = cp.finish(&xc);
 
-        // Fine patches around limbs thinner than 2 coarse cells (radius), one-way coupled.
+        // Fine patches around parts thinner than (k − ½) coarse cells, two-way coupled to the
+        // coarse grid by the overlapping Schwarz alternating method (see `FieldOptions::refine`).
         let mut h_fine = h;
-        if opts.refine {
-            let boxes = patch_boxes(&samples, h, blo, bhi);
-            let budget = (opts.max_unknowns as f64 * 0.5).max(1000.0);
-            let total_vol: f64 = boxes.iter().map(|b| (b.1 - b.0).element_product()).sum();
-            let _ = rho_for;
+        // (patch system, its solution, coarse unknowns it pins with their positions)
+        let mut patches: Vec<Patch> = Vec::new();
+        let mut patch_levels: Vec<Level> = Vec::new();
+        let mut schwarz = 0;
+        if refine {
+            let sec = embed::section_samples(&emb.skeleton, &query, (0.5 * h).max(diag / 400.0), diag);
+            let boxes = patch_boxes(&sec, h, k - 0.5, blo, bhi);
+            // Fine spacing per box: thinnest local radius / k, at least h/16; then one common
+            // factor so the estimated fine unknowns (inside volume of the box / hf³, from the
+            // coarse nodes and from the section samples) and grid nodes stay in budget.
+            let mut hfs: Vec<f64> = boxes.iter().map(|b| (b.2 / k).min(0.5 * h).max(h / 16.0)).collect();
+            let est = |hfs: &[f64]| -> (f64, f64) {
+                let mut unk = 0.0;
+                let mut nodes = 0.0;
+                for (b, &hf) in boxes.iter().zip(hfs) {
+                    let inside_c = coarse.count_domain_in(b.0, b.1) as f64 * h * h * h;
+                    let inside_s: f64 = sec
+                        .iter()
+                        .filter(|s| (0..3).all(|a| s.0[a] >= b.0[a] && s.0[a] <= b.1[a]))
+                        .map(|s| std::f64::consts::PI * s.1 * s.1 * (0.5 * h).max(diag / 400.0))
+                        .sum();
+                    unk += inside_c.max(inside_s) / (hf * hf * hf);
+                    nodes += (b.1 - b.0 + DVec3::splat(2.0 * hf)).element_product() / (hf * hf * hf);
+                }
+                (unk, nodes)
+            };
+            let budget = opts.patch_unknowns.min(20_000_000) as f64;
+            let (unk, nodes) = est(&hfs);
+            let scale = (unk / budget).max(nodes / (12.0 * budget)).max(1.0).cbrt();
+            for hf in hfs.iter_mut() {
+                *hf *= scale;
+            }
             let nb = boxes.len().max(1) as f64;
-            for (bi, (lo, hi, r_min)) in boxes.iter().enumerate() {
-                let vol = (*hi - *lo).element_product();
-                let share = budget * vol / total_vol.max(1e-300);
-                // Roughly a third of a box around a limb is inside it.
-                // Fine unknowns ≈ coarse domain nodes in the box × (h/hf)³.
-                let co = &levels[0];
-                let inside = co.count_domain_in(*lo, *hi).max(1) as f64;
-                let hf = (r_min / k).max(0.25 * h).max(h * (inside / share).cbrt());
+            for (bi, ((lo, hi, _), &hf)) in boxes.iter().zip(&hfs).enumerate() {
                 if hf > 0.67 * h {
                     continue;
                 }
+                if std::env::var("FIELD_DEBUG").is_ok() {
+                    eprintln!("patch {bi}: {lo:?} {hi:?} hf {hf:.4} (h {h:.4}, scale {scale:.2}, est {unk:.0}/{nodes:.0})");
+                }
                 let g = Grid::covering(*lo, *hi, hf, 1);
-                // Same tube as the coarse level, so the two agree where both resolve it.
-                let segs_f: Vec<_> = tube_segments(&sk, &rad, rho)
+                // The tube at the patch's own resolution (ρ = 0.75·hf, at most half the local
+                // radius): thinner than the coarse one, so section seeds at 20 % of the radius
+                // stay outside it where the patch resolves the part with ~4 cells.
+                let segs_f: Vec<_> = tube_segments(&sk, &rad, rho_for(hf))
                     .into_iter()
                     .filter(|(a, b, r)| {
                         (0..3).all(|ax| a[ax].min(b[ax]) - r <= hi[ax] + hf && a[ax].max(b[ax]) + r >= lo[ax] - hf)
                     })
                     .collect();
-                let co = &levels[0];
-                let fx = |p: DVec3| co.value(p);
-                let base = 0.65 + 0.3 * bi as f64 / nb;
-                if let Some((lv, st)) =
-                    Level::solve(mesh, &query, g, &segs_f, Some(&fx), opts, &mut |t| progress(base + 0.3 / nb * t))
-                {
-                    h_fine = h_fine.min(hf);
-                    levels.push(lv);
-                    lstats.push(st);
+                // Border data clamped to [0, 1]: trilinear coarse values overshoot a little in
+                // skin cells (extrapolated corners), which would break the maximum principle.
+                let fx = |p: DVec3| coarse.value(p).clamp(0.0, 1.0);
+                let base = 0.6 + 0.15 * bi as f64 / nb;
+                let Some(pp) = Level::prepare(mesh, &query, g, &segs_f, Some(&fx), &mut |t| progress(base + 0.15 / nb * t))
+                else {
+                    continue;
+                };
+                // Start from the coarse solution where it is defined.
+                let x0: Vec<f64> = (0..pp.unknowns())
+                    .map(|u| coarse.value(pp.unknown_pos(u)))
+                    .map(|v| if v.is_finite() { v.clamp(0.0, 1.0) } else { 0.5 })
+                    .collect();
+                // Coarse unknowns at least one coarse cell inside the patch take its values.
+                let ov = h + 2.0 * hf;
+                let (ilo, ihi) = (*lo + DVec3::splat(ov), *hi - DVec3::splat(ov));
+                let pinned: Vec<(u32, DVec3)> = (0..cp.unknowns())
+                    .map(|u| (u as u32, cp.unknown_pos(u)))
+                    .filter(|(_, p)| (0..3).all(|a| p[a] >= ilo[a] && p[a] <= ihi[a]))
+                    .collect();
+                h_fine = h_fine.min(hf);
+                patches.push((pp, x0, pinned));
+            }
+            let max_it = opts.schwarz_iters.max(1);
+            for it in 0..max_it {
+                schwarz = it + 1;
+                let mut delta = 0.0f64;
+                patch_levels.clear();
+                for (pp, x, _) in patches.iter_mut() {
+                    if it > 0 {
+                        for (k, p) in pp.border_pos.iter().enumerate() {
+                            let v = coarse.value(*p).clamp(0.0, 1.0);
+                            if v.is_finite() {
+                                delta = delta.max((v - pp.border_vals[k]).abs());
+                                pp.border_vals[k] = v;
+                            }
+                        }
+                    }
+                    *x = pp.solve(&[], std::mem::take(x), opts, &mut |_| {});
+                    patch_levels.push(pp.finish(x));
                 }
+                progress(0.75 + 0.23 * (it + 1) as f64 / max_it as f64);
+                if (it > 0 && delta <= opts.schwarz_tol) || it + 1 == max_it || patches.is_empty() {
+                    break;
+                }
+                let mut pin: Vec<(u32, f64)> = Vec::new();
+                for ((_, _, pinned), lv) in patches.iter().zip(&patch_levels) {
+                    for &(u, p) in pinned {
+                        let v = lv.value(p);
+                        if v.is_finite() {
+                            pin.push((u, v.clamp(0.0, 1.0)));
+                        }
+                    }
+                }
+                xc = cp.solve(&pin, xc, opts, &mut |_| {});
+                coarse = cp.finish(&xc);
             }
         }
+        let mut lstats = vec![cp.stats.clone()];
+        lstats.extend(patches.iter().map(|p| p.0.stats.clone()));
+        let mut levels = vec![coarse];
+        levels.extend(patch_levels);
         for st in &lstats {
             if !st.converged {
                 warnings.push(FieldWarning::NotConverged { iterations: st.iterations, residual: st.residual });
@@ -225,6 +307,7 @@ impl Field {
             patch_unknowns: lstats[1..].iter().map(|s| s.unknowns).sum(),
             patch_iterations: lstats[1..].iter().map(|s| s.iterations).sum(),
             h_fine,
+            schwarz_iterations: schwarz,
         };
         progress(1.0);
         Ok(Field { levels, query, skeleton: sk, origin, opts: opts.clone(), diag, stats, warnings })
@@ -283,30 +366,67 @@ impl Field {
     /// The level answering queries at p: the first fine patch covering p with a defined value
     /// there, else the coarse grid.
     pub(crate) fn level_at(&self, p: DVec3) -> &Level {
+        self.patch_at(p).map_or(&self.levels[0], |(l, _)| l)
+    }
+
+    /// The patch covering p with a defined value there, and its blend weight: 1 deeper than one
+    /// coarse cell inside the patch, falling smoothly to 0 at its border.
+    fn patch_at(&self, p: DVec3) -> Option<(&Level, f64)> {
+        let h = self.levels[0].grid.h;
         for l in &self.levels[1..] {
             if l.covers(p) && l.corners(p).is_some() {
-                return l;
+                let g = &l.grid;
+                let mut d = f64::INFINITY;
+                for a in 0..3 {
+                    let lo = g.lo[a] + g.h;
+                    let hi = g.lo[a] + (g.n[a] - 2) as f64 * g.h;
+                    d = d.min(p[a] - lo).min(hi - p[a]);
+                }
+                let t = (d / h).clamp(0.0, 1.0);
+                return Some((l, t * t * (3.0 - 2.0 * t)));
             }
         }
-        &self.levels[0]
+        None
     }
 
     /// f(p): trilinear in the grid cell (NaN far outside M). Inside M and outside the
     /// skeleton tube it is in [0, 1] up to interpolation overshoot in boundary cells, where
     /// corners carry values linearly extrapolated across the boundary (so f is smooth across it).
     pub fn value(&self, p: DVec3) -> f64 {
-        self.level_at(p).value(p)
+        match self.patch_at(p) {
+            Some((l, w)) if w < 1.0 => {
+                let (vf, vc) = (l.value(p), self.levels[0].value(p));
+                if vc.is_finite() {
+                    w * vf + (1.0 - w) * vc
+                } else {
+                    vf
+                }
+            }
+            Some((l, _)) => l.value(p),
+            None => self.levels[0].value(p),
+        }
     }
 
     /// ∇f(p): trilinear interpolation of the node gradients (C0, so integral lines are smooth;
     /// the gradient of the trilinear f itself would jump at every cell face). NaN far outside.
     pub fn gradient(&self, p: DVec3) -> DVec3 {
-        self.level_at(p).gradient(p)
+        match self.patch_at(p) {
+            Some((l, w)) if w < 1.0 => {
+                let (gf, gc) = (l.gradient(p), self.levels[0].gradient(p));
+                if gc.is_finite() {
+                    gf * w + gc * (1.0 - w)
+                } else {
+                    gf
+                }
+            }
+            Some((l, _)) => l.gradient(p),
+            None => self.levels[0].gradient(p),
+        }
     }
 
     /// Grid spacing of the level answering at p.
     pub fn spacing_at(&self, p: DVec3) -> f64 {
-        self.level_at(p).grid.h
+        self.levels[1..].iter().find(|l| l.covers(p)).map_or(self.levels[0].grid.h, |l| l.grid.h)
     }
 
     /// Radius of the maximal ball centred at p inside M: distance from p to the skin.

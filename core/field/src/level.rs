@@ -47,21 +47,19 @@ impl Level {
         self.flags.len() + self.slot.len() * 4 + self.vals.len() * 8 + self.grads.len() * 12
     }
 
-    /// Solve on `grid`. `segs`: skeleton capsules (end, end, ρ). `fixed`: for a patch, the value
-    /// to impose at the grid's outer node layer (NaN = treat as outside).
-    #[allow(clippy::too_many_arguments)]
-    pub fn solve(
+    /// Classify `grid` and assemble its rows. `segs`: skeleton capsules (end, end, ρ). `fixed`:
+    /// for a patch, the value imposed at the grid's outer node layer (NaN = treat as outside);
+    /// later solves may change these values ([`Prepared::solve`]). None if no unknown.
+    pub fn prepare(
         mesh: &TriMesh,
         query: &MeshQuery,
         grid: Grid,
         segs: &[(DVec3, DVec3, f64)],
         fixed: Option<&dyn Fn(DVec3) -> f64>,
-        opts: &FieldOptions,
         progress: &mut dyn FnMut(f64),
-    ) -> Option<(Level, LevelStats)> {
-        let h = grid.h;
+    ) -> Option<Prepared> {
         let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, &grid, a)).collect();
-        progress(0.1);
+        progress(0.4);
         let mut votes = vec![0u8; grid.len()];
         for s in &scans {
             classify::add_votes(s, &grid, &mut votes);
@@ -81,7 +79,7 @@ impl Level {
         let tube_cuts = cuts.len() - skin_cuts;
         cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
         cuts.dedup_by_key(|c| c.key);
-        progress(0.2);
+        progress(0.8);
 
         // Unknowns; for a patch the outer layer of domain nodes is fixed (not unknown).
         let is_domain = |f: u8| f & (INSIDE | TUBE) == INSIDE;
@@ -110,12 +108,15 @@ impl Level {
         if nu == 0 {
             return None;
         }
-        let mut vals_fixed = Vec::with_capacity(fixed_nodes.len());
+        let mut border_vals = Vec::with_capacity(fixed_nodes.len());
+        let mut border_pos = Vec::with_capacity(fixed_nodes.len());
         for (k, &(id, v)) in fixed_nodes.iter().enumerate() {
             slot[id as usize] = (nu + k) as u32;
-            vals_fixed.push(v);
+            border_vals.push(v);
+            border_pos.push(grid.pos(grid.ijk(id as usize)));
         }
         let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
+        let mut links: Vec<(u32, u32)> = Vec::new();
         let mut inconsistent = 0;
         let mut ci = 0usize;
         // cut_start[u]: first cut of unknown u's node (cuts are sorted by node, then direction).
@@ -143,7 +144,9 @@ impl Level {
                         }
                         Some(m) if slot[m] != NONE => {
                             // Fixed border node of a patch: a known neighbour at distance h.
-                            (1.0, vals_fixed[slot[m] as usize - nu])
+                            sys.diag[u] += 1.0;
+                            links.push((u as u32, slot[m] - nu as u32));
+                            continue;
                         }
                         Some(m) => {
                             inconsistent += 1;
@@ -160,100 +163,44 @@ impl Level {
                 sys.rhs[u] += value / th;
             }
         }
-        progress(0.25);
-        let solver_bytes = sys.bytes() + nu * 8 * 4;
-        let x0 = vec![0.5; nu];
-        let sol = solve::pcg(&sys, x0, opts.tol, opts.max_iters.max(1), &mut |t| progress(0.25 + 0.65 * t));
-        drop(sys);
-
-        // Values, ghost values across the boundaries, node gradients.
-        let mut vals = sol.x;
-        vals.extend_from_slice(&vals_fixed);
-        let lookup = |u: usize, id: usize, dir: usize| -> Option<(f64, f64)> {
-            let key = id as u64 * 6 + dir as u64;
-            cuts[cut_start[u] as usize..]
-                .iter()
-                .take_while(|c| c.key < id as u64 * 6 + 6)
-                .find(|c| c.key == key)
-                .map(|c| (c.theta as f64, c.value as f64))
-        };
-        let mut ghosts: Vec<(u32, f64)> = Vec::new();
-        for (u, &id) in node_of.iter().enumerate() {
-            let id = id as usize;
-            let c = grid.ijk(id);
-            for dir in 0..6 {
-                let Some(m) = grid.neighbour(id, c, dir) else { continue };
-                if slot[m] != NONE {
-                    continue;
-                }
-                let (th, v) = lookup(u, id, dir).unwrap_or((0.5, if flags[m] & TUBE != 0 { 0.0 } else { 1.0 }));
-                let fa = vals[u];
-                ghosts.push((m as u32, fa + (v - fa) / th.max(1e-3)));
-            }
-        }
-        ghosts.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        let mut k = 0;
-        while k < ghosts.len() {
-            let m = ghosts[k].0;
-            let mut s = 0.0;
-            let mut cnt = 0.0;
-            while k < ghosts.len() && ghosts[k].0 == m {
-                s += ghosts[k].1;
-                cnt += 1.0;
-                k += 1;
-            }
-            slot[m as usize] = vals.len() as u32;
-            vals.push(s / cnt);
-        }
-        drop(ghosts);
-        progress(0.93);
-        let mut grads = vec![[0f32; 3]; vals.len()];
-        for id in 0..grid.len() {
-            let sl = slot[id];
-            if sl == NONE {
-                continue;
-            }
-            let c = grid.ijk(id);
-            let fa = vals[sl as usize];
-            let domain = (sl as usize) < nu;
-            let mut g = [0f32; 3];
-            for a in 0..3 {
-                let side = |dir: usize| -> Option<(f64, f64)> {
-                    if domain {
-                        if let Some(cv) = lookup(sl as usize, id, dir) {
-                            return Some((cv.0.max(1e-3), cv.1));
-                        }
-                    }
-                    let m = grid.neighbour(id, c, dir)?;
-                    (slot[m] != NONE).then(|| (1.0, vals[slot[m] as usize]))
-                };
-                let d = match (side(2 * a), side(2 * a + 1)) {
-                    (Some((dl, fl)), Some((dr, fr))) => {
-                        fr * dl / (dr * (dl + dr)) - fl * dr / (dl * (dl + dr)) + fa * (dr - dl) / (dl * dr)
-                    }
-                    (Some((dl, fl)), None) => (fa - fl) / dl,
-                    (None, Some((dr, fr))) => (fr - fa) / dr,
-                    (None, None) => 0.0,
-                };
-                g[a] = (d / h) as f32;
-            }
-            grads[sl as usize] = g;
-        }
         progress(1.0);
-        let level = Level { grid, flags, slot, vals, grads, nu, patch: fixed.is_some() };
-        let st = LevelStats {
-            unknowns: nu,
-            skin_cuts,
-            tube_cuts,
-            inconsistent,
-            iterations: sol.iterations,
-            residual: sol.residual,
-            converged: sol.converged,
-            solver_bytes: solver_bytes.max(level.bytes()),
-        };
-        Some((level, st))
+        let stats = LevelStats { unknowns: nu, skin_cuts, tube_cuts, inconsistent, ..Default::default() };
+        Some(Prepared {
+            grid,
+            flags,
+            slot,
+            node_of,
+            cuts,
+            cut_start,
+            sys,
+            links,
+            border_pos,
+            border_vals,
+            patch: fixed.is_some(),
+            stats,
+        })
     }
 
+    /// Classify, assemble, solve and finish in one go (no coupling).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        mesh: &TriMesh,
+        query: &MeshQuery,
+        grid: Grid,
+        segs: &[(DVec3, DVec3, f64)],
+        fixed: Option<&dyn Fn(DVec3) -> f64>,
+        opts: &FieldOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Option<(Level, LevelStats)> {
+        let mut pr = Level::prepare(mesh, query, grid, segs, fixed, &mut |t| progress(0.25 * t))?;
+        let x0 = vec![0.5; pr.stats.unknowns];
+        let x = pr.solve(&[], x0, opts, &mut |t| progress(0.25 + 0.65 * t));
+        let level = pr.finish(&x);
+        progress(1.0);
+        let mut st = pr.stats.clone();
+        st.solver_bytes = st.solver_bytes.max(level.bytes());
+        Some((level, st))
+    }
     /// Does this level answer queries at p? (coarse: anywhere on its grid; patch: inside its
     /// box shrunk by one cell, where no corner is a fixed border node).
     pub fn covers(&self, p: DVec3) -> bool {
@@ -343,5 +290,156 @@ impl Level {
         let id = self.grid.id(c[0], c[1], c[2]);
         let sl = self.slot[id];
         (sl != NONE && (sl as usize) < self.nu).then(|| self.vals[sl as usize])
+    }
+}
+
+/// A classified, assembled grid level whose Dirichlet data at patch borders (and at coarse
+/// nodes overlapped by finer patches) may change between solves: the state of the Schwarz
+/// iteration in [`crate::field`].
+pub struct Prepared {
+    pub grid: Grid,
+    flags: Vec<u8>,
+    slot: Vec<u32>,
+    node_of: Vec<u32>,
+    cuts: Vec<Cut>,
+    cut_start: Vec<u32>,
+    /// Rows with the fixed skin/tube data; border contributions are added per solve.
+    sys: System,
+    /// (unknown, border node k): unknown is a grid neighbour of fixed border node k.
+    links: Vec<(u32, u32)>,
+    /// Positions (#B) and current values (#B) of the fixed border nodes of a patch.
+    pub border_pos: Vec<DVec3>,
+    pub border_vals: Vec<f64>,
+    patch: bool,
+    pub stats: LevelStats,
+}
+
+impl Prepared {
+    /// Unknowns (#U) positions.
+    pub fn unknown_pos(&self, u: usize) -> DVec3 {
+        self.grid.pos(self.grid.ijk(self.node_of[u] as usize))
+    }
+    pub fn unknowns(&self) -> usize {
+        self.node_of.len()
+    }
+
+    /// Solve with the current border values and with the unknowns in `pinned` (unknown, value)
+    /// held fixed (symmetric elimination: their couplings move to the neighbours' right-hand
+    /// side). `x0`: #U start values. Returns #U values.
+    pub fn solve(&mut self, pinned: &[(u32, f64)], x0: Vec<f64>, opts: &FieldOptions, progress: &mut dyn FnMut(f64)) -> Vec<f64> {
+        let mut sys = System { nbr: self.sys.nbr.clone(), diag: self.sys.diag.clone(), rhs: self.sys.rhs.clone() };
+        for &(u, k) in &self.links {
+            sys.rhs[u as usize] += self.border_vals[k as usize];
+        }
+        if !pinned.is_empty() {
+            let mut is_pinned = vec![false; sys.len()];
+            for &(u, _) in pinned {
+                is_pinned[u as usize] = true;
+            }
+            for &(u, v) in pinned {
+                let u = u as usize;
+                for dir in 0..6 {
+                    let w = sys.nbr[u][dir];
+                    if w != NONE && !is_pinned[w as usize] {
+                        sys.nbr[w as usize][dir ^ 1] = NONE;
+                        sys.rhs[w as usize] += v;
+                    }
+                }
+                sys.nbr[u] = [NONE; 6];
+                sys.diag[u] = 1.0;
+                sys.rhs[u] = v;
+            }
+        }
+        let mut x0 = x0;
+        for &(u, v) in pinned {
+            x0[u as usize] = v;
+        }
+        let sol = solve::pcg(&sys, x0, opts.tol, opts.max_iters.max(1), progress);
+        self.stats.iterations += sol.iterations;
+        self.stats.residual = sol.residual;
+        self.stats.converged = sol.converged;
+        self.stats.solver_bytes = self.stats.solver_bytes.max(sys.bytes() + sys.len() * 8 * 4);
+        sol.x
+    }
+
+    /// Ghost values across the boundaries and node gradients for the solution `x` (#U).
+    pub fn finish(&self, x: &[f64]) -> Level {
+        let (grid, cuts, cut_start, node_of) = (&self.grid, &self.cuts, &self.cut_start, &self.node_of);
+        let flags = &self.flags;
+        let mut slot = self.slot.clone();
+        let nu = node_of.len();
+        let h = grid.h;
+        let mut vals = x.to_vec();
+        vals.extend_from_slice(&self.border_vals);
+        let lookup = |u: usize, id: usize, dir: usize| -> Option<(f64, f64)> {
+            let key = id as u64 * 6 + dir as u64;
+            cuts[cut_start[u] as usize..]
+                .iter()
+                .take_while(|c| c.key < id as u64 * 6 + 6)
+                .find(|c| c.key == key)
+                .map(|c| (c.theta as f64, c.value as f64))
+        };
+        let mut ghosts: Vec<(u32, f64)> = Vec::new();
+        for (u, &id) in node_of.iter().enumerate() {
+            let id = id as usize;
+            let c = grid.ijk(id);
+            for dir in 0..6 {
+                let Some(m) = grid.neighbour(id, c, dir) else { continue };
+                if slot[m] != NONE {
+                    continue;
+                }
+                let (th, v) = lookup(u, id, dir).unwrap_or((0.5, if flags[m] & TUBE != 0 { 0.0 } else { 1.0 }));
+                let fa = vals[u];
+                ghosts.push((m as u32, fa + (v - fa) / th.max(1e-3)));
+            }
+        }
+        ghosts.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut k = 0;
+        while k < ghosts.len() {
+            let m = ghosts[k].0;
+            let mut s = 0.0;
+            let mut cnt = 0.0;
+            while k < ghosts.len() && ghosts[k].0 == m {
+                s += ghosts[k].1;
+                cnt += 1.0;
+                k += 1;
+            }
+            slot[m as usize] = vals.len() as u32;
+            vals.push(s / cnt);
+        }
+        drop(ghosts);
+        let mut grads = vec![[0f32; 3]; vals.len()];
+        for id in 0..grid.len() {
+            let sl = slot[id];
+            if sl == NONE {
+                continue;
+            }
+            let c = grid.ijk(id);
+            let fa = vals[sl as usize];
+            let domain = (sl as usize) < nu;
+            let mut g = [0f32; 3];
+            for a in 0..3 {
+                let side = |dir: usize| -> Option<(f64, f64)> {
+                    if domain {
+                        if let Some(cv) = lookup(sl as usize, id, dir) {
+                            return Some((cv.0.max(1e-3), cv.1));
+                        }
+                    }
+                    let m = grid.neighbour(id, c, dir)?;
+                    (slot[m] != NONE).then(|| (1.0, vals[slot[m] as usize]))
+                };
+                let d = match (side(2 * a), side(2 * a + 1)) {
+                    (Some((dl, fl)), Some((dr, fr))) => {
+                        fr * dl / (dr * (dl + dr)) - fl * dr / (dl * (dl + dr)) + fa * (dr - dl) / (dl * dr)
+                    }
+                    (Some((dl, fl)), None) => (fa - fl) / dl,
+                    (None, Some((dr, fr))) => (fr - fa) / dr,
+                    (None, None) => 0.0,
+                };
+                g[a] = (d / h) as f32;
+            }
+            grads[sl as usize] = g;
+        }
+        Level { grid: grid.clone(), flags: flags.clone(), slot, vals, grads, nu, patch: self.patch }
     }
 }

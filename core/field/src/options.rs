@@ -25,13 +25,19 @@ pub struct FieldOptions {
     pub max_iters: usize,
     /// Tracing step in cells (RK4 along the normalised gradient). Default 0.5.
     pub step_cells: f64,
-    /// EXPERIMENTAL, default false. Add fine grid patches (≈ max_unknowns/2 unknowns in all)
-    /// around skeleton parts whose radius is under 2 coarse cells, with boundary values from the
-    /// coarse grid (one-way coupling). Known issue: f is discontinuous at patch borders, and on
-    /// the shared models 0.2–1 % of section lines then stop there (Stuck) instead of 0 %;
-    /// patches also form around rig joints that merely touch the skin. Needs two-way coupling
-    /// (or an octree) before it is the default.
+    /// Fine grid patches around parts whose local radius (`embed::section_radius`) is under
+    /// (`cells_per_radius` − ½) coarse cells, spacing = thinnest local radius / `cells_per_radius`
+    /// (at least h/16, coarser if `patch_unknowns` requires), two-way coupled to the coarse grid
+    /// by the overlapping Schwarz alternating method; queries blend patch and coarse values over
+    /// the outer coarse cell of a patch so f and ∇f stay continuous. Default false until the
+    /// Schwarz build is the measured default (see the crate README).
     pub refine: bool,
+    /// Unknown budget of all patches together. Default 250 000.
+    pub patch_unknowns: usize,
+    /// Schwarz iterations at most (each: patch solves, then a coarse solve). Default 8.
+    pub schwarz_iters: usize,
+    /// Schwarz stopping rule: largest change of f at patch border nodes. Default 1e-4.
+    pub schwarz_tol: f64,
 }
 
 impl Default for FieldOptions {
@@ -45,7 +51,10 @@ impl Default for FieldOptions {
             tol: 1e-8,
             max_iters: 4000,
             step_cells: 0.5,
-            refine: false,
+            refine: true,
+            patch_unknowns: 250_000,
+            schwarz_iters: 8,
+            schwarz_tol: 1e-4,
         }
     }
 }
@@ -83,6 +92,8 @@ pub struct FieldStats {
     pub patch_unknowns: usize,
     pub patch_iterations: usize,
     pub h_fine: f64,
+    /// Schwarz iterations done (0 without patches).
+    pub schwarz_iterations: usize,
 }
 
 /// Something the user should know; the field was still built.

@@ -220,3 +220,19 @@ pub fn subdivide(m: &TriMesh) -> TriMesh {
     }
     TriMesh::new(v, f)
 }
+
+/// Cells across the local radius at every node of the field's skeleton: (#N) rows
+/// (node, r = local radius of the part (median distance to M within the cross-section,
+/// `embed::section_radius`), r / spacing of the level answering there, leaf).
+pub fn cells_across(field: &cagelab_field::Field) -> Vec<(usize, f64, f64, bool)> {
+    let s = field.skeleton();
+    let val = s.valences();
+    (0..s.nodes.len())
+        .map(|i| {
+            let p = s.nodes[i];
+            let t = cagelab_field::cross_section::tangent(s, i);
+            let r = cagelab_field::embed::section_radius(field.mesh_query(), p, t, field.bbox_diagonal());
+            (i, r, r / field.spacing_at(p), val[i] <= 1)
+        })
+        .collect()
+}
