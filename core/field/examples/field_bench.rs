@@ -71,6 +71,22 @@ fn main() {
         let tt = t1.elapsed().as_secs_f64() * 1e2;
         let ct = (cpu_s() - c1) * 1e2;
         let rep = common::limb_check(&field, 0.2, 20);
+        let mut cells: Vec<f64> = common::cells_across(&field).iter().map(|r| r.2).collect();
+        cells.sort_by(|a, b| a.total_cmp(b));
+        println!(
+            "{:<12} total unknowns {} (coarse {} + {} in {} patches, h_fine {:.4}); cells across local radius min {:.2} median {:.2}; CG {} coarse + {} patch it, Schwarz {} it",
+            name,
+            st.unknowns + st.patch_unknowns,
+            st.unknowns,
+            st.patch_unknowns,
+            st.patches,
+            st.h_fine,
+            cells[0],
+            cells[cells.len() / 2],
+            st.cg_iterations,
+            st.patch_iterations,
+            st.schwarz_iterations
+        );
         println!(
             "{:<12} {:>6} {:>11} {:>14} {:>9.4} {:>8} {:>5} {:>8.1e} {:>7.1} {:>12} {:>9.2} {:>7.2} {:>7.1e}   ({} traces timed; {} nodes, r_thin {:.4}, h_wanted {:.4}, mono viol {}; patches {} with {} unknowns, {} it, h_fine {:.4})",
             name,

@@ -244,7 +244,7 @@ impl Field {
             }
             let max_it = opts.schwarz_iters.max(1);
             for it in 0..max_it {
-                schwarz = it + 1;
+                schwarz = if patches.is_empty() { 0 } else { it + 1 };
                 let mut delta = 0.0f64;
                 patch_levels.clear();
                 for (pp, x, _) in patches.iter_mut() {
