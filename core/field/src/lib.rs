@@ -29,6 +29,9 @@
 //! (a [`FieldWarning::Coarsened`] says so). Skin crossings are exact at any h, and lines from a
 //! thin limb's bone stay in that limb because both its bone (f = 0) and its skin (f = 1) are
 //! sampled exactly; only the field's detail inside the limb gets coarser.
+//! Parts whose local radius ([`embed::section_radius`]) is under 3.5 coarse cells get fine
+//! patches (≈ 4 cells across), two-way coupled to the coarse grid by the overlapping Schwarz
+//! alternating method (`FieldOptions::refine`, on by default; see the README).
 //!
 //! # Interpolation and tracing
 //! f is trilinear per cell; ∇f is the trilinear interpolation of boundary-aware node gradients
