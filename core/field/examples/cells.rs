@@ -8,8 +8,12 @@ fn main() {
     for name in models {
         let Some((mesh, skel)) = common::load_model(&name) else { return };
         let mut o = FieldOptions::default();
-        o.refine = std::env::var("REFINE").is_ok();
+        o.refine = std::env::var("REFINE").map_or(true, |v| v != "0");
         let f = Field::build(&mesh, &skel, &o, &mut |_| {}).unwrap();
+        for w in f.warnings() {
+            println!("  warning: {w}");
+        }
+        println!("  stats.min_cells_across {:.2}", f.stats().min_cells_across);
         let mut rows = common::cells_across(&f);
         rows.sort_by(|a, b| a.2.total_cmp(&b.2));
         let med = rows[rows.len() / 2].2;

@@ -142,9 +142,6 @@ impl Field {
         let h_min_u = (volume / max_u).cbrt();
         let h_min_g = (bbox_vol / (24.0 * max_u).min(1.0e8)).cbrt();
         let h = h_wanted.max(h_min_u).max(h_min_g).max(diag * 1e-5);
-        if h > h_wanted * 1.0001 {
-            warnings.push(FieldWarning::Coarsened { wanted: h_wanted, used: h, cells_across_thinnest: r_thin / h });
-        }
         let grid = Grid::covering(blo, bhi, h, 2);
         progress(0.05);
 
@@ -173,8 +170,9 @@ impl Field {
         let mut patches: Vec<Patch> = Vec::new();
         let mut patch_levels: Vec<Level> = Vec::new();
         let mut schwarz = 0;
+        // Local section radius along the skeleton: decides the patches and the warning below.
+        let sec = embed::section_samples(&emb.skeleton, &query, (0.5 * h).max(diag / 400.0), diag);
         if refine {
-            let sec = embed::section_samples(&emb.skeleton, &query, (0.5 * h).max(diag / 400.0), diag);
             let boxes = patch_boxes(&sec, h, k - 0.5, blo, bhi);
             // Fine spacing per box: thinnest local radius / k, at least h/16; then one common
             // factor so the estimated fine unknowns (inside volume of the box / hf³, from the
@@ -277,6 +275,14 @@ impl Field {
                 coarse = cp.finish(&xc);
             }
         }
+        // Cells across the local radius where it is thinnest, with the patches.
+        let thinnest = sec
+            .iter()
+            .map(|&(p, r)| r / patch_levels.iter().find(|l| l.covers(p)).map_or(h, |l| l.grid.h))
+            .fold(f64::INFINITY, f64::min);
+        if h > h_wanted * 1.0001 && thinnest < k - 0.5 {
+            warnings.push(FieldWarning::Coarsened { wanted: h_wanted, used: h, cells_across_thinnest: thinnest });
+        }
         let mut lstats = vec![cp.stats.clone()];
         lstats.extend(patches.iter().map(|p| p.0.stats.clone()));
         let mut levels = vec![coarse];
@@ -308,6 +314,7 @@ impl Field {
             patch_iterations: lstats[1..].iter().map(|s| s.iterations).sum(),
             h_fine,
             schwarz_iterations: schwarz,
+            min_cells_across: thinnest,
         };
         progress(1.0);
         Ok(Field { levels, query, skeleton: sk, origin, opts: opts.clone(), diag, stats, warnings })

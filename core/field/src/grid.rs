@@ -59,7 +59,7 @@ impl Grid {
             (c[a] + 1 < self.n[a]).then(|| id + self.stride(a))
         }
     }
-    /// Cell containing p (lower corner index) and local coordinates in [0,1]³, or None outside.
+    /// Cell containing p (lower corner index) and local coordinates in \[0, 1\]³, or None outside.
     #[inline]
     pub fn cell(&self, p: DVec3) -> Option<([usize; 3], DVec3)> {
         let q = (p - self.lo) / self.h;

@@ -7,7 +7,8 @@ use std::fmt;
 pub struct FieldOptions {
     /// Grid cells across the thinnest skeleton radius (k in h = r_thin / k). Default 4.
     pub cells_per_radius: f64,
-    /// Upper bound on the number of unknowns (interior grid nodes); h grows to respect it.
+    /// Upper bound on the number of unknowns (interior grid nodes) of the coarse grid (patches
+    /// have their own budget, `patch_unknowns`); h grows to respect it.
     /// Default 300 000 (≈ 0.3 s native build, ≈ 22 MB); at most 20 M; the grid itself is capped
     /// at 24× this (and 10⁸ nodes).
     pub max_unknowns: usize,
@@ -94,6 +95,9 @@ pub struct FieldStats {
     pub h_fine: f64,
     /// Schwarz iterations done (0 without patches).
     pub schwarz_iterations: usize,
+    /// Fewest grid cells across the local radius (`embed::section_radius`) along the skeleton,
+    /// patches included.
+    pub min_cells_across: f64,
 }
 
 /// Something the user should know; the field was still built.
@@ -111,7 +115,8 @@ pub enum FieldWarning {
     DegenerateFaces(usize),
     /// Faces point inward (negative signed volume); inside is decided by |winding|.
     InwardOrientation,
-    /// Grid spacing had to be larger than the radius rule asked (thin parts get fewer cells).
+    /// Grid spacing had to be larger than the radius rule asked and, patches included, the
+    /// thinnest part still gets fewer than `cells_per_radius` − ½ cells across its local radius.
     Coarsened { wanted: f64, used: f64, cells_across_thinnest: f64 },
     /// CG stopped at the iteration cap with this relative residual.
     NotConverged { iterations: usize, residual: f64 },

@@ -128,3 +128,43 @@ fn thin_tail_is_refined_and_its_lines_reach_its_own_skin() {
     assert!(r as f64 >= 0.99 * n as f64, "reached {r} of {n}");
     assert!(o as f64 >= 0.99 * n as f64, "own skin {o} of {n}");
 }
+
+/// Max |f − f_exact| over points of tail cross-sections (x ∈ [1.2, 1.4], r ∈ [0.6, 0.8]·rt) with
+/// f_exact = ln(r/ρ)/ln(rt/ρ), the long-cylinder solution for a tube of radius ρ on the axis.
+fn tail_error(field: &Field, rt: f64, rho: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for xi in 0..5 {
+        for ri in 0..3 {
+            for k in 0..12 {
+                let (x, r) = (1.2 + 0.05 * xi as f64, rt * (0.6 + 0.1 * ri as f64));
+                let a = std::f64::consts::TAU * k as f64 / 12.0 + 0.1;
+                let p = DVec3::new(x, r * a.cos(), r * a.sin());
+                let exact = (r / rho).ln() / (rt / rho).ln();
+                worst = worst.max((field.value(p) - exact).abs());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn thin_tail_field_matches_the_cylinder_solution_only_when_refined() {
+    let (rt, x1) = (1.0 / 20.0, 1.6);
+    let mesh = sphere_with_tail(rt, x1, 48);
+    let skel = Skeleton::new(vec![DVec3::new(0.0, 0.0, 0.0), DVec3::new(x1 - 0.05, 0.0, 0.0)], vec![[0, 1]]);
+    // A fixed tube radius (0.4·rt), the same on the coarse grid and in the patch.
+    let rho = 0.4 * rt;
+    let o = FieldOptions { tube_radius: Some(rho), ..Default::default() };
+    let uniform = Field::build(&mesh, &skel, &FieldOptions { refine: false, ..o.clone() }, &mut |_| {}).unwrap();
+    let refined = Field::build(&mesh, &skel, &o, &mut |_| {}).unwrap();
+    let (eu, er) = (tail_error(&uniform, rt, rho), tail_error(&refined, rt, rho));
+    println!(
+        "tail log solution: max error uniform (h {:.4}, {:.2} cells across) {eu:.3e}, refined (h_fine {:.4}, {:.2} cells) {er:.3e}",
+        uniform.stats().h,
+        uniform.stats().min_cells_across,
+        refined.stats().h_fine,
+        refined.stats().min_cells_across
+    );
+    assert!(er < 0.05, "refined error {er}");
+    assert!(er < 0.5 * eu, "refinement did not help: {er} vs {eu}");
+}
