@@ -24,6 +24,9 @@ fn main() {
     if let Some(m) = std::env::var("FIELD_MAXU").ok().and_then(|v| v.parse().ok()) {
         opts.max_unknowns = m;
     }
+    if let Some(m) = std::env::var("FIELD_SCHWARZ").ok().and_then(|v| v.parse().ok()) {
+        opts.schwarz_iters = m;
+    }
     opts.refine = std::env::var("FIELD_REFINE").map_or(opts.refine, |v| v != "0");
     println!(
         "{:<12} {:>6} {:>11} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",

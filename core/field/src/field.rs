@@ -204,9 +204,6 @@ impl Field {
                 if hf > 0.67 * h {
                     continue;
                 }
-                if std::env::var("FIELD_DEBUG").is_ok() {
-                    eprintln!("patch {bi}: {lo:?} {hi:?} hf {hf:.4} (h {h:.4}, scale {scale:.2}, est {unk:.0}/{nodes:.0})");
-                }
                 let g = Grid::covering(*lo, *hi, hf, 1);
                 // The tube at the patch's own resolution (ρ = 0.75·hf, at most half the local
                 // radius): thinner than the coarse one, so section seeds at 20 % of the radius
