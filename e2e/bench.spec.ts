@@ -40,8 +40,9 @@ test('bench: 200k-face OBJ parse + upload, frame time at 52k faces', async ({ pa
   );
 });
 
-test('bench: bind MVC (reference vs optimised) and Green for the beast in the browser worker', async ({ page }, info) => {
+test('bench: bind MVC (reference vs optimised, 1 vs N workers) and Green for the beast in the browser', async ({ page }, info) => {
   test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
+  test.setTimeout(300_000);
   await openApp(page);
   const r = await page.evaluate(async () => {
     const get = async (f: string) => (await fetch(`samples/${f}`)).arrayBuffer();
@@ -58,6 +59,62 @@ test('bench: bind MVC (reference vs optimised) and Green for the beast in the br
   console.log(
     `[bench webgl2] bind beast (28,388 vertices, 152-vertex cage) in one worker: MVC reference ${r.reference.toFixed(0)} ms, ` +
       `MVC optimised ${r.mvc.toFixed(0)} ms (${(r.reference / r.mvc).toFixed(1)}x), Green ${r.green.toFixed(0)} ms`,
+  );
+
+  // The app's bind path: the worker pool, 1 worker vs all of them (the sample load spawns the pool
+  // and sends it the character, so what follows is warm). Best of two runs each.
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
+  const p = await page.evaluate(async () => {
+    const app = (window as any).__cagelab;
+    const v = app.viewer;
+    const c = app.state.cage.parsed;
+    const args = (kind: string) => ({
+      points: app.state.model.points,
+      positions: new Float64Array(v.cageRestPositions()),
+      sizes: c.sizes,
+      indices: c.indices,
+      kind,
+    });
+    const time = async (kind: string, workers: number) => {
+      let best = Infinity;
+      let w: any = null;
+      for (let k = 0; k < 2; k++) {
+        const t0 = performance.now();
+        w = await app.pool.bind(args(kind), { workers });
+        best = Math.min(best, performance.now() - t0);
+      }
+      return { ms: best, w };
+    };
+    const n = app.pool.size;
+    const m1 = await time('mvc', 1);
+    const mn = await time('mvc', n);
+    // The pooled result is the single-worker result (same kernel, same rows).
+    let same = m1.w.weights.length === mn.w.weights.length;
+    for (let i = 0; same && i < m1.w.weights.length; i += 101) same = m1.w.weights[i] === mn.w.weights[i];
+    const g1 = await time('green', 1);
+    const gn = await time('green', n);
+    return {
+      n,
+      cores: navigator.hardwareConcurrency,
+      isolated: crossOriginIsolated,
+      rows: mn.w.rows,
+      cols: [mn.w.cols, gn.w.cols],
+      same,
+      mvc1: m1.ms,
+      mvcN: mn.ms,
+      green1: g1.ms,
+      greenN: gn.ms,
+    };
+  });
+  expect(p.rows).toBe(28388);
+  expect(p.cols).toEqual([152, 452]);
+  expect(p.same).toBe(true);
+  console.log(
+    `[bench webgl2] bind beast with the worker pool (hardwareConcurrency ${p.cores}, pool ${p.n}, crossOriginIsolated ${p.isolated}): ` +
+      `MVC 1 worker ${p.mvc1.toFixed(0)} ms, ${p.n} workers ${p.mvcN.toFixed(0)} ms (${(p.mvc1 / p.mvcN).toFixed(2)}x; ` +
+      `${(r.reference / p.mvcN).toFixed(1)}x the scalar reference); Green 1 worker ${p.green1.toFixed(0)} ms, ` +
+      `${p.n} workers ${p.greenN.toFixed(0)} ms (${(p.green1 / p.greenN).toFixed(2)}x)`,
   );
 });
 

@@ -5,6 +5,7 @@ import './style.css';
 import init, { createViewer, type Viewer } from '../pkg/cagelab_web.js';
 import { CancelledError } from './protocol';
 import { WorkerClient } from './worker-client';
+import { BindPool, poolSize } from './bind-pool';
 import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
@@ -22,7 +23,7 @@ type MeshInfo = {
   genus: number | null;
   warnings: string[];
 };
-type ParsedMesh = { vertices: Float32Array; triangles: Uint32Array; edges: Uint32Array; bbox: Float32Array; info: MeshInfo };
+type ParsedMesh = { vertices: Float32Array; triangles: Uint32Array; edges: Uint32Array; positions: Float64Array; bbox: Float32Array; info: MeshInfo };
 
 type ParsedCage = {
   positions: Float64Array;
@@ -50,7 +51,7 @@ type Coords = 'mvc' | 'green' | 'none';
 /** The app state. */
 const state = {
   /** `bytes`: a copy of the file, so the worker can be given the character again after a restart. */
-  model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer },
+  model: null as null | { name: string; info: MeshInfo; loadMs: number; bytes: ArrayBuffer; points: Float64Array },
   cage: null as null | { name: string; parsed: ParsedCage },
   coords: 'mvc' as Coords,
   skeleton: null as null | { name: string; parsed: ParsedSkeleton },
@@ -84,9 +85,12 @@ const hints = {
 };
 
 // ---------- worker ----------
-const worker = new WorkerClient(() => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as any);
-worker.onBusyChange = (busy, op) => {
-  $('busy').hidden = !busy;
+const spawnWorker = () => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as any;
+const worker = new WorkerClient(spawnWorker);
+/** Bind workers (several, so a bind uses every core). */
+const pool = new BindPool(spawnWorker, poolSize(navigator.hardwareConcurrency));
+worker.onBusyChange = pool.onBusyChange = (busy, op) => {
+  $('busy').hidden = !(busy || worker.busy || pool.busy);
   if (busy) {
     const labels: Record<string, string> = {
       parseMesh: 'Loading mesh…',
@@ -102,7 +106,10 @@ worker.onBusyChange = (busy, op) => {
     $<HTMLProgressElement>('busy-progress').removeAttribute('value');
   }
 };
-$('btn-cancel').addEventListener('click', () => worker.cancel());
+$('btn-cancel').addEventListener('click', () => {
+  worker.cancel();
+  pool.cancel();
+});
 
 let viewer: Viewer | null = null;
 let viewport: Viewport | null = null;
@@ -146,7 +153,7 @@ async function loadBytes(name: string, bytes: ArrayBuffer): Promise<void> {
     viewer?.clearSkeleton();
     viewer?.clearSlice();
     const loadMs = performance.now() - t0;
-    state.model = { name, info: mesh.info, loadMs, bytes: keep };
+    state.model = { name, info: mesh.info, loadMs, bytes: keep, points: mesh.positions };
     state.weights = {};
     refreshSkeletonPanel();
     hideMessage();
@@ -285,9 +292,8 @@ async function weightsFor(
   const t0 = performance.now();
   const name = kind === 'mvc' ? 'Mean Value' : 'Green';
   try {
-    const w = await worker.run<Weights>('bindWeights', {
-      meshBytes: state.model.bytes.slice(0),
-      meshName: state.model.name,
+    const w = await pool.bind({
+      points: state.model.points,
       positions: new Float64Array(v.cageRestPositions()),
       sizes: cage.sizes,
       indices: cage.indices,
@@ -996,6 +1002,7 @@ async function start(): Promise<void> {
 (window as any).__cagelab = {
   state,
   worker,
+  pool,
   get viewport() {
     return viewport;
   },

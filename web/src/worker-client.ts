@@ -70,6 +70,12 @@ export class WorkerClient {
     this.onBusyChange(false);
   }
 
+  /** Terminate the worker (cancelling its tasks, if any) and start a fresh one, even when idle. */
+  reset(): void {
+    if (this.running || this.queue.length) this.cancel();
+    else this.restart();
+  }
+
   private restart(): void {
     this.worker.terminate();
     this.worker = this.spawn();

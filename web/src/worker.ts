@@ -45,6 +45,18 @@ const handlers: Record<string, Handler> = {
     ) as Record<string, unknown>;
     return { result: r, transfer: buffersOf(r) };
   },
+  setBindPoints(args: { points: Float64Array }) {
+    return { result: wasm.setBindPoints(args.points) };
+  },
+  bindRows(
+    args: { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; kind: string; start: number; end: number },
+    progress,
+  ) {
+    const r = wasm.bindRows(args.positions, args.sizes, args.indices, args.kind, args.start, args.end, (f: number) =>
+      progress(f, 'Binding'),
+    ) as Record<string, unknown>;
+    return { result: r, transfer: buffersOf(r) };
+  },
   weightsText(args: { weights: Float32Array; rows: number; cols: number }) {
     return { result: wasm.weightsText(args.weights, args.rows, args.cols) };
   },

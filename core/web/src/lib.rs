@@ -11,6 +11,8 @@ mod panic;
 pub mod viewer;
 #[cfg(target_arch = "wasm32")]
 pub mod worker;
+#[cfg(target_arch = "wasm32")]
+pub mod bind_rows;
 
 pub mod mesh_payload;
 pub mod cage_view;

@@ -9,7 +9,7 @@ use wasm_bindgen::prelude::*;
 use crate::cage_view::cage_from_arrays;
 use crate::mesh_payload::MeshPayload;
 
-fn set(o: &Object, k: &str, v: impl Into<JsValue>) {
+pub(crate) fn set(o: &Object, k: &str, v: impl Into<JsValue>) {
     let _ = Reflect::set(o, &JsValue::from_str(k), &v.into());
 }
 
@@ -37,7 +37,7 @@ pub fn mesh_info(mesh: &TriMesh) -> Object {
 }
 
 /// Parse a mesh file. Returns `{ vertices: Float32Array(#V×6), triangles: Uint32Array(#F×3),
-/// edges: Uint32Array(#E×2), bbox: Float32Array(6), info }`; throws a user-facing message.
+/// edges: Uint32Array(#E×2), positions: Float64Array(#V×3, for the bind pool), bbox: Float32Array(6), info }`; throws a user-facing message.
 #[wasm_bindgen(js_name = parseMesh)]
 pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
     let mesh = io::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
@@ -47,6 +47,8 @@ pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
     set(&o, "vertices", Float32Array::from(&p.vertices[..]));
     set(&o, "triangles", Uint32Array::from(&p.triangles[..]));
     set(&o, "edges", Uint32Array::from(&p.edges[..]));
+    let pos: Vec<f64> = mesh.positions.iter().flat_map(|q| q.to_array()).collect();
+    set(&o, "positions", js_sys::Float64Array::from(&pos[..]));
     set(
         &o,
         "bbox",
@@ -57,7 +59,7 @@ pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
 }
 
 /// Row-major f64 weights (rows × cols) to column-major f32, the layout the viewer deforms with.
-fn to_columns_f32(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
+pub(crate) fn to_columns_f32(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
     let mut wt = vec![0f32; rows * cols];
     for r in 0..rows {
         for c in 0..cols {
@@ -68,7 +70,7 @@ fn to_columns_f32(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
 }
 
 /// Progress callback into JS (`f(fraction)`), called at most ~100 times.
-fn js_progress(f: &js_sys::Function) -> impl FnMut(f64) + '_ {
+pub(crate) fn js_progress(f: &js_sys::Function) -> impl FnMut(f64) + '_ {
     let mut last = -1.0;
     move |x: f64| {
         if x - last >= 0.01 || x >= 1.0 {

@@ -1,0 +1,69 @@
+//! Worker-pool side of binding: each pool worker keeps the character's positions (sent once per
+//! model) and binds a range of rows on request, so N workers split one bind.
+
+use cagelab_coords::{green, mvc, CoordsKind};
+use glam::DVec3;
+use js_sys::{Float32Array, Object};
+use std::cell::RefCell;
+use wasm_bindgen::prelude::*;
+
+use crate::cage_view::cage_from_arrays;
+use crate::worker::{js_progress, set, to_columns_f32};
+
+thread_local! {
+    /// The character's vertex positions (#V×3), as last set by `setBindPoints`.
+    static POINTS: RefCell<Vec<DVec3>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Keep the character's positions (`points` #V×3 f64) in this worker for later `bindRows`.
+/// Returns #V.
+#[wasm_bindgen(js_name = setBindPoints)]
+pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
+    if points.len() % 3 != 0 {
+        return Err(JsError::new("character positions must come in triples"));
+    }
+    let p: Vec<DVec3> = points.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+    let n = p.len() as u32;
+    POINTS.with(|c| *c.borrow_mut() = p);
+    Ok(n)
+}
+
+/// Bind the rows `start..end` of the stored character to the cage (positions #C×3, polygon
+/// `sizes`, flat `indices`); `kind` "mvc" | "green". Returns `{ weights: Float32Array
+/// (column-major cols × (end − start)), start, rows: end − start, cols }`.
+#[wasm_bindgen(js_name = bindRows)]
+#[allow(clippy::too_many_arguments)]
+pub fn bind_rows(
+    positions: &[f64],
+    sizes: &[u32],
+    indices: &[u32],
+    kind: &str,
+    start: usize,
+    end: usize,
+    progress: &js_sys::Function,
+) -> Result<Object, JsError> {
+    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
+    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+    cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
+    let mut cb = js_progress(progress);
+    let w = POINTS.with(|p| {
+        let p = p.borrow();
+        if p.is_empty() {
+            return Err(JsError::new("the bind worker has no character (setBindPoints first)"));
+        }
+        match kind {
+            CoordsKind::Mvc => mvc::mvc_rows(&cage, &p, start..end, &mut cb),
+            CoordsKind::Green => green::green_rows(&cage, &p, start..end, &mut cb),
+        }
+        .map_err(|e| JsError::new(&e.to_string()))
+    })?;
+    let rows = end - start;
+    let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
+    let wt = to_columns_f32(&w, rows, cols);
+    let o = Object::new();
+    set(&o, "weights", Float32Array::from(&wt[..]));
+    set(&o, "start", start as u32);
+    set(&o, "rows", rows as u32);
+    set(&o, "cols", cols as u32);
+    Ok(o)
+}

@@ -1,0 +1,179 @@
+// Binding with several workers. The character's rows are cut into chunks that a pool of geometry
+// workers takes in turn (a worker that finishes early takes the next chunk, so a core busy with
+// something else slows the bind less); each chunk comes back as column-major f32 (cols × chunk
+// rows, transferred, no SharedArrayBuffer) and is copied into the full cols × rows matrix the viewer
+// takes. Workers are spawned on the first bind and kept; each gets the character's positions once
+// per model. Cancel cancels every worker; a crash in one is reported and restarts them all.
+
+import { WorkerCrashError } from './protocol';
+import { WorkerClient, type WorkerLike } from './worker-client';
+
+export type BindArgs = {
+  /** Character positions #V×3 f64 (the same array object for the same model: sent once per worker). */
+  points: Float64Array;
+  /** Rest cage positions #C×3, polygon sizes, flat polygon indices. */
+  positions: Float64Array;
+  sizes: Uint32Array;
+  indices: Uint32Array;
+  kind: 'mvc' | 'green';
+};
+export type BoundWeights = { weights: Float32Array; rows: number; cols: number };
+export type BindOptions = {
+  onProgress?: (fraction: number) => void;
+  /** Use only this many of the pool's workers (benchmarks); default all. */
+  workers?: number;
+};
+type Chunk = { weights: Float32Array; start: number; rows: number; cols: number };
+
+/** Pool size: one worker per logical core, at most 8, at least 1. */
+export function poolSize(hardwareConcurrency: number | undefined): number {
+  const n = Math.floor(hardwareConcurrency ?? 1);
+  return Math.max(1, Math.min(8, Number.isFinite(n) ? n : 1));
+}
+
+/** Split 0..rows into `parts` contiguous ranges [start, end) of near-equal size (no empty range
+ *  unless rows < parts, in which case there are `rows` ranges). */
+export function splitRows(rows: number, parts: number): [number, number][] {
+  const n = Math.max(1, Math.min(parts, rows));
+  const out: [number, number][] = [];
+  for (let k = 0; k < n; k++) out.push([Math.floor((k * rows) / n), Math.floor(((k + 1) * rows) / n)]);
+  return rows === 0 ? [[0, 0]] : out;
+}
+
+/** Chunks per worker: enough for load balancing, few enough that per-chunk overhead stays small. */
+const CHUNKS_PER_WORKER = 4;
+const MIN_CHUNK_ROWS = 1024;
+
+/** Copy chunks (each column-major cols × chunk.rows, starting at row chunk.start) into one
+ *  column-major cols × rows matrix. */
+export function assemble(chunks: Chunk[], rows: number, cols: number): Float32Array {
+  const out = new Float32Array(rows * cols);
+  for (const ch of chunks) {
+    if (ch.cols !== cols || ch.start + ch.rows > rows || ch.weights.length !== ch.rows * cols)
+      throw new Error('a bind worker returned a chunk of the wrong size');
+    for (let c = 0; c < cols; c++) out.set(ch.weights.subarray(c * ch.rows, (c + 1) * ch.rows), c * rows + ch.start);
+  }
+  return out;
+}
+
+export class BindPool {
+  private clients: WorkerClient[] = [];
+  /** Per client: the positions array its worker holds, and the worker start count it was sent to. */
+  private held: { points: Float64Array | null; starts: number }[] = [];
+  /** Binds run one after the other. */
+  private tail: Promise<unknown> = Promise.resolve();
+  private running = 0;
+  /** Called when a bind starts or ends (busy indicator). */
+  onBusyChange: (busy: boolean, op?: string) => void = () => {};
+
+  constructor(
+    private factory: () => WorkerLike,
+    readonly size: number,
+  ) {}
+
+  get busy(): boolean {
+    return this.running > 0;
+  }
+
+  /** Workers spawned so far (lazily, on the first bind that needs them). */
+  get spawned(): number {
+    return this.clients.length;
+  }
+
+  /** Total worker (re)starts, for tests. */
+  get starts(): number {
+    return this.clients.reduce((s, c) => s + c.starts, 0);
+  }
+
+  /** Bind `args.kind` coordinates for every row of the character. Rejects with CancelledError
+   *  on cancel, WorkerCrashError when a worker crashed (all restarted), Error on bad input. */
+  bind(args: BindArgs, opts: BindOptions = {}): Promise<BoundWeights> {
+    const run = this.tail.then(
+      () => this.bindNow(args, opts),
+      () => this.bindNow(args, opts),
+    );
+    this.tail = run.catch(() => undefined);
+    return run;
+  }
+
+  /** Cancel the running bind (every worker is terminated and restarted). */
+  cancel(): void {
+    for (const c of this.clients) c.cancel();
+  }
+
+  private client(k: number): WorkerClient {
+    while (this.clients.length <= k) {
+      this.clients.push(new WorkerClient(this.factory));
+      this.held.push({ points: null, starts: -1 });
+    }
+    return this.clients[k];
+  }
+
+  private async ensurePoints(k: number, points: Float64Array): Promise<void> {
+    const c = this.client(k);
+    const h = this.held[k];
+    if (h.points === points && h.starts === c.starts) return;
+    const starts = c.starts;
+    await c.run('setBindPoints', { points });
+    this.held[k] = { points, starts };
+  }
+
+  private async bindNow(args: BindArgs, opts: BindOptions): Promise<BoundWeights> {
+    const rows = args.points.length / 3;
+    const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
+    const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
+    const ranges = nw === 1 ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
+    const workers = Math.min(nw, ranges.length);
+    const done = new Array<number>(ranges.length).fill(0);
+    const chunks: Chunk[] = [];
+    let next = 0;
+    let stop = false;
+    let lastReport = -1;
+    const report = () => {
+      let s = 0;
+      for (let i = 0; i < ranges.length; i++) s += done[i] * (ranges[i][1] - ranges[i][0]);
+      const f = rows > 0 ? s / rows : 1;
+      if (f - lastReport >= 0.01 || f >= 1) {
+        lastReport = f;
+        opts.onProgress?.(f);
+      }
+    };
+    const { positions, sizes, indices, kind } = args;
+    const loop = async (k: number) => {
+      await this.ensurePoints(k, args.points);
+      const c = this.client(k);
+      while (!stop && next < ranges.length) {
+        const i = next++;
+        const [start, end] = ranges[i];
+        const r = await c.run<Chunk>('bindRows', { positions, sizes, indices, kind, start, end }, {
+          onProgress: (f) => {
+            done[i] = f;
+            report();
+          },
+        });
+        chunks.push(r);
+        done[i] = 1;
+        report();
+      }
+    };
+    this.running++;
+    if (this.running === 1) this.onBusyChange(true, 'bindWeights');
+    try {
+      await Promise.all(Array.from({ length: workers }, (_, k) => loop(k)));
+      const cols = chunks[0]?.cols ?? 0;
+      return { weights: assemble(chunks, rows, cols), rows, cols };
+    } catch (e) {
+      stop = true;
+      // Stop the others (terminate + fresh worker); their rejections are already handled by Promise.all.
+      if (e instanceof WorkerCrashError) {
+        for (const c of this.clients) c.reset();
+        throw new WorkerCrashError(`${e.message} (the bind workers were restarted)`);
+      }
+      this.cancel();
+      throw e;
+    } finally {
+      this.running--;
+      if (this.running === 0) this.onBusyChange(false);
+    }
+  }
+}

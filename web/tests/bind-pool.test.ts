@@ -1,0 +1,138 @@
+import { describe, expect, it } from 'vitest';
+import { assemble, BindPool, poolSize, splitRows } from '../src/bind-pool';
+import type { WorkerLike } from '../src/worker-client';
+import { CancelledError, WorkerCrashError } from '../src/protocol';
+
+const COLS = 5;
+/** The weight a fake worker computes for (column, row): checks that chunks land in the right place. */
+const weightOf = (c: number, r: number) => c * 100_000 + r;
+
+/** A fake bind worker that answers asynchronously; `mode` scripts failures. */
+class FakeWorker implements WorkerLike {
+  onmessage: ((e: MessageEvent) => void) | null = null;
+  onerror: ((e: ErrorEvent) => void) | null = null;
+  terminated = false;
+  points: Float64Array | null = null;
+  ops: string[] = [];
+  constructor(private mode: { hang?: boolean; panicAt?: number }) {}
+  postMessage(m: any): void {
+    this.ops.push(m.op);
+    setTimeout(() => {
+      if (this.terminated) return;
+      const reply = (x: unknown) => this.onmessage?.({ data: x } as MessageEvent);
+      if (m.op === 'setBindPoints') {
+        this.points = m.args.points;
+        reply({ id: m.id, kind: 'ok', result: m.args.points.length / 3 });
+      } else if (m.op === 'bindRows') {
+        if (!this.points) return reply({ id: m.id, kind: 'error', error: 'no points', panic: false });
+        if (this.mode.hang) return;
+        const { start, end } = m.args;
+        if (this.mode.panicAt !== undefined && start <= this.mode.panicAt && this.mode.panicAt < end)
+          return reply({ id: m.id, kind: 'error', error: 'Internal error (Rust panic): boom', panic: true });
+        const n = end - start;
+        const w = new Float32Array(COLS * n);
+        for (let c = 0; c < COLS; c++) for (let r = 0; r < n; r++) w[c * n + r] = weightOf(c, start + r);
+        reply({ id: m.id, kind: 'progress', fraction: 0.5 });
+        reply({ id: m.id, kind: 'ok', result: { weights: w, start, rows: n, cols: COLS } });
+      }
+    }, 0);
+  }
+  terminate(): void {
+    this.terminated = true;
+  }
+}
+
+function setup(size: number, mode: { hang?: boolean; panicAt?: number } = {}) {
+  const workers: FakeWorker[] = [];
+  const pool = new BindPool(() => {
+    const w = new FakeWorker(mode);
+    workers.push(w);
+    return w;
+  }, size);
+  return { pool, workers };
+}
+
+const cage = { positions: new Float64Array(9), sizes: new Uint32Array([3]), indices: new Uint32Array([0, 1, 2]), kind: 'mvc' as const };
+
+function check(w: { weights: Float32Array; rows: number; cols: number }, rows: number) {
+  expect(w.rows).toBe(rows);
+  expect(w.cols).toBe(COLS);
+  for (let c = 0; c < COLS; c++)
+    for (let r = 0; r < rows; r += 97) expect(w.weights[c * rows + r]).toBe(Math.fround(weightOf(c, r)));
+  expect(w.weights[COLS * rows - 1]).toBe(Math.fround(weightOf(COLS - 1, rows - 1)));
+}
+
+describe('BindPool helpers', () => {
+  it('pool size is hardwareConcurrency clamped to 1..8', () => {
+    expect(poolSize(undefined)).toBe(1);
+    expect(poolSize(0)).toBe(1);
+    expect(poolSize(2)).toBe(2);
+    expect(poolSize(64)).toBe(8);
+  });
+  it('splitRows covers every row once, in order', () => {
+    for (const [rows, parts] of [[10, 3], [28388, 8], [2, 5], [1, 1]]) {
+      const r = splitRows(rows, parts);
+      expect(r[0][0]).toBe(0);
+      expect(r[r.length - 1][1]).toBe(rows);
+      for (let k = 1; k < r.length; k++) expect(r[k][0]).toBe(r[k - 1][1]);
+      expect(r.every(([a, b]) => b > a)).toBe(true);
+    }
+  });
+  it('assemble places column-major chunks at their rows', () => {
+    const a = { weights: new Float32Array([1, 2, 10, 20]), start: 0, rows: 2, cols: 2 };
+    const b = { weights: new Float32Array([3, 30]), start: 2, rows: 1, cols: 2 };
+    expect(Array.from(assemble([b, a], 3, 2))).toEqual([1, 2, 3, 10, 20, 30]);
+  });
+});
+
+describe('BindPool', () => {
+  it('spawns lazily, splits the rows over the workers and sends the points once per model', async () => {
+    const { pool, workers } = setup(3);
+    expect(pool.spawned).toBe(0);
+    const points = new Float64Array(3 * 10_000);
+    const seen: number[] = [];
+    const w = await pool.bind({ points, ...cage }, { onProgress: (f) => seen.push(f) });
+    check(w, 10_000);
+    expect(workers.length).toBe(3);
+    for (const wk of workers) expect(wk.ops.filter((o) => o === 'bindRows').length).toBeGreaterThan(0);
+    expect(seen[seen.length - 1]).toBe(1);
+    expect(seen.every((f, i) => i === 0 || f >= seen[i - 1])).toBe(true);
+    // Same model: no new points; a new model: sent again.
+    await pool.bind({ points, ...cage });
+    expect(workers.map((wk) => wk.ops.filter((o) => o === 'setBindPoints').length)).toEqual([1, 1, 1]);
+    check(await pool.bind({ points: new Float64Array(3 * 5000), ...cage }), 5000);
+    expect(workers.map((wk) => wk.ops.filter((o) => o === 'setBindPoints').length)).toEqual([2, 2, 2]);
+    // One worker only (benchmarks): one chunk.
+    const before = workers[1].ops.length;
+    check(await pool.bind({ points, ...cage }, { workers: 1 }), 10_000);
+    expect(workers[1].ops.length).toBe(before);
+  });
+
+  it('cancel rejects the bind, restarts every worker, and the next bind works', async () => {
+    const mode: { hang?: boolean } = { hang: true };
+    const { pool, workers } = setup(2, mode);
+    const points = new Float64Array(3 * 8000);
+    const p = pool.bind({ points, ...cage });
+    await new Promise((r) => setTimeout(r, 5));
+    expect(pool.busy).toBe(true);
+    pool.cancel();
+    await expect(p).rejects.toBeInstanceOf(CancelledError);
+    expect(pool.busy).toBe(false);
+    expect(workers.slice(0, 2).every((w) => w.terminated)).toBe(true);
+    expect(workers.length).toBe(4);
+    mode.hang = false;
+    check(await pool.bind({ points, ...cage }), 8000); // points re-sent to the fresh workers
+  });
+
+  it('a crash in one worker is a clear error, restarts the pool, and the next bind works', async () => {
+    const mode: { panicAt?: number } = { panicAt: 7000 };
+    const { pool, workers } = setup(2, mode);
+    const points = new Float64Array(3 * 8000);
+    const p = pool.bind({ points, ...cage });
+    await expect(p).rejects.toBeInstanceOf(WorkerCrashError);
+    await expect(p).rejects.toThrow(/Rust panic\): boom.*restarted/);
+    expect(workers.slice(0, 2).every((w) => w.terminated)).toBe(true);
+    mode.panicAt = undefined;
+    check(await pool.bind({ points, ...cage }), 8000);
+  });
+});
