@@ -120,6 +120,10 @@ impl DeformerF32 {
     pub fn cols(&self) -> usize {
         self.cols
     }
+    /// All of W, column-major (cols × rows), e.g. to upload it to the GPU.
+    pub fn data(&self) -> &[f32] {
+        &self.wt
+    }
     /// Column `c` of W (#rows), e.g. for the weight view (sum over the selected handles).
     pub fn column(&self, c: usize) -> &[f32] {
         &self.wt[c * self.rows..(c + 1) * self.rows]

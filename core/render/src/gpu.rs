@@ -20,10 +20,10 @@ struct Uniforms {
 }
 
 /// One triangle mesh on the GPU: interleaved position+normal (6 f32), triangle and edge indices.
-struct GpuMesh {
-    vertices: wgpu::Buffer,
-    triangles: wgpu::Buffer,
-    triangle_count: u32,
+pub(crate) struct GpuMesh {
+    pub(crate) vertices: wgpu::Buffer,
+    pub(crate) triangles: wgpu::Buffer,
+    pub(crate) triangle_count: u32,
     edges: wgpu::Buffer,
     edge_count: u32,
     /// One f32 per vertex (weight view).
@@ -32,8 +32,8 @@ struct GpuMesh {
 
 pub struct Gpu {
     surface: wgpu::Surface<'static>,
-    device: wgpu::Device,
-    queue: wgpu::Queue,
+    pub(crate) device: wgpu::Device,
+    pub(crate) queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
     view_format: wgpu::TextureFormat,
     depth: wgpu::TextureView,
@@ -48,14 +48,16 @@ pub struct Gpu {
     sphere_mesh: (wgpu::Buffer, wgpu::Buffer, u32),
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    mesh: Option<GpuMesh>,
+    pub(crate) mesh: Option<GpuMesh>,
+    /// Compute deformation (WebGPU only, created on first use).
+    pub(crate) deformer: Option<crate::deform_gpu::GpuDeformer>,
     /// Coloured line overlays by layer (e.g. "cage", "skeleton").
     lines: Vec<(String, LineSet)>,
     /// Coloured, unlit triangle overlays by layer (e.g. the field slice).
     tris: Vec<(String, LineSet)>,
     /// Instanced sphere overlays by layer (e.g. "handles").
     spheres: Vec<(String, SphereSet)>,
-    backend: &'static str,
+    pub(crate) backend: &'static str,
 }
 
 /// Coloured lines: vertices #N×6 f32 (position, rgb), indices #E×2.
@@ -153,7 +155,13 @@ impl Gpu {
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("cagelab"),
                 required_features: wgpu::Features::empty(),
-                required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+                // WebGPU: everything the adapter offers (storage buffers large enough for the
+                // weights of GPU deformation); WebGL2: the downlevel limits.
+                required_limits: if backend == "WebGPU" {
+                    adapter.limits()
+                } else {
+                    wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())
+                },
                 ..Default::default()
             })
             .await
@@ -338,6 +346,7 @@ impl Gpu {
             uniforms,
             bind_group,
             mesh: None,
+            deformer: None,
             lines: Vec::new(),
             tris: Vec::new(),
             spheres: Vec::new(),
@@ -373,11 +382,17 @@ impl Gpu {
         };
         let v = wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST;
         let i = wgpu::BufferUsages::INDEX;
+        // WebGPU: the compute deformation writes the vertex buffer and reads the triangles.
+        let gpu_deform = if self.backend == "WebGPU" { wgpu::BufferUsages::STORAGE } else { wgpu::BufferUsages::empty() };
+        let (v_mesh, i_mesh) = (v | gpu_deform, i | gpu_deform);
+        if let Some(d) = self.deformer.as_mut() {
+            d.unbind();
+        }
         // Empty buffers are not allowed: pad with one element.
         let pad = |s: &[u32]| if s.is_empty() { vec![0u32; 2] } else { s.to_vec() };
         self.mesh = Some(GpuMesh {
-            vertices: buf("vertices", bytemuck::cast_slice(if vertices.is_empty() { &[0f32; 6] } else { vertices }), v),
-            triangles: buf("triangles", bytemuck::cast_slice(&pad(triangles)), i),
+            vertices: buf("vertices", bytemuck::cast_slice(if vertices.is_empty() { &[0f32; 6] } else { vertices }), v_mesh),
+            triangles: buf("triangles", bytemuck::cast_slice(&pad(triangles)), i_mesh),
             triangle_count: triangles.len() as u32,
             edges: buf("edges", bytemuck::cast_slice(&pad(edges)), i),
             edge_count: edges.len() as u32,
@@ -389,6 +404,9 @@ impl Gpu {
     pub fn update_vertices(&mut self, vertices: &[f32]) {
         if let Some(m) = &self.mesh {
             if (vertices.len() * 4) as u64 == m.vertices.size() {
+                if let Some(d) = self.deformer.as_mut() {
+                    d.cancel_pending();
+                }
                 self.queue.write_buffer(&m.vertices, 0, bytemuck::cast_slice(vertices));
             }
         }
@@ -473,6 +491,9 @@ impl Gpu {
 
     pub fn clear_mesh(&mut self) {
         self.mesh = None;
+        if let Some(d) = self.deformer.as_mut() {
+            d.unbind();
+        }
     }
 
     /// Draw one frame.
@@ -513,6 +534,9 @@ impl Gpu {
         self.queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&u));
         let [br, bg, bb] = lin(style.background);
         let mut enc = self.device.create_command_encoder(&Default::default());
+        if let Some(d) = self.deformer.as_mut() {
+            d.encode(&mut enc, None);
+        }
         {
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("main"),

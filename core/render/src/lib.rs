@@ -2,9 +2,12 @@
 //! the wgpu [`gpu::Gpu`] that draws what it is given into the page's canvas (WebGPU when the
 //! browser has it, WebGL2 otherwise). The renderer owns GPU buffers only: the model lives elsewhere.
 
+pub mod adjacency;
 pub mod camera;
 pub mod style;
 
+#[cfg(target_arch = "wasm32")]
+pub mod deform_gpu;
 #[cfg(target_arch = "wasm32")]
 pub mod gpu;
 

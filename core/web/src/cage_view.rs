@@ -71,6 +71,17 @@ impl CageView {
         })())
     }
 
+    /// The control list K of the current pose as #K×4 f32 (x y z 0), the GPU path's input, or
+    /// None when unbound.
+    pub fn controls_vec4(&self) -> Option<Result<Vec<f32>, String>> {
+        let (kind, _) = self.bound.as_ref()?;
+        Some(
+            deform::controls(*kind, &self.cage, &self.pose.current)
+                .map(|k| k.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32, 0.0]).collect())
+                .map_err(|e| e.to_string()),
+        )
+    }
+
     /// Forget the previous result so the next update is a full product (after undo / redo /
     /// reset, which must reproduce earlier poses bit for bit).
     pub fn invalidate(&mut self) {

@@ -11,20 +11,23 @@ use crate::posing::{drag_rotation, drag_translation, SelectOp};
 
 #[wasm_bindgen]
 pub struct Viewer {
-    gpu: Gpu,
+    pub(crate) gpu: Gpu,
     camera: Camera,
     style: Style,
     bbox: Option<(Vec3, Vec3)>,
     saved: Option<Camera>,
     /// The character as given (#V×6 rest vertices, #F×3 triangles), to re-shade deformed poses.
     rest_vertices: Vec<f32>,
-    triangles: Vec<u32>,
-    cage: Option<CageView>,
+    pub(crate) triangles: Vec<u32>,
+    pub(crate) cage: Option<CageView>,
     /// Weight view on/off.
     show_weights: bool,
     /// Handle sphere radius as a fraction of the cage's bbox diagonal.
     handle_frac: f32,
     show_cage: bool,
+    /// The GPU holds the bound weights and deforms (see viewer_gpu); `force_cpu` is a test hook.
+    pub(crate) gpu_deform: bool,
+    pub(crate) force_cpu: bool,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -43,6 +46,8 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         handle_frac: 0.005,
         show_cage: true,
         show_weights: false,
+        gpu_deform: false,
+        force_cpu: false,
     })
 }
 
@@ -204,6 +209,7 @@ impl Viewer {
         let nv = self.rest_vertices.len() / 6;
         let c = self.cage.as_mut().ok_or_else(|| JsError::new("no cage is loaded"))?;
         c.bind(kind, rows, cols, wt, nv).map_err(|e| JsError::new(&e))?;
+        self.sync_deform_path();
         self.redeform();
         self.update_weight_view();
         Ok(())
@@ -594,7 +600,10 @@ impl Viewer {
         self.redeform();
     }
 
-    fn redeform(&mut self) {
+    pub(crate) fn redeform(&mut self) {
+        if self.redeform_gpu() {
+            return;
+        }
         let Some(c) = self.cage.as_mut() else { return };
         if let Some(Ok(pos)) = c.deformed_incremental() {
             let v = interleave_with_normals(pos, &self.triangles);

@@ -1,0 +1,263 @@
+//! Cage deformation on the GPU (WebGPU only; wasm32): the bound weights live in a storage buffer
+//! (f32, column-major cols × rows), the per-pose control list K (one vec4 per control) is written
+//! each frame, and two compute passes (`deform.wgsl`) write deformed positions and recomputed
+//! normals straight into the character's vertex buffer, so nothing goes back to the CPU.
+
+use crate::adjacency::vertex_faces;
+use wgpu::util::DeviceExt;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Params {
+    rows: u32,
+    cols: u32,
+    stride: u32,
+    _pad: u32,
+}
+
+fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() }
+}
+
+/// Invocations per workgroup (must match `@workgroup_size` in deform.wgsl).
+const WG: u32 = 64;
+
+/// Bound weights and the bind groups on the current mesh's buffers.
+struct Bound {
+    rows: u32,
+    cols: u32,
+    controls: wgpu::Buffer,
+    positions_bg: wgpu::BindGroup,
+    normals_bg: wgpu::BindGroup,
+    groups: (u32, u32),
+    // Kept alive for the bind groups.
+    _weights: wgpu::Buffer,
+    _params: wgpu::Buffer,
+    _offsets: wgpu::Buffer,
+    _faces: wgpu::Buffer,
+}
+
+pub struct GpuDeformer {
+    positions: wgpu::ComputePipeline,
+    normals: wgpu::ComputePipeline,
+    bound: Option<Bound>,
+    /// New controls were written: run the passes before the next draw.
+    pending: bool,
+}
+
+/// Whether a rows × cols f32 weight matrix (and the rest) fits the device's buffer limits.
+pub fn fits(limits: &wgpu::Limits, rows: usize, cols: usize, triangles: usize) -> bool {
+    let bind = limits.max_storage_buffer_binding_size as u64;
+    let buf = limits.max_buffer_size;
+    let w = rows as u64 * cols as u64 * 4;
+    let v = rows as u64 * 24;
+    let max = bind.min(buf);
+    rows > 0
+        && cols > 0
+        && limits.max_storage_buffers_per_shader_stage >= 4
+        && limits.max_compute_invocations_per_workgroup >= WG
+        && limits.max_compute_workgroup_size_x >= WG
+        && w <= max
+        && v <= max
+        && (cols as u64 * 16) <= max
+        && (triangles as u64 * 12) <= max
+}
+
+impl GpuDeformer {
+    pub fn new(device: &wgpu::Device) -> GpuDeformer {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("deform"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("deform.wgsl").into()),
+        });
+        let make = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: None,
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        GpuDeformer { positions: make("cs_positions"), normals: make("cs_normals"), bound: None, pending: false }
+    }
+
+    /// Upload weights `wt` (column-major cols × rows f32) for the mesh whose interleaved vertex
+    /// buffer (#rows×6 f32, STORAGE usage) and triangle buffer (#F×3 u32, STORAGE usage) are given.
+    #[allow(clippy::too_many_arguments)]
+    pub fn bind(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        rows: usize,
+        cols: usize,
+        wt: &[f32],
+        triangles: &[u32],
+        vertex_buffer: &wgpu::Buffer,
+        triangle_buffer: &wgpu::Buffer,
+    ) -> Result<(), String> {
+        self.bound = None;
+        self.pending = false;
+        if wt.len() != rows * cols || vertex_buffer.size() != rows as u64 * 24 || triangles.is_empty() {
+            return Err("the weights do not match the mesh on the GPU".into());
+        }
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        let weights = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("deform-weights"),
+            size: (wt.len() * 4) as u64,
+            usage: storage,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&weights, 0, bytemuck::cast_slice(wt));
+        let controls = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("deform-controls"),
+            size: (cols * 16) as u64,
+            usage: storage,
+            mapped_at_creation: false,
+        });
+        let (off, faces) = vertex_faces(rows, triangles);
+        let init = |label, data: &[u32]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(if data.is_empty() { &[0u32] } else { data }),
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        };
+        let offsets = init("deform-offsets", &off);
+        let faces = init("deform-faces", &faces);
+        let max = device.limits().max_compute_workgroups_per_dimension.max(1);
+        let groups = (rows as u32).div_ceil(WG);
+        let gx = groups.min(max);
+        let gy = groups.div_ceil(gx);
+        let p = Params { rows: rows as u32, cols: cols as u32, stride: gx * WG, _pad: 0 };
+        let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("deform-params"),
+            contents: bytemuck::bytes_of(&p),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let positions_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("deform-positions"),
+            layout: &self.positions.get_bind_group_layout(0),
+            entries: &[entry(0, &params), entry(1, &weights), entry(2, &controls), entry(3, vertex_buffer)],
+        });
+        let normals_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("deform-normals"),
+            layout: &self.normals.get_bind_group_layout(0),
+            entries: &[entry(0, &params), entry(3, vertex_buffer), entry(4, triangle_buffer), entry(5, &offsets), entry(6, &faces)],
+        });
+        self.bound = Some(Bound {
+            rows: rows as u32,
+            cols: cols as u32,
+            controls,
+            positions_bg,
+            normals_bg,
+            groups: (gx, gy),
+            _weights: weights,
+            _params: params,
+            _offsets: offsets,
+            _faces: faces,
+        });
+        Ok(())
+    }
+
+    /// Forget the weights (mesh replaced, binding cleared, or the CPU path takes over).
+    pub fn unbind(&mut self) {
+        self.bound = None;
+        self.pending = false;
+    }
+
+    /// (rows, cols) of the bound weights.
+    pub fn bound(&self) -> Option<(usize, usize)> {
+        self.bound.as_ref().map(|b| (b.rows as usize, b.cols as usize))
+    }
+
+    /// New pose: `controls` #cols×4 f32 (x y z, unused). False when unbound or the size differs.
+    pub fn set_controls(&mut self, queue: &wgpu::Queue, controls: &[f32]) -> bool {
+        let Some(b) = &self.bound else { return false };
+        if controls.len() != b.cols as usize * 4 {
+            return false;
+        }
+        queue.write_buffer(&b.controls, 0, bytemuck::cast_slice(controls));
+        self.pending = true;
+        true
+    }
+
+    /// Don't run the pending passes (the vertex buffer was overwritten from the CPU).
+    pub fn cancel_pending(&mut self) {
+        self.pending = false;
+    }
+
+    /// Record the two passes if a pose is pending (before the frame's render pass).
+    pub fn encode(&mut self, enc: &mut wgpu::CommandEncoder, timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>) {
+        let Some(b) = self.bound.as_ref().filter(|_| self.pending) else { return };
+        self.pending = false;
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("deform"), timestamp_writes: timestamps });
+        pass.set_pipeline(&self.positions);
+        pass.set_bind_group(0, &b.positions_bg, &[]);
+        pass.dispatch_workgroups(b.groups.0, b.groups.1, 1);
+        // WebGPU orders dispatches in a pass: the normals see every deformed position.
+        pass.set_pipeline(&self.normals);
+        pass.set_bind_group(0, &b.normals_bg, &[]);
+        pass.dispatch_workgroups(b.groups.0, b.groups.1, 1);
+    }
+
+    pub fn is_pending(&self) -> bool {
+        self.pending
+    }
+}
+
+impl crate::gpu::Gpu {
+    /// Whether rows × cols weights can deform the current mesh on the GPU: WebGPU, the mesh has
+    /// `rows` vertices, and every buffer fits the device limits (else the CPU path is used).
+    pub fn gpu_deform_fits(&self, rows: usize, cols: usize) -> bool {
+        self.backend == "WebGPU"
+            && self.mesh.as_ref().is_some_and(|m| {
+                m.vertices.size() == rows as u64 * 24
+                    && m.triangle_count > 0
+                    && fits(&self.device.limits(), rows, cols, m.triangle_count as usize / 3)
+            })
+    }
+
+    /// Upload weights (column-major cols × rows f32) for GPU deformation of the current mesh
+    /// (`triangles` #F×3, the mesh's). Check [`Gpu::gpu_deform_fits`] first.
+    pub fn set_gpu_deform_weights(&mut self, rows: usize, cols: usize, wt: &[f32], triangles: &[u32]) -> Result<(), String> {
+        if !self.gpu_deform_fits(rows, cols) {
+            return Err("the weights do not fit GPU deformation on this device".into());
+        }
+        let m = self.mesh.as_ref().ok_or("no mesh")?;
+        let d = self.deformer.get_or_insert_with(|| GpuDeformer::new(&self.device));
+        d.bind(&self.device, &self.queue, rows, cols, wt, triangles, &m.vertices, &m.triangles)
+    }
+
+    /// Back to CPU deformation (or nothing bound).
+    pub fn clear_gpu_deform(&mut self) {
+        if let Some(d) = self.deformer.as_mut() {
+            d.unbind();
+        }
+    }
+
+    /// (rows, cols) of the weights bound for GPU deformation.
+    pub fn gpu_deform_bound(&self) -> Option<(usize, usize)> {
+        self.deformer.as_ref().and_then(|d| d.bound())
+    }
+
+    /// Pose the character on the GPU: `controls` #cols×4 f32. The passes run with the next
+    /// frame. False when nothing is bound for GPU deformation.
+    pub fn gpu_deform(&mut self, controls: &[f32]) -> bool {
+        let q = &self.queue;
+        self.deformer.as_mut().is_some_and(|d| d.set_controls(q, controls))
+    }
+
+    /// Run a pending GPU deformation now in its own submission (benchmarks).
+    pub fn flush_gpu_deform(&mut self) {
+        let Some(d) = self.deformer.as_mut().filter(|d| d.is_pending()) else { return };
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        d.encode(&mut enc, None);
+        self.queue.submit([enc.finish()]);
+    }
+
+    /// Call `f` when the GPU has finished everything submitted so far.
+    pub fn on_gpu_idle(&self, f: impl FnOnce() + Send + 'static) {
+        self.queue.on_submitted_work_done(f);
+    }
+}
