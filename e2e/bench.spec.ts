@@ -181,3 +181,104 @@ test('bench: guiding field build in the browser worker for the shared rigged mod
     console.log(`[bench webgl2] field ${name}: ${r.ms.toFixed(0)} ms in the worker (includes re-parsing the mesh); ${r.stats}`);
   }
 });
+
+test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute vs CPU path', async ({ page }, info) => {
+  test.setTimeout(300_000);
+  await openApp(page);
+  const r = await page.evaluate(async () => {
+    const app = (window as any).__cagelab;
+    const v = app.viewer;
+    const canvas = document.getElementById('canvas')!;
+    // A 317×317 sphere grid (100,489 vertices, 199,712 triangles) and a 200-vertex cage around it.
+    const n = 317;
+    const rows = n * n;
+    const vert = new Float32Array(rows * 6);
+    for (let j = 0; j < n; j++)
+      for (let i = 0; i < n; i++) {
+        const u = (i / (n - 1)) * Math.PI * 2;
+        const t = (j / (n - 1)) * Math.PI;
+        const p = [Math.cos(u) * Math.sin(t), Math.cos(t), Math.sin(u) * Math.sin(t)];
+        vert.set([...p, ...p], (j * n + i) * 6);
+      }
+    const tris: number[] = [];
+    for (let j = 0; j < n - 1; j++)
+      for (let i = 0; i < n - 1; i++) {
+        const a = j * n + i;
+        tris.push(a, a + 1, a + n + 1, a, a + n + 1, a + n);
+      }
+    v.setMesh(vert, new Uint32Array(tris), new Uint32Array(0), new Float32Array([-1, -1, -1, 1, 1, 1]), true);
+    const around = 20;
+    const rings = 10;
+    const cols = around * rings;
+    const cage: number[] = [];
+    for (let j = 0; j < rings; j++)
+      for (let i = 0; i < around; i++) {
+        const u = (i / around) * Math.PI * 2;
+        const t = ((j + 0.5) / rings) * Math.PI;
+        cage.push(1.3 * Math.cos(u) * Math.sin(t), 1.3 * Math.cos(t), 1.3 * Math.sin(u) * Math.sin(t));
+      }
+    const idx: number[] = [];
+    for (let j = 0; j < rings - 1; j++)
+      for (let i = 0; i < around; i++) idx.push(j * around + i, j * around + ((i + 1) % around), (j + 1) * around + ((i + 1) % around), (j + 1) * around + i);
+    v.setCage(new Float64Array(cage), new Uint32Array(idx.length / 4).fill(4), new Uint32Array(idx));
+    // Smooth weights that sum to 1 per vertex (the values don't matter for timing).
+    const wt = new Float32Array(cols * rows);
+    for (let c = 0; c < cols; c++) for (let r = 0; r < rows; r++) wt[c * rows + r] = (1 + 0.5 * Math.sin(0.001 * r + c)) / cols;
+    v.setWeights('mvc', rows, cols, wt);
+    const limits = v.gpuStorageLimits();
+    const frames = async (count: number, all: boolean) => {
+      v.setSelection(new Uint8Array(cols).map((_: number, i: number) => (all || i === 7 ? 1 : 0)));
+      v.beginEdit();
+      let cpu = 0;
+      const t0 = await new Promise<number>((r) => requestAnimationFrame(r));
+      for (let i = 0; i < count; i++) {
+        const t = performance.now();
+        v.dragTranslate(i % 2 ? 3 : -3, 2, canvas.clientHeight, -1);
+        v.render();
+        cpu += performance.now() - t;
+        await new Promise<number>((r) => requestAnimationFrame(r));
+      }
+      v.undo();
+      return { interval: (performance.now() - t0) / count, cpu: cpu / count };
+    };
+    const out: Record<string, unknown> = { rows, cols, limits, path: v.deformPath() };
+    if (v.deformPath() === 'gpu') {
+      // Dispatch time: submit the two passes, wait for onSubmittedWorkDone; minus an empty wait.
+      for (let i = 0; i < 3; i++) {
+        v.gpuDeformNow();
+        await v.gpuIdle();
+      }
+      const N = 20;
+      let t0 = performance.now();
+      for (let i = 0; i < N; i++) await v.gpuIdle();
+      const idle = (performance.now() - t0) / N;
+      t0 = performance.now();
+      for (let i = 0; i < N; i++) {
+        v.gpuDeformNow();
+        await v.gpuIdle();
+      }
+      out.dispatch = (performance.now() - t0) / N;
+      out.idle = idle;
+      out.gpuFrames = await frames(30, true);
+    }
+    v.setForceCpuDeform(true);
+    out.cpuPath = v.deformPath();
+    out.cpuFull = await frames(30, true);
+    out.cpuDelta = await frames(30, false);
+    return out;
+  });
+  const name = info.project.name;
+  expect(r.rows).toBe(100489);
+  expect(r.path).toBe(name === 'webgpu' ? 'gpu' : 'cpu');
+  expect(r.cpuPath).toBe('cpu');
+  const f = (x: any) => `${x.interval.toFixed(1)} ms/frame (CPU side ${x.cpu.toFixed(2)} ms)`;
+  if (r.path === 'gpu') {
+    const [bind, buf] = r.limits as number[];
+    console.log(
+      `[bench ${name}] deform 100k × 200 on the GPU (SwiftShader; maxStorageBufferBindingSize ${(bind / 2 ** 20).toFixed(0)} MiB, ` +
+        `maxBufferSize ${(buf / 2 ** 20).toFixed(0)} MiB): dispatch + onSubmittedWorkDone ${(r.dispatch as number).toFixed(1)} ms ` +
+        `(empty wait ${(r.idle as number).toFixed(2)} ms); dragging all handles ${f(r.gpuFrames)}`,
+    );
+  }
+  console.log(`[bench ${name}] deform 100k × 200 on the CPU path: all handles moving (full product) ${f(r.cpuFull)}, one handle (delta) ${f(r.cpuDelta)}`);
+});

@@ -1,7 +1,8 @@
 //! Cage deformation on the GPU (WebGPU only; wasm32): the bound weights live in a storage buffer
-//! (f32, column-major cols × rows), the per-pose control list K (one vec4 per control) is written
-//! each frame, and two compute passes (`deform.wgsl`) write deformed positions and recomputed
-//! normals straight into the character's vertex buffer, so nothing goes back to the CPU.
+//! (f32, column-major cols × rows, each column padded to a multiple of 4 rows), the per-pose control
+//! list K (one vec4 per control, ≤ 4096 controls) is written to a uniform buffer each frame, and
+//! two compute passes (`deform.wgsl`) write deformed positions and recomputed normals straight
+//! into the character's vertex buffer, so nothing goes back to the CPU.
 
 use crate::adjacency::vertex_faces;
 use wgpu::util::DeviceExt;
@@ -11,9 +12,14 @@ use wgpu::util::DeviceExt;
 struct Params {
     rows: u32,
     cols: u32,
-    stride: u32,
-    _pad: u32,
+    quads: u32,
+    stride_positions: u32,
+    stride_normals: u32,
+    _pad: [u32; 3],
 }
+
+/// Controls the uniform array in deform.wgsl holds (`MAX_CONTROLS`, 64 KiB of vec4).
+pub const MAX_CONTROLS: usize = 4096;
 
 fn entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
     wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() }
@@ -29,7 +35,9 @@ struct Bound {
     controls: wgpu::Buffer,
     positions_bg: wgpu::BindGroup,
     normals_bg: wgpu::BindGroup,
-    groups: (u32, u32),
+    /// 2D dispatch sizes of the positions pass (one invocation per 4 rows) and the normals pass.
+    groups_positions: (u32, u32),
+    groups_normals: (u32, u32),
     // Kept alive for the bind groups.
     _weights: wgpu::Buffer,
     _params: wgpu::Buffer,
@@ -49,7 +57,7 @@ pub struct GpuDeformer {
 pub fn fits(limits: &wgpu::Limits, rows: usize, cols: usize, triangles: usize) -> bool {
     let bind = limits.max_storage_buffer_binding_size as u64;
     let buf = limits.max_buffer_size;
-    let w = rows as u64 * cols as u64 * 4;
+    let w = rows.div_ceil(4) as u64 * 4 * cols as u64 * 4;
     let v = rows as u64 * 24;
     let max = bind.min(buf);
     rows > 0
@@ -57,6 +65,8 @@ pub fn fits(limits: &wgpu::Limits, rows: usize, cols: usize, triangles: usize) -
         && limits.max_storage_buffers_per_shader_stage >= 4
         && limits.max_compute_invocations_per_workgroup >= WG
         && limits.max_compute_workgroup_size_x >= WG
+        && cols <= MAX_CONTROLS
+        && limits.max_uniform_buffer_binding_size as u64 >= (MAX_CONTROLS * 16) as u64
         && w <= max
         && v <= max
         && (cols as u64 * 16) <= max
@@ -101,18 +111,25 @@ impl GpuDeformer {
         if wt.len() != rows * cols || vertex_buffer.size() != rows as u64 * 24 || triangles.is_empty() {
             return Err("the weights do not match the mesh on the GPU".into());
         }
-        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        // Each column padded to a multiple of 4 rows (zeros: buffers start zeroed), one write per column.
+        let rows4 = rows.div_ceil(4) * 4;
         let weights = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("deform-weights"),
-            size: (wt.len() * 4) as u64,
-            usage: storage,
+            size: (rows4 * cols * 4) as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        queue.write_buffer(&weights, 0, bytemuck::cast_slice(wt));
+        if rows4 == rows {
+            queue.write_buffer(&weights, 0, bytemuck::cast_slice(wt));
+        } else {
+            for (c, col) in wt.chunks_exact(rows).enumerate() {
+                queue.write_buffer(&weights, (c * rows4 * 4) as u64, bytemuck::cast_slice(col));
+            }
+        }
         let controls = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("deform-controls"),
-            size: (cols * 16) as u64,
-            usage: storage,
+            size: (MAX_CONTROLS * 16) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let (off, faces) = vertex_faces(rows, triangles);
@@ -126,10 +143,21 @@ impl GpuDeformer {
         let offsets = init("deform-offsets", &off);
         let faces = init("deform-faces", &faces);
         let max = device.limits().max_compute_workgroups_per_dimension.max(1);
-        let groups = (rows as u32).div_ceil(WG);
-        let gx = groups.min(max);
-        let gy = groups.div_ceil(gx);
-        let p = Params { rows: rows as u32, cols: cols as u32, stride: gx * WG, _pad: 0 };
+        let grid = |n: u32| {
+            let groups = n.div_ceil(WG).max(1);
+            let gx = groups.min(max);
+            (gx, groups.div_ceil(gx))
+        };
+        let quads = (rows4 / 4) as u32;
+        let (gp, gn) = (grid(quads), grid(rows as u32));
+        let p = Params {
+            rows: rows as u32,
+            cols: cols as u32,
+            quads,
+            stride_positions: gp.0 * WG,
+            stride_normals: gn.0 * WG,
+            _pad: [0; 3],
+        };
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("deform-params"),
             contents: bytemuck::bytes_of(&p),
@@ -151,7 +179,8 @@ impl GpuDeformer {
             controls,
             positions_bg,
             normals_bg,
-            groups: (gx, gy),
+            groups_positions: gp,
+            groups_normals: gn,
             _weights: weights,
             _params: params,
             _offsets: offsets,
@@ -194,11 +223,11 @@ impl GpuDeformer {
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("deform"), timestamp_writes: timestamps });
         pass.set_pipeline(&self.positions);
         pass.set_bind_group(0, &b.positions_bg, &[]);
-        pass.dispatch_workgroups(b.groups.0, b.groups.1, 1);
+        pass.dispatch_workgroups(b.groups_positions.0, b.groups_positions.1, 1);
         // WebGPU orders dispatches in a pass: the normals see every deformed position.
         pass.set_pipeline(&self.normals);
         pass.set_bind_group(0, &b.normals_bg, &[]);
-        pass.dispatch_workgroups(b.groups.0, b.groups.1, 1);
+        pass.dispatch_workgroups(b.groups_normals.0, b.groups_normals.1, 1);
     }
 
     pub fn is_pending(&self) -> bool {
@@ -254,6 +283,12 @@ impl crate::gpu::Gpu {
         let mut enc = self.device.create_command_encoder(&Default::default());
         d.encode(&mut enc, None);
         self.queue.submit([enc.finish()]);
+    }
+
+    /// The device's (maxStorageBufferBindingSize, maxBufferSize) in bytes.
+    pub fn storage_limits(&self) -> (u64, u64) {
+        let l = self.device.limits();
+        (l.max_storage_buffer_binding_size as u64, l.max_buffer_size)
     }
 
     /// Call `f` when the GPU has finished everything submitted so far.

@@ -569,7 +569,8 @@ impl Viewer {
     }
 
     fn update_weight_view(&mut self) {
-        match self.weight_values().filter(|_| self.show_weights) {
+        // Only when shown: with many handles selected the sum costs #V × selected per edit.
+        match self.show_weights.then(|| self.weight_values()).flatten() {
             Some(v) => {
                 let m = v.iter().fold(0f32, |m, x| m.max(x.abs()));
                 self.gpu.set_scalars(&v);

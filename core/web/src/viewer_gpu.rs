@@ -73,6 +73,14 @@ impl Viewer {
         ok
     }
 
+    /// [maxStorageBufferBindingSize, maxBufferSize] of the device, bytes (what GPU deformation
+    /// checks the weights against).
+    #[wasm_bindgen(js_name = gpuStorageLimits)]
+    pub fn gpu_storage_limits(&self) -> Vec<f64> {
+        let (a, b) = self.gpu.storage_limits();
+        vec![a as f64, b as f64]
+    }
+
     /// A promise resolved when the GPU has finished the work submitted so far.
     #[wasm_bindgen(js_name = gpuIdle)]
     pub fn gpu_idle(&self) -> js_sys::Promise {
