@@ -259,6 +259,13 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
       }
       out.dispatch = (performance.now() - t0) / N;
       out.idle = idle;
+      // GPU time of the compute pass from timestamp queries, when the adapter has them.
+      const ts: number[] = [];
+      for (let i = 0; i < N; i++) {
+        const ms = await v.gpuDeformTimed();
+        if (typeof ms === 'number') ts.push(ms);
+      }
+      out.timestamps = ts.length ? ts.reduce((a, b) => a + b, 0) / ts.length : null;
       out.gpuFrames = await frames(30, true);
     }
     v.setForceCpuDeform(true);
@@ -277,7 +284,8 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
     console.log(
       `[bench ${name}] deform 100k × 200 on the GPU (SwiftShader; maxStorageBufferBindingSize ${(bind / 2 ** 20).toFixed(0)} MiB, ` +
         `maxBufferSize ${(buf / 2 ** 20).toFixed(0)} MiB): dispatch + onSubmittedWorkDone ${(r.dispatch as number).toFixed(1)} ms ` +
-        `(empty wait ${(r.idle as number).toFixed(2)} ms); dragging all handles ${f(r.gpuFrames)}`,
+        `(empty wait ${(r.idle as number).toFixed(2)} ms); GPU timestamps ` +
+        `${r.timestamps === null ? 'not available' : `${(r.timestamps as number).toFixed(1)} ms`} per pose; dragging all handles ${f(r.gpuFrames)}`,
     );
   }
   console.log(`[bench ${name}] deform 100k × 200 on the CPU path: all handles moving (full product) ${f(r.cpuFull)}, one handle (delta) ${f(r.cpuDelta)}`);

@@ -5,6 +5,8 @@
 //! into the character's vertex buffer, so nothing goes back to the CPU.
 
 use crate::adjacency::vertex_faces;
+use std::cell::Cell;
+use std::rc::Rc;
 use wgpu::util::DeviceExt;
 
 #[repr(C)]
@@ -51,6 +53,28 @@ pub struct GpuDeformer {
     bound: Option<Bound>,
     /// New controls were written: run the passes before the next draw.
     pending: bool,
+    /// Timestamp queries around the passes (benchmarks), created on first use.
+    timing: Option<Timing>,
+}
+
+/// Two timestamps, resolved and copied to a mappable buffer; `busy` while a read is in flight.
+struct Timing {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    busy: Rc<Cell<bool>>,
+}
+
+impl Timing {
+    fn new(device: &wgpu::Device) -> Timing {
+        let buf = |label, usage| device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 16, usage, mapped_at_creation: false });
+        Timing {
+            set: device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("deform-time"), ty: wgpu::QueryType::Timestamp, count: 2 }),
+            resolve: buf("deform-time-resolve", wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC),
+            read: buf("deform-time-read", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST),
+            busy: Rc::new(Cell::new(false)),
+        }
+    }
 }
 
 /// Whether a rows × cols f32 weight matrix (and the rest) fits the device's buffer limits.
@@ -89,7 +113,7 @@ impl GpuDeformer {
                 cache: None,
             })
         };
-        GpuDeformer { positions: make("cs_positions"), normals: make("cs_normals"), bound: None, pending: false }
+        GpuDeformer { positions: make("cs_positions"), normals: make("cs_normals"), bound: None, pending: false, timing: None }
     }
 
     /// Upload weights `wt` (column-major cols × rows f32) for the mesh whose interleaved vertex
@@ -283,6 +307,51 @@ impl crate::gpu::Gpu {
         let mut enc = self.device.create_command_encoder(&Default::default());
         d.encode(&mut enc, None);
         self.queue.submit([enc.finish()]);
+    }
+
+    /// Benchmarks: run a pending GPU deformation now with timestamps around its compute pass;
+    /// `done` gets the pass's GPU time in ms, or None (no timestamp-query feature, nothing
+    /// pending, or a previous read still in flight; the passes still run).
+    pub fn time_gpu_deform(&mut self, done: impl FnOnce(Option<f64>) + 'static) {
+        let has_ts = self.device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let (device, queue) = (&self.device, &self.queue);
+        let Some(d) = self.deformer.as_mut().filter(|d| d.is_pending()) else {
+            done(None);
+            return;
+        };
+        let mut enc = device.create_command_encoder(&Default::default());
+        if !has_ts || d.timing.as_ref().is_some_and(|t| t.busy.get()) {
+            d.encode(&mut enc, None);
+            queue.submit([enc.finish()]);
+            done(None);
+            return;
+        }
+        let t = d.timing.take().unwrap_or_else(|| Timing::new(device));
+        d.encode(
+            &mut enc,
+            Some(wgpu::ComputePassTimestampWrites {
+                query_set: &t.set,
+                beginning_of_pass_write_index: Some(0),
+                end_of_pass_write_index: Some(1),
+            }),
+        );
+        enc.resolve_query_set(&t.set, 0..2, &t.resolve, 0);
+        enc.copy_buffer_to_buffer(&t.resolve, 0, &t.read, 0, 16);
+        queue.submit([enc.finish()]);
+        let period = queue.get_timestamp_period() as f64;
+        let (read, busy) = (t.read.clone(), t.busy.clone());
+        busy.set(true);
+        t.read.map_async(wgpu::MapMode::Read, .., move |r| {
+            let ms = r.ok().and_then(|_| {
+                let v = read.get_mapped_range(..).ok()?;
+                let ts: [u64; 2] = [u64::from_le_bytes(v[0..8].try_into().ok()?), u64::from_le_bytes(v[8..16].try_into().ok()?)];
+                Some(ts[1].saturating_sub(ts[0]) as f64 * period / 1e6)
+            });
+            read.unmap();
+            busy.set(false);
+            done(ms);
+        });
+        d.timing = Some(t);
     }
 
     /// The device's (maxStorageBufferBindingSize, maxBufferSize) in bytes.

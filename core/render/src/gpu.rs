@@ -154,7 +154,12 @@ impl Gpu {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("cagelab"),
-                required_features: wgpu::Features::empty(),
+                // Timestamps time the deformation passes in benchmarks (WebGPU, when offered).
+                required_features: if backend == "WebGPU" {
+                    adapter.features() & wgpu::Features::TIMESTAMP_QUERY
+                } else {
+                    wgpu::Features::empty()
+                },
                 // WebGPU: everything the adapter offers (storage buffers large enough for the
                 // weights of GPU deformation); WebGL2: the downlevel limits.
                 required_limits: if backend == "WebGPU" {

@@ -73,6 +73,21 @@ impl Viewer {
         ok
     }
 
+    /// Benchmarks: like `gpuDeformNow`, with GPU timestamps around the compute pass. Resolves to
+    /// the pass's GPU time in ms, or undefined without the timestamp-query feature.
+    #[wasm_bindgen(js_name = gpuDeformTimed)]
+    pub fn gpu_deform_timed(&mut self) -> js_sys::Promise {
+        let mut res: Option<js_sys::Function> = None;
+        let p = js_sys::Promise::new(&mut |resolve, _| res = Some(resolve));
+        self.redeform_gpu();
+        self.gpu.time_gpu_deform(move |ms| {
+            if let Some(f) = res {
+                let _ = f.call1(&JsValue::NULL, &ms.map(JsValue::from_f64).unwrap_or(JsValue::UNDEFINED));
+            }
+        });
+        p
+    }
+
     /// [maxStorageBufferBindingSize, maxBufferSize] of the device, bytes (what GPU deformation
     /// checks the weights against).
     #[wasm_bindgen(js_name = gpuStorageLimits)]
