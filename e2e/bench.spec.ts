@@ -267,6 +267,7 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
       }
       out.timestamps = ts.length ? ts.reduce((a, b) => a + b, 0) / ts.length : null;
       out.gpuFrames = await frames(30, true);
+      out.gpuDelta = await frames(30, false);
     }
     v.setForceCpuDeform(true);
     out.cpuPath = v.deformPath();
@@ -285,7 +286,7 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
       `[bench ${name}] deform 100k × 200 on the GPU (SwiftShader; maxStorageBufferBindingSize ${(bind / 2 ** 20).toFixed(0)} MiB, ` +
         `maxBufferSize ${(buf / 2 ** 20).toFixed(0)} MiB): dispatch + onSubmittedWorkDone ${(r.dispatch as number).toFixed(1)} ms ` +
         `(empty wait ${(r.idle as number).toFixed(2)} ms); GPU timestamps ` +
-        `${r.timestamps === null ? 'not available' : `${(r.timestamps as number).toFixed(1)} ms`} per pose; dragging all handles ${f(r.gpuFrames)}`,
+        `${r.timestamps === null ? 'not available' : `${(r.timestamps as number).toFixed(1)} ms`} per pose; dragging all handles ${f(r.gpuFrames)}, one handle (delta pass) ${f(r.gpuDelta)}`,
     );
   }
   console.log(`[bench ${name}] deform 100k × 200 on the CPU path: all handles moving (full product) ${f(r.cpuFull)}, one handle (delta) ${f(r.cpuDelta)}`);

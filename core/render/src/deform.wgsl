@@ -4,6 +4,8 @@
 //   the invocations of a workgroup read consecutive weights of one column), K is the control list
 //   (cage vertices for MVC; cage vertices then s_j n'_j per face for Green), one vec4 per control.
 //   Writes the positions into the interleaved vertex buffer (6 f32 per vertex: position, normal).
+// * cs_delta: the same for the few controls that changed since the last pose (a drag), added to
+//   the current positions: O(#V × changed) instead of O(#V × #controls).
 // * cs_normals: one invocation per vertex; sums the unnormalised normals of its faces (a
 //   vertex → face CSR list, so no float atomics) and normalises, like the CPU path.
 
@@ -33,6 +35,8 @@ const MAX_CONTROLS: u32 = 4096u;
 @group(0) @binding(4) var<storage, read> tris: array<u32>;
 @group(0) @binding(5) var<storage, read> offsets: array<u32>;
 @group(0) @binding(6) var<storage, read> faces: array<u32>;
+// Delta updates: the columns of the changed controls (k[j] is then the change of control cidx[j]).
+@group(0) @binding(7) var<uniform> cidx: array<vec4<u32>, 1024>;
 
 // Four rows per invocation: one 16-byte load per weight column, consecutive across invocations.
 @compute @workgroup_size(64)
@@ -59,6 +63,33 @@ fn cs_positions(@builtin(global_invocation_id) g: vec3<u32>) {
             vtx[6u * r] = ax[j];
             vtx[6u * r + 1u] = ay[j];
             vtx[6u * r + 2u] = az[j];
+        }
+    }
+}
+
+// Delta update while dragging: add W[:, c] · δ_c for the p.cols changed controls only.
+@compute @workgroup_size(64)
+fn cs_delta(@builtin(global_invocation_id) g: vec3<u32>) {
+    let q = g.x + g.y * p.stride_positions;
+    if (q >= p.quads) {
+        return;
+    }
+    var ax = vec4<f32>(0.0);
+    var ay = vec4<f32>(0.0);
+    var az = vec4<f32>(0.0);
+    for (var j = 0u; j < p.cols; j++) {
+        let wv = w[cidx[j / 4u][j % 4u] * p.quads + q];
+        let kc = k[j];
+        ax += wv * kc.x;
+        ay += wv * kc.y;
+        az += wv * kc.z;
+    }
+    for (var j = 0u; j < 4u; j++) {
+        let r = 4u * q + j;
+        if (r < p.rows) {
+            vtx[6u * r] += ax[j];
+            vtx[6u * r + 1u] += ay[j];
+            vtx[6u * r + 2u] += az[j];
         }
     }
 }

@@ -34,27 +34,40 @@ const WG: u32 = 64;
 struct Bound {
     rows: u32,
     cols: u32,
+    /// The full-product parameters (a delta update writes its own count of controls).
+    params: Params,
+    params_buf: wgpu::Buffer,
     controls: wgpu::Buffer,
+    /// Delta updates: column index of each changed control.
+    columns: wgpu::Buffer,
     positions_bg: wgpu::BindGroup,
+    delta_bg: wgpu::BindGroup,
     normals_bg: wgpu::BindGroup,
     /// 2D dispatch sizes of the positions pass (one invocation per 4 rows) and the normals pass.
     groups_positions: (u32, u32),
     groups_normals: (u32, u32),
     // Kept alive for the bind groups.
     _weights: wgpu::Buffer,
-    _params: wgpu::Buffer,
     _offsets: wgpu::Buffer,
     _faces: wgpu::Buffer,
 }
 
 pub struct GpuDeformer {
     positions: wgpu::ComputePipeline,
+    delta: wgpu::ComputePipeline,
     normals: wgpu::ComputePipeline,
     bound: Option<Bound>,
-    /// New controls were written: run the passes before the next draw.
-    pending: bool,
+    /// What runs before the next draw: nothing, a full product, or a delta update.
+    pending: Pending,
     /// Timestamp queries around the passes (benchmarks), created on first use.
     timing: Option<Timing>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Pending {
+    None,
+    Full,
+    Delta,
 }
 
 /// Two timestamps, resolved and copied to a mappable buffer; `busy` while a read is in flight.
@@ -113,7 +126,14 @@ impl GpuDeformer {
                 cache: None,
             })
         };
-        GpuDeformer { positions: make("cs_positions"), normals: make("cs_normals"), bound: None, pending: false, timing: None }
+        GpuDeformer {
+            positions: make("cs_positions"),
+            delta: make("cs_delta"),
+            normals: make("cs_normals"),
+            bound: None,
+            pending: Pending::None,
+            timing: None,
+        }
     }
 
     /// Upload weights `wt` (column-major cols × rows f32) for the mesh whose interleaved vertex
@@ -131,7 +151,7 @@ impl GpuDeformer {
         triangle_buffer: &wgpu::Buffer,
     ) -> Result<(), String> {
         self.bound = None;
-        self.pending = false;
+        self.pending = Pending::None;
         if wt.len() != rows * cols || vertex_buffer.size() != rows as u64 * 24 || triangles.is_empty() {
             return Err("the weights do not match the mesh on the GPU".into());
         }
@@ -185,7 +205,18 @@ impl GpuDeformer {
         let params = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("deform-params"),
             contents: bytemuck::bytes_of(&p),
-            usage: wgpu::BufferUsages::UNIFORM,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let columns = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("deform-delta-columns"),
+            size: (MAX_CONTROLS * 4) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let delta_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("deform-delta"),
+            layout: &self.delta.get_bind_group_layout(0),
+            entries: &[entry(0, &params), entry(1, &weights), entry(2, &controls), entry(3, vertex_buffer), entry(7, &columns)],
         });
         let positions_bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("deform-positions"),
@@ -200,13 +231,16 @@ impl GpuDeformer {
         self.bound = Some(Bound {
             rows: rows as u32,
             cols: cols as u32,
+            params: p,
+            params_buf: params,
             controls,
+            columns,
             positions_bg,
+            delta_bg,
             normals_bg,
             groups_positions: gp,
             groups_normals: gn,
             _weights: weights,
-            _params: params,
             _offsets: offsets,
             _faces: faces,
         });
@@ -216,7 +250,7 @@ impl GpuDeformer {
     /// Forget the weights (mesh replaced, binding cleared, or the CPU path takes over).
     pub fn unbind(&mut self) {
         self.bound = None;
-        self.pending = false;
+        self.pending = Pending::None;
     }
 
     /// (rows, cols) of the bound weights.
@@ -224,29 +258,69 @@ impl GpuDeformer {
         self.bound.as_ref().map(|b| (b.rows as usize, b.cols as usize))
     }
 
-    /// New pose: `controls` #cols×4 f32 (x y z, unused). False when unbound or the size differs.
-    pub fn set_controls(&mut self, queue: &wgpu::Queue, controls: &[f32]) -> bool {
-        let Some(b) = &self.bound else { return false };
-        if controls.len() != b.cols as usize * 4 {
+    /// Submit what is pending now, so its inputs can be overwritten.
+    fn submit_pending(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        if self.pending != Pending::None {
+            let mut enc = device.create_command_encoder(&Default::default());
+            self.encode(&mut enc, None);
+            queue.submit([enc.finish()]);
+        }
+    }
+
+    /// New pose: `controls` #cols×4 f32 (x y z, unused), a full product. False when unbound or
+    /// the size differs.
+    pub fn set_controls(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, controls: &[f32]) -> bool {
+        if self.bound.as_ref().is_none_or(|b| controls.len() != b.cols as usize * 4) {
             return false;
         }
+        self.submit_pending(device, queue);
+        let Some(b) = &self.bound else { return false };
+        queue.write_buffer(&b.params_buf, 0, bytemuck::bytes_of(&b.params));
         queue.write_buffer(&b.controls, 0, bytemuck::cast_slice(controls));
-        self.pending = true;
+        self.pending = Pending::Full;
+        true
+    }
+
+    /// A pose that changes only a few controls: `changed` (column, new − old), added to the
+    /// current positions. False when unbound or a column is out of range (then pose in full).
+    pub fn set_delta(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, changed: &[(u32, [f32; 3])]) -> bool {
+        let Some(cols) = self.bound.as_ref().map(|b| b.cols) else { return false };
+        if changed.len() > MAX_CONTROLS || changed.iter().any(|(c, _)| *c >= cols) {
+            return false;
+        }
+        if changed.is_empty() {
+            return true;
+        }
+        self.submit_pending(device, queue);
+        let Some(b) = &self.bound else { return false };
+        let k: Vec<f32> = changed.iter().flat_map(|(_, d)| [d[0], d[1], d[2], 0.0]).collect();
+        let idx: Vec<u32> = changed.iter().map(|(c, _)| *c).collect();
+        let p = Params { cols: changed.len() as u32, ..b.params };
+        queue.write_buffer(&b.params_buf, 0, bytemuck::bytes_of(&p));
+        queue.write_buffer(&b.controls, 0, bytemuck::cast_slice(&k));
+        queue.write_buffer(&b.columns, 0, bytemuck::cast_slice(&idx));
+        self.pending = Pending::Delta;
         true
     }
 
     /// Don't run the pending passes (the vertex buffer was overwritten from the CPU).
     pub fn cancel_pending(&mut self) {
-        self.pending = false;
+        self.pending = Pending::None;
     }
 
     /// Record the two passes if a pose is pending (before the frame's render pass).
     pub fn encode(&mut self, enc: &mut wgpu::CommandEncoder, timestamps: Option<wgpu::ComputePassTimestampWrites<'_>>) {
-        let Some(b) = self.bound.as_ref().filter(|_| self.pending) else { return };
-        self.pending = false;
+        let Some(b) = self.bound.as_ref().filter(|_| self.pending != Pending::None) else { return };
+        let delta = self.pending == Pending::Delta;
+        self.pending = Pending::None;
         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("deform"), timestamp_writes: timestamps });
-        pass.set_pipeline(&self.positions);
-        pass.set_bind_group(0, &b.positions_bg, &[]);
+        if delta {
+            pass.set_pipeline(&self.delta);
+            pass.set_bind_group(0, &b.delta_bg, &[]);
+        } else {
+            pass.set_pipeline(&self.positions);
+            pass.set_bind_group(0, &b.positions_bg, &[]);
+        }
         pass.dispatch_workgroups(b.groups_positions.0, b.groups_positions.1, 1);
         // WebGPU orders dispatches in a pass: the normals see every deformed position.
         pass.set_pipeline(&self.normals);
@@ -255,7 +329,7 @@ impl GpuDeformer {
     }
 
     pub fn is_pending(&self) -> bool {
-        self.pending
+        self.pending != Pending::None
     }
 }
 
@@ -297,8 +371,14 @@ impl crate::gpu::Gpu {
     /// Pose the character on the GPU: `controls` #cols×4 f32. The passes run with the next
     /// frame. False when nothing is bound for GPU deformation.
     pub fn gpu_deform(&mut self, controls: &[f32]) -> bool {
-        let q = &self.queue;
-        self.deformer.as_mut().is_some_and(|d| d.set_controls(q, controls))
+        let (dev, q) = (&self.device, &self.queue);
+        self.deformer.as_mut().is_some_and(|d| d.set_controls(dev, q, controls))
+    }
+
+    /// Pose by the change of a few controls (`changed`: column, new − old) on the GPU.
+    pub fn gpu_deform_delta(&mut self, changed: &[(u32, [f32; 3])]) -> bool {
+        let (dev, q) = (&self.device, &self.queue);
+        self.deformer.as_mut().is_some_and(|d| d.set_delta(dev, q, changed))
     }
 
     /// Run a pending GPU deformation now in its own submission (benchmarks).

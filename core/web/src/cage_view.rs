@@ -22,6 +22,14 @@ pub struct CageView {
     /// Last controls and output, for delta updates while dragging (and how many deltas since
     /// the last full product, to bound f32 drift).
     last: Option<(Vec<DVec3>, Vec<f32>, u32)>,
+    /// The GPU path's last controls and deltas since its last full product.
+    gpu_last: Option<(Vec<DVec3>, u32)>,
+}
+
+/// A pose for the GPU path: all controls (#K×4 f32, x y z 0) or the few that changed.
+pub enum GpuPose {
+    Full(Vec<f32>),
+    Delta(Vec<(u32, [f32; 3])>),
 }
 
 /// Full product after this many delta updates, so f32 round-off cannot accumulate.
@@ -39,7 +47,7 @@ impl CageView {
         e.sort_unstable();
         e.dedup();
         let pose = Pose::new(cage.positions.clone());
-        CageView { cage, pose, edges: e.into_iter().flatten().collect(), bound: None, last: None }
+        CageView { cage, pose, edges: e.into_iter().flatten().collect(), bound: None, last: None, gpu_last: None }
     }
 
     /// Bind weights: `wt` column-major f32 (cols × rows). Checks the counts against the
@@ -55,6 +63,7 @@ impl CageView {
         let d = DeformerF32::from_columns(rows, cols, wt).map_err(|e| e.to_string())?;
         self.bound = Some((kind, d));
         self.last = None;
+        self.gpu_last = None;
         Ok(())
     }
 
@@ -71,21 +80,35 @@ impl CageView {
         })())
     }
 
-    /// The control list K of the current pose as #K×4 f32 (x y z 0), the GPU path's input, or
-    /// None when unbound.
-    pub fn controls_vec4(&self) -> Option<Result<Vec<f32>, String>> {
-        let (kind, _) = self.bound.as_ref()?;
-        Some(
-            deform::controls(*kind, &self.cage, &self.pose.current)
-                .map(|k| k.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32, 0.0]).collect())
-                .map_err(|e| e.to_string()),
-        )
-    }
-
     /// Forget the previous result so the next update is a full product (after undo / redo /
     /// reset, which must reproduce earlier poses bit for bit).
     pub fn invalidate(&mut self) {
         self.last = None;
+        self.gpu_last = None;
+    }
+
+    /// The GPU path's next pose, chosen like [`CageView::deformed_incremental`]: a delta when
+    /// few controls changed since the last call (a full product every `MAX_DELTAS` deltas).
+    /// None when unbound.
+    pub fn gpu_pose(&mut self) -> Option<Result<GpuPose, String>> {
+        let (kind, _) = self.bound.as_ref()?;
+        let k = match deform::controls(*kind, &self.cage, &self.pose.current) {
+            Ok(k) => k,
+            Err(e) => return Some(Err(e.to_string())),
+        };
+        let (pose, n) = match &self.gpu_last {
+            Some((old, n)) if old.len() == k.len() && *n < MAX_DELTAS => {
+                let ch = deform::changed_controls(old, &k);
+                if ch.len() * 4 <= k.len() {
+                    (GpuPose::Delta(ch), n + 1)
+                } else {
+                    (GpuPose::Full(vec4(&k)), 0)
+                }
+            }
+            _ => (GpuPose::Full(vec4(&k)), 0),
+        };
+        self.gpu_last = Some((k, n));
+        Some(Ok(pose))
     }
 
     /// Like [`CageView::deformed`], but when only a few controls changed since the last call it
@@ -127,6 +150,7 @@ impl CageView {
         self.pose.rebase();
         self.bound = None;
         self.last = None;
+        self.gpu_last = None;
         Ok(())
     }
 
@@ -157,6 +181,10 @@ impl CageView {
             .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(l, h), p| (l.min(*p), h.max(*p)));
         (hi - lo).length()
     }
+}
+
+fn vec4(k: &[DVec3]) -> Vec<f32> {
+    k.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32, 0.0]).collect()
 }
 
 /// Build a cage from flat arrays (what JS passes): `positions` #C×3, polygon `sizes` #P and flat
@@ -271,6 +299,42 @@ mod tests {
             let err = inc.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0f32, f32::max);
             assert!(err < 1e-5, "step {step}: {err}");
         }
+    }
+
+    #[test]
+    fn gpu_poses_are_a_full_product_then_deltas_that_add_up_to_the_controls() {
+        let mut v = CageView::new(cube_cage());
+        let pts = vec![DVec3::new(0.1, 0.2, 0.3)];
+        let w = mvc::mvc(&v.cage, &pts, &mut |_| {}).unwrap();
+        let cols = v.cage.num_vertices();
+        v.bind(CoordsKind::Mvc, 1, cols, columns(&w, 1, cols), 1).unwrap();
+        let Some(Ok(GpuPose::Full(mut k))) = v.gpu_pose() else { panic!("first pose must be full") };
+        assert_eq!(k.len(), cols * 4);
+        v.pose.selected[2] = true;
+        let mut fulls = 0;
+        for step in 0..(MAX_DELTAS + 5) {
+            v.pose.begin_edit();
+            v.pose.translate(DVec3::new(0.01, 0.02 * (step % 2) as f64, -0.01));
+            match v.gpu_pose().unwrap().unwrap() {
+                GpuPose::Delta(ch) => {
+                    assert_eq!(ch.len(), 1, "one handle moved");
+                    for (c, d) in ch {
+                        for a in 0..3 {
+                            k[c as usize * 4 + a] += d[a];
+                        }
+                    }
+                }
+                GpuPose::Full(f) => {
+                    fulls += 1;
+                    k = f;
+                }
+            }
+            let p = v.pose.current[2];
+            assert!((k[8] - p.x as f32).abs() < 1e-5 && (k[9] - p.y as f32).abs() < 1e-5 && (k[10] - p.z as f32).abs() < 1e-5);
+        }
+        assert_eq!(fulls, 1, "a full product after MAX_DELTAS deltas bounds the drift");
+        v.invalidate();
+        assert!(matches!(v.gpu_pose(), Some(Ok(GpuPose::Full(_)))));
     }
 
     #[test]

@@ -1,12 +1,14 @@
 //! The viewer's GPU deformation path (WebGPU): after a bind the weights go to the GPU when they
 //! fit its limits, and each pose only uploads the control list (cage vertices, plus s_j n'_j per
-//! face for Green); the compute passes write positions and normals into the vertex buffer.
+//! face for Green), or while dragging only the change of the few controls that moved; the compute
+//! passes write positions and normals into the vertex buffer.
 //! Otherwise (WebGL2, weights too large, or the `setForceCpuDeform` test hook) the CPU path of
 //! `CageView::deformed_incremental` is used.
 
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
+use crate::cage_view::GpuPose;
 use crate::viewer::Viewer;
 
 thread_local! {
@@ -36,11 +38,16 @@ impl Viewer {
         if !self.gpu_deform {
             return false;
         }
-        let Some(c) = self.cage.as_ref() else { return false };
-        match (c.controls_vec4(), self.gpu.gpu_deform_bound()) {
-            (Some(Ok(k)), Some((_, cols))) if k.len() == cols * 4 => self.gpu.gpu_deform(&k),
+        let Some(c) = self.cage.as_mut() else { return false };
+        let ok = match c.gpu_pose() {
+            Some(Ok(GpuPose::Full(k))) => self.gpu.gpu_deform(&k),
+            Some(Ok(GpuPose::Delta(ch))) => self.gpu.gpu_deform_delta(&ch),
             _ => false,
+        };
+        if !ok {
+            c.invalidate(); // the next pose is a full product again
         }
+        ok
     }
 }
 
@@ -68,6 +75,9 @@ impl Viewer {
     /// submission (no draw). False on the CPU path.
     #[wasm_bindgen(js_name = gpuDeformNow)]
     pub fn gpu_deform_now(&mut self) -> bool {
+        if let Some(c) = self.cage.as_mut() {
+            c.invalidate(); // time the full product, not a (empty) delta
+        }
         let ok = self.redeform_gpu();
         self.gpu.flush_gpu_deform();
         ok
@@ -79,6 +89,9 @@ impl Viewer {
     pub fn gpu_deform_timed(&mut self) -> js_sys::Promise {
         let mut res: Option<js_sys::Function> = None;
         let p = js_sys::Promise::new(&mut |resolve, _| res = Some(resolve));
+        if let Some(c) = self.cage.as_mut() {
+            c.invalidate();
+        }
         self.redeform_gpu();
         self.gpu.time_gpu_deform(move |ms| {
             if let Some(f) = res {
