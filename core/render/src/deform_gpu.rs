@@ -92,7 +92,7 @@ impl Timing {
 
 /// Whether a rows × cols f32 weight matrix (and the rest) fits the device's buffer limits.
 pub fn fits(limits: &wgpu::Limits, rows: usize, cols: usize, triangles: usize) -> bool {
-    let bind = limits.max_storage_buffer_binding_size as u64;
+    let bind = limits.max_storage_buffer_binding_size;
     let buf = limits.max_buffer_size;
     let w = rows.div_ceil(4) as u64 * 4 * cols as u64 * 4;
     let v = rows as u64 * 24;
@@ -103,7 +103,7 @@ pub fn fits(limits: &wgpu::Limits, rows: usize, cols: usize, triangles: usize) -
         && limits.max_compute_invocations_per_workgroup >= WG
         && limits.max_compute_workgroup_size_x >= WG
         && cols <= MAX_CONTROLS
-        && limits.max_uniform_buffer_binding_size as u64 >= (MAX_CONTROLS * 16) as u64
+        && limits.max_uniform_buffer_binding_size >= (MAX_CONTROLS * 16) as u64
         && w <= max
         && v <= max
         && (cols as u64 * 16) <= max
@@ -437,7 +437,7 @@ impl crate::gpu::Gpu {
     /// The device's (maxStorageBufferBindingSize, maxBufferSize) in bytes.
     pub fn storage_limits(&self) -> (u64, u64) {
         let l = self.device.limits();
-        (l.max_storage_buffer_binding_size as u64, l.max_buffer_size)
+        (l.max_storage_buffer_binding_size, l.max_buffer_size)
     }
 
     /// Call `f` when the GPU has finished everything submitted so far.
