@@ -30,12 +30,14 @@ pub struct FieldOptions {
     /// (`cells_per_radius` − ½) coarse cells, spacing = thinnest local radius / `cells_per_radius`
     /// (at least h/16, coarser if `patch_unknowns` requires), two-way coupled to the coarse grid
     /// by the overlapping Schwarz alternating method; queries blend patch and coarse values over
-    /// the outer coarse cell of a patch so f and ∇f stay continuous. Default false until the
-    /// Schwarz build is the measured default (see the crate README).
+    /// the outer coarse cell of a patch so f and ∇f stay continuous. Default true.
     pub refine: bool,
     /// Unknown budget of all patches together. Default 250 000.
     pub patch_unknowns: usize,
-    /// Schwarz iterations at most (each: patch solves, then a coarse solve). Default 8.
+    /// Schwarz iterations at most (each: patch solves, then a coarse solve with the nodes under
+    /// the patches pinned to them). Default 1: on the shared rigs more passes change reach and
+    /// own-limb figures by ≤ 0.06 % but double the build time (cow 0.46 → 0.97 s native);
+    /// raise it to converge the coupling to `schwarz_tol`.
     pub schwarz_iters: usize,
     /// Schwarz stopping rule: largest change of f at patch border nodes. Default 1e-4.
     pub schwarz_tol: f64,
@@ -54,7 +56,7 @@ impl Default for FieldOptions {
             step_cells: 0.5,
             refine: true,
             patch_unknowns: 250_000,
-            schwarz_iters: 8,
+            schwarz_iters: 1,
             schwarz_tol: 1e-4,
         }
     }
