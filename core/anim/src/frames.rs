@@ -6,7 +6,6 @@ use cagelab_coords::Cage;
 use cagelab_mesh::io::{obj, ply};
 use cagelab_mesh::TriMesh;
 use glam::DVec3;
-use std::fmt::Write;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FrameFormat {
@@ -91,32 +90,13 @@ pub fn frame_files(
         let posed = cage.with_positions(pose.clone())?;
         let bytes = match format {
             FrameFormat::Obj => posed.to_obj().into_bytes(),
-            FrameFormat::Ply => cage_ply(&posed).into_bytes(),
+            FrameFormat::Ply => posed.to_ply().into_bytes(),
         };
         out.push((format!("{prefix}cage_{}.{ext}", labels[k]), bytes));
     }
     Ok(out)
 }
 
-/// ASCII PLY of a cage with its polygons (shortest round-trip doubles).
-pub fn cage_ply(cage: &Cage) -> String {
-    let mut s = format!(
-        "ply\nformat ascii 1.0\ncomment CageLab Web cage\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
-        cage.num_vertices(),
-        cage.polygons.len()
-    );
-    for p in &cage.positions {
-        let _ = writeln!(s, "{:?} {:?} {:?}", p.x, p.y, p.z);
-    }
-    for poly in &cage.polygons {
-        let _ = write!(s, "{}", poly.len());
-        for i in poly {
-            let _ = write!(s, " {i}");
-        }
-        s.push('\n');
-    }
-    s
-}
 
 #[cfg(test)]
 mod tests {

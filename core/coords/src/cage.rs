@@ -165,6 +165,27 @@ impl Cage {
         }
     }
 
+    /// ASCII PLY with the original polygons (shortest round-trip doubles).
+    pub fn to_ply(&self) -> String {
+        use std::fmt::Write;
+        let mut s = format!(
+            "ply\nformat ascii 1.0\ncomment CageLab Web cage\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+            self.num_vertices(),
+            self.polygons.len()
+        );
+        for p in &self.positions {
+            let _ = writeln!(s, "{:?} {:?} {:?}", p.x, p.y, p.z);
+        }
+        for poly in &self.polygons {
+            let _ = write!(s, "{}", poly.len());
+            for i in poly {
+                let _ = write!(s, " {i}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+
     /// OBJ text with the original polygons (1-based, shortest round-trip floats).
     pub fn to_obj(&self) -> String {
         use std::fmt::Write;

@@ -199,25 +199,7 @@ pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str
     Ok(match format {
         "obj" => cage.to_obj(),
         "off" => cage.to_off(),
-        "ply" => {
-            use std::fmt::Write;
-            let mut s = format!(
-                "ply\nformat ascii 1.0\ncomment CageLab Web cage\nelement vertex {}\nproperty double x\nproperty double y\nproperty double z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
-                cage.num_vertices(),
-                cage.polygons.len()
-            );
-            for p in &cage.positions {
-                let _ = writeln!(s, "{:?} {:?} {:?}", p.x, p.y, p.z);
-            }
-            for poly in &cage.polygons {
-                let _ = write!(s, "{}", poly.len());
-                for i in poly {
-                    let _ = write!(s, " {i}");
-                }
-                s.push('\n');
-            }
-            s
-        }
+        "ply" => cage.to_ply(),
         _ => return Err(JsError::new("cage format must be obj, off or ply")),
     })
 }
