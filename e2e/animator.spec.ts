@@ -5,6 +5,7 @@ import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
+import { unzipSync } from 'fflate';
 import { canvasImage, diffFraction, dropFile, openApp, settle, sharedMesh } from './helpers';
 
 /** Close the message box if one is shown (it overlays the canvas in screenshots). */
@@ -153,6 +154,9 @@ test('glTF export validates with 0 errors; frames, PNG and WebM export', async (
   }
   const zip = await download(page, '#btn-export-frames');
   expect(zip.subarray(0, 2).toString()).toBe('PK');
+  // One character and one cage file per key, named <prefix><time>.obj.
+  const names = Object.keys(unzipSync(new Uint8Array(zip))).sort();
+  expect(names).toEqual(['frame_0.obj', 'frame_1.obj', 'frame_2.obj', 'frame_cage_0.obj', 'frame_cage_1.obj', 'frame_cage_2.obj']);
   await page.fill('#snap-w', '320');
   await page.fill('#snap-h', '200');
   const png = PNG.sync.read(await download(page, '#btn-snapshot'));

@@ -2,7 +2,6 @@
 // morph targets, PNG snapshots and WebM video. Geometry is computed in the worker; this module
 // gathers the inputs, shows progress and downloads the result.
 
-import { zipSync } from 'fflate';
 import type { Viewer } from '../pkg/cagelab_web.js';
 import { CancelledError } from './protocol';
 import type { WorkerClient } from './worker-client';
@@ -91,15 +90,13 @@ export class Exports {
     const format = $<HTMLSelectElement>('frames-format').value;
     const prefix = $<HTMLInputElement>('frames-prefix').value.replace(/[^\w.-]+/g, '_');
     try {
-      const files = await this.host.worker.run<{ name: string; bytes: Uint8Array }[]>(
+      const r = await this.host.worker.run<{ zip: Uint8Array; count: number }>(
         'exportFrames',
         { ...i, format, prefix },
         { onProgress: (f) => this.host.progress(f) },
       );
-      const zip: Record<string, Uint8Array> = {};
-      for (const f of files) zip[f.name] = f.bytes;
-      this.host.download(new Blob([zipSync(zip, { level: 6 }) as BlobPart], { type: 'application/zip' }), `${prefix || this.host.baseName()}frames_${format}.zip`);
-      this.host.hint(`${files.length} ${format.toUpperCase()} files exported.`);
+      this.host.download(new Blob([r.zip as BlobPart], { type: 'application/zip' }), `${prefix || this.host.baseName()}frames_${format}.zip`);
+      this.host.hint(`${r.count} ${format.toUpperCase()} files exported (${(r.zip.length / 1e6).toFixed(1)} MB zip).`);
     } catch (e) {
       if (!(e instanceof CancelledError)) this.host.message(`Frame export failed: ${errorMessage(e)}`);
     }

@@ -12,8 +12,11 @@ export type ProjectFile = { project: Project; model: { name: string; bytes: Uint
 /** Zip a project (and its model bytes, if any). */
 export function writeProjectFile(p: Project, model: { name: string; bytes: Uint8Array } | null): Uint8Array {
   const files: Record<string, Uint8Array> = { 'project.json': strToU8(JSON.stringify({ format: 'cagelab-web-project', ...p })) };
-  if (model) files[`model/${safeName(model.name)}`] = model.bytes;
-  return zipSync(files, { level: 6 });
+  const zip: Record<string, Uint8Array | [Uint8Array, { level: 0 }]> = { ...files };
+  // The model is stored, not deflated: zipping runs on the UI thread, and storing a 256 MB mesh
+  // costs one CRC pass (~0.25 s) where deflating it would block for seconds.
+  if (model) zip[`model/${safeName(model.name)}`] = [model.bytes, { level: 0 }];
+  return zipSync(zip, { level: 6 });
 }
 
 /** Read a project file; throws an Error naming what is wrong. */

@@ -2,6 +2,7 @@
 
 import init, * as wasm from '../pkg/cagelab_web.js';
 import type { Request } from './protocol';
+import { zipSync } from 'fflate';
 
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
 const ctx = self as unknown as Ctx;
@@ -142,7 +143,9 @@ const handlers: Record<string, Handler> = {
       args.prefix,
       (f: number) => progress(f, 'Frames'),
     ) as { name: string; bytes: Uint8Array }[];
-    return { result: files, transfer: files.map((f) => f.bytes.buffer as ArrayBuffer) };
+    // Zipped here, off the UI thread (frames of a big character run to tens of MB).
+    const zip = zipSync(Object.fromEntries(files.map((f) => [f.name, f.bytes])), { level: 6 });
+    return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };
   },
   debugPanic() {
     wasm.debug_panic();
