@@ -24,6 +24,7 @@
 use crate::interp::tangent_coefficients;
 use crate::{AnimError, Interpolation};
 use cagelab_coords::Cage;
+use cagelab_mesh::io::gltf::glb_container;
 use cagelab_mesh::TriMesh;
 use glam::DVec3;
 use serde_json::{json, Value};
@@ -160,7 +161,7 @@ pub fn write_glb(scene: &GlbScene) -> Result<Vec<u8>, AnimError> {
         "bufferViews": b.views,
         "buffers": [{ "byteLength": b.data.len() }],
     });
-    Ok(glb(doc.to_string().into_bytes(), b.data))
+    Ok(glb_container(doc.to_string().into_bytes(), b.data))
 }
 
 fn check_keys(what: &str, keys: &[Vec<DVec3>], k: usize, n: usize) -> Result<(), AnimError> {
@@ -189,28 +190,6 @@ fn polygon_edges(polys: &[Vec<u32>]) -> Vec<u32> {
     e.sort_unstable();
     e.dedup();
     e.into_iter().flat_map(|(a, b)| [a, b]).collect()
-}
-
-/// Header + JSON chunk (space-padded) + BIN chunk (zero-padded), all 4-byte aligned.
-fn glb(mut json: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
-    while !json.len().is_multiple_of(4) {
-        json.push(b' ');
-    }
-    while !bin.len().is_multiple_of(4) {
-        bin.push(0);
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
 }
 
 const ARRAY_BUFFER: u32 = 34962;
@@ -328,7 +307,7 @@ mod tests {
 
     #[test]
     fn chunks_are_aligned() {
-        let g = glb(b"{}".to_vec(), vec![1, 2, 3, 4, 5]);
+        let g = glb_container(b"{}".to_vec(), vec![1, 2, 3, 4, 5]);
         assert_eq!(g.len() % 4, 0);
         assert_eq!(u32::from_le_bytes(g[8..12].try_into().unwrap()) as usize, g.len());
         assert_eq!(u32::from_le_bytes(g[12..16].try_into().unwrap()), 4);

@@ -338,9 +338,17 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
 /// min/max the spec requires) and u32 indices.
 pub fn write_glb(mesh: &TriMesh) -> Vec<u8> {
     let (json, bin) = document(mesh, false);
-    let mut json = json.into_bytes();
+    glb_container(json.into_bytes(), bin)
+}
+
+/// The GLB container around a glTF JSON document and its binary buffer: 12-byte header, JSON
+/// chunk padded with spaces and BIN chunk padded with zeros to 4 bytes, as the spec requires.
+pub fn glb_container(mut json: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
     while !json.len().is_multiple_of(4) {
         json.push(b' ');
+    }
+    while !bin.len().is_multiple_of(4) {
+        bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
     let mut out = Vec::with_capacity(total);
