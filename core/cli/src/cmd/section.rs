@@ -4,8 +4,8 @@
 //! Output: one line per seed, `x y z` or `nan nan nan <status>`.
 
 use crate::args::Args;
-use crate::cmd::trace::{build, hit_line};
-use cagelab_field::{cross_section, TraceStatus};
+use crate::cmd::trace::{build, write_hits};
+use cagelab_field::cross_section;
 
 pub fn run(a: Args) -> Result<(), String> {
     let out = a.out()?;
@@ -21,13 +21,7 @@ pub fn run(a: Args) -> Result<(), String> {
         .find(|&k| field.input_node(k) == Some(node - 1))
         .ok_or_else(|| format!("node {node} is not in the skeleton (or was excluded, see warnings)"))?;
     let traces = cross_section::sample(&field, field.skeleton(), k, frac, seeds).map_err(|e| e.to_string())?;
-    let mut s = String::new();
-    for t in &traces {
-        s.push_str(&hit_line(t));
-        s.push('\n');
-    }
-    std::fs::write(out, s).map_err(|e| format!("cannot write {out}: {e}"))?;
-    let reached = traces.iter().filter(|t| t.status == TraceStatus::Reached).count();
+    let reached = write_hits(out, &traces)?;
     println!("node {node}: {reached}/{} seeds reached the skin; wrote {out}", traces.len());
     Ok(())
 }

@@ -45,12 +45,23 @@ pub fn build(a: &Args) -> Result<Field, String> {
 }
 
 /// `x y z` of a reached hit, else `nan nan nan <status>`.
-pub fn hit_line(t: &Trace) -> String {
+fn hit_line(t: &Trace) -> String {
     if t.status == TraceStatus::Reached {
         format!("{:?} {:?} {:?}", t.hit.x, t.hit.y, t.hit.z)
     } else {
         format!("nan nan nan {}", t.status.as_str())
     }
+}
+
+/// Write one [`hit_line`] per trace to `out`; returns how many reached the skin.
+pub fn write_hits(out: &str, traces: &[Trace]) -> Result<usize, String> {
+    let mut s = String::new();
+    for t in traces {
+        s.push_str(&hit_line(t));
+        s.push('\n');
+    }
+    std::fs::write(out, s).map_err(|e| format!("cannot write {out}: {e}"))?;
+    Ok(traces.iter().filter(|t| t.status == TraceStatus::Reached).count())
 }
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -77,13 +88,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let t0 = std::time::Instant::now();
     let traces = field.trace_all(&pts);
     let ms = t0.elapsed().as_secs_f64() * 1e3;
-    let mut s = String::new();
-    for t in &traces {
-        s.push_str(&hit_line(t));
-        s.push('\n');
-    }
-    std::fs::write(out, s).map_err(|e| format!("cannot write {out}: {e}"))?;
-    let reached = traces.iter().filter(|t| t.status == TraceStatus::Reached).count();
+    let reached = write_hits(out, &traces)?;
     println!("{} points traced in {ms:.1} ms: {reached} reached the skin; wrote {out}", traces.len());
     Ok(())
 }
