@@ -146,7 +146,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef, frame
   }
   let hash: string | null = null;
   try {
-    hash = ref?.kind === 'sample' ? null : await sha256Hex(bytes);
+    // A local ref was checked against its hash by openProject: no second digest.
+    hash = ref?.kind === 'sample' ? null : ref?.kind === 'local' ? ref.hash : await sha256Hex(bytes);
   } catch {
     /* no WebCrypto (insecure context): the model is not stored, share links use the sample/URL only */
   }
@@ -168,7 +169,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef, frame
     viewer?.clearSlice();
     const loadMs = performance.now() - t0;
     state.model = { name, info: mesh.info, loadMs, bytes: keep, points: mesh.positions, ref: modelRef, hash };
-    if (hash && storage.available) storage.putModel({ hash, name, bytes: keep.slice(0) }).catch(() => storageFailed());
+    // IndexedDB clones the bytes itself.
+    if (hash && storage.available) storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
     state.weights = {};
     refreshSkeletonPanel();
     hideMessage();
@@ -203,7 +205,7 @@ async function loadFile(file: File): Promise<void> {
   try {
     const bytes = await file.arrayBuffer();
     if (pending) {
-      await offerPendingFile(file.name, bytes);
+      await offerPendingFile(bytes);
       return;
     }
     await forkIfKeyed(file.name);
@@ -350,7 +352,11 @@ async function saveNow(): Promise<boolean> {
     st.textContent = `Saved in this browser at ${new Date(p.modified).toLocaleTimeString()}.`;
     $('btn-project-download').classList.remove('attention');
     storageWarned = false;
-    void refreshProjectList();
+    // Autosave runs every few hundred ms while editing: update this project's row in place and
+    // read the whole list from IndexedDB only when the row is new.
+    const row = Array.from($<HTMLSelectElement>('project-list').options).find((o) => o.value === p.id);
+    if (row) row.textContent = projectLabel(p, true);
+    else void refreshProjectList();
     return true;
   } catch {
     storageFailed();
@@ -381,6 +387,10 @@ function refreshProjectPanel(): void {
   void refreshProjectList();
 }
 
+function projectLabel(p: { name: string; modified: number }, open: boolean): string {
+  return `${p.name}${open ? ' (open)' : ''} · ${new Date(p.modified).toLocaleString()}`;
+}
+
 async function refreshProjectList(): Promise<void> {
   const sel = $<HTMLSelectElement>('project-list');
   if (!storage.available) {
@@ -395,7 +405,7 @@ async function refreshProjectList(): Promise<void> {
       ...list.map((p) => {
         const o = document.createElement('option');
         o.value = p.id;
-        o.textContent = `${p.name}${p.id === state.project.id ? ' (open)' : ''} · ${new Date(p.modified).toLocaleString()}`;
+        o.textContent = projectLabel(p, p.id === state.project.id);
         return o;
       }),
     );
@@ -448,8 +458,8 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
     showMessage(`“${p.name}” uses the local file ${m.name} (${formatCount(m.size)} bytes). Drop that file here (or use Open…) to continue.`, 'info');
     return false;
   }
-  if (modelBytes && p.model?.kind === 'local' && (await sha256Hex(modelBytes.slice(0))) !== p.model.hash) {
-    showMessage(`That file is not ${p.model.name}: its content differs (SHA-256 mismatch). Drop the file this project was made with.`);
+  if (modelBytes && p.model?.kind === 'local' && (await sha256Hex(modelBytes)) !== p.model.hash) {
+    showMessage(`That file is not the one “${p.name}” was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
     return false;
   }
   await saveNow();
@@ -516,15 +526,11 @@ async function restoreSkeleton(k: ProjectSkeleton): Promise<void> {
 }
 
 /** A file dropped while a project waits for its local model: accepted only if the hash matches. */
-async function offerPendingFile(name: string, bytes: ArrayBuffer): Promise<void> {
+async function offerPendingFile(bytes: ArrayBuffer): Promise<void> {
   const p = pending;
-  if (!p || p.model?.kind !== 'local') return;
-  const h = await sha256Hex(bytes.slice(0));
-  if (h !== p.model.hash) {
-    showMessage(`${name} is not the file this project was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
-    return;
-  }
+  if (!p) return;
   hideMessage();
+  // openProject checks the hash and keeps the project pending on a mismatch.
   await openProject(p, bytes);
 }
 
