@@ -19,6 +19,16 @@ export type AnimHost = {
 
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 
+/** A button for a key row (text set as text, never as HTML). */
+function button(className: string, text: string, title: string, onClick: () => void): HTMLButtonElement {
+  const b = document.createElement('button');
+  b.className = className;
+  b.textContent = text;
+  b.title = title;
+  b.addEventListener('click', onClick);
+  return b;
+}
+
 export function formatTime(t: number): string {
   return `${t.toFixed(2)} s`;
 }
@@ -126,11 +136,7 @@ export class Animator {
         const li = document.createElement('li');
         li.className = i === this.selected ? 'key on' : 'key';
         li.dataset.index = String(i);
-        const show = document.createElement('button');
-        show.className = 'key-show';
-        show.textContent = `#${i + 1}`;
-        show.title = 'Show this keyframe';
-        show.addEventListener('click', () => this.showKey(i));
+        const show = button('key-show', `#${i + 1}`, 'Show this keyframe', () => this.showKey(i));
         const time = document.createElement('input');
         time.type = 'number';
         time.className = 'key-time';
@@ -141,16 +147,8 @@ export class Animator {
         time.addEventListener('change', () => this.retime(i, Number(time.value)));
         const unit = document.createElement('span');
         unit.textContent = 's';
-        const replace = document.createElement('button');
-        replace.className = 'key-replace';
-        replace.textContent = 'Replace';
-        replace.title = 'Replace this key with the current pose';
-        replace.addEventListener('click', () => this.replace(i));
-        const erase = document.createElement('button');
-        erase.className = 'key-erase';
-        erase.textContent = '×';
-        erase.title = 'Erase this key';
-        erase.addEventListener('click', () => this.erase(i));
+        const replace = button('key-replace', 'Replace', 'Replace this key with the current pose', () => this.replace(i));
+        const erase = button('key-erase', '×', 'Erase this key', () => this.erase(i));
         li.append(show, time, unit, replace, erase);
         return li;
       }),
