@@ -1,6 +1,7 @@
 //! Benchmark of the automatic curve skeleton on every shared mesh:
 //! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`.
-//! Prints per model: faces, time, nodes, branches, leaves, branching nodes, nodes outside.
+//! Prints per model: faces, time, nodes, branches, leaves, branching nodes, nodes outside, edges
+//! leaving the mesh (31 winding-number samples per edge).
 
 use cagelab_mesh::query::MeshQuery;
 use cagelab_skeleton::{auto, branches};
@@ -20,8 +21,8 @@ fn main() {
         .collect();
     names.sort();
     println!(
-        "{:<13} {:>6} {:>9} {:>22} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4}",
-        "model", "faces", "total ms", "vox/edt/thin/graph ms", "radii ms", "nodes", "br", "leaves", "branch", "out"
+        "{:<13} {:>6} {:>9} {:>22} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4} {:>9}",
+        "model", "faces", "total ms", "vox/edt/thin/graph ms", "radii ms", "nodes", "br", "leaves", "branch", "out", "edges out"
     );
     for name in names {
         let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
@@ -47,9 +48,14 @@ fn main() {
         let (leaves, branching) = branches::node_kinds(&s);
         let nb = branches::branches(&s).len();
         let out = s.nodes.iter().filter(|&&p| q.winding_number(p) <= 0.5 || q.distance(p) <= 0.0).count();
+        let edges_out = s
+            .edges
+            .iter()
+            .filter(|e| (1..32).any(|k| !q.is_inside(s.nodes[e[0] as usize].lerp(s.nodes[e[1] as usize], k as f64 / 32.0))))
+            .count();
         let phases = format!("{:.0}/{:.0}/{:.0}/{:.0}", marks[0], marks[1] - marks[0], marks[2] - marks[1], marks[3] - marks[2]);
         println!(
-            "{:<13} {:>6} {:>9.1} {:>22} {:>9.1} {:>6} {:>5} {:>6} {:>6} {:>4}",
+            "{:<13} {:>6} {:>9.1} {:>22} {:>9.1} {:>6} {:>5} {:>6} {:>6} {:>4} {:>9}",
             name,
             mesh.num_faces(),
             total,
@@ -59,7 +65,8 @@ fn main() {
             nb,
             leaves,
             branching,
-            out
+            out,
+            edges_out
         );
     }
 }

@@ -85,14 +85,14 @@ fn auto_skeleton_on_every_shared_mesh() {
                 centred += 1;
             }
         }
-        // edges: sampled at 8 interior points; reported (bending nodes are checked separately)
-        let edges_out = s
-            .edges
-            .iter()
-            .filter(|e| (1..8).any(|k| !q.is_inside(s.nodes[e[0] as usize].lerp(s.nodes[e[1] as usize], k as f64 / 8.0))))
-            .count();
-        if edges_out > 0 {
-            println!("  {name}: {edges_out} of {} edges leave the mesh somewhere", s.edges.len());
+        // the graph lies strictly inside: every edge, sampled at 31 interior points (winding number,
+        // independent of the ray tests the builder uses)
+        for e in &s.edges {
+            let (pa, pb) = (s.nodes[e[0] as usize], s.nodes[e[1] as usize]);
+            for k in 1..32 {
+                let p = pa.lerp(pb, k as f64 / 32.0);
+                assert!(q.is_inside(p), "{name}: edge {e:?} leaves the mesh at {p} ({k}/32)");
+            }
         }
         let frac_centred = centred as f64 / chain.max(1) as f64;
         assert!(frac_centred >= 0.85, "{name}: only {:.0}% of chain nodes are centred", 100.0 * frac_centred);

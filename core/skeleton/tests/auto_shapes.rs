@@ -1,5 +1,6 @@
 //! Automatic skeleton on analytic shapes: a torus keeps its loop, two boxes give two components
-//! each spanning its bar.
+//! each spanning its bar, parts thinner than a voxel end quickly and inside, small holes are
+//! tolerated.
 
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
@@ -74,4 +75,58 @@ fn two_boxes_give_two_components() {
         assert!(span >= 3.0, "component {c} spans {span}");
     }
     assert!(s.nodes.iter().all(|&p| q.is_inside(p)));
+}
+
+/// Every node and every edge (31 samples each) of `s` inside `q`'s mesh, by winding number.
+fn assert_inside(s: &cagelab_skeleton::Skeleton, q: &MeshQuery, what: &str) {
+    for (i, &p) in s.nodes.iter().enumerate() {
+        assert!(q.is_inside(p) && q.distance(p) > 0.0, "{what}: node {i} at {p} is not inside");
+    }
+    for e in &s.edges {
+        let (a, b) = (s.nodes[e[0] as usize], s.nodes[e[1] as usize]);
+        for k in 1..32 {
+            let p = a.lerp(b, k as f64 / 32.0);
+            assert!(q.is_inside(p), "{what}: edge {e:?} leaves the mesh at {p}");
+        }
+    }
+}
+
+#[test]
+fn thin_parts_end_quickly_and_stay_inside() {
+    // a unit box with a fin 0.3 voxel thick and a rod 0.6 × 0.6 voxels, both one unit long:
+    // thinner than the voxels resolve. The skeleton must still come out, inside, in one piece.
+    let h = 2.0 / 96.0;
+    let xs = [0.0, 0.5, 0.5 + 0.6 * h, 1.0, 2.0];
+    let ys = [0.0, 0.3, 0.3 + 0.3 * h, 0.7, 0.7 + 0.6 * h, 1.0];
+    let zs = [0.0, 0.5, 0.5 + 0.6 * h, 1.0];
+    // body: x < 1 (i ≤ 2); fin: x in [1, 2], y slab j = 1, all z; rod: x in [1, 2], j = 3, k = 1, i = 3
+    let m = cagelab_testkit::polycube(&xs, &ys, &zs, |i, j, k| i <= 2 || (i == 3 && (j == 1 || (j == 3 && k == 1))));
+    let q = MeshQuery::new(&m);
+    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(s.components().1, 1);
+    assert_inside(&s, &q, "box with a fin and a rod");
+}
+
+#[test]
+fn small_holes_are_tolerated() {
+    // spot with 12 triangles removed here and there (holes of one triangle each): the same kind
+    // of skeleton as the closed mesh, every node inside the closed mesh
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes/spot.obj");
+    if !std::path::Path::new(path).exists() {
+        println!("shared data missing, skipping");
+        return;
+    }
+    let closed = cagelab_mesh::io::read_path(path).unwrap();
+    let n = closed.num_faces();
+    let drop: Vec<usize> = (0..12).map(|k| (k * 7919 + 123) % n).collect();
+    let tris: Vec<[u32; 3]> = (0..n).filter(|f| !drop.contains(f)).map(|f| closed.triangles[f]).collect();
+    let holed = TriMesh::new(closed.positions.clone(), tris);
+    assert!(!cagelab_mesh::topology::analyze(&holed).closed);
+    let a = auto::skeletonize(&closed, &Default::default(), &mut |_| {}).unwrap();
+    let b = auto::skeletonize(&holed, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(b.components().1, 1);
+    let (la, lb) = (branches::node_kinds(&a).0, branches::node_kinds(&b).0);
+    assert!(lb >= 5 && lb.abs_diff(la) <= 1, "leaves: closed {la}, with holes {lb}");
+    let q = MeshQuery::new(&closed);
+    assert_inside(&b, &q, "spot with holes (checked against the closed mesh)");
 }

@@ -65,8 +65,17 @@ impl VoxGraph {
 }
 
 /// Build the graph of the thinned voxels `skel` (cell indices), radius per cell from `radius`;
-/// `keep_cycles = false` gives a forest.
-pub fn from_voxels(g: &Grid, skel: &[usize], radius: &dyn Fn(usize) -> f64, keep_cycles: bool) -> VoxGraph {
+/// `keep_cycles = false` gives a forest. `crosses(a, b)` says whether the segment between two
+/// voxel centres crosses the skin: two parts closer together than a voxel (a hand resting on a
+/// thigh) touch in the voxel set and thinning joins them there; such links are dropped unless
+/// they are the only way to keep a component of the voxel skeleton in one piece.
+pub fn from_voxels(
+    g: &Grid,
+    skel: &[usize],
+    radius: &dyn Fn(usize) -> f64,
+    keep_cycles: bool,
+    crosses: &dyn Fn(DVec3, DVec3) -> bool,
+) -> VoxGraph {
     let n = skel.len();
     let mut id = std::collections::HashMap::with_capacity(n);
     for (k, &c) in skel.iter().enumerate() {
@@ -91,6 +100,7 @@ pub fn from_voxels(g: &Grid, skel: &[usize], radius: &dyn Fn(usize) -> f64, keep
         }
     }
     let pos: Vec<DVec3> = skel.iter().map(|&c| g.center(c)).collect();
+    drop_skin_crossings(&mut nbrs, &pos, crosses);
     let rad: Vec<f64> = skel.iter().map(|&c| radius(c)).collect();
     // shortest-path forest from the thickest voxel of each component
     let mut order: Vec<u32> = (0..n as u32).collect();
@@ -164,6 +174,52 @@ pub fn from_voxels(g: &Grid, skel: &[usize], radius: &dyn Fn(usize) -> f64, keep
         }
     }
     VoxGraph { pos, rad, adj, alive: vec![true; n] }
+}
+
+/// Remove the links of `nbrs` (#N lists of (neighbour, length)) whose segment crosses the skin,
+/// then put back the shortest of them that reconnect pieces the removal split (Kruskal on the
+/// crossing links), so the number of components does not change.
+fn drop_skin_crossings(nbrs: &mut [Vec<(u32, f64)>], pos: &[DVec3], crosses: &dyn Fn(DVec3, DVec3) -> bool) {
+    let n = nbrs.len();
+    let mut crossing: Vec<(f64, u32, u32)> = Vec::new();
+    for v in 0..n {
+        for &(w, l) in &nbrs[v] {
+            if (v as u32) < w && crosses(pos[v], pos[w as usize]) {
+                crossing.push((l, v as u32, w));
+            }
+        }
+    }
+    if crossing.is_empty() {
+        return;
+    }
+    let cut: std::collections::HashSet<(u32, u32)> = crossing.iter().map(|&(_, a, b)| (a, b)).collect();
+    for v in 0..n {
+        let vv = v as u32;
+        nbrs[v].retain(|&(w, _)| !cut.contains(&(vv.min(w), vv.max(w))));
+    }
+    let mut uf: Vec<u32> = (0..n as u32).collect();
+    fn find(uf: &mut [u32], mut x: u32) -> u32 {
+        while uf[x as usize] != x {
+            uf[x as usize] = uf[uf[x as usize] as usize];
+            x = uf[x as usize];
+        }
+        x
+    }
+    for v in 0..n {
+        for &(w, _) in &nbrs[v] {
+            let (a, b) = (find(&mut uf, v as u32), find(&mut uf, w));
+            uf[a as usize] = b;
+        }
+    }
+    crossing.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (l, v, w) in crossing {
+        let (a, b) = (find(&mut uf, v), find(&mut uf, w));
+        if a != b {
+            uf[a as usize] = b;
+            nbrs[v as usize].push((w, l));
+            nbrs[w as usize].push((v, l));
+        }
+    }
 }
 
 /// Remove spurs (leaf branches) shorter than `scale × max(r(junction), min_r)`, shortest

@@ -22,6 +22,11 @@
 //!    within its normal plane while the distance grows (a few mean-shift passes onto the ridge).
 //! 6. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
+//! 7. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
+//!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
+//!    thinning merged, and is rerouted through the solid by a local lattice search
+//!    ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
+//!    spanning forest for the same reason (unless they hold a component together).
 //!
 //! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
 //! well-conditioned Laplacian solve per iteration and remeshing, and can stall on thin parts;
@@ -31,6 +36,7 @@
 
 pub mod edt;
 pub mod graph;
+pub mod reroute;
 pub mod thin;
 pub mod voxelize;
 
@@ -121,7 +127,7 @@ pub fn skeletonize_with(
     // A closed manifold genus-0 mesh has a tree skeleton; cycles then are voxel artefacts.
     let topo = cagelab_mesh::topology::analyze(mesh);
     let keep_cycles = topo.genus != Some(0);
-    let mut gr = graph::from_voxels(&g, &skel_cells, &rad_cell, keep_cycles);
+    let mut gr = graph::from_voxels(&g, &skel_cells, &rad_cell, keep_cycles, &|a, b| q.segment_intersects(a, b));
     // radii under ~3 cells are quantisation noise: do not let them make spurs look long
     let min_r = 3.0 * h;
     graph::prune_spurs(&mut gr, opts.prune, min_r);
@@ -196,7 +202,9 @@ pub fn skeletonize_with(
     }
     s.radii = Some(radii);
     trim_thin_tips(&mut s, &inside, 0.25 * h);
-    keep_edges_inside(&mut s, q, 0.25 * h);
+    let before = s.nodes.len();
+    keep_edges_inside(&mut s, q, h);
+    centre_new_nodes(&mut s, q, before);
     s.validate()?;
     progress(1.0);
     Ok(s)
@@ -242,39 +250,103 @@ fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) {
     }
 }
 
-/// An edge whose midpoint is outside (a chord cutting a concave bend of a thin part) gets a node
-/// at its midpoint pushed inside past the closest skin point; repeated on the new halves (≤ 3
-/// levels). Bending nodes are interpolated along edges, so edges must stay inside too.
-fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, min_depth: f64) {
+/// An edge that crosses the skin gets fixed in two ways. A chord cutting a concave bend (or a
+/// part thinner than the voxels) gets a node in the middle of the part at the outside stretch:
+/// from the midpoint of the stretch, through its closest skin point, halfway to where that line
+/// leaves the part again (two levels). An edge still crossing after that joins two parts closer
+/// together than a voxel, which the thinning merged: it is rerouted through the solid
+/// ([`reroute::inside_path`]). Bending nodes are interpolated along edges, so edges must stay
+/// inside too. A segment between two inside points that crosses no triangle is inside (closed
+/// mesh), so the test is exact and needs no sampling.
+fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, h: f64) {
+    let min_depth = 0.25 * h;
     let mut work: Vec<(usize, u32)> = (0..s.edges.len()).map(|e| (e, 0)).collect();
+    // lattice points all reroutes may expand (~2 µs each natively): bounds the time on a bad mesh
+    let mut budget = 400_000;
     while let Some((e, depth)) = work.pop() {
         let [a, b] = s.edges[e];
         let (pa, pb) = (s.nodes[a as usize], s.nodes[b as usize]);
-        let m = pa.lerp(pb, 0.5);
         let r = s.radii.as_ref().unwrap();
+        let (ra, rb) = (r[a as usize], r[b as usize]);
         // the empty balls at both ends cover the whole edge: inside without a query
-        let covered = (pb - pa).length() < r[a as usize] + r[b as usize];
-        let len = (pb - pa).length();
-        let samples = ((len / (0.5 * r[a as usize].min(r[b as usize]).max(min_depth))).ceil() as usize).clamp(4, 16);
-        if depth >= 3 || covered || (1..samples).all(|k| q.winding_number(pa.lerp(pb, k as f64 / samples as f64)) > 0.5) {
+        let covered = (pb - pa).length() < ra + rb;
+        if depth > 2 || covered || !q.segment_intersects(pa, pb) {
             continue;
         }
-        let depth_in = (0.5 * r[a as usize].min(r[b as usize])).max(min_depth);
-        let c = q.closest_point(m);
-        let dir = (c.point - m).normalize_or_zero();
-        let p = c.point + dir * depth_in;
-        if dir == DVec3::ZERO || q.winding_number(p) <= 0.5 {
-            continue;
+        let near = if depth < 2 { inside_point_near(q, pa, pb, min_depth) } else { None };
+        let rerouted = near.is_none();
+        let mid = match near {
+            Some(p) => vec![p],
+            None => {
+                // a quarter voxel, finer in parts thinner than that
+                let step = (h / 4.0).min(0.5 * ra.min(rb)).max(h / 32.0);
+                match reroute::inside_path(q, pa, pb, step, &mut budget) {
+                    Some(path) if !path.is_empty() => path,
+                    _ => continue,
+                }
+            }
+        };
+        let mut prev = a;
+        for p in mid {
+            let id = s.nodes.len() as u32;
+            s.nodes.push(p);
+            let d = q.distance(p);
+            s.radii.as_mut().unwrap().push(d);
+            s.edges.push([prev, id]);
+            prev = id;
         }
-        let id = s.nodes.len() as u32;
-        s.nodes.push(p);
-        let d = q.distance(p);
-        s.radii.as_mut().unwrap().push(d);
-        s.edges[e] = [a, id];
-        s.edges.push([id, b]);
-        work.push((e, depth + 1));
-        work.push((s.edges.len() - 1, depth + 1));
+        s.edges.push([prev, b]);
+        // the last new edge takes the old edge's slot; a rerouted path is clear by construction
+        s.edges.swap_remove(e);
+        if !rerouted {
+            work.push((e, depth + 1));
+            work.push((s.edges.len() - 1, depth + 1));
+        }
     }
+}
+
+/// Nodes from index `first` on (added by [`keep_edges_inside`]) are placed by local rules (middle of
+/// a chord through the part, corners of a path around a gap): centre them on the distance ridge
+/// like the chain nodes, keeping their edges clear of the skin.
+fn centre_new_nodes(s: &mut Skeleton, q: &MeshQuery, first: usize) {
+    let adj = s.adjacency();
+    for _ in 0..2 {
+        for i in first..s.nodes.len() {
+            if let [a, b] = adj[i][..] {
+                s.nodes[i] = reroute::centre_between(q, s.nodes[i], s.nodes[a as usize], s.nodes[b as usize]);
+            }
+        }
+    }
+    let r = s.radii.as_mut().unwrap();
+    for i in first..s.nodes.len() {
+        r[i] = q.distance(s.nodes[i]);
+    }
+}
+
+/// A point inside the mesh, centred in the part, near the stretch of the segment pa→pb (both
+/// ends inside) that lies outside. `None` when no such point is found.
+fn inside_point_near(q: &MeshQuery, pa: DVec3, pb: DVec3, min_depth: f64) -> Option<DVec3> {
+    let d = pb - pa;
+    let exit = q.ray_hit(pa, d, 1.0)?.t;
+    let entry = 1.0 - q.ray_hit(pb, -d, 1.0).map_or(0.0, |h| h.t);
+    let m = pa + d * (0.5 * (exit + entry.max(exit)));
+    let c = q.closest_point(m);
+    let mut dir = (c.point - m).normalize_or_zero();
+    if dir == DVec3::ZERO || c.distance < 1e-12 * (1.0 + d.length()) {
+        // m on the skin: step along the skin normal side that points into the solid
+        let t = q.mesh().tri(c.face as usize);
+        dir = -(t[1] - t[0]).cross(t[2] - t[0]).normalize_or_zero();
+    }
+    if dir == DVec3::ZERO {
+        return None;
+    }
+    // thickness of the part along dir, from just past the skin point
+    let eps = 1e-9 * (1.0 + d.length());
+    let start = c.point + dir * eps;
+    let far = 4.0 * d.length().max(min_depth);
+    let thick = q.ray_hit(start, dir, far).map_or(far, |h| h.t);
+    let cand = [start + dir * (0.5 * thick), start + dir * (0.5 * thick).min(min_depth)];
+    cand.into_iter().find(|&p| q.is_inside(p))
 }
 
 /// Leaf branches that reach a node closer than `min_r` to the skin (or outside) are cut back to
