@@ -37,7 +37,7 @@ fn main() {
         let (base, k) = name.split_once('@').map_or((name.as_str(), 0), |(b, k)| (b, k.parse().unwrap_or(0)));
         let Some((mut mesh, skel)) = common::load_model(base) else { return };
         for _ in 0..k {
-            mesh = common::subdivide(&mesh);
+            mesh = cagelab_testkit::subdivide(&mesh);
         }
         let c0 = cpu_s();
         let t0 = Instant::now();

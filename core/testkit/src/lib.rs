@@ -1,6 +1,8 @@
 //! Shapes for tests, shared by the crates' test suites (a dev-dependency only; nothing here is
 //! part of the app). Each builder returns a closed, outward-oriented [`TriMesh`].
 
+pub mod icosphere;
 pub mod polycube;
 
+pub use icosphere::{icosphere, subdivide};
 pub use polycube::{even, polycube};

@@ -26,39 +26,8 @@ pub const MODELS: [&str; 5] = ["animal", "arm", "cheburashka", "cow", "elephant"
 
 /// Icosphere of radius r centred at c, subdivided `level` times (20·4^level faces), outward.
 pub fn icosphere(c: DVec3, r: f64, level: u32) -> TriMesh {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let mut v: Vec<DVec3> = [
-        (-1., t, 0.), (1., t, 0.), (-1., -t, 0.), (1., -t, 0.),
-        (0., -1., t), (0., 1., t), (0., -1., -t), (0., 1., -t),
-        (t, 0., -1.), (t, 0., 1.), (-t, 0., -1.), (-t, 0., 1.),
-    ]
-    .iter()
-    .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
-    .collect();
-    let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
-        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
-        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
-    ];
-    for _ in 0..level {
-        let mut mid = std::collections::HashMap::new();
-        let mut nf = Vec::new();
-        let mut m = |a: u32, b: u32, v: &mut Vec<DVec3>| -> u32 {
-            let k = (a.min(b), a.max(b));
-            *mid.entry(k).or_insert_with(|| {
-                v.push(((v[a as usize] + v[b as usize]) * 0.5).normalize());
-                (v.len() - 1) as u32
-            })
-        };
-        for &[a, b, c] in &f {
-            let ab = m(a, b, &mut v);
-            let bc = m(b, c, &mut v);
-            let ca = m(c, a, &mut v);
-            nf.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-        }
-        f = nf;
-    }
-    TriMesh::new(v.iter().map(|p| c + *p * r).collect(), f)
+    let m = cagelab_testkit::icosphere(level);
+    TriMesh::new(m.positions.iter().map(|p| c + *p * r).collect(), m.triangles)
 }
 
 /// Closed cylinder along z: radius r, z in [-l/2, l/2], `n` sides, `rings` segments along z.
@@ -201,24 +170,6 @@ pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) 
         }
     }
     rep
-}
-
-/// Midpoint (1→4) subdivision: same surface, 4× the faces (for large-mesh benchmarks).
-pub fn subdivide(m: &TriMesh) -> TriMesh {
-    let mut v = m.positions.clone();
-    let mut mid = std::collections::HashMap::new();
-    let mut f = Vec::with_capacity(m.triangles.len() * 4);
-    let mut e = |a: u32, b: u32, v: &mut Vec<DVec3>| -> u32 {
-        *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-            v.push((v[a as usize] + v[b as usize]) * 0.5);
-            (v.len() - 1) as u32
-        })
-    };
-    for &[a, b, c] in &m.triangles {
-        let (ab, bc, ca) = (e(a, b, &mut v), e(b, c, &mut v), e(c, a, &mut v));
-        f.extend([[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
-    }
-    TriMesh::new(v, f)
 }
 
 /// Cells across the local radius at every node of the field's skeleton: (#N) rows
