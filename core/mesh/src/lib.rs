@@ -16,6 +16,7 @@ pub mod error;
 pub mod io;
 pub mod query;
 pub mod topology;
+pub mod union_find;
 
 pub use error::MeshError;
 pub use glam::DVec3;

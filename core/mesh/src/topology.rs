@@ -6,6 +6,7 @@
 //! * oriented — no directed edge is used twice (neighbouring faces agree on orientation);
 //! * genus — (2·components − χ)/2 with χ = V − E + F, meaningful for closed manifold meshes.
 
+use crate::union_find::UnionFind;
 use crate::TriMesh;
 
 /// Summary of a mesh's topology.
@@ -67,7 +68,7 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     let mut keys: Vec<u64> = Vec::with_capacity(nf * 3);
     let mut degenerate = 0;
     let mut referenced = vec![false; nv];
-    let mut dsu = Dsu::new(nv);
+    let mut dsu = UnionFind::new(nv);
     for (f, t) in mesh.triangles.iter().enumerate() {
         let [a, b, c] = *t;
         if a == b || b == c || a == c {
@@ -81,8 +82,8 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
         for &v in t {
             referenced[v as usize] = true;
         }
-        dsu.union(a, b);
-        dsu.union(b, c);
+        dsu.union(a as usize, b as usize);
+        dsu.union(b as usize, c as usize);
         for (u, v) in [(a, b), (b, c), (c, a)] {
             if u != v {
                 keys.push(((u.min(v) as u64) << 33) | ((u.max(v) as u64) << 1) | (u > v) as u64);
@@ -123,7 +124,7 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     let mut roots = std::collections::HashSet::new();
     for v in 0..nv {
         if referenced[v] {
-            roots.insert(dsu.find(v as u32));
+            roots.insert(dsu.find(v));
         }
     }
     let components = roots.len();
@@ -192,36 +193,27 @@ fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
         }
     }
     let mut bad = 0;
-    let mut local: Vec<u32> = Vec::new();
+    let mut local = UnionFind::new(0);
     for v in 0..nv {
         let faces = &inc[start[v]..start[v + 1]];
         if faces.len() <= 1 {
             continue;
         }
         // Union faces that share an edge through v (i.e. share another vertex).
-        local.clear();
-        local.extend(0..faces.len() as u32);
-        fn find(p: &mut [u32], mut x: u32) -> u32 {
-            while p[x as usize] != x {
-                p[x as usize] = p[p[x as usize] as usize];
-                x = p[x as usize];
-            }
-            x
-        }
+        local.reset(faces.len());
         for i in 0..faces.len() {
             for j in i + 1..faces.len() {
                 let ti = mesh.triangles[faces[i] as usize];
                 let tj = mesh.triangles[faces[j] as usize];
                 let shares = ti.iter().any(|&a| a != v as u32 && tj.contains(&a));
                 if shares {
-                    let (ri, rj) = (find(&mut local, i as u32), find(&mut local, j as u32));
-                    local[ri as usize] = rj;
+                    local.union(i, j);
                 }
             }
         }
         let mut roots = 0;
-        for i in 0..faces.len() as u32 {
-            if find(&mut local, i) == i {
+        for i in 0..faces.len() {
+            if local.find(i) == i {
                 roots += 1;
             }
         }
@@ -230,28 +222,6 @@ fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
         }
     }
     bad
-}
-
-struct Dsu {
-    p: Vec<u32>,
-}
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Dsu { p: (0..n as u32).collect() }
-    }
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.p[x as usize] != x {
-            self.p[x as usize] = self.p[self.p[x as usize] as usize];
-            x = self.p[x as usize];
-        }
-        x
-    }
-    fn union(&mut self, a: u32, b: u32) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            self.p[ra as usize] = rb;
-        }
-    }
 }
 
 #[cfg(test)]

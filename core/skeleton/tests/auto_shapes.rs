@@ -1,6 +1,6 @@
 //! Automatic skeleton on analytic shapes: a torus keeps its loop, two boxes give two components
-//! each spanning its bar, parts thinner than a voxel end quickly and inside, small holes are
-//! tolerated.
+//! each spanning its bar, parts lying closer than a voxel keep their own branches, parts thinner
+//! than a voxel end quickly and inside, small holes are tolerated.
 
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
@@ -89,6 +89,48 @@ fn assert_inside(s: &cagelab_skeleton::Skeleton, q: &MeshQuery, what: &str) {
             assert!(q.is_inside(p), "{what}: edge {e:?} leaves the mesh at {p}");
         }
     }
+}
+
+#[test]
+fn parts_lying_closer_than_a_voxel_keep_their_own_branches() {
+    // two bars 3 × 1 × 1 stacked in y, a gap of a fifth of a voxel between them, joined only by
+    // a wall at the far end (x ∈ [2.6, 3]): a hairpin. The voxels merge across the gap into one
+    // 3 × 2 × 1 slab, which would thin to one curve through one bar; the skeleton must run
+    // along each bar (through the wall), inside the mesh everywhere.
+    let h = 3.0 / 96.0;
+    let gap = 0.2 * h;
+    let xs = cagelab_testkit::even(0.0, 3.0, 15);
+    let c = cagelab_testkit::even(0.0, 1.0, 5);
+    let mut ys = c.clone();
+    ys.extend(c.iter().map(|y| y + 1.0 + gap));
+    let m = cagelab_testkit::polycube(&xs, &ys, &c, |i, j, _| j != 5 || i >= 13);
+    let q = MeshQuery::new(&m);
+    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(s.components().1, 1);
+    assert_inside(&s, &q, "hairpin");
+    for (bar, lo, hi) in [("lower", 0.0, 1.0), ("upper", 1.0 + gap, 2.0 + gap)] {
+        let xs: Vec<f64> = s.nodes.iter().filter(|p| p.y > lo && p.y < hi).map(|p| p.x).collect();
+        let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(span >= 1.5, "{bar} bar: the skeleton spans {span} of its 3 units");
+    }
+}
+
+#[test]
+fn touching_meshes_give_one_skeleton_each() {
+    // the same two bars without the wall: two mesh components a fifth of a voxel apart, one
+    // voxel solid until the contact is opened. One skeleton component per mesh component.
+    let h = 3.0 / 96.0;
+    let gap = 0.2 * h;
+    let xs = cagelab_testkit::even(0.0, 3.0, 15);
+    let c = cagelab_testkit::even(0.0, 1.0, 5);
+    let mut ys = c.clone();
+    ys.extend(c.iter().map(|y| y + 1.0 + gap));
+    let m = cagelab_testkit::polycube(&xs, &ys, &c, |_, j, _| j != 5);
+    assert_eq!(cagelab_mesh::topology::analyze(&m).components, 2);
+    let q = MeshQuery::new(&m);
+    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(s.components().1, 2);
+    assert_inside(&s, &q, "two touching bars");
 }
 
 #[test]

@@ -197,25 +197,15 @@ fn drop_skin_crossings(nbrs: &mut [Vec<(u32, f64)>], pos: &[DVec3], crosses: &dy
         let vv = v as u32;
         nbrs[v].retain(|&(w, _)| !cut.contains(&(vv.min(w), vv.max(w))));
     }
-    let mut uf: Vec<u32> = (0..n as u32).collect();
-    fn find(uf: &mut [u32], mut x: u32) -> u32 {
-        while uf[x as usize] != x {
-            uf[x as usize] = uf[uf[x as usize] as usize];
-            x = uf[x as usize];
-        }
-        x
-    }
+    let mut uf = cagelab_mesh::union_find::UnionFind::new(n);
     for v in 0..n {
         for &(w, _) in &nbrs[v] {
-            let (a, b) = (find(&mut uf, v as u32), find(&mut uf, w));
-            uf[a as usize] = b;
+            uf.union(v, w as usize);
         }
     }
     crossing.sort_by(|a, b| a.0.total_cmp(&b.0));
     for (l, v, w) in crossing {
-        let (a, b) = (find(&mut uf, v), find(&mut uf, w));
-        if a != b {
-            uf[a as usize] = b;
+        if uf.union(v as usize, w as usize) {
             nbrs[v as usize].push((w, l));
             nbrs[w as usize].push((v, l));
         }

@@ -5,6 +5,9 @@
 //!    inside = winding number along grid rows, majority of the 3 axes. This is the generalized
 //!    winding number's job (robust inside/outside, tolerant of small holes) done in O(F + cells)
 //!    instead of O(F) per cell, so it stays well under a second on 50k-face meshes in the browser.
+//!    Two parts lying against each other closer than a voxel (bars side by side) merge there;
+//!    the rows' skin crossings show the gap, and a contact over ≥ 16 voxel pairs, ≥ 3 voxels
+//!    deep in the merged solid, is emptied so the parts thin separately.
 //! 2. **Distance to the skin** ([`edt`]): exact Euclidean distance transform of the voxel set.
 //! 3. **Distance-ordered homotopic thinning** ([`thin`], Pudney 1998): delete simple points from
 //!    the outside in; the survivors are a 1-voxel curve set on the ridge of the distance field —
@@ -107,16 +110,34 @@ pub fn skeletonize_with(
     }
     progress(0.0);
     let g = voxelize::Grid::around(mesh, opts.resolution, 2);
-    let mut inside = voxelize::voxelize(mesh, &g);
+    let (mut inside, gaps) = voxelize::voxelize_with_gaps(mesh, &g);
     progress(0.2);
-    drop_small_components(&g, &mut inside, 0.005);
+    let parts = drop_small_components(&g, &mut inside, 0.005);
     let total_inside = inside.iter().filter(|&&v| v != 0).count();
     if total_inside == 0 {
         return Err(SkeletonError::Invalid(
             "the mesh encloses no volume at this resolution (is it closed? try a higher resolution)".into(),
         ));
     }
-    let dt2 = edt::squared_edt(&g, &inside);
+    let mut dt2 = edt::squared_edt(&g, &inside);
+    // Parts lying against each other over an area (two bars side by side, closer than a voxel)
+    // merge into one thick voxel solid, which thins to one curve through one of them: open such
+    // contacts and take the distance again. Small contacts are left to the edge rerouting below,
+    // since emptying cells there changes the skeleton more than it helps.
+    // Opening may split the voxel set only into as many pieces as the mesh has components (two
+    // touching meshes come apart; a part hanging on a stalk thinner than a voxel stays merged).
+    let topo = cagelab_mesh::topology::analyze(mesh);
+    let carve = contacts(&g, &dt2, &gaps, CONTACT_DEPTH, CONTACT_PAIRS);
+    if !carve.is_empty() {
+        let mut opened = inside.clone();
+        for c in carve {
+            opened[c] = 0;
+        }
+        if drop_small_components(&g, &mut opened, 0.005) <= parts.max(topo.components) {
+            inside = opened;
+            dt2 = edt::squared_edt(&g, &inside);
+        }
+    }
     progress(0.3);
     let mut fg = inside.clone();
     thin::thin(&mut fg, g.dims, &dt2, 2.0, &mut |f| progress(0.3 + 0.4 * f));
@@ -125,7 +146,6 @@ pub fn skeletonize_with(
     let rad_cell = |c: usize| (dt2[c].sqrt() - 0.5).max(0.5) * h;
     let skel_cells: Vec<usize> = (0..fg.len()).filter(|&c| fg[c] != 0).collect();
     // A closed manifold genus-0 mesh has a tree skeleton; cycles then are voxel artefacts.
-    let topo = cagelab_mesh::topology::analyze(mesh);
     let keep_cycles = topo.genus != Some(0);
     let mut gr = graph::from_voxels(&g, &skel_cells, &rad_cell, keep_cycles, &|a, b| q.segment_intersects(a, b));
     // radii under ~3 cells are quantisation noise: do not let them make spurs look long
@@ -210,8 +230,65 @@ pub fn skeletonize_with(
     Ok(s)
 }
 
-/// Zero out 26-connected inside components smaller than `frac` of the inside volume.
-fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) {
+/// Depth in the voxel set (cells to its outside) from which a gap pair counts as a contact of
+/// parts: shallower pairs lie in parts a few voxels thick, where emptying two cells would
+/// punch a hole through the part.
+const CONTACT_DEPTH: f64 = 3.0;
+/// Gap pairs a contact must have (26-connected) to be opened: 16 is a patch about 4 × 4 voxels.
+const CONTACT_PAIRS: usize = 16;
+
+/// Cells of the contacts between parts. A contact is a 26-connected group of `gaps` pairs (from
+/// [`voxelize::voxelize_with_gaps`]); it is returned whole (rim included) when at least
+/// `min_pairs` of its pairs lie `depth` cells or more inside the voxel set at both cells, by
+/// `dt2` (squared distance in cells).
+fn contacts(g: &voxelize::Grid, dt2: &[f64], gaps: &[[u32; 2]], depth: f64, min_pairs: usize) -> Vec<usize> {
+    let d2 = depth * depth;
+    let is_deep = |p: &[u32; 2]| dt2[p[0] as usize] >= d2 && dt2[p[1] as usize] >= d2;
+    if gaps.iter().filter(|p| is_deep(p)).count() < min_pairs {
+        return Vec::new();
+    }
+    // union-find over the pairs: two pairs are linked when a cell of one is a 26-neighbour (or
+    // the same cell) of a cell of the other
+    let mut owner: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+    for (k, p) in gaps.iter().enumerate() {
+        for &c in p {
+            owner.insert(c as usize, k);
+        }
+    }
+    let mut uf = cagelab_mesh::union_find::UnionFind::new(gaps.len());
+    let (nx, ny) = (g.dims[0] as isize, g.dims[1] as isize);
+    for (k, p) in gaps.iter().enumerate() {
+        for &c in p {
+            for dz in -1..=1isize {
+                for dy in -1..=1isize {
+                    for dx in -1..=1isize {
+                        let o = (c as isize + dx + nx * (dy + ny * dz)) as usize;
+                        if let Some(&j) = owner.get(&o) {
+                            uf.union(k, j);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut deep = vec![0usize; gaps.len()];
+    for (k, p) in gaps.iter().enumerate() {
+        if is_deep(p) {
+            deep[uf.find(k)] += 1;
+        }
+    }
+    let mut out = Vec::new();
+    for (k, p) in gaps.iter().enumerate() {
+        if deep[uf.find(k)] >= min_pairs {
+            out.extend([p[0] as usize, p[1] as usize]);
+        }
+    }
+    out
+}
+
+/// Zero out 26-connected inside components smaller than `frac` of the inside volume; returns
+/// how many components are kept.
+fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) -> usize {
     let total = inside.iter().filter(|&&v| v != 0).count();
     let (nx, ny) = (g.dims[0] as isize, g.dims[1] as isize);
     let mut label = vec![u32::MAX; inside.len()];
@@ -241,13 +318,17 @@ fn drop_small_components(g: &voxelize::Grid, inside: &mut [u8], frac: f64) {
         }
         comps.push(cells);
     }
+    let mut kept = 0;
     for cells in comps {
         if (cells.len() as f64) < frac * total as f64 {
             for c in cells {
                 inside[c] = 0;
             }
+        } else {
+            kept += 1;
         }
     }
+    kept
 }
 
 /// An edge that crosses the skin gets fixed in two ways. A chord cutting a concave bend (or a

@@ -54,14 +54,27 @@ impl Grid {
 
 /// Inside flags (#cells, 1 = inside) by 3-axis ray-crossing vote.
 pub fn voxelize(mesh: &TriMesh, g: &Grid) -> Vec<u8> {
-    let mut votes = vec![0u8; g.len()];
-    for a in 0..3 {
-        vote_axis(mesh, g, a, &mut votes);
-    }
-    votes.iter().map(|&v| (v >= 2) as u8).collect()
+    voxelize_with_gaps(mesh, g).0
 }
 
-fn vote_axis(mesh: &TriMesh, g: &Grid, a: usize, votes: &mut [u8]) {
+/// [`voxelize`], and the gaps: pairs of neighbouring cells along a grid row, both inside, whose
+/// row leaves the solid between their centres — two parts closer together than a voxel, which
+/// touch in the voxel set. (An inner surface of overlapping shells, where the winding number
+/// goes 1 → 2 → 1, is not a gap.)
+pub fn voxelize_with_gaps(mesh: &TriMesh, g: &Grid) -> (Vec<u8>, Vec<[u32; 2]>) {
+    let mut votes = vec![0u8; g.len()];
+    let mut gaps = Vec::new();
+    for a in 0..3 {
+        vote_axis(mesh, g, a, &mut votes, &mut gaps);
+    }
+    let inside: Vec<u8> = votes.iter().map(|&v| (v >= 2) as u8).collect();
+    gaps.retain(|p: &[u32; 2]| inside[p[0] as usize] != 0 && inside[p[1] as usize] != 0);
+    (inside, gaps)
+}
+
+/// Votes of the rows along axis `a`; `gaps` gets the neighbouring cell pairs along those rows
+/// that are inside at both centres and outside somewhere between them.
+fn vote_axis(mesh: &TriMesh, g: &Grid, a: usize, votes: &mut [u8], gaps: &mut Vec<[u32; 2]>) {
     // (a, b, c) cyclic so the 2D cross product in (b, c) is the normal's a-component.
     let (b, c) = ((a + 1) % 3, (a + 2) % 3);
     let (nb, nc, na) = (g.dims[b], g.dims[c], g.dims[a]);
@@ -119,9 +132,14 @@ fn vote_axis(mesh: &TriMesh, g: &Grid, a: usize, votes: &mut [u8]) {
         let mut k = s;
         for i in 0..na {
             let x = o[a] + (i as f64 + 0.5) * h;
+            let (w_prev, mut w_min) = (w, w);
             while k < e && hits[k].1 < x {
                 w -= hits[k].2 as i32;
+                w_min = w_min.min(w);
                 k += 1;
+            }
+            if i > 0 && w_prev > 0 && w > 0 && w_min <= 0 {
+                gaps.push([stride(i - 1, row as usize) as u32, stride(i, row as usize) as u32]);
             }
             if w > 0 {
                 votes[stride(i, row as usize)] += 1;
