@@ -91,19 +91,24 @@ fn assert_inside(s: &cagelab_skeleton::Skeleton, q: &MeshQuery, what: &str) {
     }
 }
 
+/// Two bars 3 × 1 × 1 stacked in y, a fifth of a voxel (at the default resolution) apart; with
+/// `wall`, joined by a wall at the far end (x ∈ [2.6, 3]). Returns the mesh and the gap.
+fn two_bars(wall: bool) -> (TriMesh, f64) {
+    let gap = 0.2 * 3.0 / 96.0;
+    let xs = cagelab_testkit::even(0.0, 3.0, 15);
+    let c = cagelab_testkit::even(0.0, 1.0, 5);
+    let mut ys = c.clone();
+    ys.extend(c.iter().map(|y| y + 1.0 + gap));
+    (cagelab_testkit::polycube(&xs, &ys, &c, |i, j, _| j != 5 || (wall && i >= 13)), gap)
+}
+
 #[test]
 fn parts_lying_closer_than_a_voxel_keep_their_own_branches() {
     // two bars 3 × 1 × 1 stacked in y, a gap of a fifth of a voxel between them, joined only by
     // a wall at the far end (x ∈ [2.6, 3]): a hairpin. The voxels merge across the gap into one
     // 3 × 2 × 1 slab, which would thin to one curve through one bar; the skeleton must run
     // along each bar (through the wall), inside the mesh everywhere.
-    let h = 3.0 / 96.0;
-    let gap = 0.2 * h;
-    let xs = cagelab_testkit::even(0.0, 3.0, 15);
-    let c = cagelab_testkit::even(0.0, 1.0, 5);
-    let mut ys = c.clone();
-    ys.extend(c.iter().map(|y| y + 1.0 + gap));
-    let m = cagelab_testkit::polycube(&xs, &ys, &c, |i, j, _| j != 5 || i >= 13);
+    let (m, gap) = two_bars(true);
     let q = MeshQuery::new(&m);
     let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
     assert_eq!(s.components().1, 1);
@@ -119,13 +124,7 @@ fn parts_lying_closer_than_a_voxel_keep_their_own_branches() {
 fn touching_meshes_give_one_skeleton_each() {
     // the same two bars without the wall: two mesh components a fifth of a voxel apart, one
     // voxel solid until the contact is opened. One skeleton component per mesh component.
-    let h = 3.0 / 96.0;
-    let gap = 0.2 * h;
-    let xs = cagelab_testkit::even(0.0, 3.0, 15);
-    let c = cagelab_testkit::even(0.0, 1.0, 5);
-    let mut ys = c.clone();
-    ys.extend(c.iter().map(|y| y + 1.0 + gap));
-    let m = cagelab_testkit::polycube(&xs, &ys, &c, |_, j, _| j != 5);
+    let (m, _) = two_bars(false);
     assert_eq!(cagelab_mesh::topology::analyze(&m).components, 2);
     let q = MeshQuery::new(&m);
     let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
