@@ -91,6 +91,16 @@ fn assert_inside(s: &cagelab_skeleton::Skeleton, q: &MeshQuery, what: &str) {
     }
 }
 
+/// The automatic skeleton of `m` with default settings, checked: `components` components, every
+/// node and edge inside.
+fn skeleton_inside(m: &TriMesh, components: usize, what: &str) -> cagelab_skeleton::Skeleton {
+    let q = MeshQuery::new(m);
+    let s = auto::skeletonize_with(m, &q, &Default::default(), &mut |_| {}).unwrap();
+    assert_eq!(s.components().1, components, "{what}: skeleton components");
+    assert_inside(&s, &q, what);
+    s
+}
+
 /// Two bars 3 × 1 × 1 stacked in y, a fifth of a voxel (at the default resolution) apart; with
 /// `wall`, joined by a wall at the far end (x ∈ [2.6, 3]). Returns the mesh and the gap.
 fn two_bars(wall: bool) -> (TriMesh, f64) {
@@ -109,10 +119,7 @@ fn parts_lying_closer_than_a_voxel_keep_their_own_branches() {
     // 3 × 2 × 1 slab, which would thin to one curve through one bar; the skeleton must run
     // along each bar (through the wall), inside the mesh everywhere.
     let (m, gap) = two_bars(true);
-    let q = MeshQuery::new(&m);
-    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
-    assert_eq!(s.components().1, 1);
-    assert_inside(&s, &q, "hairpin");
+    let s = skeleton_inside(&m, 1, "hairpin");
     for (bar, lo, hi) in [("lower", 0.0, 1.0), ("upper", 1.0 + gap, 2.0 + gap)] {
         let xs: Vec<f64> = s.nodes.iter().filter(|p| p.y > lo && p.y < hi).map(|p| p.x).collect();
         let span = xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - xs.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -126,10 +133,7 @@ fn touching_meshes_give_one_skeleton_each() {
     // voxel solid until the contact is opened. One skeleton component per mesh component.
     let (m, _) = two_bars(false);
     assert_eq!(cagelab_mesh::topology::analyze(&m).components, 2);
-    let q = MeshQuery::new(&m);
-    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
-    assert_eq!(s.components().1, 2);
-    assert_inside(&s, &q, "two touching bars");
+    skeleton_inside(&m, 2, "two touching bars");
 }
 
 #[test]
@@ -142,10 +146,7 @@ fn thin_parts_end_quickly_and_stay_inside() {
     let zs = [0.0, 0.5, 0.5 + 0.6 * h, 1.0];
     // body: x < 1 (i ≤ 2); fin: x in [1, 2], y slab j = 1, all z; rod: x in [1, 2], j = 3, k = 1, i = 3
     let m = cagelab_testkit::polycube(&xs, &ys, &zs, |i, j, k| i <= 2 || (i == 3 && (j == 1 || (j == 3 && k == 1))));
-    let q = MeshQuery::new(&m);
-    let s = auto::skeletonize_with(&m, &q, &Default::default(), &mut |_| {}).unwrap();
-    assert_eq!(s.components().1, 1);
-    assert_inside(&s, &q, "box with a fin and a rod");
+    skeleton_inside(&m, 1, "box with a fin and a rod");
 }
 
 #[test]
