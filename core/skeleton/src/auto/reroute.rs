@@ -3,11 +3,12 @@
 //! Two parts closer together than a voxel (a thin flap folded onto the body, a horn touching the
 //! head) touch in the voxel set, and the thinned curve may run straight across the gap between
 //! them. Inserting nodes on the chord cannot help when its two ends sit in different parts; the
-//! edge has to go around, through the solid. [`inside_path`] finds that way by A* on a fine
-//! local lattice whose links never cross a triangle (so every lattice point reached from an
-//! inside start is inside, for a closed mesh), with a cost that prefers points away from the skin,
-//! then keeps only the corners needed for straight chords that do not cross the skin either, and
-//! centres those corners.
+//! edge has to go around, through the solid. [`inside_path`] finds that way by weighted A* on a
+//! fine local lattice whose links never cross a triangle (so every lattice point reached from an
+//! inside start is inside, for a closed mesh), and keeps only the corners needed for straight
+//! chords that do not cross the skin either. A shortest path hugs the skin at its corners (a
+//! cost pushing it inwards was tried and tripled the points expanded): the caller centres them
+//! with [`centre_between`], as the skeleton builder does for every node it adds.
 
 use cagelab_mesh::query::MeshQuery;
 use glam::{DVec3, IVec3};
@@ -107,8 +108,7 @@ pub fn inside_path(q: &MeshQuery, pa: DVec3, pb: DVec3, step: f64, budget: &mut 
     }
     path.push(pa);
     path.reverse();
-    let mut pts = simplify(q, &path);
-    centre(q, &mut pts);
+    let pts = simplify(q, &path);
     Some(pts[1..pts.len() - 1].to_vec())
 }
 
@@ -134,15 +134,6 @@ fn simplify(q: &MeshQuery, path: &[DVec3]) -> Vec<DVec3> {
         i = j;
     }
     out
-}
-
-/// Centre each interior point of a polyline with [`centre_between`], in a few sweeps.
-fn centre(q: &MeshQuery, pts: &mut [DVec3]) {
-    for _ in 0..2 {
-        for i in 1..pts.len() - 1 {
-            pts[i] = centre_between(q, pts[i], pts[i - 1], pts[i + 1]);
-        }
-    }
 }
 
 /// Hill-climb the point `p` of a curve between `prev` and `next` onto the ridge of the distance
