@@ -52,15 +52,10 @@ impl Grid {
     }
 }
 
-/// Inside flags (#cells, 1 = inside) by 3-axis ray-crossing vote.
-pub fn voxelize(mesh: &TriMesh, g: &Grid) -> Vec<u8> {
-    voxelize_with_gaps(mesh, g).0
-}
-
-/// [`voxelize`], and the gaps: pairs of neighbouring cells along a grid row, both inside, whose
-/// row leaves the solid between their centres — two parts closer together than a voxel, which
-/// touch in the voxel set. (An inner surface of overlapping shells, where the winding number
-/// goes 1 → 2 → 1, is not a gap.)
+/// Inside flags (#cells, 1 = inside) by 3-axis ray-crossing vote, and the gaps: pairs of
+/// neighbouring cells along a grid row, both inside, whose row leaves the solid between their
+/// centres — two parts closer together than a voxel, which touch in the voxel set. (An inner
+/// surface of overlapping shells, where the winding number goes 1 → 2 → 1, is not a gap.)
 pub fn voxelize_with_gaps(mesh: &TriMesh, g: &Grid) -> (Vec<u8>, Vec<[u32; 2]>) {
     let mut votes = vec![0u8; g.len()];
     let mut gaps = Vec::new();
