@@ -6,7 +6,8 @@ import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..');
-export const SHARED = join(ROOT, '..', 'shared', 'data');
+// Test data lives in the repo (data/, credits in data/SOURCES.md): a clone anywhere runs every test.
+export const SHARED = join(ROOT, 'data');
 
 export type Image = { width: number; height: number; data: Buffer };
 

@@ -12,7 +12,7 @@ use glam::DVec3;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
 const REPO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 /// Octahedron inside a cube cage of quads (±1).
@@ -186,8 +186,7 @@ fn small_mesh_cube_cage_three_keys() {
 fn beast_three_keys_mvc() {
     let mesh_path = format!("{DATA}/meshes/beast.obj");
     if !Path::new(&mesh_path).exists() {
-        println!("skip: shared data missing at {DATA}");
-        return;
+        panic!("test data missing at {DATA}");
     }
     let mesh = io::read_path(&mesh_path).unwrap();
     let cage = Cage::read_path(format!("{DATA}/cages/beast_cage_poly.obj")).unwrap();

@@ -18,13 +18,12 @@ fn best<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 }
 
 fn main() {
-    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/");
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/");
     let quick = std::env::args().any(|a| a == "--quick");
     let mesh = match cagelab_mesh::io::read_path(format!("{data}meshes/beast.obj")) {
         Ok(m) => m,
         Err(e) => {
-            println!("beast not available ({e}); skipping");
-            return;
+            panic!("beast not available ({e}); the test data is part of the repo (data/)");
         }
     };
     let cage = Cage::read_path(format!("{data}cages/beast_cage.obj")).unwrap();

@@ -28,7 +28,7 @@ fn torus(n: usize, m: usize) -> TriMesh {
 }
 
 fn bench(c: &mut Criterion) {
-    let arm = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes/armadillo.obj");
+    let arm = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes/armadillo.obj");
     let mut g = c.benchmark_group("parse");
     g.sample_size(20);
     if std::path::Path::new(arm).exists() {
@@ -41,7 +41,7 @@ fn bench(c: &mut Criterion) {
             });
         }
     } else {
-        println!("shared data missing: skipping armadillo");
+        panic!("test data missing: the test data is part of the repo (data/) armadillo");
     }
     let t = torus(400, 250);
     assert_eq!(t.num_faces(), 200_000);

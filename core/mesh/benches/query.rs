@@ -11,10 +11,9 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughpu
 const N: usize = 100_000;
 
 fn load() -> Option<TriMesh> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes/armadillo.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes/armadillo.obj");
     if !std::path::Path::new(path).exists() {
-        println!("shared data missing ({path}); skipping");
-        return None;
+        panic!("test data missing ({path}); the test data is part of the repo (data/)");
     }
     Some(io::read_path(path).expect("armadillo reads"))
 }

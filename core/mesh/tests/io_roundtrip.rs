@@ -4,7 +4,7 @@
 use cagelab_mesh::io::{self, ply::Encoding, Format};
 use cagelab_mesh::{topology, DVec3, TriMesh};
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes");
 
 fn f32_round(p: DVec3) -> DVec3 {
     DVec3::new(p.x as f32 as f64, p.y as f32 as f64, p.z as f32 as f64)
@@ -57,8 +57,7 @@ fn shared_meshes_round_trip_through_every_format() {
     for name in ["homer_simple", "knight", "spot", "armadillo"] {
         let path = format!("{DATA}/{name}.obj");
         if !std::path::Path::new(&path).exists() {
-            println!("shared data missing: skipping {name}");
-            continue;
+            panic!("test data missing: the test data is part of the repo (data/) {name}");
         }
         let m = io::read_path(&path).unwrap();
         check_roundtrip(name, &m);

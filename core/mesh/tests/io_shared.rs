@@ -1,9 +1,9 @@
-//! Every shared mesh loads with the V/F counts and topology listed in shared/data/SOURCES.md
+//! Every shared mesh loads with the V/F counts and topology listed in data/SOURCES.md
 //! (the table is parsed from that file, so the expectation is independent of our code).
 
 use cagelab_mesh::{io, topology};
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
 
 struct Row {
     file: String,
@@ -48,8 +48,7 @@ fn table() -> Option<Vec<Row>> {
 #[test]
 fn shared_meshes_match_sources_table() {
     let Some(rows) = table() else {
-        println!("shared data missing at {DATA}: skipping");
-        return;
+        panic!("test data missing at {DATA}: the test data is part of the repo (data/)");
     };
     assert_eq!(rows.len(), 18, "SOURCES.md lists 18 meshes");
     for r in &rows {
@@ -77,8 +76,7 @@ fn shared_cages_load_with_listed_counts() {
     for (name, v, f) in cases {
         let path = format!("{DATA}/cages/{name}.obj");
         if !std::path::Path::new(&path).exists() {
-            println!("missing {path}: skipping");
-            continue;
+            panic!("missing {path}: the test data is part of the repo (data/)");
         }
         let m = io::read_path(&path).unwrap();
         assert_eq!((m.num_vertices(), m.num_faces()), (v, f), "{name}");

@@ -149,10 +149,9 @@ fn open_mesh_is_finite_and_half_open_cube_winding_is_fractional() {
 
 #[test]
 fn points_exactly_on_vertices_edges_and_faces_of_a_real_mesh() {
-    let path = format!("{}/../../../shared/data/meshes/homer_simple.obj", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../../data/meshes/homer_simple.obj", env!("CARGO_MANIFEST_DIR"));
     if !std::path::Path::new(&path).exists() {
-        println!("shared data missing; skipping");
-        return;
+        panic!("test data missing; the test data is part of the repo (data/)");
     }
     let m = io::read_path(&path).unwrap();
     let q = MeshQuery::new(&m);

@@ -8,7 +8,7 @@ use cagelab_skeleton::{auto, branches};
 use std::time::Instant;
 
 fn main() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes");
     let args: Vec<String> = std::env::args().skip(1).collect();
     let res: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(96);
     let only: Vec<&String> = args.iter().filter(|a| a.parse::<usize>().is_err()).collect();

@@ -5,7 +5,7 @@ use cagelab_mesh::query::MeshQuery;
 use cagelab_skeleton::{auto, branches, io, Skeleton};
 use glam::DVec3;
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
 
 /// Minimum leaves by shape: quadrupeds with head and tail ≥ 6 (4 feet, head, tail);
 /// bipeds/humanoids ≥ 5 (2 hands, 2 feet, head); spot (a cow without a tail) ≥ 5;
@@ -38,8 +38,7 @@ fn leaves(s: &Skeleton) -> Vec<DVec3> {
 #[test]
 fn auto_skeleton_on_every_shared_mesh() {
     if !std::path::Path::new(DATA).join("meshes").exists() {
-        println!("shared data missing, skipping");
-        return;
+        panic!("test data missing: the test data is part of the repo (data/)");
     }
     println!("{:<13} {:>6} {:>6} {:>4} {:>6} {:>6} {:>9} {:>8}", "model", "faces", "nodes", "br", "leaves", "branch", "rig-leaf", "centred");
     for &(name, min_leaves) in MODELS {

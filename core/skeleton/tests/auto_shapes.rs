@@ -153,10 +153,9 @@ fn thin_parts_end_quickly_and_stay_inside() {
 fn small_holes_are_tolerated() {
     // spot with 12 triangles removed here and there (holes of one triangle each): the same kind
     // of skeleton as the closed mesh, every node inside the closed mesh
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/meshes/spot.obj");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes/spot.obj");
     if !std::path::Path::new(path).exists() {
-        println!("shared data missing, skipping");
-        return;
+        panic!("test data missing: the test data is part of the repo (data/)");
     }
     let closed = cagelab_mesh::io::read_path(path).unwrap();
     let n = closed.num_faces();

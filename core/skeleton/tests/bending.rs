@@ -4,12 +4,12 @@ use cagelab_mesh::query::MeshQuery;
 use cagelab_skeleton::{auto, bending, branches, io, radius, Skeleton};
 use glam::DVec3;
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
 
 fn have_data() -> bool {
     let ok = std::path::Path::new(DATA).join("meshes/arm.obj").exists();
     if !ok {
-        println!("shared data missing, skipping");
+        panic!("test data missing: the test data is part of the repo (data/)");
     }
     ok
 }

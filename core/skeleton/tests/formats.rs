@@ -3,7 +3,7 @@
 use cagelab_skeleton::{cg, io, skel, tgf, Skeleton, SkeletonError};
 use glam::DVec3;
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/skeletons");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/skeletons");
 
 fn leaves(s: &Skeleton) -> usize {
     s.valences().iter().filter(|&&v| v == 1).count()
@@ -12,8 +12,7 @@ fn leaves(s: &Skeleton) -> usize {
 #[test]
 fn shared_tgf_counts_match_sources_md() {
     if !std::path::Path::new(DATA).exists() {
-        println!("shared data missing, skipping");
-        return;
+        panic!("test data missing: the test data is part of the repo (data/)");
     }
     // (name, joints, bones, leaves) from SOURCES.md
     for (name, j, b, l) in [("animal", 26, 25, 7), ("arm", 5, 4, 2), ("cheburashka", 12, 11, 5), ("cow", 16, 15, 6), ("elephant", 25, 24, 5)] {

@@ -51,7 +51,7 @@ fn cycles_where_a_tree_is_required() {
     let dup = cagelab_skeleton::tgf::read("1 0 0 0\n2 1 0 0\n#\n1 2\n2 1\n#\n").unwrap();
     assert!(tree::check_tree(&dup).unwrap_err().to_string().contains("cycle"));
     // every shared rig is a tree rooted at joint 1
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/skeletons");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/skeletons");
     for name in ["animal", "arm", "cheburashka", "cow", "elephant"] {
         if let Ok(s) = io::read_path(format!("{dir}/{name}.tgf")) {
             let p = tree::parents(&s, 0).unwrap();

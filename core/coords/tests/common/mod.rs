@@ -69,12 +69,11 @@ pub fn star_points(rng: &mut Rng, cage: &Cage, n: usize) -> Vec<DVec3> {
 }
 
 pub fn shared(rel: &str) -> Option<std::path::PathBuf> {
-    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/")).join(rel);
+    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/")).join(rel);
     if p.exists() {
         Some(p)
     } else {
-        println!("shared data {rel} missing; skipping");
-        None
+        panic!("test data {rel} missing; the test data is part of the repo (data/)");
     }
 }
 

@@ -5,12 +5,11 @@ use cagelab_mesh::{DVec3, TriMesh};
 use cagelab_skeleton::Skeleton;
 
 pub fn data_dir() -> Option<std::path::PathBuf> {
-    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data"));
+    let p = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data"));
     if p.is_dir() {
         Some(p)
     } else {
-        println!("shared data folder missing: skipping");
-        None
+        panic!("test data folder missing: the test data is part of the repo (data/)");
     }
 }
 

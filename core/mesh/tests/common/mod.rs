@@ -3,12 +3,11 @@
 
 use cagelab_mesh::{io, DVec3, TriMesh};
 
-/// A shared mesh from `../shared/data/meshes`, or None (with a note) when the data is absent.
+/// A shared mesh from `data/meshes` (in the repo); a missing file fails the test.
 pub fn load(name: &str) -> Option<TriMesh> {
-    let path = format!("{}/../../../shared/data/meshes/{name}.obj", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../../data/meshes/{name}.obj", env!("CARGO_MANIFEST_DIR"));
     if !std::path::Path::new(&path).exists() {
-        println!("shared data missing ({path}); skipping");
-        return None;
+        panic!("test data missing ({path}); the test data is part of the repo (data/)");
     }
     Some(io::read_path(&path).expect("shared mesh reads"))
 }
