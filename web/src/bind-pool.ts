@@ -5,25 +5,21 @@
 // takes. Workers are spawned on the first bind and kept; each gets the character's positions once
 // per model. Cancel cancels every worker; a crash in one is reported and restarts them all.
 
-import { WorkerCrashError } from './protocol';
+import { WorkerCrashError, type BoundKind, type CageArrays, type WeightChunk, type Weights } from './protocol';
 import { WorkerClient, type WorkerLike } from './worker-client';
 
 export type BindArgs = {
   /** Character positions #V×3 f64 (the same array object for the same model: sent once per worker). */
   points: Float64Array;
-  /** Rest cage positions #C×3, polygon sizes, flat polygon indices. */
-  positions: Float64Array;
-  sizes: Uint32Array;
-  indices: Uint32Array;
-  kind: 'mvc' | 'green';
+  /** The rest cage. */
+  cage: CageArrays;
+  kind: BoundKind;
 };
-export type BoundWeights = { weights: Float32Array; rows: number; cols: number };
 export type BindOptions = {
   onProgress?: (fraction: number) => void;
   /** Use only this many of the pool's workers (benchmarks); default all. */
   workers?: number;
 };
-type Chunk = { weights: Float32Array; start: number; rows: number; cols: number };
 
 /** Pool size: one worker per logical core, at most 8, at least 1. */
 export function poolSize(hardwareConcurrency: number | undefined): number {
@@ -46,7 +42,7 @@ const MIN_CHUNK_ROWS = 1024;
 
 /** Copy chunks (each column-major cols × chunk.rows, starting at row chunk.start) into one
  *  column-major cols × rows matrix. */
-export function assemble(chunks: Chunk[], rows: number, cols: number): Float32Array {
+export function assemble(chunks: WeightChunk[], rows: number, cols: number): Float32Array {
   const out = new Float32Array(rows * cols);
   for (const ch of chunks) {
     if (ch.cols !== cols || ch.start + ch.rows > rows || ch.weights.length !== ch.rows * cols)
@@ -87,7 +83,7 @@ export class BindPool {
 
   /** Bind `args.kind` coordinates for every row of the character. Rejects with CancelledError
    *  on cancel, WorkerCrashError when a worker crashed (all restarted), Error on bad input. */
-  bind(args: BindArgs, opts: BindOptions = {}): Promise<BoundWeights> {
+  bind(args: BindArgs, opts: BindOptions = {}): Promise<Weights> {
     const run = this.tail.then(
       () => this.bindNow(args, opts),
       () => this.bindNow(args, opts),
@@ -118,14 +114,14 @@ export class BindPool {
     this.held[k] = { points, starts };
   }
 
-  private async bindNow(args: BindArgs, opts: BindOptions): Promise<BoundWeights> {
+  private async bindNow(args: BindArgs, opts: BindOptions): Promise<Weights> {
     const rows = args.points.length / 3;
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
     const ranges = nw === 1 ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
     const workers = Math.min(nw, ranges.length);
     const done = new Array<number>(ranges.length).fill(0);
-    const chunks: Chunk[] = [];
+    const chunks: WeightChunk[] = [];
     let next = 0;
     let stop = false;
     let lastReport = -1;
@@ -138,14 +134,14 @@ export class BindPool {
         opts.onProgress?.(f);
       }
     };
-    const { positions, sizes, indices, kind } = args;
+    const { cage, kind } = args;
     const loop = async (k: number) => {
       await this.ensurePoints(k, args.points);
       const c = this.client(k);
       while (!stop && next < ranges.length) {
         const i = next++;
         const [start, end] = ranges[i];
-        const r = await c.run<Chunk>('bindRows', { positions, sizes, indices, kind, start, end }, {
+        const r = await c.run('bindRows', { cage, kind, start, end }, {
           onProgress: (f) => {
             done[i] = f;
             report();
@@ -157,7 +153,7 @@ export class BindPool {
       }
     };
     this.running++;
-    if (this.running === 1) this.onBusyChange(true, 'bindWeights');
+    if (this.running === 1) this.onBusyChange(true, 'bind');
     try {
       await Promise.all(Array.from({ length: workers }, (_, k) => loop(k)));
       const cols = chunks[0]?.cols ?? 0;

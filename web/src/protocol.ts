@@ -1,6 +1,139 @@
-// Messages between the UI thread and the geometry worker.
+// Messages between the UI thread and the geometry workers: one typed op map. `Ops[K]` gives the
+// arguments and the result of operation K, so `worker.run('parseMesh', …)` is checked at compile
+// time and needs no cast; worker.ts implements exactly these ops.
 
-export type Request = { id: number; op: string; args: unknown };
+import type { Coords, Interp } from './project';
+
+/** The coordinates that bind a cage (Coords without "none"). */
+export type BoundKind = Exclude<Coords, 'none'>;
+
+/** A cage as it crosses to the core: rest positions #C×3, polygon sizes #P, flat polygon indices. */
+export type CageArrays = { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array };
+
+export type MeshInfo = {
+  vertices: number;
+  faces: number;
+  edges: number;
+  bboxMin: number[];
+  bboxMax: number[];
+  closed: boolean;
+  manifold: boolean;
+  oriented: boolean;
+  components: number;
+  genus: number | null;
+  warnings: string[];
+};
+
+/** A parsed character: #V×6 (position, normal) f32 for drawing, #F×3 triangles, #E×2 edges, #V×3
+ * f64 positions (for binding), bbox (min xyz, max xyz). */
+export type ParsedMesh = {
+  vertices: Float32Array;
+  triangles: Uint32Array;
+  edges: Uint32Array;
+  positions: Float64Array;
+  bbox: Float32Array;
+  info: MeshInfo;
+};
+
+/** A parsed cage with its facts; `outside` counts character vertices outside it (null: no character). */
+export type ParsedCage = CageArrays & {
+  vertices: number;
+  polygons: number;
+  triangles: number;
+  closedError: string | null;
+  outside: number | null;
+};
+
+/** Column-major f32 weights (cols × rows). */
+export type Weights = { weights: Float32Array; rows: number; cols: number };
+/** A range of rows from one bind worker. */
+export type WeightChunk = Weights & { start: number };
+
+/** A skeleton as the worker returns it (and as the Skeleton tool keeps it after each edit). The
+ * project's stored form is `SkeletonData` in project.ts (plain arrays). */
+export type ParsedSkeleton = {
+  /** #N×3 node positions. */
+  nodes: Float64Array;
+  /** #E×2 node ids. */
+  edges: Uint32Array;
+  /** #N radii (distance to the skin), or empty. */
+  radii: Float64Array;
+  /** #N edge counts (1 = leaf, ≥ 3 = branching). */
+  valences: Uint32Array;
+  leaves: number;
+  branching: number;
+  /** #B×3 bending node positions. */
+  bending: Float64Array;
+  /** #B×2 (branch id, t = arc-length fraction along the branch), same order as `bending`. */
+  bendingParams?: Float64Array;
+  /** Number of nodes outside the character. */
+  outside: number;
+  /** Ids of the nodes outside the character. */
+  outsideNodes?: Uint32Array;
+};
+
+export type SliceData = { triVertices: Float32Array; triIndices: Uint32Array; isoVertices: Float32Array; isoIndices: Uint32Array; plane: Float32Array };
+
+/** The character file, for ops that need the whole mesh (the worker keeps no character). */
+export type MeshFile = { meshBytes: ArrayBuffer; meshName: string };
+
+/** What an export needs: the character, its weights (null: computed in the worker), the rest cage
+ * and the keys (times #K, absolute poses K×C×3). */
+export type ExportArgs = MeshFile & {
+  weights: Float32Array | null;
+  kind: Coords;
+  cage: CageArrays;
+  times: Float64Array;
+  poses: Float64Array;
+};
+
+type Op<A, R> = { args: A; result: R };
+
+/** Every worker operation: its arguments and its result. */
+export type Ops = {
+  parseMesh: Op<{ bytes: ArrayBuffer; name: string }, ParsedMesh>;
+  parseCage: Op<{ bytes: ArrayBuffer; name: string; meshBytes?: ArrayBuffer; meshName?: string }, ParsedCage>;
+  setBindPoints: Op<{ points: Float64Array }, number>;
+  bindRows: Op<{ cage: CageArrays; kind: BoundKind; start: number; end: number }, WeightChunk>;
+  weightsText: Op<Weights, string>;
+  parseWeights: Op<{ text: string; rows: number; cols: number; kind: BoundKind }, Float32Array>;
+  benchBind: Op<
+    { meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean },
+    { rows: number; reference: number; mvc: number; entries: number; green?: number }
+  >;
+  cageText: Op<{ cage: CageArrays; format: string }, string>;
+  autoSkeleton: Op<MeshFile & { resolution: number; prune: number }, ParsedSkeleton>;
+  parseSkeleton: Op<MeshFile & { bytes: ArrayBuffer; name: string }, ParsedSkeleton>;
+  skeletonFromArrays: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array }, ParsedSkeleton>;
+  fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, { stats: string; warnings: string[] }>;
+  fieldSlice: Op<{ axis: number; t: number; res: number }, SliceData>;
+  fieldTrace: Op<{ p: number[] }, { path: Float64Array; status: string }>;
+  animText: Op<{ times: Float64Array; offsets: Float64Array; cageVertices: number }, string>;
+  parseAnim: Op<{ text: string; cageVertices: number }, { times: Float64Array; offsets: Float64Array; notes: string[] }>;
+  exportGlb: Op<ExportArgs & { interp: Interp; withCage: boolean }, Uint8Array>;
+  exportFrames: Op<ExportArgs & { format: string; prefix: string }, { zip: Uint8Array; count: number }>;
+  debugPanic: Op<null, null>;
+};
+export type OpName = keyof Ops;
+export type ArgsOf<K extends OpName> = Ops[K]['args'];
+export type ResultOf<K extends OpName> = Ops[K]['result'];
+
+/** What the busy indicator says while an op runs. */
+export const OP_LABELS: Partial<Record<OpName | 'bind', string>> = {
+  parseMesh: 'Loading mesh…',
+  bind: 'Binding coordinates…',
+  parseCage: 'Loading cage…',
+  autoSkeleton: 'Computing skeleton…',
+  fieldBuild: 'Computing field…',
+  fieldSlice: 'Slicing…',
+  fieldTrace: 'Tracing…',
+  parseSkeleton: 'Loading skeleton…',
+  skeletonFromArrays: 'Restoring skeleton…',
+  exportGlb: 'Exporting glTF…',
+  exportFrames: 'Exporting frames…',
+};
+
+export type Request<K extends OpName = OpName> = { id: number; op: K; args: ArgsOf<K> };
 export type Progress = { id: number; kind: 'progress'; fraction: number; label?: string };
 export type Reply =
   | { id: number; kind: 'ok'; result: unknown }

@@ -2,11 +2,11 @@
 // frames are drawn on demand, at most once per animation frame.
 
 import type { Viewer } from '../pkg/cagelab_web.js';
+import type { Mode } from './app/store';
 
 export type Hints = { set(text: string): void; idle(): void };
 
-/** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
-export type Mode = 'camera' | 'select' | 'deselect' | 'deform' | 'skeleton';
+export type { Mode };
 
 /** A tool that takes left-button input in its mode first (see skeleton-edit.ts). */
 export type PointerTool = {

@@ -2,7 +2,7 @@
 // terminates the worker (wasm work can't be interrupted from outside) and starts a fresh one;
 // so does a crash (Rust panic), so the app keeps working.
 
-import { CancelledError, WorkerCrashError, type Reply, type WorkerMessage } from './protocol';
+import { CancelledError, WorkerCrashError, type Ops, type Reply, type WorkerMessage } from './protocol';
 
 export interface WorkerLike {
   postMessage(message: unknown, transfer?: Transferable[]): void;
@@ -22,7 +22,10 @@ type Pending = {
   reject: (e: unknown) => void;
 };
 
-export class WorkerClient {
+/** An op map: `O[K] = { args; result }` (the app's is `Ops` in protocol.ts). */
+export type OpMap = { [K: string]: { args: unknown; result: unknown } };
+
+export class WorkerClient<O extends OpMap = Ops> {
   private worker: WorkerLike;
   private nextId = 1;
   private queue: Pending[] = [];
@@ -48,8 +51,8 @@ export class WorkerClient {
   }
 
   /** Run `op` in the worker. */
-  run<T>(op: string, args: unknown, opts: TaskOptions = {}): Promise<T> {
-    return new Promise<T>((resolve, reject) => {
+  run<K extends keyof O & string>(op: K, args: O[K]['args'], opts: TaskOptions = {}): Promise<O[K]['result']> {
+    return new Promise((resolve, reject) => {
       this.queue.push({ id: this.nextId++, op, args, opts, resolve: resolve as (v: unknown) => void, reject });
       this.pump();
     });

@@ -1,148 +1,106 @@
 // The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
 
 import init, * as wasm from '../pkg/cagelab_web.js';
-import type { Request } from './protocol';
+import type { ArgsOf, ExportArgs, OpName, Request, ResultOf } from './protocol';
 import { zipSync } from 'fflate';
 
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
 const ctx = self as unknown as Ctx;
 
-type ExportArgs = {
-  meshBytes: ArrayBuffer;
-  meshName: string;
-  weights: Float32Array | null;
-  kind: string;
-  rest: Float64Array;
-  sizes: Uint32Array;
-  indices: Uint32Array;
-  times: Float64Array;
-  poses: Float64Array;
-};
-
 /** The leading arguments exportGlb and exportFrames share. */
 function exportInputs(a: ExportArgs) {
-  return [new Uint8Array(a.meshBytes), a.meshName, a.weights ?? undefined, a.kind, a.rest, a.sizes, a.indices, a.times, a.poses] as const;
+  const c = a.cage;
+  return [new Uint8Array(a.meshBytes), a.meshName, a.weights ?? undefined, a.kind, c.positions, c.sizes, c.indices, a.times, a.poses] as const;
 }
 
-type Handler = (args: any, progress: (f: number, label?: string) => void) => { result: unknown; transfer?: Transferable[] };
+type Progress = (f: number, label?: string) => void;
+/** One handler per op of the protocol, typed by it. */
+type Handlers = {
+  [K in OpName]: (args: ArgsOf<K>, progress: Progress) => { result: ResultOf<K>; transfer?: Transferable[] };
+};
 
 /** Buffers of the typed arrays in `o` (one level deep), to transfer instead of copy. */
-function buffersOf(o: Record<string, unknown>): Transferable[] {
+function buffersOf(o: object): Transferable[] {
   return Object.values(o)
     .filter((v): v is ArrayBufferView => ArrayBuffer.isView(v))
     .map((v) => v.buffer as ArrayBuffer);
 }
 
-const handlers: Record<string, Handler> = {
-  parseMesh(args: { bytes: ArrayBuffer; name: string }, progress) {
+/** A result object from the core, with its typed arrays transferred. The core builds these objects
+ * field by field (core/web/src/worker.rs); their shapes are the ones protocol.ts declares. */
+function out<T extends object>(r: object): { result: T; transfer: Transferable[] } {
+  return { result: r as T, transfer: buffersOf(r) };
+}
+
+const handlers: Handlers = {
+  parseMesh(args, progress) {
     progress(0, 'Parsing');
-    const r = wasm.parseMesh(new Uint8Array(args.bytes), args.name) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+    return out(wasm.parseMesh(new Uint8Array(args.bytes), args.name));
   },
-  parseCage(args: { bytes: ArrayBuffer; name: string; meshBytes?: ArrayBuffer; meshName?: string }) {
-    const r = wasm.parseCage(
-      new Uint8Array(args.bytes),
-      args.name,
-      args.meshBytes ? new Uint8Array(args.meshBytes) : undefined,
-      args.meshName,
-    ) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  parseCage(args) {
+    const mesh = args.meshBytes ? new Uint8Array(args.meshBytes) : undefined;
+    return out(wasm.parseCage(new Uint8Array(args.bytes), args.name, mesh, args.meshName));
   },
-  bindWeights(
-    args: { meshBytes: ArrayBuffer; meshName: string; positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; kind: string },
-    progress,
-  ) {
-    const r = wasm.bindWeights(
-      new Uint8Array(args.meshBytes),
-      args.meshName,
-      args.positions,
-      args.sizes,
-      args.indices,
-      args.kind,
-      (f: number) => progress(f, 'Binding'),
-    ) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
-  },
-  setBindPoints(args: { points: Float64Array }) {
+  setBindPoints(args) {
     return { result: wasm.setBindPoints(args.points) };
   },
-  bindRows(
-    args: { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; kind: string; start: number; end: number },
-    progress,
-  ) {
-    const r = wasm.bindRows(args.positions, args.sizes, args.indices, args.kind, args.start, args.end, (f: number) =>
-      progress(f, 'Binding'),
-    ) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  bindRows(args, progress) {
+    const c = args.cage;
+    const r = wasm.bindRows(c.positions, c.sizes, c.indices, args.kind, args.start, args.end, (f: number) => progress(f, 'Binding'));
+    return out(r);
   },
-  weightsText(args: { weights: Float32Array; rows: number; cols: number }) {
+  weightsText(args) {
     return { result: wasm.weightsText(args.weights, args.rows, args.cols) };
   },
-  parseWeights(args: { text: string; rows: number; cols: number; kind: string }) {
+  parseWeights(args) {
     const w = wasm.parseWeights(args.text, args.rows, args.cols, args.kind);
     return { result: w, transfer: [w.buffer as ArrayBuffer] };
   },
-  benchBind(args: { meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean }) {
-    return {
-      result: wasm.benchBind(new Uint8Array(args.meshBytes), args.meshName, new Uint8Array(args.cageBytes), args.cageName, args.green),
-    };
+  benchBind(args) {
+    const r = wasm.benchBind(new Uint8Array(args.meshBytes), args.meshName, new Uint8Array(args.cageBytes), args.cageName, args.green);
+    return out(r);
   },
-  cageText(args: { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array; format: string }) {
-    return { result: wasm.cageText(args.positions, args.sizes, args.indices, args.format) };
+  cageText(args) {
+    const c = args.cage;
+    return { result: wasm.cageText(c.positions, c.sizes, c.indices, args.format) };
   },
-  autoSkeleton(args: { meshBytes: ArrayBuffer; meshName: string; resolution: number; prune: number }, progress) {
-    const r = wasm.autoSkeleton(new Uint8Array(args.meshBytes), args.meshName, args.resolution, args.prune, (f: number) =>
-      progress(f, 'Skeleton'),
-    ) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  autoSkeleton(args, progress) {
+    const p = (f: number) => progress(f, 'Skeleton');
+    return out(wasm.autoSkeleton(new Uint8Array(args.meshBytes), args.meshName, args.resolution, args.prune, p));
   },
-  parseSkeleton(args: { bytes: ArrayBuffer; name: string; meshBytes: ArrayBuffer; meshName: string }) {
-    const r = wasm.parseSkeleton(new Uint8Array(args.bytes), args.name, new Uint8Array(args.meshBytes), args.meshName) as Record<
-      string,
-      unknown
-    >;
-    return { result: r, transfer: buffersOf(r) };
+  parseSkeleton(args) {
+    return out(wasm.parseSkeleton(new Uint8Array(args.bytes), args.name, new Uint8Array(args.meshBytes), args.meshName));
   },
-  fieldBuild(args: { meshBytes: ArrayBuffer; meshName: string; nodes: Float64Array; edges: Uint32Array }, progress) {
-    return {
-      result: wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, (f: number) => progress(f, 'Field')),
-    };
+  fieldBuild(args, progress) {
+    const p = (f: number) => progress(f, 'Field');
+    return out(wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, p));
   },
-  fieldSlice(args: { axis: number; t: number; res: number }) {
-    const r = wasm.fieldSlice(args.axis, args.t, args.res) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  fieldSlice(args) {
+    return out(wasm.fieldSlice(args.axis, args.t, args.res));
   },
-  fieldTrace(args: { p: number[] }) {
-    const r = wasm.fieldTrace(args.p[0], args.p[1], args.p[2]) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  fieldTrace(args) {
+    return out(wasm.fieldTrace(args.p[0], args.p[1], args.p[2]));
   },
-  skeletonFromArrays(args: { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; meshBytes: ArrayBuffer; meshName: string }) {
-    const r = wasm.skeletonFromArrays(args.nodes, args.edges, args.radii, new Uint8Array(args.meshBytes), args.meshName) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  skeletonFromArrays(args) {
+    return out(wasm.skeletonFromArrays(args.nodes, args.edges, args.radii, new Uint8Array(args.meshBytes), args.meshName));
   },
-  animText(args: { times: Float64Array; offsets: Float64Array; cageVertices: number }) {
+  animText(args) {
     return { result: wasm.animText(args.times, args.offsets, args.cageVertices) };
   },
-  parseAnim(args: { text: string; cageVertices: number }) {
-    const r = wasm.parseAnim(args.text, args.cageVertices) as Record<string, unknown>;
-    return { result: r, transfer: buffersOf(r) };
+  parseAnim(args) {
+    return out(wasm.parseAnim(args.text, args.cageVertices));
   },
-  exportGlb(args: ExportArgs & { interp: string; withCage: boolean }, progress) {
-    const b = wasm.exportGlb(
-      ...exportInputs(args),
-      args.interp,
-      args.withCage,
-      (f: number) => progress(f, 'glTF'),
-    );
+  exportGlb(args, progress) {
+    const b = wasm.exportGlb(...exportInputs(args), args.interp, args.withCage, (f: number) => progress(f, 'glTF'));
     return { result: b, transfer: [b.buffer as ArrayBuffer] };
   },
-  exportFrames(args: ExportArgs & { format: string; prefix: string }, progress) {
-    const files = wasm.exportFrames(
+  exportFrames(args, progress) {
+    const files: { name: string; bytes: Uint8Array }[] = wasm.exportFrames(
       ...exportInputs(args),
       args.format,
       args.prefix,
       (f: number) => progress(f, 'Frames'),
-    ) as { name: string; bytes: Uint8Array }[];
+    );
     // Zipped here, off the UI thread (frames of a big character run to tens of MB).
     const zip = zipSync(Object.fromEntries(files.map((f) => [f.name, f.bytes])), { level: 6 });
     return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };
@@ -169,7 +127,7 @@ ctx.onmessage = async (e: MessageEvent) => {
     return;
   }
   const progress = (fraction: number, label?: string) => ctx.postMessage({ id: req.id, kind: 'progress', fraction, label });
-  const h = handlers[req.op];
+  const h = Object.hasOwn(handlers, req.op) ? (handlers[req.op] as (a: unknown, p: Progress) => { result: unknown; transfer?: Transferable[] }) : null;
   if (!h) {
     ctx.postMessage({ id: req.id, kind: 'error', error: `unknown operation ${req.op}`, panic: false });
     return;

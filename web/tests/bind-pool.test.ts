@@ -52,7 +52,7 @@ function setup(size: number, mode: { hang?: boolean; panicAt?: number } = {}) {
   return { pool, workers };
 }
 
-const cage = { positions: new Float64Array(9), sizes: new Uint32Array([3]), indices: new Uint32Array([0, 1, 2]), kind: 'mvc' as const };
+const cage = { cage: { positions: new Float64Array(9), sizes: new Uint32Array([3]), indices: new Uint32Array([0, 1, 2]) }, kind: 'mvc' as const };
 
 function check(w: { weights: Float32Array; rows: number; cols: number }, rows: number) {
   expect(w.rows).toBe(rows);

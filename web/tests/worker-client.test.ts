@@ -19,9 +19,12 @@ class FakeWorker implements WorkerLike {
   }
 }
 
+/** Any op name, any arguments: the client does not look inside them. */
+type TestOps = Record<string, { args: unknown; result: unknown }>;
+
 function setup() {
   const workers: FakeWorker[] = [];
-  const c = new WorkerClient(() => {
+  const c = new WorkerClient<TestOps>(() => {
     const w = new FakeWorker();
     workers.push(w);
     return w;

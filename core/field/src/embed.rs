@@ -138,7 +138,7 @@ pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, h: f64) -> Skeleton {
 /// off-centre or against the skin (a finger-tip joint, the back of an elbow), where the plain
 /// distance to M goes to 0. Never below the distance to M. `diag`: bbox diagonal.
 pub fn section_radius(q: &MeshQuery, p: DVec3, t: DVec3, diag: f64) -> f64 {
-    let dirs = crate::cross_section::circle(DVec3::ZERO, t, 1.0, 16);
+    let dirs = crate::section_frame::circle(DVec3::ZERO, t, 1.0, 16);
     let hit = |u: DVec3| q.ray_hit(p, u * diag, 1.0).map(|h| h.t * diag);
     let dist = q.distance(p);
     let mut best = f64::INFINITY;
@@ -161,7 +161,7 @@ pub fn section_samples(s: &Skeleton, q: &MeshQuery, spacing: f64, diag: f64) -> 
     (0..dense.nodes.len())
         .map(|i| {
             let p = dense.nodes[i];
-            (p, section_radius(q, p, crate::cross_section::tangent(&dense, i), diag))
+            (p, section_radius(q, p, crate::section_frame::tangent(&dense, i), diag))
         })
         .collect()
 }

@@ -46,6 +46,7 @@ pub mod field;
 pub mod grid;
 pub mod level;
 pub mod options;
+pub mod section_frame;
 pub mod slice;
 pub mod solve;
 pub mod trace;

@@ -10,6 +10,8 @@ pub mod style;
 pub mod deform_gpu;
 #[cfg(target_arch = "wasm32")]
 pub mod gpu;
+#[cfg(target_arch = "wasm32")]
+mod gpu_deform;
 
 pub use camera::Camera;
 pub use style::{Shading, Style};

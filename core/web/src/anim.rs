@@ -1,7 +1,7 @@
 //! Worker-side animator API (issue 4): CageLab animation text, pose sampling for playback, and the
 //! exports (.glb with morph targets, one OBJ / PLY per keyframe). Heavy parts (binding when no weights
 //! are given, baking every key) report progress. Arrays are flat: poses and offsets K×C×3 (key-major,
-//! then cage vertex, then xyz); weights column-major f32 cols × rows as `bindWeights` returns them.
+//! then cage vertex, then xyz); weights column-major f32 cols × rows as the bind pool assembles them (`bindRows`).
 //!
 //! The plain-Rust halves ([`export_glb_bytes`], [`export_frame_files`]) hold the logic; the
 //! `#[wasm_bindgen]` wrappers only convert types.
@@ -181,7 +181,7 @@ mod bindings {
         interp::sample_flat(times, poses, cage_vertices, t, i).map_err(err)
     }
 
-    /// The animation as .glb bytes. `weights`: column-major f32 (cols × rows) from `bindWeights`, or
+    /// The animation as .glb bytes. `weights`: column-major f32 (cols × rows) from the bind pool, or
     /// undefined to bind here; `kind`: mvc | green | none; cage: rest positions (C×3), polygon `sizes`,
     /// flat `indices`; `poses`: K×C×3 absolute; `interp`: linear | smooth.
     #[wasm_bindgen(js_name = exportGlb)]

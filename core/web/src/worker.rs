@@ -109,39 +109,6 @@ pub fn parse_cage(bytes: &[u8], name: &str, mesh_bytes: Option<Vec<u8>>, mesh_na
     Ok(o)
 }
 
-/// Bind coordinates of the character (`mesh_bytes`) to the cage (positions #C×3, polygon
-/// `sizes` and flat `indices`). `kind`: "mvc" | "green". Returns `{ weights: Float32Array
-/// (column-major cols × rows), rows, cols }`.
-#[wasm_bindgen(js_name = bindWeights)]
-pub fn bind_weights(
-    mesh_bytes: &[u8],
-    mesh_name: &str,
-    positions: &[f64],
-    sizes: &[u32],
-    indices: &[u32],
-    kind: &str,
-    progress: &js_sys::Function,
-) -> Result<Object, JsError> {
-    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
-    let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
-    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
-    cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
-    let mut cb = js_progress(progress);
-    let w = match kind {
-        CoordsKind::Mvc => mvc::mvc(&cage, &mesh.positions, &mut cb),
-        CoordsKind::Green => green::green(&cage, &mesh.positions, &mut cb),
-    }
-    .map_err(|e| JsError::new(&e.to_string()))?;
-    let rows = mesh.num_vertices();
-    let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
-    let wt = to_columns_f32(&w, rows, cols);
-    let o = Object::new();
-    set(&o, "weights", Float32Array::from(&wt[..]));
-    set(&o, "rows", rows as u32);
-    set(&o, "cols", cols as u32);
-    Ok(o)
-}
-
 /// CageLab weight text (one row per character vertex) from column-major f32 weights (cols × rows).
 #[wasm_bindgen(js_name = weightsText)]
 pub fn weights_text(wt: &[f32], rows: usize, cols: usize) -> Result<String, JsError> {

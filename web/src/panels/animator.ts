@@ -1,9 +1,15 @@
 // The Animator panel (thesis §5.3.5): keyframes (add / edit / erase / show), a timeline with a
 // scrubber, play / pause / loop, speed and interpolation. Poses between keys come from the core
-// (`animSample`, linear or Catmull-Rom); this module only keeps the list and the clock.
+// (`animSample`, linear or Catmull-Rom); this module only keeps the list and the clock. Its keys
+// (Space, I) are actions (app/actions.ts).
 
-import { animSample } from '../pkg/cagelab_web.js';
-import { addKey, duration, retimeKey, type AnimData, type Keyframe } from './project';
+import { animSample } from '../../pkg/cagelab_web.js';
+import type { App } from '../app/context';
+import { showOffsets } from '../app/tools';
+import { $, downloadText, filePicker, hideMessage, hints, showMessage } from '../app/ui';
+import { errorMessage } from '../format';
+import { addKey, duration, offsetsOf, retimeKey, type AnimData, type Keyframe } from '../project';
+import { CancelledError } from '../protocol';
 
 export type AnimHost = {
   anim(): AnimData;
@@ -16,8 +22,6 @@ export type AnimHost = {
   message(text: string, kind?: 'error' | 'warning' | 'info'): void;
   hint(text: string): void;
 };
-
-const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 
 /** A button for a key row (text set as text, never as HTML). */
 function button(className: string, text: string, title: string, onClick: () => void): HTMLButtonElement {
@@ -73,18 +77,6 @@ export class Animator {
       this.seek(Number(scrub.value));
     });
     scrub.addEventListener('change', () => this.host.changed());
-    window.addEventListener('keydown', (e) => {
-      const t = e.target as HTMLElement;
-      if (t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT' || t.tagName === 'BUTTON')) return;
-      if (e.key === ' ' && this.host.anim().keys.length > 1) {
-        e.preventDefault();
-        if (this.playing) this.pause();
-        else this.play();
-      } else if (e.key === 'i' || e.key === 'I') {
-        if (e.ctrlKey || e.metaKey || e.altKey) return;
-        this.addAt(this.host.anim().time);
-      }
-    });
   }
 
   /** Refresh the panel from the animation (after a load, restore or edit). */
@@ -303,4 +295,64 @@ export class Animator {
   get isPlaying(): boolean {
     return this.playing;
   }
+}
+
+/** The Animator panel, with CageLab animation files (save / load). */
+export function mount(app: App): void {
+  const { store } = app;
+  const s = store.state;
+  const v = () => app.viewer!;
+  let own = false;
+  const animator = new Animator({
+    anim: () => s.project.anim,
+    currentOffsets: () => (s.cage && v().hasCage() ? offsetsOf(v().cagePositions(), v().cageRestPositions()) : null),
+    showOffsets,
+    changed: () => {
+      own = true;
+      store.touch('project');
+      own = false;
+    },
+    message: showMessage,
+    hint: (t) => hints.set(t),
+  });
+  app.anim = animator;
+  // The animator's own edits redraw it already; a new project, cage or restored keys redraw it here.
+  store.subscribe(['project', 'cage', 'model'], () => {
+    if (!own) animator.refresh();
+  });
+  $('btn-anim-save').addEventListener('click', async () => {
+    const keys = animator.packedKeys();
+    if (!keys) return;
+    try {
+      const text = await app.worker.run('animText', { times: keys.times.slice(), offsets: keys.offsets.slice(), cageVertices: keys.c });
+      downloadText(text, `${baseName(app)}_anim.txt`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Saving the animation failed: ${errorMessage(e)}`);
+    }
+  });
+  filePicker('btn-anim-load', 'anim-input', async (f) => {
+    if (!s.cage) return;
+    try {
+      const c = s.cage.parsed.vertices;
+      const r = await app.worker.run('parseAnim', { text: await f.text(), cageVertices: c });
+      const n = 3 * c;
+      s.project.anim.keys = Array.from(r.times, (time, i) => ({ time, offsets: Array.from(r.offsets.subarray(i * n, (i + 1) * n)) }));
+      s.project.anim.time = 0;
+      animator.selected = -1;
+      store.touch('project');
+      animator.seek(0);
+      hideMessage();
+      if (r.notes.length) showMessage(`${f.name}: ${r.notes.join('; ')}.`, 'info');
+      hints.set(`Loaded ${r.times.length} keyframes from ${f.name}.`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)} The current keyframes are kept.`);
+    }
+  });
+  animator.refresh();
+}
+
+/** The project's name as a file name stem. */
+export function baseName(app: App): string {
+  const s = app.store.state;
+  return (s.project.name || s.model?.name || 'cagelab').replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_');
 }

@@ -2,26 +2,17 @@
 // morph targets, PNG snapshots and WebM video. Geometry is computed in the worker; this module
 // gathers the inputs, shows progress and downloads the result.
 
-import type { Viewer } from '../pkg/cagelab_web.js';
-import { CancelledError } from './protocol';
-import type { WorkerClient } from './worker-client';
-import type { AnimData } from './project';
-import { errorMessage, formatMs } from './format';
+import type { Viewer } from '../../pkg/cagelab_web.js';
+import type { App } from '../app/context';
+import { showOffsets } from '../app/tools';
+import { $, download, hints, showMessage } from '../app/ui';
+import { CancelledError, type ExportArgs } from '../protocol';
+import type { WorkerClient } from '../worker-client';
+import type { AnimData } from '../project';
+import { errorMessage, formatMs } from '../format';
 
-/** What an export needs from the app state. */
-export type ExportInputs = {
-  meshBytes: ArrayBuffer;
-  meshName: string;
-  /** Column-major f32 weights (cols × rows) bound to `rest`, or null to compute them. */
-  weights: Float32Array | null;
-  kind: 'mvc' | 'green' | 'none';
-  rest: Float64Array;
-  sizes: Uint32Array;
-  indices: Uint32Array;
-  times: Float64Array;
-  /** K×C×3 absolute key poses. */
-  poses: Float64Array;
-};
+/** What an export needs from the app state (weights bound to the rest cage, or null to compute them). */
+export type ExportInputs = ExportArgs;
 
 export type ExportHost = {
   worker: WorkerClient;
@@ -38,8 +29,6 @@ export type ExportHost = {
   hint(text: string): void;
   progress(f: number | null): void;
 };
-
-const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 
 export class Exports {
   private recording: { stop: () => void } | null = null;
@@ -72,7 +61,7 @@ export class Exports {
     if (!i) return;
     const t0 = performance.now();
     try {
-      const bytes = await this.host.worker.run<Uint8Array>(
+      const bytes = await this.host.worker.run(
         'exportGlb',
         { ...i, interp: this.host.anim().interp, withCage: $<HTMLInputElement>('glb-cage').checked },
         { onProgress: (f) => this.host.progress(f) },
@@ -90,7 +79,7 @@ export class Exports {
     const format = $<HTMLSelectElement>('frames-format').value;
     const prefix = $<HTMLInputElement>('frames-prefix').value.replace(/[^\w.-]+/g, '_');
     try {
-      const r = await this.host.worker.run<{ zip: Uint8Array; count: number }>(
+      const r = await this.host.worker.run(
         'exportFrames',
         { ...i, format, prefix },
         { onProgress: (f) => this.host.progress(f) },
@@ -210,4 +199,51 @@ export class Exports {
     this.host.download(blob, `${this.host.baseName()}_${fps}fps.webm`);
     this.host.hint(`Video: ${n} frames at ${fps} fps (${(blob.size / 1e6).toFixed(2)} MB), recorded in ${secs.toFixed(1)} s.`);
   }
+}
+
+/** The Export panel over the app state; `baseName` names the files. */
+export function mount(app: App, baseName: () => string): void {
+  const { store } = app;
+  const s = store.state;
+  const exportsPanel = new Exports({
+    worker: app.worker,
+    viewer: () => app.viewer,
+    canvas: $<HTMLCanvasElement>('canvas'),
+    inputs: () => {
+      const keys = app.anim?.packedKeys();
+      const v = app.viewer;
+      const { model, cage } = s;
+      if (!model || !cage || !v?.hasCage() || !keys) return null;
+      const rest = new Float64Array(v.cageRestPositions());
+      const poses = new Float64Array(keys.offsets.length);
+      for (let i = 0; i < poses.length; i++) poses[i] = rest[i % rest.length] + keys.offsets[i];
+      const kind = cage.parsed.closedError ? 'none' : s.coords;
+      const w = kind === 'none' ? null : s.weights[kind];
+      return {
+        meshBytes: model.bytes.slice(0),
+        meshName: model.name,
+        weights: w ? w.weights.slice() : null,
+        kind,
+        cage: { positions: rest, sizes: cage.parsed.sizes, indices: cage.parsed.indices },
+        times: keys.times.slice(),
+        poses,
+      };
+    },
+    anim: () => s.project.anim,
+    offsetsAt: (t) => app.anim?.offsetsAt(t) ?? null,
+    showOffsets,
+    baseName,
+    download,
+    message: showMessage,
+    hint: (t) => hints.set(t),
+    progress: (f) => {
+      $('busy').hidden = f === null && !app.worker.busy;
+      if (f !== null) {
+        $('busy-text').textContent = 'Recording…';
+        $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f));
+      }
+    },
+  });
+  store.subscribe(['project', 'cage', 'model'], () => exportsPanel.refresh(s.project.anim.keys.length > 0 && !!s.cage, !!s.model));
+  exportsPanel.refresh(false, false);
 }

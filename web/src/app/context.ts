@@ -1,0 +1,78 @@
+// The services every part of the app shares: the store, the geometry worker and the bind pool,
+// storage, the views (wasm Viewer + canvas Viewport, left and right), and the APIs the Animator
+// and Skeleton panels offer to the rest (so no panel imports another). main.ts fills the views.
+
+import type { Viewer } from '../../pkg/cagelab_web.js';
+import { BindPool, poolSize } from '../bind-pool';
+import { OP_LABELS } from '../protocol';
+import { Storage } from '../storage';
+import type { Viewport } from '../viewport';
+import { WorkerClient, type WorkerLike } from '../worker-client';
+import { initialState, Store } from './store';
+import { $ } from './ui';
+
+/** The Animator panel's clock, for persistence, exports and the keymap. */
+export type AnimApi = {
+  pause(): void;
+  play(): void;
+  readonly isPlaying: boolean;
+  seek(t: number): void;
+  /** Capture the current pose as a key at `t`. */
+  addAt(t: number): void;
+  /** Keys flattened for the core: times (#K) and offsets (K×C×3). */
+  packedKeys(): { times: Float64Array; offsets: Float64Array; c: number } | null;
+  offsetsAt(t: number): Float64Array | null;
+  selected: number;
+  onFrame: (t: number) => void;
+};
+
+/** The Skeleton tool (panels/skeleton.ts), for loading a skeleton and the keymap. */
+export type SkeletonApi = {
+  /** Start editing a new skeleton (fills `parsed.bendingParams`). */
+  load(parsed: import('../protocol').ParsedSkeleton): void;
+  undo(): void;
+  redo(): void;
+  canUndo(): boolean;
+  canRedo(): boolean;
+  deleteSelected(): void;
+  setSub(s: 'bending' | 'nodes'): void;
+  hint(): string;
+};
+
+const spawnWorker = () => new Worker(new URL('../worker.ts', import.meta.url), { type: 'module' }) as WorkerLike;
+
+export function createApp() {
+  const worker = new WorkerClient(spawnWorker);
+  const pool = new BindPool(spawnWorker, poolSize(navigator.hardwareConcurrency));
+  const app = {
+    store: new Store(initialState()),
+    worker,
+    /** Bind workers (several, so a bind uses every core). */
+    pool,
+    storage: new Storage(),
+    viewer: null as Viewer | null,
+    viewport: null as Viewport | null,
+    viewer2: null as Viewer | null,
+    viewport2: null as Viewport | null,
+    anim: null as AnimApi | null,
+    skeleton: null as SkeletonApi | null,
+    /** The viewer edits go to: the right one in two-cages mode when it was used last. */
+    act(): Viewer {
+      const c = app.store.state.compare;
+      return c.active === 'right' && c.mode === 'cages' && app.viewer2 ? app.viewer2 : app.viewer!;
+    },
+  };
+  worker.onBusyChange = pool.onBusyChange = (busy, op) => {
+    $('busy').hidden = !(busy || worker.busy || pool.busy);
+    if (busy) {
+      $('busy-text').textContent = OP_LABELS[(op ?? '') as keyof typeof OP_LABELS] ?? 'Working…';
+      $<HTMLProgressElement>('busy-progress').removeAttribute('value');
+    }
+  };
+  return app;
+}
+
+export type App = ReturnType<typeof createApp>;
+
+/** The app (one per page). */
+export const app: App = createApp();

@@ -1,0 +1,135 @@
+// Loading characters, cages and samples: each file parsed in the worker; bad input gets a
+// message naming the file and the previous model or cage stays.
+
+import { errorMessage, fileSizeProblem, formatCount, formatMs } from '../format';
+import type { ModelRef } from '../project';
+import { CancelledError } from '../protocol';
+import { sha256Hex } from '../storage';
+import { bindCurrent, refreshCompare } from './binding';
+import { app } from './context';
+import { forkIfKeyed, storageFailed } from './persist';
+import { hideMessage, hints, progress, showMessage } from './ui';
+
+const s = () => app.store.state;
+
+/** Load a character. `ref` says where it came from (a local file when omitted); `frame` frames the
+ * camera on it. Returns false (the previous model kept, the error shown) when it fails. */
+export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef, frame = true): Promise<boolean> {
+  const problem = fileSizeProblem(bytes.byteLength);
+  if (problem) {
+    showMessage(`${name}: ${problem}`);
+    return false;
+  }
+  let hash: string | null = null;
+  try {
+    // A local ref was checked against its hash by openProject: no second digest.
+    hash = ref?.kind === 'sample' ? null : ref?.kind === 'local' ? ref.hash : await sha256Hex(bytes);
+  } catch {
+    /* no WebCrypto (insecure context): the model is not stored, share links use the sample/URL only */
+  }
+  const modelRef: ModelRef = ref ?? { kind: 'local', name, size: bytes.byteLength, hash: hash ?? '0'.repeat(64) };
+  hints.set(`Loading ${name}…`);
+  const t0 = performance.now();
+  const keep = bytes.slice(0);
+  try {
+    const mesh = await app.worker.run('parseMesh', { bytes, name }, { transfer: [bytes], onProgress: progress });
+    const v = app.viewer;
+    v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, frame);
+    v?.clearSkeleton();
+    v?.clearSlice();
+    const loadMs = performance.now() - t0;
+    s().compare.weights2 = {};
+    app.store.set({
+      model: { name, info: mesh.info, loadMs, bytes: keep, points: mesh.positions, ref: modelRef, hash, mesh },
+      skeleton: null,
+      field: false,
+      weights: {},
+    });
+    // IndexedDB clones the bytes itself.
+    if (hash && app.storage.available) app.storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
+    hideMessage();
+    app.viewport?.request();
+    if (mesh.info.warnings.length) showMessage(`${name} loaded with warnings: ${mesh.info.warnings.join('; ')}.`, 'warning');
+    hints.set(`Loaded ${name}: ${formatCount(mesh.info.vertices)} vertices, ${formatCount(mesh.info.faces)} faces in ${formatMs(loadMs)}.`);
+    if (s().cage) await bindCurrent();
+    await refreshCompare();
+    return true;
+  } catch (e) {
+    if (e instanceof CancelledError) {
+      hints.set('Loading cancelled; the previous model is kept.');
+      return false;
+    }
+    showMessage(`${name}: ${errorMessage(e)}${s().model ? ' The previous model is still loaded.' : ''}`);
+    hints.idle();
+    return false;
+  }
+}
+
+export async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
+  const r = await fetch(new URL(`samples/${file}`, document.baseURI));
+  if (!r.ok) throw new Error(`HTTP ${r.status}`);
+  return r.arrayBuffer();
+}
+
+export function clearCage(): void {
+  app.viewer?.clearCage();
+  app.store.set({ cage: null, weights: {} });
+}
+
+export async function loadSample(id: string): Promise<void> {
+  const sm = s().samples.find((x) => x.id === id);
+  if (!sm) return;
+  try {
+    const bytes = await fetchSampleFile(sm.file);
+    app.store.set({ pending: null });
+    await forkIfKeyed(sm.name);
+    // Drop the old cage first so the character binds once, when its own cage arrives.
+    if (sm.cage) clearCage();
+    if (!(await loadBytes(sm.file, bytes, { kind: 'sample', id: sm.id, name: sm.file }))) return;
+    if (sm.cage) await loadCageBytes(sm.cage, await fetchSampleFile(sm.cage));
+  } catch (e) {
+    showMessage(`Could not fetch the sample ${sm.name}: ${errorMessage(e)}`);
+  }
+}
+
+export async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<boolean> {
+  const problem = fileSizeProblem(bytes.byteLength);
+  if (problem) {
+    showMessage(`${name}: ${problem}`);
+    return false;
+  }
+  try {
+    const model = s().model;
+    const mesh = model ? { meshBytes: model.bytes.slice(0), meshName: model.name } : {};
+    const parsed = await app.worker.run('parseCage', { bytes, name, ...mesh });
+    // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
+    // otherwise the keyed project is kept as it was and the new cage starts a new one.
+    if (!s().restoring && s().cage?.parsed.vertices !== parsed.vertices) await forkIfKeyed(name);
+    app.viewer?.setCage(parsed.positions, parsed.sizes, parsed.indices);
+    app.store.set({ cage: { name, parsed }, weights: {} });
+    hideMessage();
+    app.viewport?.request();
+    if (parsed.closedError) {
+      showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
+      return true;
+    }
+    if (parsed.outside) {
+      showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
+    }
+    await bindCurrent();
+    await refreshCompare();
+    return true;
+  } catch (e) {
+    if (e instanceof CancelledError) return false;
+    showMessage(`${name}: ${errorMessage(e)}${s().cage ? ' The previous cage is kept.' : ''}`);
+    return false;
+  }
+}
+
+export async function loadCageFile(file: File): Promise<void> {
+  try {
+    await loadCageBytes(file.name, await file.arrayBuffer());
+  } catch (e) {
+    showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
+  }
+}

@@ -1,0 +1,222 @@
+// The session: opening projects (stored, from a project file, from a share link), restoring the
+// last one at start-up, files dropped while a project waits for its model, new projects, and the
+// skeleton the whole app shares.
+
+import { errorMessage, fileSizeProblem, formatCount } from '../format';
+import { newProject, validateProject, type ModelRef, type Project, type SkeletonData } from '../project';
+import { CancelledError, type ParsedSkeleton } from '../protocol';
+import { decodeShare, ShareLinkError } from '../share';
+import { sha256Hex } from '../storage';
+import { linkCameras, mirrorEdits } from './binding';
+import { app } from './context';
+import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
+import { forkIfKeyed, saveNow, storageFailed } from './persist';
+import { mergeDisplay } from './store';
+import { hideMessage, hints, showMessage } from './ui';
+
+const s = () => app.store.state;
+/** Share fragments this tab made itself (a reload must not import them as new projects). */
+export const OWN_LINK_KEY = 'cagelab-own-link';
+
+/** Show a computed, loaded or restored skeleton and start editing it. */
+export function showSkeleton(name: string, parsed: ParsedSkeleton): void {
+  if (!app.viewer) return;
+  app.skeleton?.load(parsed);
+  app.viewer.clearSlice();
+  app.store.set({ skeleton: { name, parsed }, field: false });
+  if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
+  app.viewport?.request();
+}
+
+async function modelBytesFor(p: Project): Promise<ArrayBuffer | null> {
+  const m = p.model;
+  if (!m) return null;
+  if (m.kind === 'sample') {
+    const sm = s().samples.find((x) => x.id === m.id);
+    if (!sm) throw new Error(`the sample “${m.id}” is not bundled with this version`);
+    return fetchSampleFile(sm.file);
+  }
+  const hash = m.kind === 'local' ? m.hash : p.modelHash;
+  if (hash && app.storage.available) {
+    try {
+      const stored = await app.storage.getModel(hash);
+      if (stored) return stored.bytes;
+    } catch {
+      storageFailed();
+    }
+  }
+  if (m.kind === 'url') {
+    const r = await fetch(m.url);
+    if (!r.ok) throw new Error(`could not fetch ${m.url} (HTTP ${r.status})`);
+    return r.arrayBuffer();
+  }
+  return null;
+}
+
+async function restoreSkeleton(k: SkeletonData): Promise<void> {
+  const model = s().model;
+  if (!model) return;
+  try {
+    const parsed = await app.worker.run('skeletonFromArrays', {
+      nodes: Float64Array.from(k.nodes),
+      edges: Uint32Array.from(k.edges),
+      radii: Float64Array.from(k.radii),
+      meshBytes: model.bytes.slice(0),
+      meshName: model.name,
+    });
+    // The user's bending nodes, not a fresh suggestion.
+    parsed.bending = Float64Array.from(k.bending);
+    parsed.bendingParams = Float64Array.from(k.bendingParams);
+    showSkeleton(k.name, parsed);
+  } catch (e) {
+    if (!(e instanceof CancelledError)) showMessage(`The project's skeleton could not be restored: ${errorMessage(e)}`, 'warning');
+  }
+}
+
+/** Show project `p` (validated) as the current project. The model comes from `bytes`, the sample
+ * list, the stored models, or its URL; a local model that is not stored makes it pending: the
+ * user is asked to drop that file. Returns false when it could not be opened (current work kept). */
+export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<boolean> {
+  const viewer = app.viewer;
+  if (!viewer) return false;
+  let modelBytes: ArrayBuffer | null = bytes ?? null;
+  try {
+    if (!modelBytes) modelBytes = await modelBytesFor(p);
+  } catch (e) {
+    showMessage(`Cannot open “${p.name}”: ${errorMessage(e)}. The current work is kept.`);
+    return false;
+  }
+  if (p.model && !modelBytes) {
+    const m = p.model as Extract<ModelRef, { kind: 'local' }>;
+    app.store.set({ pending: p });
+    showMessage(`“${p.name}” uses the local file ${m.name} (${formatCount(m.size)} bytes). Drop that file here (or use Open…) to continue.`, 'info');
+    return false;
+  }
+  if (modelBytes && p.model?.kind === 'local' && (await sha256Hex(modelBytes)) !== p.model.hash) {
+    showMessage(`That file is not the one “${p.name}” was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
+    return false;
+  }
+  await saveNow();
+  app.store.set({ restoring: true });
+  app.anim?.pause();
+  try {
+    clearCage();
+    viewer.clearSkeleton();
+    const project = { ...s().project, id: p.id, name: p.name, created: p.created, modified: p.modified, anim: p.anim };
+    const display = mergeDisplay(s().display, (p as { display?: unknown }).display);
+    app.store.set({ pending: null, skeleton: null, project, coords: p.coords, display });
+    if (modelBytes && p.model) {
+      if (!(await loadBytes(p.model.name, modelBytes, p.model, !p.camera))) return false;
+    }
+    if (p.cage) {
+      const c = p.cage;
+      const cage = { positions: Float64Array.from(c.rest), sizes: Uint32Array.from(c.sizes), indices: Uint32Array.from(c.indices) };
+      const text = await app.worker.run('cageText', { cage, format: 'obj' });
+      if (await loadCageBytes(c.name, new TextEncoder().encode(text).buffer as ArrayBuffer)) {
+        viewer.mirrorPose(Float64Array.from(c.pose));
+        mirrorEdits();
+        app.store.set({ edits: s().edits + 1 });
+      }
+    }
+    if (p.skeleton && s().model) await restoreSkeleton(p.skeleton);
+    if (p.camera) {
+      try {
+        viewer.setCameraText(p.camera);
+      } catch {
+        viewer.frame();
+      }
+    }
+    linkCameras(viewer);
+    app.store.touch('project');
+    app.viewport?.request();
+    hints.set(`Opened “${p.name}”${p.anim.keys.length ? ` with ${p.anim.keys.length} keyframes` : ''}.`);
+  } finally {
+    app.store.set({ restoring: false });
+  }
+  await saveNow();
+  return true;
+}
+
+/** Import a share link fragment as a new project. Errors leave the current work alone. */
+export async function openShareLink(fragment: string): Promise<boolean> {
+  let p: Project;
+  try {
+    p = decodeShare(fragment);
+  } catch (e) {
+    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)}`);
+    return false;
+  }
+  p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;
+  const ok = await openProject(p);
+  if (ok || s().pending) history.replaceState(null, '', location.pathname + location.search);
+  return ok;
+}
+
+/** A dropped or picked character file (or the file a pending project waits for). */
+export async function openFile(file: File): Promise<void> {
+  const problem = fileSizeProblem(file.size);
+  if (problem) {
+    showMessage(`${file.name}: ${problem}${s().model ? ' The previous model is still loaded.' : ''}`);
+    return;
+  }
+  try {
+    const bytes = await file.arrayBuffer();
+    const pending = s().pending;
+    if (pending) {
+      hideMessage();
+      // openProject checks the hash and keeps the project pending on a mismatch.
+      await openProject(pending, bytes);
+      return;
+    }
+    await forkIfKeyed(file.name);
+    await loadBytes(file.name, bytes);
+  } catch (e) {
+    showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
+  }
+}
+
+/** An empty project (the current one stays in the list). */
+export async function startNewProject(): Promise<void> {
+  await saveNow();
+  app.anim?.pause();
+  clearCage();
+  const v = app.viewer;
+  v?.clearSkeleton();
+  v?.clearSlice();
+  v?.clearMesh();
+  app.store.set({ project: newProject(), pending: null, skeleton: null, model: null, field: false });
+  app.viewport?.request();
+  hints.set('New project: drop a mesh or pick a sample.');
+  void saveNow();
+}
+
+/** Start-up: open storage, then a share link in the URL, else the last project. */
+export async function restoreSession(): Promise<void> {
+  const storage = app.storage;
+  await storage.open();
+  if (!storage.available) storageFailed();
+  const h = location.hash.slice(1);
+  const own = h && h === sessionStorage.getItem(OWN_LINK_KEY);
+  let lastId: string | null = null;
+  try {
+    lastId = storage.available ? await storage.currentId() : null;
+  } catch {
+    storageFailed();
+  }
+  if (h && !own) {
+    if (await openShareLink(h)) return;
+    if (s().pending) return;
+  }
+  if (lastId) {
+    try {
+      const raw = await storage.loadProject(lastId);
+      if (raw) {
+        await openProject(validateProject(raw));
+        return;
+      }
+    } catch (e) {
+      showMessage(`The last project could not be restored: ${errorMessage(e)}`, 'warning');
+    }
+  }
+  app.store.touch('project');
+}

@@ -1,0 +1,195 @@
+// The one app state, as plain data, and its subscriptions. Every module that changes the state
+// says which parts changed (`set` / `touch`); panels subscribe to the parts they show and redraw
+// from the state, so nobody calls another module's refresh. No DOM, no wasm: unit-tested in
+// web/tests/store.test.ts.
+
+import { newProject, type Coords, type ModelRef, type Project } from '../project';
+import type { BoundKind, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
+import type { Sample } from '../samples';
+
+/** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
+export type Mode = 'camera' | 'select' | 'deselect' | 'deform' | 'skeleton';
+export type CompareMode = 'off' | 'coords' | 'cages';
+/** Weights bound to a rest cage, per coordinates. */
+export type WeightCache = Partial<Record<BoundKind, Weights>>;
+
+export type ModelState = {
+  name: string;
+  info: MeshInfo;
+  loadMs: number;
+  /** A copy of the file, so the worker can be given the character again after a restart. */
+  bytes: ArrayBuffer;
+  /** #V×3 positions (the bind pool keeps them per model: the same array object). */
+  points: Float64Array;
+  ref: ModelRef;
+  /** SHA-256 of `bytes`, null without WebCrypto or for a sample. */
+  hash: string | null;
+  /** The parsed mesh, to show it again (the right view of a split). */
+  mesh: ParsedMesh;
+};
+export type CageState = { name: string; parsed: ParsedCage };
+export type SkeletonState = { name: string; parsed: ParsedSkeleton };
+
+/** Display settings, keyed by the ids of their inputs (as projects store them). */
+export type Display = {
+  shading: string;
+  'show-mesh': boolean;
+  wireframe: boolean;
+  color: string;
+  opacity: string;
+  'show-cage': boolean;
+  'handle-size': string;
+  'show-skeleton': boolean;
+  'show-weights': boolean;
+};
+
+export function defaultDisplay(): Display {
+  return {
+    shading: 'smooth',
+    'show-mesh': true,
+    wireframe: false,
+    color: '#ccc2b3',
+    opacity: '1',
+    'show-cage': true,
+    'handle-size': '0.005',
+    'show-skeleton': true,
+    'show-weights': false,
+  };
+}
+
+/** Display settings from a stored project: known keys with values of the right type only. */
+export function mergeDisplay(base: Display, d: unknown): Display {
+  const out: Display = { ...base };
+  if (!d || typeof d !== 'object') return out;
+  const rec = out as Record<string, string | boolean>;
+  for (const [k, v] of Object.entries(d as Record<string, unknown>)) {
+    if (!(k in base)) continue;
+    const want = typeof rec[k];
+    if (typeof v !== want) continue;
+    if (typeof v === 'string' && v.length > 32) continue;
+    rec[k] = v as string | boolean;
+  }
+  return out;
+}
+
+export type CompareState = {
+  mode: CompareMode;
+  coords2: BoundKind;
+  cage2: CageState | null;
+  weights2: WeightCache;
+  /** The view that last got pointer input; in two-cages mode edits go to it. */
+  active: 'left' | 'right';
+};
+
+export type AppState = {
+  model: ModelState | null;
+  cage: CageState | null;
+  coords: Coords;
+  /** Weights bound to the current rest cage. */
+  weights: WeightCache;
+  skeleton: SkeletonState | null;
+  /** Whether the worker holds a field for the current character and skeleton. */
+  field: boolean;
+  compare: CompareState;
+  /** The project's identity and animation; the rest of a Project is the state above. */
+  project: Project;
+  display: Display;
+  mode: Mode;
+  /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
+  edits: number;
+  samples: Sample[];
+  backend: string;
+  /** A project waiting for its local model file (from a share link or a project without it). */
+  pending: Project | null;
+  /** True while a project is being restored: its own steps must not be saved half-way. */
+  restoring: boolean;
+  /** When the project was last saved in this browser (ms), 0 never. */
+  savedAt: number;
+  /** The keyboard-and-mouse help overlay is open. */
+  help: boolean;
+};
+
+export type Key = keyof AppState;
+export type Listener<S> = (state: S, changed: ReadonlySet<keyof S>) => void;
+
+export function initialState(): AppState {
+  return {
+    model: null,
+    cage: null,
+    coords: 'mvc',
+    weights: {},
+    skeleton: null,
+    field: false,
+    compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left' },
+    project: newProject(),
+    display: defaultDisplay(),
+    mode: 'camera',
+    edits: 0,
+    samples: [],
+    backend: '',
+    pending: null,
+    restoring: false,
+    savedAt: 0,
+    help: false,
+  };
+}
+
+/** A state object with subscriptions. Changes inside `batch` are announced once, at its end. */
+export class Store<S extends object = AppState> {
+  private listeners: { keys: ReadonlySet<keyof S> | null; fn: Listener<S> }[] = [];
+  private depth = 0;
+  private flushing = false;
+  private changed = new Set<keyof S>();
+
+  constructor(readonly state: S) {}
+
+  /** Assign `patch` and announce its keys. */
+  set(patch: Partial<S>): void {
+    Object.assign(this.state, patch);
+    this.touch(...(Object.keys(patch) as (keyof S)[]));
+  }
+
+  /** Announce that `keys` changed in place (e.g. a key added to `project.anim`). */
+  touch(...keys: (keyof S)[]): void {
+    for (const k of keys) this.changed.add(k);
+    if (this.depth === 0 && !this.flushing) this.flush();
+  }
+
+  /** Run `f`, announcing all its changes once afterwards. */
+  batch<T>(f: () => T): T {
+    this.depth++;
+    try {
+      return f();
+    } finally {
+      this.depth--;
+      if (this.depth === 0 && !this.flushing) this.flush();
+    }
+  }
+
+  /** Call `fn` after any change to one of `keys` (every change when omitted). Returns unsubscribe. */
+  subscribe(keys: (keyof S)[] | null, fn: Listener<S>): () => void {
+    const entry = { keys: keys ? new Set(keys) : null, fn };
+    this.listeners.push(entry);
+    return () => {
+      this.listeners = this.listeners.filter((l) => l !== entry);
+    };
+  }
+
+  private flush(): void {
+    // Listeners may change the state again: those changes are announced in further rounds (a
+    // listener that always changes what it listens to is cut off after 16).
+    this.flushing = true;
+    try {
+      for (let round = 0; this.changed.size && round < 16; round++) {
+        const changed = this.changed;
+        this.changed = new Set();
+        for (const l of [...this.listeners]) {
+          if (!l.keys || [...changed].some((k) => l.keys!.has(k))) l.fn(this.state, changed);
+        }
+      }
+    } finally {
+      this.changed.clear();
+      this.flushing = false;
+    }
+  }
+}

@@ -1,0 +1,113 @@
+// What the actions act on (ActionHost over the views, the Skeleton tool and the Animator), and the
+// app's one action registry.
+
+import { ACTIONS, Actions, type ActionHost } from './actions';
+import { linkCameras, mirrorEdits } from './binding';
+import { projectChanged } from './persist';
+import { app } from './context';
+import { poseOf } from '../project';
+import type { Mode } from './store';
+import { hints } from './ui';
+
+const s = () => app.store.state;
+
+/** After a cage edit from a button or key: the right view follows, the panels show it. */
+export function cageEdited(): void {
+  mirrorEdits();
+  app.store.set({ edits: s().edits + 1 });
+  app.viewport?.request();
+  app.viewport2?.request();
+}
+
+export const host: ActionHost = {
+  store: app.store,
+  setMode(m: Mode) {
+    const vp = app.viewport;
+    if (!vp) return;
+    vp.mode = m;
+    if (app.viewport2) app.viewport2.mode = m;
+    app.store.set({ mode: m });
+    hints.set(vp.idleHint());
+  },
+  frame() {
+    app.viewer?.frame();
+    app.viewport?.request();
+    linkCameras(app.viewer);
+  },
+  resetView() {
+    app.viewer?.resetView();
+    app.viewport?.request();
+    linkCameras(app.viewer);
+  },
+  undo() {
+    if (s().mode === 'skeleton') app.skeleton?.undo();
+    else {
+      app.act().undo();
+      cageEdited();
+    }
+  },
+  redo() {
+    if (s().mode === 'skeleton') app.skeleton?.redo();
+    else {
+      app.act().redo();
+      cageEdited();
+    }
+  },
+  canUndo() {
+    return s().mode === 'skeleton' ? !!app.skeleton?.canUndo() : !!s().cage;
+  },
+  canRedo() {
+    return s().mode === 'skeleton' ? !!app.skeleton?.canRedo() : !!s().cage;
+  },
+  selectAllOrNone() {
+    if (!app.viewer) return;
+    const v = app.act();
+    v.selectAll(v.selectedCount() === 0);
+    cageEdited();
+  },
+  toggleAxis(a: number) {
+    const vp = app.viewport;
+    if (!vp) return;
+    vp.axis = vp.axis === a ? -1 : a;
+    hints.set(vp.idleHint());
+  },
+  skeletonDelete: () => app.skeleton?.deleteSelected(),
+  skeletonSubMode: (sub) => app.skeleton?.setSub(sub),
+  playPause() {
+    const a = app.anim;
+    if (a?.isPlaying) a.pause();
+    else a?.play();
+  },
+  addKey: () => app.anim?.addAt(s().project.anim.time),
+  setHelp: (open: boolean) => app.store.set({ help: open }),
+  helpOpen: () => s().help,
+};
+
+export const actions = new Actions(host, ACTIONS);
+export type AppActions = typeof actions;
+
+/** Wire the left view's input to the app: edits, camera moves, which view is active. */
+export function attachViewport(): void {
+  const vp = app.viewport!;
+  vp.onCageChange = () => {
+    // Editing the cage during playback stops it (the edit would be overwritten next frame).
+    app.anim?.pause();
+    cageEdited();
+  };
+  vp.onActivate = () => (s().compare.active = 'left');
+  vp.onCameraChange = () => {
+    linkCameras(app.viewer);
+    projectChanged();
+  };
+}
+
+/** Show the cage at rest + offsets (playback, scrubbing, a clicked key, video frames); no undo step. */
+export function showOffsets(off: Float64Array): void {
+  const v = app.viewer;
+  if (!v || !v.hasCage()) return;
+  const rest = v.cageRestPositions();
+  if (rest.length !== off.length) return;
+  v.mirrorPose(poseOf(off, rest));
+  mirrorEdits();
+  app.viewport?.request();
+}
