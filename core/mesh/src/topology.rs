@@ -122,8 +122,8 @@ pub fn analyze(mesh: &TriMesh) -> Topology {
     let nonmanifold_vertices = count_nonmanifold_vertices(mesh);
     let unreferenced = referenced.iter().filter(|r| !**r).count();
     let mut roots = std::collections::HashSet::new();
-    for v in 0..nv {
-        if referenced[v] {
+    for (v, &r) in referenced.iter().enumerate() {
+        if r {
             roots.insert(dsu.find(v));
         }
     }
@@ -175,9 +175,14 @@ pub fn unique_edges(mesh: &TriMesh) -> Vec<[u32; 2]> {
 fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
     let nv = mesh.num_vertices();
     // CSR of vertex -> incident faces.
+    // A face is listed once per distinct corner ([v, v, a] is one face at v, not two).
+    let corners = |t: &[u32; 3]| {
+        let [a, b, c] = *t;
+        [Some(a), (b != a).then_some(b), (c != a && c != b).then_some(c)].into_iter().flatten()
+    };
     let mut start = vec![0usize; nv + 1];
     for t in &mesh.triangles {
-        for &v in t {
+        for v in corners(t) {
             start[v as usize + 1] += 1;
         }
     }
@@ -187,11 +192,15 @@ fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
     let mut fill = start.clone();
     let mut inc = vec![0u32; start[nv]];
     for (f, t) in mesh.triangles.iter().enumerate() {
-        for &v in t {
+        for v in corners(t) {
             inc[fill[v as usize]] = f as u32;
             fill[v as usize] += 1;
         }
     }
+    // Faces around v are in one fan when linked through shared edges at v, i.e. through another
+    // shared vertex. Each face is linked to the last earlier face of the fan seen at each of its
+    // other vertices (`seen[a]` = (v, local face index)), so the work is O(fan size), not its square.
+    let mut seen = vec![(u32::MAX, 0u32); nv];
     let mut bad = 0;
     let mut local = UnionFind::new(0);
     for v in 0..nv {
@@ -199,25 +208,22 @@ fn count_nonmanifold_vertices(mesh: &TriMesh) -> usize {
         if faces.len() <= 1 {
             continue;
         }
-        // Union faces that share an edge through v (i.e. share another vertex).
         local.reset(faces.len());
-        for i in 0..faces.len() {
-            for j in i + 1..faces.len() {
-                let ti = mesh.triangles[faces[i] as usize];
-                let tj = mesh.triangles[faces[j] as usize];
-                let shares = ti.iter().any(|&a| a != v as u32 && tj.contains(&a));
-                if shares {
-                    local.union(i, j);
+        let mut fans = faces.len();
+        for (i, &f) in faces.iter().enumerate() {
+            for &a in &mesh.triangles[f as usize] {
+                if a as usize == v {
+                    continue;
+                }
+                let s = &mut seen[a as usize];
+                if s.0 == v as u32 {
+                    fans -= local.union(i, s.1 as usize) as usize;
+                } else {
+                    *s = (v as u32, i as u32);
                 }
             }
         }
-        let mut roots = 0;
-        for i in 0..faces.len() {
-            if local.find(i) == i {
-                roots += 1;
-            }
-        }
-        if roots > 1 {
+        if fans > 1 {
             bad += 1;
         }
     }

@@ -1,25 +1,22 @@
 //! Deterministic fuzz-style test: random byte strings and random mutations / truncations of
-//! valid files of every format go through `read_bytes` and every reader; none may panic.
+//! valid files of every format go through `read_bytes` and every reader, and each accepted mesh
+//! through the steps after parsing (topology, export to every format and back); none may panic,
+//! and each input must stay within a time and memory budget (issue 15).
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
+#[path = "../../testkit/src/budget.rs"]
+mod budget;
+#[path = "../../testkit/src/fuzz.rs"]
+mod fuzz;
+
+use budget::PeakAlloc;
+use fuzz::{mutate, Probe, Rng};
+use std::time::Duration;
+
+#[global_allocator]
+static A: PeakAlloc = PeakAlloc;
 
 use cagelab_mesh::io::{self, ply::Encoding, Format};
-use cagelab_mesh::{DVec3, TriMesh};
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        // splitmix64
-        self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+use cagelab_mesh::{topology, DVec3, TriMesh};
 
 /// An octahedron: 6 vertices, 8 faces (small, closed).
 fn octa() -> TriMesh {
@@ -43,83 +40,45 @@ fn samples() -> Vec<(&'static str, Vec<u8>)> {
     ]
 }
 
-fn mutate(rng: &mut Rng, src: &[u8]) -> Vec<u8> {
-    let mut v = src.to_vec();
-    let rounds = 1 + rng.below(4);
-    for _ in 0..rounds {
-        let n = v.len();
-        match rng.below(7) {
-            0 => v.truncate(rng.below(n + 1)),
-            1 if n > 0 => {
-                let i = rng.below(n);
-                v[i] = rng.next() as u8;
-            }
-            2 if n > 0 => {
-                let i = rng.below(n);
-                v[i] ^= 1 << rng.below(8);
-            }
-            3 => {
-                let i = rng.below(n + 1);
-                let ins: Vec<u8> = (0..1 + rng.below(8)).map(|_| rng.next() as u8).collect();
-                v.splice(i..i, ins);
-            }
-            4 if n > 0 => {
-                let i = rng.below(n);
-                let j = (i + 1 + rng.below(16)).min(n);
-                v.drain(i..j);
-            }
-            // Overwrite a 4-byte word (counts, lengths, offsets in binary formats).
-            5 if n >= 4 => {
-                let i = rng.below(n - 3);
-                let w = match rng.below(4) {
-                    0 => 0u32,
-                    1 => u32::MAX,
-                    2 => rng.next() as u32 % 1000,
-                    _ => rng.next() as u32,
-                };
-                v[i..i + 4].copy_from_slice(&w.to_le_bytes());
-            }
-            // Replace a digit run with a large or odd number (text counts and indices).
-            _ => {
-                let digits: Vec<usize> = (0..n).filter(|&i| v[i].is_ascii_digit()).collect();
-                if !digits.is_empty() {
-                    let i = digits[rng.below(digits.len())];
-                    let rep: &[u8] =
-                        [&b"4294967296"[..], b"99999999999999999999", b"-1", b"nan", b"1e999", b"0"][rng.below(6)];
-                    v.splice(i..i + 1, rep.iter().copied());
-                }
-            }
-        }
-    }
-    v
-}
-
 const FORMATS: [Format; 6] = [Format::Obj, Format::Off, Format::Ply, Format::Stl, Format::Gltf, Format::Glb];
 
-/// Feeds `bytes` to `read_bytes` and every reader; returns whether `read_bytes` accepted it.
-fn run(bytes: &[u8], name: &str, failures: &mut Vec<String>) -> bool {
-    let mut ok = false;
-    let r = catch_unwind(AssertUnwindSafe(|| {
-        ok = io::read_bytes(bytes, name).is_ok();
+/// Feeds `bytes` to `read_bytes` and every reader; an accepted mesh goes on through topology and
+/// an export to every format, read back. Returns whether `read_bytes` accepted it.
+pub fn run(bytes: &[u8], name: &str) -> bool {
+    let Ok(m) = io::read_bytes(bytes, name) else {
         for f in FORMATS {
             let _ = io::read_format(bytes, f);
         }
-    }));
-    if r.is_err() && failures.len() < 20 {
-        failures.push(format!(
-            "{name}: {} bytes, starts {:?}",
-            bytes.len(),
-            String::from_utf8_lossy(&bytes[..bytes.len().min(120)])
-        ));
+        return false;
+    };
+    for f in FORMATS {
+        let _ = io::read_format(bytes, f);
     }
-    ok
+    let t = topology::analyze(&m);
+    assert_eq!((t.vertices, t.faces), (m.num_vertices(), m.num_faces()));
+    // STL and glTF store f32: coordinates beyond its range have no faithful export there.
+    let fits_f32 = m.positions.iter().all(|p| p.abs().max_element() < f32::MAX as f64);
+    for f in FORMATS {
+        if !fits_f32 && matches!(f, Format::Stl | Format::Gltf | Format::Glb) {
+            continue;
+        }
+        let out = io::write_format(&m, f);
+        let back = io::read_format(&out, f).expect("an exported mesh reads back");
+        assert_eq!(back.num_faces(), m.num_faces(), "{f:?} keeps every face");
+    }
+    true
+}
+
+/// The probe the fuzz tests use: 2 s and 64 MB + 64 bytes per input byte per input (debug
+/// builds; the readers need well under a tenth of that).
+fn probe() -> Probe {
+    Probe::new(Duration::from_secs(2), 64 << 20, 64)
 }
 
 #[test]
 fn no_input_panics() {
     let mut rng = Rng(0xC0FFEE);
-    let mut failures = Vec::new();
-    let mut runs = 0usize;
+    let mut p = probe();
     let samples = samples();
     for (name, s) in &samples {
         let m = io::read_bytes(s, name).unwrap_or_else(|e| panic!("sample {name} must be valid: {e}"));
@@ -140,25 +99,23 @@ fn no_input_panics() {
             let l = v.len() as u32;
             v[8..12].copy_from_slice(&l.to_le_bytes());
         }
-        runs += 1;
-        run(&v, "noise", &mut failures);
+        p.run("noise", &v, |b| run(b, "noise"));
     }
     // Mutations and truncations of valid files.
     for (name, s) in &samples {
-        let mut accepted = 0;
+        let before = p.accepted;
         for _ in 0..1500 {
             let v = mutate(&mut rng, s);
-            accepted += run(&v, name, &mut failures) as usize;
-            runs += 1;
+            p.run(name, &v, |b| run(b, name));
         }
+        let accepted = p.accepted - before;
         // Some mutations keep the file valid (a changed digit), most do not: both paths are hit.
         assert!(accepted > 0 && accepted < 1500, "{name}: {accepted} of 1500 mutants accepted");
         for cut in 0..s.len() {
             // No proper prefix of a file is a complete file, except where only trailing text is cut.
-            runs += 1;
-            run(&s[..cut], name, &mut failures);
+            p.run(name, &s[..cut], |b| run(b, name));
         }
     }
-    println!("{runs} inputs, each through read_bytes and all {} readers", FORMATS.len());
-    assert!(failures.is_empty(), "readers panicked on:\n{}", failures.join("\n"));
+    println!("mesh fuzz: {}; each through read_bytes, all {} readers, topology and export", p.summary(), FORMATS.len());
+    assert!(p.problems.is_empty(), "problems:\n{}", p.problems.join("\n"));
 }

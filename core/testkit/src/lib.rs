@@ -6,3 +6,6 @@ pub mod polycube;
 
 pub use icosphere::{icosphere, subdivide};
 pub use polycube::{even, polycube};
+
+pub mod budget;
+pub mod fuzz;

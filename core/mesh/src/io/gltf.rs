@@ -305,34 +305,77 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
         Some(s) => s.nodes().collect(),
         None => doc.scenes().flat_map(|s| s.nodes()).collect(),
     };
+    // (vertices, triangle corners) of the primitives added so far.
+    let mut made = (0usize, 0usize);
     if doc.scenes().len() == 0 {
         // No scene at all: take every mesh once, untransformed.
         for m in doc.meshes() {
             for p in m.primitives() {
+                charge(&p, &mut made)?;
                 add_primitive(&mut mesh, &p, DMat4::IDENTITY, &bufs, &label(&m, &p))?;
             }
         }
         return Ok(super::weld_exact(&mesh));
     }
-    // Depth-first walk with an explicit stack; depth and instance limits stop cyclic or
-    // exponentially shared node graphs in malformed files.
+    // Depth-first walk with an explicit stack, first collecting the mesh instances: limits on depth
+    // and on node instances (counted when pushed, so a node listing a child many times cannot grow
+    // the stack) stop cyclic or exponentially shared node graphs, and the instanced geometry is
+    // counted and bounded before any of it is read.
     let mut stack: Vec<(gltf::Node, DMat4, usize)> = roots.into_iter().map(|n| (n, DMat4::IDENTITY, 0)).collect();
-    let mut visits = 0usize;
+    let mut instances = stack.len();
+    let mut meshes: Vec<(gltf::Mesh, DMat4)> = Vec::new();
     while let Some((node, parent, depth)) = stack.pop() {
-        visits += 1;
-        if depth > 256 || visits > 1_000_000 {
-            return Err(err("the node hierarchy is cyclic or too deep"));
+        if depth > MAX_DEPTH {
+            return Err(err(format!("the node hierarchy is cyclic or deeper than {MAX_DEPTH} levels")));
         }
         let world = parent * mat(node.transform().matrix());
         if let Some(m) = node.mesh() {
             for p in m.primitives() {
-                add_primitive(&mut mesh, &p, world, &bufs, &label(&m, &p))?;
+                charge(&p, &mut made)?;
             }
+            meshes.push((m, world));
+        }
+        instances += node.children().len();
+        if instances > MAX_NODE_INSTANCES {
+            return Err(err(format!(
+                "the node hierarchy is cyclic or instances nodes more than {MAX_NODE_INSTANCES} times \
+                 (a bound on instanced geometry)"
+            )));
         }
         stack.extend(node.children().map(|c| (c, world, depth + 1)));
     }
+    for (m, world) in meshes {
+        for p in m.primitives() {
+            add_primitive(&mut mesh, &p, world, &bufs, &label(&m, &p))?;
+        }
+    }
     Ok(super::weld_exact(&mesh))
 }
+
+/// Count primitive `p` into `made` (vertices, corners) before it is read; errors past the bound.
+/// Counts come from the accessors, so nothing is allocated for a primitive that would not fit.
+fn charge(p: &gltf::Primitive, made: &mut (usize, usize)) -> Result<(), MeshError> {
+    if !matches!(p.mode(), Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        return Ok(()); // not read
+    }
+    made.0 = made.0.saturating_add(p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()));
+    made.1 = made.1.saturating_add(p.indices().map_or(0, |a| a.count()));
+    if made.0 > MAX_INSTANCED_VERTICES || made.1 > 3 * MAX_INSTANCED_VERTICES {
+        return Err(err(format!(
+            "the meshes, with every instance the node graph makes of them, come to more than \
+             {MAX_INSTANCED_VERTICES} vertices or {} triangle corners in all (the instanced vertex limit)",
+            3 * MAX_INSTANCED_VERTICES
+        )));
+    }
+    Ok(())
+}
+
+/// Deepest node hierarchy walked.
+const MAX_DEPTH: usize = 256;
+/// Most node instances (a node reached through k paths counts k times).
+const MAX_NODE_INSTANCES: usize = 100_000;
+/// Most vertices all mesh instances together may make (8.4M: about what the 256 MB file limit holds).
+pub const MAX_INSTANCED_VERTICES: usize = 1 << 23;
 
 /// Write V/F as a minimal GLB: one scene, one node, one mesh with f32 POSITION (with the
 /// min/max the spec requires) and u32 indices.

@@ -289,6 +289,10 @@ pub fn read(bytes: &[u8]) -> Result<TriMesh, MeshError> {
             }
             mesh.triangles.reserve(cap);
         }
+        // Items without properties hold no data: a huge count of them would only spin the loop.
+        if el.props.is_empty() {
+            continue;
+        }
         for i in 0..el.count {
             let mut p = [0.0f64; 3];
             for (k, prop) in el.props.iter().enumerate() {
