@@ -22,6 +22,13 @@ pub fn read(bytes: &[u8]) -> Result<Skeleton, SkeletonError> {
 
 /// Read skin number `skin` (0-based) of a glTF/GLB file.
 pub fn read_skin(bytes: &[u8], skin: usize) -> Result<Skeleton, SkeletonError> {
+    // gltf 1.4 subtracts 12 from the GLB header's length unchecked (a panic in checked builds).
+    if bytes.starts_with(b"glTF") {
+        let len = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        if !len.is_some_and(|l| (12..=bytes.len()).contains(&l)) {
+            return Err(err("not a readable GLB file (its header's length is wrong: truncated or damaged)"));
+        }
+    }
     let g = gltf::Gltf::from_slice(bytes).map_err(|e| err(format!("not a readable glTF/GLB file ({e})")))?;
     let doc = &g.document;
     let nskins = doc.skins().len();

@@ -8,7 +8,7 @@
 //! * [`auto`] — automatic curve skeleton of a closed mesh; [`radius`] — r(p) = distance to the skin.
 //! * [`bending`] — bending nodes on branches; automatic suggestion (thesis §4.2).
 //! * [`edit`] — move / delete / insert edits for the UI, outside-node flags.
-//! * [`resample`] — split long straight bones into polylines.
+//! * [`resample`] — split long straight bones into polylines; [`bounds`] — refuse nodes far from the character.
 //! * [`pick`] — screen-space picking and dragging on branches; [`rebind`] — bending nodes follow edits.
 
 // Index loops over parallel per-node arrays read better than zipped iterators here.
@@ -16,6 +16,7 @@
 
 pub mod auto;
 pub mod bending;
+pub mod bounds;
 pub mod branches;
 pub mod cg;
 pub mod edit;

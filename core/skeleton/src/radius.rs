@@ -1,7 +1,7 @@
 //! Radius function r(p) (thesis §4.2): the radius of the largest ball centred at p inside the
 //! character, i.e. the distance from p to the skin.
 
-use crate::Skeleton;
+use crate::{Skeleton, SkeletonError};
 use cagelab_mesh::query::MeshQuery;
 
 /// r at every node (#N): distance from each node to the mesh surface.
@@ -20,14 +20,19 @@ pub fn with_radii(s: &Skeleton, q: &MeshQuery) -> Skeleton {
 /// * `s`: rig (#N joints, #E bones); `q`: the mesh it animates.
 /// * `spacing`: piece length as a multiple of the smaller end radius of each bone (e.g. 0.5).
 /// * `min_len`: lower bound of the piece length (> 0; guards joints on or outside the skin).
-pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, spacing: f64, min_len: f64) -> Skeleton {
+///
+/// Errors when a joint is far outside the mesh ([`crate::bounds::check_near_box`]).
+pub fn resample_by_radius(s: &Skeleton, q: &MeshQuery, spacing: f64, min_len: f64) -> Result<Skeleton, SkeletonError> {
+    let (lo, hi) = q.mesh().bbox();
+    crate::bounds::check_near_box(s, lo, hi)?;
     let r0 = radii(s, q);
-    let pos = s.nodes.clone();
-    let idx = |p: glam::DVec3| pos.iter().position(|&x| x == p);
+    // Radius by exact position (the resampler passes bone end positions): a map, not a scan per bone.
+    let key = |p: glam::DVec3| p.to_array().map(f64::to_bits);
+    let at: std::collections::HashMap<[u64; 3], f64> = s.nodes.iter().zip(&r0).map(|(&p, &r)| (key(p), r)).collect();
     let resampled = crate::resample::resample(s, |a, b| {
-        let ra = idx(a).map(|i| r0[i]).unwrap_or(0.0);
-        let rb = idx(b).map(|i| r0[i]).unwrap_or(0.0);
+        let ra = at.get(&key(a)).copied().unwrap_or(0.0);
+        let rb = at.get(&key(b)).copied().unwrap_or(0.0);
         (spacing * ra.min(rb)).max(min_len)
     });
-    with_radii(&resampled, q)
+    Ok(with_radii(&resampled, q))
 }

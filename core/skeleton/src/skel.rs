@@ -63,10 +63,11 @@ pub fn read(text: &str) -> Result<Skeleton, SkeletonError> {
             return Err(perr(lno, "the radius is negative"));
         }
         let k: usize = c[5].parse().map_err(|_| perr(lno, format!("`{}` is not a neighbour count", c[5])))?;
-        if c.len() < 6 + k {
+        // `k` comes from the file: compare it with the ids present (no `6 + k`, no allocation from it).
+        if k > c.len() - 6 {
             return Err(perr(lno, format!("the point has {k} neighbours but only {} ids follow", c.len() - 6)));
         }
-        let mut nb = Vec::with_capacity(k);
+        let mut nb = Vec::with_capacity(k); // k ≤ the columns on the line
         for s in &c[6..6 + k] {
             nb.push(s.parse::<i64>().map_err(|_| perr(lno, format!("`{s}` is not a neighbour id")))?);
         }

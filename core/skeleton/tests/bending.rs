@@ -17,7 +17,7 @@ fn have_data() -> bool {
 /// arm.tgf resampled into polylines (spacing half the local radius), radii from the mesh.
 fn arm_rig(q: &MeshQuery, diag: f64) -> Skeleton {
     let rig = io::read_path(format!("{DATA}/skeletons/arm.tgf")).unwrap();
-    let s = radius::resample_by_radius(&rig, q, 0.5, diag / 400.0);
+    let s = radius::resample_by_radius(&rig, q, 0.5, diag / 400.0).unwrap();
     assert!(s.edges.iter().all(|e| (s.nodes[e[0] as usize] - s.nodes[e[1] as usize]).length() <= 0.5 * 0.13 + 1e-9));
     s
 }
@@ -144,7 +144,7 @@ fn per_model_suggestion_counts() {
         }
         let rig_path = format!("{DATA}/skeletons/{name}.tgf");
         let (rb, rn) = if std::path::Path::new(&rig_path).exists() {
-            let rig = radius::resample_by_radius(&io::read_path(&rig_path).unwrap(), &q, 0.5, mesh.bbox_diagonal() / 400.0);
+            let rig = radius::resample_by_radius(&io::read_path(&rig_path).unwrap(), &q, 0.5, mesh.bbox_diagonal() / 400.0).unwrap();
             let bn = bending::suggest(&rig, &Default::default()).unwrap();
             (branches::branches(&rig).len().to_string(), bn.len().to_string())
         } else {

@@ -209,8 +209,14 @@ pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str
 /// (#B×3 suggested bending nodes), outside: number, outsideNodes: Uint32Array (ids) }`.
 fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<Object, JsError> {
     use cagelab_skeleton::{bending, branches, radius};
+    // Nodes far outside the character are refused first (every later step scales with the bones).
+    let (lo, hi) = q.mesh().bbox();
+    cagelab_skeleton::bounds::check_near_box(s, lo, hi).map_err(|e| JsError::new(&e.to_string()))?;
     // A rig: straight bones become polylines (spacing half the local radius), then r is sampled.
-    let s = if s.radii.is_some() { s.clone() } else { radius::resample_by_radius(s, q, 0.5, q.mesh().bbox_diagonal() / 400.0) };
+    let s = match s.radii {
+        Some(_) => s.clone(),
+        None => radius::resample_by_radius(s, q, 0.5, q.mesh().bbox_diagonal() / 400.0).map_err(|e| JsError::new(&e.to_string()))?,
+    };
     let s = if s.radii.is_some() { s } else { radius::with_radii(&s, q) };
     let o = Object::new();
     let nodes: Vec<f64> = s.nodes.iter().flat_map(|p| p.to_array()).collect();

@@ -28,7 +28,10 @@ pub fn run(a: Args) -> Result<(), String> {
     let q = MeshQuery::new(&mesh);
     if s.radii.is_none() {
         // a rig: straight bones become polylines (spacing half the local radius), then r is sampled
-        s = radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0);
+        s = radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0).map_err(|e| e.to_string())?;
+    } else {
+        let (lo, hi) = mesh.bbox();
+        cagelab_skeleton::bounds::check_near_box(&s, lo, hi).map_err(|e| e.to_string())?;
     }
     let bn = bending::suggest_inside(&s, &q, &opts).map_err(|e| e.to_string())?;
     let ms = t0.elapsed().as_secs_f64() * 1e3;
