@@ -51,12 +51,24 @@ pub struct GlbScene {
     pub normals: bool,
 }
 
+/// Most keyframes [`write_glb`] exports. The one-hot weights animation is K × K floats (3 K × K
+/// for CUBICSPLINE): 1024 keys give 4 (12) MB; 40,000 keys would need 6.4 GB. Bounded rather than
+/// written sparsely, because viewers expand a sparse accessor to K × K anyway, and no glTF viewer
+/// blends thousands of morph targets.
+pub const MAX_KEYS: usize = 1024;
+
 /// The `.glb` bytes. Errors on empty input, mismatched counts, non-finite positions, or times that
 /// are not strictly increasing once stored as f32 (glTF's time type).
 pub fn write_glb(scene: &GlbScene) -> Result<Vec<u8>, AnimError> {
     let k = scene.times.len();
     if k == 0 {
         return Err(AnimError::invalid("the animation has no keyframes"));
+    }
+    if k > MAX_KEYS {
+        return Err(AnimError::invalid(format!(
+            "the animation has {k} keyframes; a glTF export holds at most {MAX_KEYS} (one morph target per key, \
+             and the weights animation stores keys × keys numbers); export per-key frames instead"
+        )));
     }
     let times32: Vec<f32> = scene.times.iter().map(|&t| t as f32).collect();
     if let Some(i) = times32.iter().position(|t| !t.is_finite() || *t < 0.0) {

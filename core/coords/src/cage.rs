@@ -300,7 +300,8 @@ pub fn read_off(src: &str) -> Result<Cage, CoordsError> {
     let nv = count(&mut k, "vertex count")?;
     let nf = count(&mut k, "face count")?;
     let _ne = count(&mut k, "edge count")?;
-    let mut pos = Vec::with_capacity(nv.min(1 << 24));
+    // Counts come from the file: reserve no more than its tokens can hold (3 per vertex, 1 per face).
+    let mut pos = Vec::with_capacity(nv.min(toks.len() / 3));
     for i in 0..nv {
         let mut c = [0.0; 3];
         for (a, v) in c.iter_mut().enumerate() {
@@ -311,7 +312,7 @@ pub fn read_off(src: &str) -> Result<Cage, CoordsError> {
         pos.push(DVec3::from_array(c));
         skip_line(&mut k);
     }
-    let mut polys = Vec::with_capacity(nf.min(1 << 24));
+    let mut polys = Vec::with_capacity(nf.min(toks.len().saturating_sub(k)));
     for f in 0..nf {
         let n = count(&mut k, &format!("size of face {}", f + 1))?;
         let mut poly = Vec::with_capacity(n.min(64));

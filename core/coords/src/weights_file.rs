@@ -33,7 +33,8 @@ pub fn read(text: &str, rows: usize, cols: usize, kind: CoordsKind) -> Result<Ve
         CoordsKind::Mvc => "one per cage vertex".to_string(),
         CoordsKind::Green => "cage vertices (φ) then cage triangles (ψ)".to_string(),
     };
-    let mut out = Vec::with_capacity(rows.saturating_mul(cols).min(1 << 28));
+    // Each value takes at least two bytes of text (a digit and a separator): reserve no more.
+    let mut out = Vec::with_capacity(rows.saturating_mul(cols).min(text.len() / 2 + 1));
     let mut r = 0;
     for (ln, line) in text.lines().enumerate() {
         let t = line.trim();
