@@ -11,8 +11,9 @@ import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo 
 import { loadSampleIndex, type Sample } from './samples';
 import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData as ProjectSkeleton } from './project';
 import { Storage, sha256Hex } from './storage';
-import { decodeShare, encodeShare, ShareLinkError } from './share';
-import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
+import { encodeShare, ShareLinkError } from './share';
+import { askToFetch, checkModelUrl, fetchCapped } from './remote-model';
+import { PROJECT_EXT, writeProjectFile, type ProjectFile } from './project-file';
 import { Animator } from './animator';
 import { Exports } from './exports';
 import { SkeletonTool, type SkeletonData } from './skeleton-edit';
@@ -433,9 +434,10 @@ async function modelBytesFor(p: Project): Promise<ArrayBuffer | null> {
     }
   }
   if (m.kind === 'url') {
-    const r = await fetch(m.url);
-    if (!r.ok) throw new Error(`could not fetch ${m.url} (HTTP ${r.status})`);
-    return r.arrayBuffer();
+    // Never fetched by itself: the user sees the host and confirms first.
+    const u = checkModelUrl(m.url);
+    if (!(await askToFetch(u, `“${p.name}”`))) throw new Error(`the download from ${u.host} was declined`);
+    return fetchCapped(u);
   }
   return null;
 }
@@ -462,6 +464,17 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
     showMessage(`That file is not the one “${p.name}” was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
     return false;
   }
+  // The skeleton is measured on the model before anything is replaced: one that does not fit it
+  // (a node far outside the character) leaves the current work as it is.
+  let skeleton: RestoredSkeleton | null = null;
+  if (p.skeleton && modelBytes && p.model) {
+    try {
+      skeleton = await parseProjectSkeleton(p.skeleton, modelBytes, p.model.name);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Cannot open “${p.name}”: its skeleton does not fit the model. ${errorMessage(e)} The current work is kept.`);
+      return false;
+    }
+  }
   await saveNow();
   restoring = true;
   animator?.pause();
@@ -485,7 +498,7 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
         mirrorEdits();
       }
     }
-    if (p.skeleton && state.model) await restoreSkeleton(p.skeleton);
+    if (p.skeleton && skeleton && state.model) showSkeleton(p.skeleton.name, skeleton);
     if (p.camera) {
       try {
         viewer.setCameraText(p.camera);
@@ -506,23 +519,21 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
   return true;
 }
 
-async function restoreSkeleton(k: ProjectSkeleton): Promise<void> {
-  if (!state.model) return;
-  try {
-    const parsed = await worker.run<ParsedSkeleton & { bendingParams?: Float64Array }>('skeletonFromArrays', {
-      nodes: Float64Array.from(k.nodes),
-      edges: Uint32Array.from(k.edges),
-      radii: Float64Array.from(k.radii),
-      meshBytes: state.model.bytes.slice(0),
-      meshName: state.model.name,
-    });
-    // The user's bending nodes, not a fresh suggestion.
-    parsed.bending = Float64Array.from(k.bending);
-    parsed.bendingParams = Float64Array.from(k.bendingParams);
-    showSkeleton(k.name, parsed);
-  } catch (e) {
-    if (!(e instanceof CancelledError)) showMessage(`The project's skeleton could not be restored: ${errorMessage(e)}`, 'warning');
-  }
+type RestoredSkeleton = ParsedSkeleton & { bendingParams?: Float64Array };
+
+/** A project's skeleton measured on its model in the worker (throws when it does not fit it). */
+async function parseProjectSkeleton(k: ProjectSkeleton, meshBytes: ArrayBuffer, meshName: string): Promise<RestoredSkeleton> {
+  const parsed = await worker.run<RestoredSkeleton>('skeletonFromArrays', {
+    nodes: Float64Array.from(k.nodes),
+    edges: Uint32Array.from(k.edges),
+    radii: Float64Array.from(k.radii),
+    meshBytes: meshBytes.slice(0),
+    meshName,
+  });
+  // The user's bending nodes, not a fresh suggestion.
+  parsed.bending = Float64Array.from(k.bending);
+  parsed.bendingParams = Float64Array.from(k.bendingParams);
+  return parsed;
 }
 
 /** A file dropped while a project waits for its local model: accepted only if the hash matches. */
@@ -538,9 +549,12 @@ async function offerPendingFile(bytes: ArrayBuffer): Promise<void> {
 async function openShareLink(fragment: string): Promise<boolean> {
   let p: Project;
   try {
-    p = decodeShare(fragment);
+    // Inflated and checked in the worker: a hostile link must not block this thread.
+    const r = await worker.run<{ project?: Project; error?: string }>('decodeShare', { fragment });
+    if (!r.project) throw new ShareLinkError(r.error ?? 'unreadable');
+    p = r.project;
   } catch (e) {
-    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)}`);
+    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)} Your current work is unchanged.`);
     return false;
   }
   p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;
@@ -632,7 +646,9 @@ function setupProjectPanel(): void {
     input.value = '';
     if (!f) return;
     try {
-      const { project, model } = readProjectFile(new Uint8Array(await f.arrayBuffer()));
+      // Unzipped in the worker, entry by entry against their size limits.
+      const buf = await f.arrayBuffer();
+      const { project, model } = await worker.run<ProjectFile>('readProjectFile', { bytes: buf }, { transfer: [buf] });
       // Opened files become new projects: they never overwrite a stored one.
       project.id = newProject().id;
       await openProject(project, model ? (model.bytes.slice().buffer as ArrayBuffer) : null);

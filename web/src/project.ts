@@ -161,6 +161,7 @@ export function validateModelRef(v: unknown): ModelRef | null {
       fail('model URL is not a URL');
     }
     if (u.protocol !== 'https:' && u.protocol !== 'http:') fail('model URL must be http(s)');
+    if (u.username || u.password) fail('model URL must not carry a user name or password');
     return { kind: 'url', url: u.href, name };
   }
   if (m.kind === 'local') {

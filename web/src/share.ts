@@ -10,6 +10,7 @@
 
 import { deflateSync, Inflate } from 'fflate';
 import { validateProject, type Project, type ModelRef, type SkeletonData } from './project';
+import { concatBytes, feedInSteps } from './bytes';
 
 export const FRAGMENT_PREFIX = 'cagelab=1.';
 /** Fragments longer than this are refused before decoding. */
@@ -123,6 +124,13 @@ class Reader {
   done(): boolean {
     return this.pos === this.buf.length;
   }
+  /** A count (≤ max) of items that each take at least `bytesPerItem` bytes: refused when the rest
+   * of the link cannot hold them, so no count allocates or loops beyond the link's own size. */
+  count(max: number, bytesPerItem: number): number {
+    const n = this.uv(max);
+    if (n * bytesPerItem > this.buf.length - this.pos) throw new ShareLinkError('The link is truncated (it announces more data than it holds).');
+    return n;
+  }
 }
 
 let crcTable: Uint32Array | null = null;
@@ -155,27 +163,31 @@ function fromBase64Url(s: string): Uint8Array {
   return out;
 }
 
-function inflateCapped(data: Uint8Array): Uint8Array {
+/** Input bytes fed to the inflater per step: deflate expands at most ~1032×, so one step makes
+ * at most ~4 MB and the cap is checked before the next one. */
+const INFLATE_STEP = 4096;
+
+/** Inflate `data`, stopping as soon as the output passes `cap` bytes (a deflate bomb is cut off
+ * after at most cap + one step's output, never inflated whole). `stats.consumed` reports how many
+ * input bytes were fed. Throws ShareLinkError. */
+export function inflateCapped(data: Uint8Array, cap = MAX_BODY, stats: { consumed: number } = { consumed: 0 }): Uint8Array {
   const chunks: Uint8Array[] = [];
   let total = 0;
-  const inf = new Inflate((chunk) => {
+  let ended = false;
+  const inf = new Inflate((chunk, final) => {
     total += chunk.length;
-    if (total > MAX_BODY) throw new ShareLinkError(`The link unpacks to more than ${MAX_BODY >> 20} MB; refused.`);
+    if (total > cap) throw new ShareLinkError(`The link unpacks to more than ${cap >> 20} MB; refused.`);
     chunks.push(chunk);
+    if (final) ended = true;
   });
   try {
-    inf.push(data, true);
+    feedInSteps(data, INFLATE_STEP, (c, final) => inf.push(c, final), () => ended, (n) => (stats.consumed = n));
   } catch (e) {
     if (e instanceof ShareLinkError) throw e;
     throw new ShareLinkError('The link is damaged or truncated (its data does not unpack).');
   }
-  const out = new Uint8Array(total);
-  let o = 0;
-  for (const c of chunks) {
-    out.set(c, o);
-    o += c.length;
-  }
-  return out;
+  if (!ended) throw new ShareLinkError('The link is damaged or truncated (its data does not unpack).');
+  return concatBytes(chunks, total);
 }
 
 // ---------- quantisation ----------
@@ -327,11 +339,11 @@ export function decodeShare(fragment: string): Project {
   if (hasCage > 1) throw new ShareLinkError('The link is malformed (cage flag).');
   if (hasCage) {
     const cname = r.str(512);
-    const n = r.uv(100_000);
+    const n = r.count(100_000, 3);
     const rq: number[] = new Array(n * 3);
     for (let i = 0; i < n * 3; i++) rq[i] = r.uv(1 << (QUANT_BITS + 2));
     const rest = rq.map((v, i) => dequant(v, g, i % 3));
-    const np = r.uv(200_000);
+    const np = r.count(200_000, 1);
     const sizes: number[] = [];
     let total = 0;
     for (let i = 0; i < np; i++) {
@@ -339,6 +351,7 @@ export function decodeShare(fragment: string): Project {
       sizes.push(s);
       total += s;
     }
+    if (total > body.length - r.pos) throw new ShareLinkError('The link is truncated (it announces more data than it holds).');
     const indices: number[] = [];
     let prev = 0;
     for (let i = 0; i < total; i++) {
@@ -346,7 +359,8 @@ export function decodeShare(fragment: string): Project {
       indices.push(prev);
     }
     const pose = rq.map((v, i) => dequant(v + r.sv(), g, i % 3));
-    const nk = r.uv(10_000);
+    // Each key: its time (8 bytes) and one value (≥ 1 byte) per coordinate.
+    const nk = r.count(10_000, 8 + rq.length);
     let last = new Array(rq.length).fill(0);
     for (let k = 0; k < nk; k++) {
       const t = r.f64();
@@ -393,15 +407,15 @@ function readSkeleton(r: Reader, g: Grid): SkeletonData | null {
   if (has === 0) return null;
   if (has !== 1) throw new ShareLinkError('The link is malformed (skeleton flag).');
   const name = r.str(512);
-  const n = r.uv(100_000);
+  const n = r.count(100_000, 3);
   const nodes: number[] = [];
   for (let i = 0; i < n * 3; i++) nodes.push(dequant(r.sv(), g, i % 3));
-  const ne = r.uv(400_000);
+  const ne = r.count(400_000, 2);
   const edges: number[] = [];
   for (let i = 0; i < ne * 2; i++) edges.push(r.uv(n - 1));
   const radii: number[] = [];
   if (r.byte()) for (let i = 0; i < n; i++) radii.push(r.uv() * g.q);
-  const nb = r.uv(100_000);
+  const nb = r.count(100_000, 3);
   const bending: number[] = [];
   for (let i = 0; i < nb * 3; i++) bending.push(dequant(r.sv(), g, i % 3));
   const bendingParams: number[] = [];

@@ -3,6 +3,8 @@
 import init, * as wasm from '../pkg/cagelab_web.js';
 import type { Request } from './protocol';
 import { zipSync } from 'fflate';
+import { decodeShare, ShareLinkError } from './share';
+import { readProjectFile } from './project-file';
 
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
 const ctx = self as unknown as Ctx;
@@ -146,6 +148,19 @@ const handlers: Record<string, Handler> = {
     // Zipped here, off the UI thread (frames of a big character run to tens of MB).
     const zip = zipSync(Object.fromEntries(files.map((f) => [f.name, f.bytes])), { level: 6 });
     return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };
+  },
+  // Untrusted containers are unpacked here, off the UI thread, with their size limits.
+  decodeShare(args: { fragment: string }) {
+    try {
+      return { result: { project: decodeShare(args.fragment) } };
+    } catch (e) {
+      if (e instanceof ShareLinkError) return { result: { error: e.message } };
+      throw e;
+    }
+  },
+  readProjectFile(args: { bytes: ArrayBuffer }) {
+    const f = readProjectFile(new Uint8Array(args.bytes));
+    return { result: f, transfer: f.model ? [f.model.bytes.buffer as ArrayBuffer] : [] };
   },
   debugPanic() {
     wasm.debug_panic();
