@@ -15,8 +15,7 @@ static A: PeakAlloc = PeakAlloc;
 
 /// A cube cage of quads (8 vertices).
 fn cube() -> Cage {
-    let c: Vec<DVec3> = (0..8).map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64)).collect();
-    let f = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
+    let (c, f) = cagelab_testkit::cube_cage();
     Cage::new(c, f).unwrap()
 }
 
