@@ -1,12 +1,15 @@
 // Hostile links and project files (issue 15): a deflate bomb is cut off at the cap instead of
 // inflated whole; project-file entries are checked against declared and real sizes while they
 // stream and unknown entries are never inflated; model URLs with credentials are refused.
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { Deflate, strToU8, zipSync } from 'fflate';
 import { decodeShare, encodeShare, inflateCapped, FRAGMENT_PREFIX, MAX_BODY, ShareLinkError } from '../src/share';
 import { readProjectFile, writeProjectFile, type ReadStats } from '../src/project-file';
 import { checkModelUrl } from '../src/remote-model';
 import { newProject } from '../src/project';
+
+// Building the bombs (tens of MB of zeros to deflate) takes seconds on a loaded machine.
+vi.setConfig({ testTimeout: 60_000 });
 
 /** Deflate `mb` MB of zeros (raw deflate, as share links use). */
 function zeros(mb: number): Uint8Array {
@@ -101,5 +104,51 @@ describe('project file bombs', () => {
     expect(s1.inflated).toBeLessThan(20 * MB); // before: all 64 MB
     expect(s1.fed).toBeLessThan(forged.length / 2);
     expect(() => readProjectFile(writeProjectFile(p, { name: 'm.obj', bytes: big }), { maxModel: 4 * MB })).toThrow(/would unpack to 8 MB, more than the 4 MB allowed/);
+  });
+});
+
+import { createServer } from 'node:http';
+import type { AddressInfo } from 'node:net';
+import { fetchCapped } from '../src/remote-model';
+
+describe('confirmed model download', () => {
+  it('is streamed with a size cap, without redirects', async () => {
+    let sent = 0;
+    const server = createServer((req, res) => {
+      if (req.url === '/redirect') {
+        res.writeHead(302, { location: '/small' });
+        return res.end();
+      }
+      if (req.url === '/declared') {
+        res.writeHead(200, { 'content-length': String(10 << 20) });
+        return res.end(); // the header alone must refuse it
+      }
+      if (req.url === '/endless') {
+        // No length: 64 KB chunks until the client goes away.
+        res.writeHead(200);
+        const chunk = Buffer.alloc(64 << 10);
+        const tick = () => {
+          if (res.destroyed || sent > 64 << 20) return res.end();
+          sent += chunk.length;
+          res.write(chunk, tick);
+        };
+        return tick();
+      }
+      res.writeHead(200);
+      res.end('v 0 0 0\n');
+    });
+    await new Promise<void>((r) => server.listen(0, '127.0.0.1', r));
+    const base = `http://127.0.0.1:${(server.address() as AddressInfo).port}`;
+    try {
+      const ok = await fetchCapped(new URL(`${base}/small`), 1 << 20);
+      expect(new TextDecoder().decode(ok)).toBe('v 0 0 0\n');
+      await expect(fetchCapped(new URL(`${base}/declared`), 1 << 20)).rejects.toThrow(/larger than 1 MB/);
+      await expect(fetchCapped(new URL(`${base}/endless`), 1 << 20)).rejects.toThrow(/larger than 1 MB/);
+      expect(sent).toBeLessThan(16 << 20); // stopped soon after the cap, not at the server's 64 MB
+      await expect(fetchCapped(new URL(`${base}/redirect`), 1 << 20)).rejects.toThrow(/redirects are not followed/);
+    } finally {
+      server.closeAllConnections();
+      await new Promise((r) => server.close(r));
+    }
   });
 });
