@@ -3,7 +3,8 @@
 // time and needs no cast; worker.ts implements exactly these ops.
 
 import type { CageArrays } from '../pkg/cagelab_web.js';
-import type { Coords, Interp } from './project';
+import type { Coords, Interp, Project } from './project';
+import type { ProjectFile } from './project-file';
 
 /** A cage as it crosses to the core (declared in Rust: core/wasm/src/cage_arg.rs): rest positions
  * #C×3, polygon sizes #P, flat polygon indices. */
@@ -115,6 +116,10 @@ export type Ops = {
   parseAnim: Op<{ text: string; cageVertices: number }, { times: Float64Array; offsets: Float64Array; notes: string[] }>;
   exportGlb: Op<ExportArgs & { interp: Interp; withCage: boolean }, Uint8Array>;
   exportFrames: Op<ExportArgs & { format: string; prefix: string }, { zip: Uint8Array; count: number }>;
+  /** A share-link fragment inflated and checked off the UI thread (a bomb stops at the cap). */
+  decodeShare: Op<{ fragment: string }, { project?: Project; error?: string }>;
+  /** A .cagelab zip unpacked entry by entry against its size limits. */
+  readProjectFile: Op<{ bytes: ArrayBuffer }, ProjectFile>;
   debugPanic: Op<null, null>;
 };
 export type OpName = keyof Ops;
@@ -134,6 +139,8 @@ export const OP_LABELS: Partial<Record<OpName | 'bind', string>> = {
   skeletonFromArrays: 'Restoring skeleton…',
   exportGlb: 'Exporting glTF…',
   exportFrames: 'Exporting frames…',
+  decodeShare: 'Opening link…',
+  readProjectFile: 'Opening project file…',
 };
 
 export type Request<K extends OpName = OpName> = { id: number; op: K; args: ArgsOf<K> };

@@ -5,7 +5,8 @@
 import { errorMessage, fileSizeProblem, formatCount } from '../format';
 import { newProject, validateProject, type ModelRef, type Project, type SkeletonData } from '../project';
 import { CancelledError, type ParsedSkeleton } from '../protocol';
-import { decodeShare, ShareLinkError } from '../share';
+import { ShareLinkError } from '../share';
+import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
 import { sha256Hex } from '../storage';
 import { linkCameras, mirrorEdits } from './binding';
 import { app } from './context';
@@ -46,31 +47,27 @@ async function modelBytesFor(p: Project): Promise<ArrayBuffer | null> {
     }
   }
   if (m.kind === 'url') {
-    const r = await fetch(m.url);
-    if (!r.ok) throw new Error(`could not fetch ${m.url} (HTTP ${r.status})`);
-    return r.arrayBuffer();
+    // Never fetched by itself: the user sees the host and confirms first.
+    const u = checkModelUrl(m.url);
+    if (!(await askToFetch(u, `“${p.name}”`))) throw new Error(`the download from ${u.host} was declined`);
+    return fetchCapped(u);
   }
   return null;
 }
 
-async function restoreSkeleton(k: SkeletonData): Promise<void> {
-  const model = s().model;
-  if (!model) return;
-  try {
-    const parsed = await app.worker.run('skeletonFromArrays', {
-      nodes: Float64Array.from(k.nodes),
-      edges: Uint32Array.from(k.edges),
-      radii: Float64Array.from(k.radii),
-      meshBytes: model.bytes.slice(0),
-      meshName: model.name,
-    });
-    // The user's bending nodes, not a fresh suggestion.
-    parsed.bending = Float64Array.from(k.bending);
-    parsed.bendingParams = Float64Array.from(k.bendingParams);
-    showSkeleton(k.name, parsed);
-  } catch (e) {
-    if (!(e instanceof CancelledError)) showMessage(`The project's skeleton could not be restored: ${errorMessage(e)}`, 'warning');
-  }
+/** A project's skeleton measured on its model in the worker (throws when it does not fit it). */
+async function parseProjectSkeleton(k: SkeletonData, meshBytes: ArrayBuffer, meshName: string): Promise<ParsedSkeleton> {
+  const parsed = await app.worker.run('skeletonFromArrays', {
+    nodes: Float64Array.from(k.nodes),
+    edges: Uint32Array.from(k.edges),
+    radii: Float64Array.from(k.radii),
+    meshBytes: meshBytes.slice(0),
+    meshName,
+  });
+  // The user's bending nodes, not a fresh suggestion.
+  parsed.bending = Float64Array.from(k.bending);
+  parsed.bendingParams = Float64Array.from(k.bendingParams);
+  return parsed;
 }
 
 /** Show project `p` (validated) as the current project. The model comes from `bytes`, the sample
@@ -96,6 +93,17 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
     showMessage(`That file is not the one “${p.name}” was made with (${p.model.name}, ${formatCount(p.model.size)} bytes): the content differs (SHA-256 mismatch). Drop ${p.model.name}, or pick a sample to leave it.`);
     return false;
   }
+  // The skeleton is measured on the model before anything is replaced: one that does not fit it
+  // (a node far outside the character) leaves the current work as it is.
+  let skeleton: ParsedSkeleton | null = null;
+  if (p.skeleton && modelBytes && p.model) {
+    try {
+      skeleton = await parseProjectSkeleton(p.skeleton, modelBytes, p.model.name);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Cannot open “${p.name}”: its skeleton does not fit the model. ${errorMessage(e)} The current work is kept.`);
+      return false;
+    }
+  }
   await saveNow();
   app.store.set({ restoring: true });
   app.anim?.pause();
@@ -118,7 +126,7 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
         app.store.set({ edits: s().edits + 1 });
       }
     }
-    if (p.skeleton && s().model) await restoreSkeleton(p.skeleton);
+    if (p.skeleton && skeleton && s().model) showSkeleton(p.skeleton.name, skeleton);
     if (p.camera) {
       try {
         viewer.setCameraText(p.camera);
@@ -141,9 +149,12 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
 export async function openShareLink(fragment: string): Promise<boolean> {
   let p: Project;
   try {
-    p = decodeShare(fragment);
+    // Inflated and checked in the worker: a hostile link must not block this thread.
+    const r = await app.worker.run('decodeShare', { fragment });
+    if (!r.project) throw new ShareLinkError(r.error ?? 'unreadable');
+    p = r.project;
   } catch (e) {
-    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)}`);
+    showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)} Your current work is unchanged.`);
     return false;
   }
   p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;

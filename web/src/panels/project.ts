@@ -7,7 +7,7 @@ import { OWN_LINK_KEY, openProject, openShareLink, startNewProject } from '../ap
 import { $, download, filePicker, hints, showMessage } from '../app/ui';
 import { errorMessage, formatCount } from '../format';
 import { newProject, validateProject } from '../project';
-import { PROJECT_EXT, readProjectFile, writeProjectFile } from '../project-file';
+import { PROJECT_EXT, writeProjectFile } from '../project-file';
 import { encodeShare } from '../share';
 
 export function mount(app: App): void {
@@ -87,7 +87,9 @@ export function mount(app: App): void {
   });
   filePicker('btn-project-load', 'project-input', async (f) => {
     try {
-      const { project, model } = readProjectFile(new Uint8Array(await f.arrayBuffer()));
+      // Unzipped in the worker, entry by entry against their size limits.
+      const buf = await f.arrayBuffer();
+      const { project, model } = await app.worker.run('readProjectFile', { bytes: buf }, { transfer: [buf] });
       // Opened files become new projects: they never overwrite a stored one.
       project.id = newProject().id;
       await openProject(project, model ? (model.bytes.slice().buffer as ArrayBuffer) : null);
