@@ -6,29 +6,6 @@ use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
 use cagelab_skeleton::{auto, branches};
 use glam::DVec3;
-use std::f64::consts::TAU;
-
-/// Torus with major radius R, minor radius r (outward oriented, genus 1).
-fn torus(big: f64, small: f64, nu: usize, nv: usize) -> TriMesh {
-    let mut p = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            let (u, v) = (TAU * i as f64 / nu as f64, TAU * j as f64 / nv as f64);
-            p.push(DVec3::new((big + small * v.cos()) * u.cos(), (big + small * v.cos()) * u.sin(), small * v.sin()));
-        }
-    }
-    let id = |i: usize, j: usize| ((i % nu) * nv + (j % nv)) as u32;
-    let mut t = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    let m = TriMesh::new(p, t);
-    assert!(m.signed_volume() > 0.0);
-    m
-}
 
 /// Axis-aligned box [lo, hi], outward oriented.
 fn boxed(lo: DVec3, hi: DVec3, base: u32, p: &mut Vec<DVec3>, t: &mut Vec<[u32; 3]>) {
@@ -43,7 +20,7 @@ fn boxed(lo: DVec3, hi: DVec3, base: u32, p: &mut Vec<DVec3>, t: &mut Vec<[u32; 
 
 #[test]
 fn torus_keeps_its_loop() {
-    let m = torus(1.0, 0.3, 64, 24);
+    let m = cagelab_testkit::shapes::torus(1.0, 0.3, 64, 24);
     let s = auto::skeletonize(&m, &Default::default(), &mut |_| {}).unwrap();
     let (_, comps) = s.components();
     assert_eq!(comps, 1);
