@@ -1,10 +1,16 @@
 //! Benchmark of the automatic curve skeleton on every shared mesh:
-//! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`.
-//! Prints per model: faces, time, nodes, branches, leaves, branching nodes, nodes outside, edges
-//! leaving the mesh (31 winding-number samples per edge).
+//! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`
+//! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1 override the defaults).
+//! Prints per model: faces, time (best of `RUNS`, default 1), nodes, branches, leaves, branching
+//! nodes, nodes outside, edges leaving the mesh (31 winding-number samples per edge), then the tip
+//! table: reference tips (`cagelab_testkit::tips`, tube / sheet), tip recall, leaf precision,
+//! suggested bending nodes (total, most on one branch, mean per leaf branch).
 
 use cagelab_mesh::query::MeshQuery;
 use cagelab_skeleton::{auto, branches};
+
+#[path = "../tests/common/tip_table.rs"]
+mod tip_table;
 use std::time::Instant;
 
 fn main() {
@@ -24,24 +30,37 @@ fn main() {
         "{:<13} {:>6} {:>9} {:>22} {:>9} {:>6} {:>5} {:>6} {:>6} {:>4} {:>9}",
         "model", "faces", "total ms", "vox/edt/thin/graph ms", "radii ms", "nodes", "br", "leaves", "branch", "out", "edges out"
     );
+    let runs: usize = std::env::var("RUNS").ok().and_then(|v| v.parse().ok()).unwrap_or(1);
+    let mut table = Vec::new();
     for name in names {
         let mesh = cagelab_mesh::io::read_path(format!("{dir}/{name}.obj")).unwrap();
         let q = MeshQuery::new(&mesh);
         let prune = std::env::var("PRUNE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().prune);
         let collapse_thin = std::env::var("COLLAPSE").ok().and_then(|v| v.parse().ok()).unwrap_or(auto::AutoOptions::default().collapse_thin);
-        let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, ..Default::default() };
-        let t0 = Instant::now();
-        // phase ends reported by the progress callback: voxelise 0.2, EDT 0.3, thinning 0.7, graph 0.8
-        let mut marks = [0.0f64; 4];
-        let s = auto::skeletonize_with(&mesh, &q, &opts, &mut |f| {
-            for (k, m) in [0.2, 0.3, 0.7, 0.8].iter().enumerate() {
-                if f >= *m && marks[k] == 0.0 {
-                    marks[k] = t0.elapsed().as_secs_f64() * 1e3;
+        let d = auto::AutoOptions::default();
+        let protrude = std::env::var("PROTRUDE").ok().and_then(|v| v.parse().ok()).unwrap_or(d.protrude);
+        let reach_tips = std::env::var("REACH").map_or(d.reach_tips, |v| v != "0");
+        let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, protrude, reach_tips, ..d };
+        let (mut total, mut marks, mut s) = (f64::INFINITY, [0.0f64; 4], None);
+        for _ in 0..runs.max(1) {
+            let t0 = Instant::now();
+            // phase ends reported by the progress callback: voxelise 0.2, EDT 0.3, thinning 0.7, graph 0.8
+            let mut mk = [0.0f64; 4];
+            let sk = auto::skeletonize_with(&mesh, &q, &opts, &mut |f| {
+                for (k, m) in [0.2, 0.3, 0.7, 0.8].iter().enumerate() {
+                    if f >= *m && mk[k] == 0.0 {
+                        mk[k] = t0.elapsed().as_secs_f64() * 1e3;
+                    }
                 }
+            })
+            .unwrap();
+            let t = t0.elapsed().as_secs_f64() * 1e3;
+            if t < total {
+                (total, marks) = (t, mk);
             }
-        })
-        .unwrap();
-        let total = t0.elapsed().as_secs_f64() * 1e3;
+            s = Some(sk);
+        }
+        let s = s.unwrap();
         let t1 = Instant::now();
         let _ = cagelab_skeleton::radius::radii(&s, &q);
         let rad = t1.elapsed().as_secs_f64() * 1e3;
@@ -68,5 +87,32 @@ fn main() {
             out,
             edges_out
         );
+        table.push(tip_row(&name, &mesh, &q, &s, total));
     }
+    println!("\n{} {:>8}", tip_table::HEADER, "ms");
+    for r in table {
+        println!("{r}");
+    }
+}
+
+/// One row of the tip table for skeleton `s` of `mesh`, with the time.
+fn tip_row(name: &str, mesh: &cagelab_mesh::TriMesh, q: &MeshQuery, s: &cagelab_skeleton::Skeleton, ms: f64) -> String {
+    let reference = cagelab_testkit::tips::find(mesh, &Default::default());
+    let (text, sc) = tip_table::row(name, &reference, q, s);
+    if std::env::var("TIPS_VERBOSE").is_ok() {
+        let diag = mesh.bbox_diagonal();
+        let leaves = tip_table::leaves(s);
+        for t in &reference.tips {
+            let near = leaves.iter().map(|l| (*l - t.position).length()).fold(f64::INFINITY, f64::min);
+            println!(
+                "  {name} tip {:.3?} P/limb {:.1} limb {:.4} r {:.4} sheet {:.2}{} nearest leaf {:.2} r ({:.3} diag)",
+                t.position, t.prominence / t.limb_radius, t.limb_radius / diag, t.radius / diag, t.sheetness,
+                if t.sheet { " SHEET" } else { "" }, near / t.radius, near / diag
+            );
+        }
+        for l in &sc.stray {
+            println!("  {name} stray leaf {l:.3?}");
+        }
+    }
+    format!("{text} {ms:>8.1}")
 }

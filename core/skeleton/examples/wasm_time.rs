@@ -2,7 +2,8 @@
 //! `cargo build --release -p cagelab-skeleton --example wasm_time --target wasm32-unknown-unknown`
 //! and run `node core/skeleton/examples/wasm_time.mjs <wasm> <mesh.obj>…` (V8, as in Chrome).
 //! Exports: `alloc(n) -> ptr`, `load(ptr, n) -> faces` (OBJ bytes), `skeleton(res) -> nodes`,
-//! `leaves() -> leaves of the last skeleton`.
+//! `skeleton_voxel_only(res) -> nodes` (without the issue-12 steps: protrusion pruning and tip
+//! reaching off, for before/after timing), `leaves() -> leaves of the last skeleton`.
 
 use cagelab_skeleton::{auto, branches, Skeleton};
 use std::cell::RefCell;
@@ -37,10 +38,18 @@ pub unsafe extern "C" fn load(ptr: *mut u8, n: usize) -> i32 {
 
 #[no_mangle]
 pub extern "C" fn skeleton(res: usize) -> i32 {
+    run(auto::AutoOptions { resolution: res, ..Default::default() })
+}
+
+#[no_mangle]
+pub extern "C" fn skeleton_voxel_only(res: usize) -> i32 {
+    run(auto::AutoOptions { resolution: res, protrude: 0.0, reach_tips: false, ..Default::default() })
+}
+
+fn run(opts: auto::AutoOptions) -> i32 {
     MESH.with(|c| {
         let c = c.borrow();
         let Some(m) = c.as_ref() else { return -1 };
-        let opts = auto::AutoOptions { resolution: res, ..Default::default() };
         match auto::skeletonize(m, &opts, &mut |_| {}) {
             Ok(s) => {
                 let n = s.nodes.len() as i32;

@@ -99,8 +99,16 @@ pub fn tentacles(tip_frac: f64) -> Tentacles {
 
 fn tentacles_with(r_tip: f64) -> Tentacles {
     let sphere = crate::icosphere(4);
-    let dirs: Vec<DVec3> =
-        (0..8).map(|k| DVec3::new(if k & 1 == 0 { 1.0 } else { -1.0 }, if k & 2 == 0 { 1.0 } else { -1.0 }, if k & 4 == 0 { 1.0 } else { -1.0 }).normalize()).collect();
+    let dirs: Vec<DVec3> = (0..8)
+        .map(|k| {
+            DVec3::new(
+                if k & 1 == 0 { 1.0 } else { -1.0 },
+                if k & 2 == 0 { 1.0 } else { -1.0 },
+                if k & 4 == 0 { 1.0 } else { -1.0 },
+            )
+            .normalize()
+        })
+        .collect();
     let alpha = 0.3f64.asin(); // hole half-angle: base radius 0.3
     let cut: Vec<Option<usize>> = sphere
         .triangles
@@ -111,7 +119,8 @@ fn tentacles_with(r_tip: f64) -> Tentacles {
         })
         .collect();
     let mut pos = sphere.positions.clone();
-    let mut tris: Vec<[u32; 3]> = sphere.triangles.iter().zip(&cut).filter(|(_, c)| c.is_none()).map(|(t, _)| *t).collect();
+    let mut tris: Vec<[u32; 3]> =
+        sphere.triangles.iter().zip(&cut).filter(|(_, c)| c.is_none()).map(|(t, _)| *t).collect();
     // directed boundary edges a→b of the kept faces around each hole
     let mut directed: HashMap<(u32, u32), ()> = HashMap::new();
     for t in &tris {
@@ -146,10 +155,13 @@ fn tentacles_with(r_tip: f64) -> Tentacles {
         // frame around d and the angle of each loop vertex
         let u = d.any_orthonormal_vector();
         let w = d.cross(u);
-        let ang: Vec<f64> = lp.iter().map(|&i| {
-            let p = pos[i as usize];
-            p.dot(w).atan2(p.dot(u))
-        }).collect();
+        let ang: Vec<f64> = lp
+            .iter()
+            .map(|&i| {
+                let p = pos[i as usize];
+                p.dot(w).atan2(p.dot(u))
+            })
+            .collect();
         let len = 1.6;
         let bend = w * 0.25; // sideways offset at the end, quadratic in s
         let centre = |s: f64| d * (alpha.cos() + s) + bend * (s / len).powi(2);
@@ -262,11 +274,18 @@ mod tests {
         let t = tentacles(1.0 / 200.0);
         check(&t.mesh, 0, "tentacles");
         let d = t.mesh.bbox_diagonal();
-        assert!((t.tip_radius - d / 200.0).abs() < 1e-2 * t.tip_radius, "tip radius {} vs diag/200 {}", t.tip_radius, d / 200.0);
+        assert!(
+            (t.tip_radius - d / 200.0).abs() < 1e-2 * t.tip_radius,
+            "tip radius {} vs diag/200 {}",
+            t.tip_radius,
+            d / 200.0
+        );
         assert_eq!(t.tips.len(), 8);
         let p = bar_with_plate();
         check(&p.mesh, 0, "bar with plate");
         let d = p.mesh.bbox_diagonal();
-        assert!(((p.plate_x[1] - p.plate_x[0]) / d - 0.01).abs() < 1e-9 && (2.0 * p.plate_half / d - 0.25).abs() < 1e-9);
+        assert!(
+            ((p.plate_x[1] - p.plate_x[0]) / d - 0.01).abs() < 1e-9 && (2.0 * p.plate_half / d - 0.25).abs() < 1e-9
+        );
     }
 }

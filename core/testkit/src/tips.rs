@@ -17,6 +17,9 @@
 //! 6. The end of a protrusion is a cap: the piece of the superlevel set a few radii below the tip
 //!    has one rim. Two rims (a band across a tube: the far side of a torus) is not a tip.
 
+// `!(x > 0.0)` style tests are deliberate: they are also true for NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
 use glam::DVec3;
@@ -111,12 +114,13 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         let stride = (todo.len() / 3000).max(1);
         let samples: Vec<(usize, f64)> = todo.iter().step_by(stride).map(|&v| (v, ball(v))).collect();
         let rmax = samples.iter().map(|s| s.1).fold(0.0, f64::max);
-        let centroid = todo.iter().map(|&v| m.positions[v] * area[v]).sum::<DVec3>() / todo.iter().map(|&v| area[v]).sum::<f64>().max(1e-300);
+        let centroid = todo.iter().map(|&v| m.positions[v] * area[v]).sum::<DVec3>()
+            / todo.iter().map(|&v| area[v]).sum::<f64>().max(1e-300);
         let centre_of = |&(v, r): &(usize, f64)| m.positions[v] - normals[v] * r;
         let best = samples
             .iter()
             .filter(|s| s.1 >= 0.8 * rmax)
-            .min_by(|a, b| (centre_of(*a) - centroid).length().total_cmp(&(centre_of(*b) - centroid).length()))
+            .min_by(|a, b| (centre_of(a) - centroid).length().total_cmp(&(centre_of(b) - centroid).length()))
             .copied()
             .unwrap();
         let c = centre_of(&best);
@@ -150,7 +154,7 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
     let mut peak = vec![u32::MAX; n];
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); n];
     let mut dead: Vec<(u32, f64, Vec<u32>)> = Vec::new(); // (peak, saddle level, members)
-    // a quantile of the ball radii over (up to 64 of) the vertices vs
+                                                          // a quantile of the ball radii over (up to 64 of) the vertices vs
     let ball_quantile = |vs: &[u32], f: f64, ball: &mut dyn FnMut(usize) -> f64| -> f64 {
         let stride = (vs.len() / 64).max(1);
         let mut r: Vec<f64> = vs.iter().step_by(stride).map(|&v| ball(v as usize)).collect();
@@ -161,7 +165,8 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
     for &v in &order {
         let v = v as usize;
         seen[v] = true;
-        let mut roots: Vec<usize> = adj[v].iter().filter(|(w, _)| seen[*w as usize]).map(|(w, _)| uf.find(*w as usize)).collect();
+        let mut roots: Vec<usize> =
+            adj[v].iter().filter(|(w, _)| seen[*w as usize]).map(|(w, _)| uf.find(*w as usize)).collect();
         roots.sort_unstable();
         roots.dedup();
         if roots.is_empty() {
@@ -179,7 +184,8 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
             }
             // r's maximum dies at this saddle; keep it if it can be a tip
             let prom = g[peak[r] as usize] - g[v];
-            if prom > 0.0 && members[r].len() >= 3 && prom >= opts.min_prominence * median_ball(&members[r], &mut ball) {
+            if prom > 0.0 && members[r].len() >= 3 && prom >= opts.min_prominence * median_ball(&members[r], &mut ball)
+            {
                 dead.push((peak[r], g[v], members[r].clone()));
             }
             let (a, b) = (std::mem::take(&mut members[cur]), std::mem::take(&mut members[r]));
@@ -211,8 +217,14 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         }
     }
     if std::env::var("TIPS_DEBUG").is_ok() {
-        eprintln!("dead {:?}", dead.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize] - d.1, d.2.len())).collect::<Vec<_>>());
-        eprintln!("survivors {:?}", survivors.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize], d.2.len())).collect::<Vec<_>>());
+        eprintln!(
+            "dead {:?}",
+            dead.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize] - d.1, d.2.len())).collect::<Vec<_>>()
+        );
+        eprintln!(
+            "survivors {:?}",
+            survivors.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize], d.2.len())).collect::<Vec<_>>()
+        );
     }
     dead.extend(survivors);
     let mut tips = Vec::new();
@@ -226,7 +238,8 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         // local radius at the tip: median ball within 2 radii of the apex, to a fixed point
         let mut radius = limb;
         for _ in 0..4 {
-            let near: Vec<u32> = region.iter().copied().filter(|&v| (m.positions[v as usize] - apex).length() <= 2.0 * radius).collect();
+            let near: Vec<u32> =
+                region.iter().copied().filter(|&v| (m.positions[v as usize] - apex).length() <= 2.0 * radius).collect();
             if near.len() < 6 {
                 break;
             }
@@ -235,7 +248,11 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         // level-set perimeter below the tip: dA/dg over the band [ℓ/2, ℓ] under the apex
         let ell = prom.min(12.0 * radius);
         let top = g[pk as usize];
-        let band: Vec<u32> = region.iter().copied().filter(|&v| g[v as usize] <= top - 0.5 * ell && g[v as usize] >= top - ell).collect();
+        let band: Vec<u32> = region
+            .iter()
+            .copied()
+            .filter(|&v| g[v as usize] <= top - 0.5 * ell && g[v as usize] >= top - ell)
+            .collect();
         let sheetness = if band.len() >= 3 {
             let a: f64 = band.iter().map(|&v| area[v as usize]).sum();
             a / (0.5 * ell) / (std::f64::consts::TAU * ball_quantile(&band, 0.9, &mut ball))
@@ -252,8 +269,19 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         }
         let sheet = sheetness > opts.sheet_ratio;
         let tip_cap = piece(&adj, &g, pk, top - radius);
-        let cap: Vec<DVec3> = region.iter().filter(|&&v| tip_cap[v as usize]).map(|&v| m.positions[v as usize]).collect();
-        tips.push(Tip { vertex: pk, position: apex, radius, prominence: prom, limb_radius: limb, sheetness, sheet, region, cap });
+        let cap: Vec<DVec3> =
+            region.iter().filter(|&&v| tip_cap[v as usize]).map(|&v| m.positions[v as usize]).collect();
+        tips.push(Tip {
+            vertex: pk,
+            position: apex,
+            radius,
+            prominence: prom,
+            limb_radius: limb,
+            sheetness,
+            sheet,
+            region,
+            cap,
+        });
     }
     // outermost sheet per vertex: regions grow with the saddle order, later ones contain earlier ones
     let mut sheet_of = vec![u32::MAX; n];
@@ -319,8 +347,11 @@ pub fn shrinking_ball(q: &MeshQuery, p: DVec3, n_in: DVec3, ring: f64) -> f64 {
     let far = 2.0 * q.mesh().bbox_diagonal();
     // the ray test is not watertight on edges and vertices (a symmetric mesh's opposite vertex):
     // tilt it by an irrational hair if it slips through
-    let tilt = [DVec3::ZERO, DVec3::new(0.001_414, 0.001_732, 0.002_236), DVec3::new(-0.002_645, 0.003_162, -0.001_618)];
-    let Some(hit) = tilt.iter().find_map(|&e| q.ray_hit(p + n_in * (1e-9 * far), (n_in + e).normalize(), far)) else { return 0.0 };
+    let tilt =
+        [DVec3::ZERO, DVec3::new(0.001_414, 0.001_732, 0.002_236), DVec3::new(-0.002_645, 0.003_162, -0.001_618)];
+    let Some(hit) = tilt.iter().find_map(|&e| q.ray_hit(p + n_in * (1e-9 * far), (n_in + e).normalize(), far)) else {
+        return 0.0;
+    };
     let mut r = 0.5 * hit.t;
     for _ in 0..60 {
         let c = p + n_in * r;
@@ -362,10 +393,18 @@ pub struct Score {
 
 impl Score {
     pub fn recall(&self) -> f64 {
-        if self.tips == 0 { 1.0 } else { self.reached as f64 / self.tips as f64 }
+        if self.tips == 0 {
+            1.0
+        } else {
+            self.reached as f64 / self.tips as f64
+        }
     }
     pub fn precision(&self) -> f64 {
-        if self.leaves == 0 { 1.0 } else { self.precise as f64 / self.leaves as f64 }
+        if self.leaves == 0 {
+            1.0
+        } else {
+            self.precise as f64 / self.leaves as f64
+        }
     }
 }
 
@@ -391,7 +430,14 @@ impl Reference {
             let ok = self.tips.iter().any(|t| near(t, l)) || {
                 let cp = self.query.closest_point(l);
                 let tri = self.mesh.triangles.get(cp.face as usize).copied().unwrap_or([0; 3]);
-                let v = *tri.iter().min_by(|&&a, &&b| (self.mesh.positions[a as usize] - cp.point).length().total_cmp(&(self.mesh.positions[b as usize] - cp.point).length())).unwrap();
+                let v = *tri
+                    .iter()
+                    .min_by(|&&a, &&b| {
+                        (self.mesh.positions[a as usize] - cp.point)
+                            .length()
+                            .total_cmp(&(self.mesh.positions[b as usize] - cp.point).length())
+                    })
+                    .unwrap();
                 match self.sheet_of.get(v as usize) {
                     Some(&k) if k != u32::MAX && !sheet_used[k as usize] => {
                         sheet_used[k as usize] = true;
@@ -432,23 +478,46 @@ mod tests {
         let t = shapes::tentacles(1.0 / 200.0);
         let r = find(&t.mesh, &TipOptions::default());
         let tubes: Vec<&Tip> = r.tips.iter().filter(|t| !t.sheet).collect();
-        assert_eq!(tubes.len(), 8, "{:?}", r.tips.iter().map(|t| (t.position, t.prominence / t.limb_radius, t.sheetness)).collect::<Vec<_>>());
+        assert_eq!(
+            tubes.len(),
+            8,
+            "{:?}",
+            r.tips.iter().map(|t| (t.position, t.prominence / t.limb_radius, t.sheetness)).collect::<Vec<_>>()
+        );
         for apex in &t.tips {
-            let tip = tubes.iter().min_by(|a, b| (a.position - *apex).length().total_cmp(&(b.position - *apex).length())).unwrap();
+            let tip = tubes
+                .iter()
+                .min_by(|a, b| (a.position - *apex).length().total_cmp(&(b.position - *apex).length()))
+                .unwrap();
             assert!((tip.position - *apex).length() <= t.tip_radius, "tip at {} vs apex {apex}", tip.position);
-            assert!(tip.radius > 0.5 * t.tip_radius && tip.radius < 3.0 * t.tip_radius, "local radius {} vs {}", tip.radius, t.tip_radius);
+            assert!(
+                tip.radius > 0.5 * t.tip_radius && tip.radius < 3.0 * t.tip_radius,
+                "local radius {} vs {}",
+                tip.radius,
+                t.tip_radius
+            );
         }
         let c = shapes::capsule(1.0, 0.25, 32, 8, 24);
         let r = find(&c, &TipOptions::default());
         let z: Vec<f64> = r.tips.iter().filter(|t| !t.sheet).map(|t| t.position.z).collect();
-        assert_eq!(z.len(), 2, "capsule: {z:?} {:?}", r.tips.iter().map(|t| (t.position, t.prominence, t.limb_radius, t.sheetness)).collect::<Vec<_>>());
+        assert_eq!(
+            z.len(),
+            2,
+            "capsule: {z:?} {:?}",
+            r.tips.iter().map(|t| (t.position, t.prominence, t.limb_radius, t.sheetness)).collect::<Vec<_>>()
+        );
         assert!(z.iter().all(|z| z.abs() > 1.0), "capsule tips at the ends: {z:?}");
         let r = find(&shapes::torus(1.0, 0.3, 64, 24), &TipOptions::default());
         assert_eq!(r.tips.len(), 0, "torus: {:?}", r.tips.iter().map(|t| t.position).collect::<Vec<_>>());
         let p = shapes::bar_with_plate();
         let r = find(&p.mesh, &TipOptions::default());
         let ends: Vec<DVec3> = r.tips.iter().filter(|t| !t.sheet).map(|t| t.position).collect();
-        assert_eq!(ends.len(), 2, "bar: {ends:?} ({:?})", r.tips.iter().map(|t| (t.position, t.sheetness)).collect::<Vec<_>>());
+        assert_eq!(
+            ends.len(),
+            2,
+            "bar: {ends:?} ({:?})",
+            r.tips.iter().map(|t| (t.position, t.sheetness)).collect::<Vec<_>>()
+        );
         assert!(ends.iter().all(|e| e.x < 0.05 || e.x > 1.15), "{ends:?}");
     }
 }

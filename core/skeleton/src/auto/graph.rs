@@ -549,3 +549,81 @@ pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64) {
         }
     }
 }
+
+/// Remove leaf branches that do not stick out of the part they hang from: the branch's arc
+/// length outside the ball of its branching node J, plus the way to the skin straight ahead of
+/// the leaf (`ahead(leaf, direction)`: about one radius at a round tip, more where thinning lost
+/// the thin end of a tapering limb), must reach `scale ×` the part's half-width across the
+/// branch (`half_width(p, tangent)`, median over up to 5 nodes outside the ball). For a round
+/// limb the half-width is its radius (a finger, a tail sticks out by several); for a sheet it is
+/// half the sheet's width, so the fan of branches thinning leaves on a wing or a plate (each
+/// shorter than the sheet is wide) goes, while a sheet longer than wide keeps one branch.
+/// Scale-free: only ratios of lengths. Repeats until nothing changes; returns how many went.
+pub fn prune_non_protrusions(
+    gr: &mut VoxGraph,
+    scale: f64,
+    half_width: &dyn Fn(DVec3, DVec3) -> f64,
+    ahead: &dyn Fn(DVec3, DVec3) -> f64,
+) -> usize {
+    let mut removed = 0;
+    // ratio per (leaf, branching node, path length): unchanged while the branch is
+    let mut cache: std::collections::HashMap<(u32, u32, usize), f64> = std::collections::HashMap::new();
+    loop {
+        let mut worst: Option<(f64, Vec<u32>)> = None;
+        for v in 0..gr.pos.len() {
+            if !gr.alive[v] || gr.deg(v) != 1 {
+                continue;
+            }
+            let mut path = vec![v as u32];
+            let (mut prev, mut cur) = (v as u32, gr.adj[v][0]);
+            while gr.deg(cur as usize) == 2 {
+                path.push(cur);
+                let next = if gr.adj[cur as usize][0] == prev { gr.adj[cur as usize][1] } else { gr.adj[cur as usize][0] };
+                prev = cur;
+                cur = next;
+            }
+            if gr.deg(cur as usize) < 3 {
+                continue;
+            }
+            let key = (v as u32, cur, path.len());
+            if let Some(&ratio) = cache.get(&key) {
+                if ratio < scale && worst.as_ref().is_none_or(|x| ratio < x.0) {
+                    worst = Some((ratio, path));
+                }
+                continue;
+            }
+            let (pj, rj) = (gr.pos[cur as usize], gr.rad[cur as usize]);
+            let out: Vec<usize> = (0..path.len()).filter(|&k| (gr.pos[path[k] as usize] - pj).length() > rj).collect();
+            let mut len_out = 0.0;
+            for k in 1..path.len() {
+                let (a, b) = (gr.pos[path[k - 1] as usize], gr.pos[path[k] as usize]);
+                if (a - pj).length() > rj && (b - pj).length() > rj {
+                    len_out += (b - a).length();
+                }
+            }
+            let back = gr.pos[path[path.len().min(4) - 1] as usize];
+            let dir = if path.len() > 1 { gr.pos[v] - back } else { gr.pos[v] - pj };
+            let reach = if out.is_empty() { 0.0 } else { len_out + ahead(gr.pos[v], dir).max(gr.rad[v]) };
+            let mut w: Vec<f64> = (0..out.len().min(5))
+                .map(|i| {
+                    let k = out[i * out.len() / out.len().min(5)];
+                    let a = gr.pos[path[k.saturating_sub(2)] as usize];
+                    let b = if k + 2 < path.len() { gr.pos[path[k + 2] as usize] } else { pj };
+                    half_width(gr.pos[path[k] as usize], b - a)
+                })
+                .collect();
+            w.sort_by(f64::total_cmp);
+            let width = w.get(w.len() / 2).copied().unwrap_or(rj);
+            let ratio = reach / width.max(1e-300);
+            cache.insert(key, ratio);
+            if ratio < scale && worst.as_ref().is_none_or(|x| ratio < x.0) {
+                worst = Some((ratio, path));
+            }
+        }
+        let Some((_, path)) = worst else { return removed };
+        for p in path {
+            gr.remove_node(p as usize);
+        }
+        removed += 1;
+    }
+}

@@ -19,13 +19,20 @@
 //!    `prune × r(junction)` (a surface bump makes a spur about as long as the local radius; a limb
 //!    is longer), collapse of thin many-leaved subtrees to their longest path (thinning turns a
 //!    thin sheet such as an ear into the tree of its 2D medial axis; the cage wants one branch),
-//!    merging of branching nodes closer than `merge × r`, Laplacian smoothing, leaf
-//!    extension toward the limb tip, resampling with spacing `spacing × r`.
+//!    merging of branching nodes closer than `merge × r`, then removal of leaf branches that do
+//!    not stick out (issue 12, [`graph::prune_non_protrusions`]): a leaf must reach beyond its
+//!    branching node's ball by `protrude ×` the half-width of the part across it — its radius on
+//!    a limb, half the width on a sheet, so the fan of spurs thinning leaves on a wing or a
+//!    plate goes (scale-free: ratios of lengths only). Laplacian smoothing, leaf extension
+//!    toward the limb tip, resampling with spacing `spacing × r`.
 //! 5. **Centring** on the exact distance: each chain node steps away from its closest skin point
 //!    within its normal plane while the distance grows (a few mean-shift passes onto the ridge).
 //! 6. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
-//! 7. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
+//! 7. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
+//!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
+//!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
+//! 8. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
 //!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
 //!    thinning merged, and is rerouted through the solid by a local lattice search
 //!    ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
@@ -34,11 +41,13 @@
 //! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
 //! well-conditioned Laplacian solve per iteration and remeshing, and can stall on thin parts;
 //! thinning is linear-time, has no failure mode on bad triangles, and always terminates.
-//! Limits: parts thinner than ~2 voxels are lost (raise `resolution`); solid components under
-//! 0.5 % of the inside volume are dropped.
+//! Limits: a limb thinner than ~2 voxels along its whole length (a finger of a small hand) has
+//! no voxel branch to walk on from, so it gets no leaf (raise `resolution`); solid components
+//! under 0.5 % of the inside volume are dropped.
 
 pub mod edt;
 pub mod graph;
+pub mod reach;
 pub mod reroute;
 pub mod thin;
 pub mod voxelize;
@@ -68,11 +77,17 @@ pub struct AutoOptions {
     /// A many-leaved subtree whose radii stay below `collapse_thin × r` of the branching node it
     /// hangs from (a thin sheet like an ear) keeps only its longest path; 0 disables. Default 0.6.
     pub collapse_thin: f64,
+    /// A leaf branch must stick out of the ball of its branching node by `protrude ×` the
+    /// half-width of the part across it (its radius for a limb, half its width for a sheet), or
+    /// it is removed; 0 disables. Default 1.5.
+    pub protrude: f64,
+    /// Continue each leaf along the ridge of the exact distance to the end of its limb. Default on.
+    pub reach_tips: bool,
 }
 
 impl Default for AutoOptions {
     fn default() -> Self {
-        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6 }
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6, protrude: 1.5, reach_tips: true }
     }
 }
 
@@ -100,7 +115,7 @@ pub fn skeletonize_with(
     if !(16..=512).contains(&opts.resolution) {
         return Err(SkeletonError::Invalid(format!("resolution {} is outside 16..=512", opts.resolution)));
     }
-    for (name, v) in [("prune", opts.prune), ("merge", opts.merge), ("spacing", opts.spacing), ("extend", opts.extend_leaves), ("collapse_thin", opts.collapse_thin)] {
+    for (name, v) in [("prune", opts.prune), ("merge", opts.merge), ("spacing", opts.spacing), ("extend", opts.extend_leaves), ("collapse_thin", opts.collapse_thin), ("protrude", opts.protrude)] {
         if !v.is_finite() || v < 0.0 {
             return Err(SkeletonError::Invalid(format!("{name} must be a finite number ≥ 0")));
         }
@@ -155,6 +170,12 @@ pub fn skeletonize_with(
     graph::prune_spurs(&mut gr, opts.prune, min_r);
     graph::collapse_thin(&mut gr, opts.collapse_thin);
     graph::prune_spurs(&mut gr, opts.prune, min_r);
+    let diag = mesh.bbox_diagonal();
+    let ahead = |p: DVec3, d: DVec3| q.ray_hit(p, d.normalize_or_zero(), 2.0 * diag).map_or(0.0, |hit| hit.t);
+    if opts.protrude > 0.0 && graph::prune_non_protrusions(&mut gr, opts.protrude, &|p, t| reach::half_width(q, p, t), &ahead) > 0 {
+        graph::merge_junctions(&mut gr, opts.merge);
+        graph::prune_spurs(&mut gr, opts.prune, min_r);
+    }
     progress(0.75);
     let inside_dist = |p: DVec3| -> f64 {
         let c = g.to_grid(p).round();
@@ -222,7 +243,11 @@ pub fn skeletonize_with(
     }
     s.radii = Some(radii);
     trim_thin_tips(&mut s, &inside, 0.25 * h);
+    // nodes from here on (tip walks, inside repairs) are centred on the ridge at the end
     let before = s.nodes.len();
+    if opts.reach_tips {
+        reach::reach_tips(&mut s, q, opts.spacing.max(0.1), 1e-3 * diag);
+    }
     keep_edges_inside(&mut s, q, h);
     centre_new_nodes(&mut s, q, before);
     s.validate()?;
@@ -386,9 +411,9 @@ fn keep_edges_inside(s: &mut Skeleton, q: &MeshQuery, h: f64) {
     }
 }
 
-/// Nodes from index `first` on (added by [`keep_edges_inside`]) are placed by local rules (middle of
-/// a chord through the part, corners of a path around a gap): centre them on the distance ridge
-/// like the chain nodes, keeping their edges clear of the skin.
+/// Nodes from index `first` on (added by [`reach::reach_tips`] and [`keep_edges_inside`]) are placed
+/// by local rules (middle of a chord through the part, corners of a path around a gap): centre them
+/// on the distance ridge like the chain nodes, keeping their edges clear of the skin.
 fn centre_new_nodes(s: &mut Skeleton, q: &MeshQuery, first: usize) {
     let adj = s.adjacency();
     for _ in 0..2 {
