@@ -130,7 +130,7 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     }
     assert!(failed.is_empty(), "below the goal: {failed:?}");
     // all 18 together, against the reference: before issue 12 (voxel skeleton only) 47 of 149 tips
-    // reached and 87 of 144 leaves near a tip (60 %); now 65 and 95 of 127 (75 %). Floors a little
+    // reached and 87 of 144 leaves near a tip (60 %); now 65 and 95 of 125 (76 %). Floors a little
     // under the present figures catch a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
