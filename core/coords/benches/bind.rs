@@ -36,8 +36,12 @@ fn main() {
     println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms   speed-up {:.2}x", t_ref / t_opt);
     let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     println!("  max |reference - optimised| = {diff:.2e}");
-    let (t_green, _) = best(1, || green::green(&cage, pts, &mut |_| {}).unwrap());
-    println!("bind Green:                                     {t_green:8.1} ms");
+    let (t_gref, g_ref) = best(1, || green::green_reference(&cage, pts, &mut |_| {}).unwrap());
+    println!("bind Green reference (scalar, paper Alg. 1):    {t_gref:8.1} ms");
+    let (t_green, g_opt) = best(runs, || green::green(&cage, pts, &mut |_| {}).unwrap());
+    println!("bind Green optimised (f64x2, closed forms):     {t_green:8.1} ms   speed-up {:.2}x", t_gref / t_green);
+    let diff = g_ref.iter().zip(&g_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    println!("  max |reference - optimised| = {diff:.2e}");
 
     // Per-frame deformation, 100k vertices × 200 controls, f32.
     let (rows, cols) = (100_000usize, 200usize);

@@ -1,9 +1,22 @@
-//! Green Coordinates for closed triangle cages (Lipman, Levin, Cohen-Or 2008, Algorithm 1).
+//! Green Coordinates for closed triangle cages (Lipman, Levin, Cohen-Or 2008).
 //!
 //! For η inside the cage, with G(ξ,η) = −1/(4π|ξ−η|) and outward unit normals n_j:
 //! φ_i(η) = ∫_{N(v_i)} Γ_i(ξ) ∂G/∂n(ξ,η) dξ (per cage vertex), ψ_j(η) = −∫_{t_j} G(ξ,η) dξ (per face),
 //! and η = Σ φ_i v_i + Σ ψ_j n_j (Green's third identity applied to the linear functions).
-//! The integrals are evaluated in closed form with the paper's GCTriInt (angles via atan2 for accuracy).
+//!
+//! * [`green_reference`] / [`green_point_reference`] — the paper's Algorithm 1 (six GCTriInt per face),
+//!   scalar, one point at a time. Kept as the benchmark baseline and the test reference.
+//! * [`green`] / [`green_rows`] — the production version, two points per [`V`] (SSE2 natively, simd128
+//!   in wasm). Per face t with a_k = v_k − η, r_k = |a_k|, height h = n·a_0, in-plane outward edge
+//!   normals m_l and edge distances d_l = m_l·a_l, the same integrals in closed form (Urago's
+//!   potentials of a triangle):
+//!   - solid angle Ω = 2 atan2(2A h, r0 r1 r2 + (a0·a1) r2 + (a1·a2) r0 + (a2·a0) r1) (Van Oosterom–Strackee),
+//!   - per edge L_e = ∫_e 1/r = ln((r_a + r_b + ℓ)/(r_a + r_b − ℓ)), shared by the edge's two faces,
+//!   - 4π ψ_t = ∫_t 1/r = Σ_l d_l L_l − h Ω,
+//!   - 4π φ_k += h ∫_t b_k/r³ = b_k(η) Ω − h Σ_l (∇b_k·m_l) L_l (∫ρ/r³ = −∮ m/r over the face),
+//!
+//!   so a point costs one sqrt per vertex, one log per edge and one atan2 per face, with no
+//!   allocation (per-edge and per-vertex lanes live in a reused [`GreenScratch`]).
 //!
 //! Points outside the cage (Σφ ≈ 0 there) get the paper's exterior extension across the nearest face t_j:
 //! φ_{j,k} += α_k, ψ_j += α_4 where η = Σ_k α_k v_{j,k} + α_4 n_j, Σ_k α_k = 1 — continuous across t_j and
@@ -11,6 +24,7 @@
 //!
 //! Output: #P×(#C+#F) row-major, φ columns then ψ columns (triangles in `Cage::triangles` order).
 
+use crate::lanes::{self, V};
 use crate::mvc::check_rows;
 use crate::{Cage, CoordsError};
 use cagelab_mesh::query::closest_point_on_triangle;
@@ -18,13 +32,17 @@ use glam::DVec3;
 use std::f64::consts::PI;
 use std::ops::Range;
 
+/// An edge with r_a + r_b − ℓ below this × ℓ (the point within ~1e-5 ℓ of it, or on a vertex) makes
+/// the logarithm ill-conditioned: such points take the near-cage path.
+const NEAR_EDGE_REL: f64 = 1e-10;
+
 /// Green coordinates of all `points` (P: #P×3). Returns #P×(#C+#F): φ then ψ per row.
 pub fn green(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
     green_rows(cage, points, 0..points.len(), progress)
 }
 
 /// Green coordinates for the rows `rows` of `points` only (worker-pool chunks).
-/// Returns #rows×(#C+#F) row-major.
+/// Returns #rows×(#C+#F) row-major. Errors: open / non-manifold cage, range out of bounds.
 pub fn green_rows(
     cage: &Cage,
     points: &[DVec3],
@@ -35,66 +53,118 @@ pub fn green_rows(
     cage.check_closed()?;
     let gc = GreenCage::new(cage);
     let cols = gc.columns();
-    let nc = cage.num_vertices();
     let n = rows.len();
     let mut out = vec![0.0; n * cols];
-    let mut scratch = GreenScratch::default();
-    let step = (n / 100).max(1);
-    for r in 0..n {
-        let x = points[rows.start + r];
-        let row = &mut out[r * cols..(r + 1) * cols];
-        let (phi, psi) = row.split_at_mut(nc);
-        gc.point(x, phi, psi, &mut scratch);
-        if (r + 1) % step == 0 {
-            progress((r + 1) as f64 / n as f64);
+    let mut s = GreenScratch::new(&gc);
+    let step = (n / 100).max(2);
+    let mut next_report = step;
+    let mut start = 0;
+    while start < n {
+        let len = 2.min(n - start);
+        let a = points[rows.start + start];
+        let xs = [a, points[rows.start + start + len - 1]];
+        gc.block(xs, len, &mut out[start * cols..(start + len) * cols], &mut s);
+        start += len;
+        if start >= next_report {
+            progress(start as f64 / n as f64);
+            next_report += step;
         }
     }
     progress(1.0);
     Ok(out)
 }
 
-/// Per-cage data for the fast path: outward triangles, unit normals, unique edges and, per face, its
-/// edges (index, +1 if stored in the face's direction l → l+1, −1 if reversed).
+/// Per-cage data shared by all points: outward triangles, unit normals, unique edges and the
+/// per-face constants of the closed form.
 pub struct GreenCage {
     pos: Vec<DVec3>,
     tris: Vec<[u32; 3]>,
     normals: Vec<DVec3>,
+    /// Unique edges (a < b) and their lengths.
     edges: Vec<[u32; 2]>,
-    face_edges: Vec<[(u32, f64); 3]>,
+    edge_len: Vec<f64>,
+    faces: Vec<Face>,
     diag: f64,
 }
 
-/// Reusable per-point buffers.
-#[derive(Default)]
+/// One face for the kernel. Edge l runs from corner l to corner l+1; corner k faces edge k+1.
+struct Face {
+    v: [u32; 3],
+    /// Unique-edge index of edge l.
+    e: [u32; 3],
+    n: DVec3,
+    /// Twice the area.
+    two_a: f64,
+    /// In-plane outward unit normal of edge l.
+    m: [DVec3; 3],
+    /// b_k(η) = d_{k+1} · lb_k (distance to the opposite edge over the height).
+    lb: [f64; 3],
+    /// ∇b_k · m_l.
+    gm: [[f64; 3]; 3],
+}
+
+/// Reusable per-point lanes (two points at a time): per vertex a_k and r_k, per edge a_a·a_b and
+/// L_e/4π, per vertex the φ sums, per face ψ.
 pub struct GreenScratch {
-    v: Vec<DVec3>,
-    ii: Vec<f64>,
-    ne: Vec<DVec3>,
+    ax: Vec<V>,
+    ay: Vec<V>,
+    az: Vec<V>,
+    r: Vec<V>,
+    dot: Vec<V>,
+    lg: Vec<V>,
+    w: Vec<V>,
+    psi: Vec<V>,
+}
+
+impl GreenScratch {
+    pub fn new(gc: &GreenCage) -> Self {
+        let z = V::splat(0.0);
+        let (nv, ne, nf) = (gc.pos.len(), gc.edges.len(), gc.faces.len());
+        GreenScratch {
+            ax: vec![z; nv],
+            ay: vec![z; nv],
+            az: vec![z; nv],
+            r: vec![z; nv],
+            dot: vec![z; ne],
+            lg: vec![z; ne],
+            w: vec![z; nv],
+            psi: vec![z; nf],
+        }
+    }
 }
 
 impl GreenCage {
     pub fn new(cage: &Cage) -> Self {
+        let pos = cage.positions.clone();
         let tris = cage.outward_triangles();
-        let normals = face_normals(&cage.positions, &tris);
+        let normals = face_normals(&pos, &tris);
         let mut map = std::collections::HashMap::new();
         let mut edges = Vec::new();
-        let face_edges = tris
-            .iter()
-            .map(|t| {
-                let mut fe = [(0u32, 1.0); 3];
-                for l in 0..3 {
-                    let (a, b) = (t[l], t[(l + 1) % 3]);
-                    let key = (a.min(b), a.max(b));
-                    let id = *map.entry(key).or_insert_with(|| {
-                        edges.push([key.0, key.1]);
-                        (edges.len() - 1) as u32
-                    });
-                    fe[l] = (id, if a < b { 1.0 } else { -1.0 });
-                }
-                fe
-            })
-            .collect();
-        GreenCage { pos: cage.positions.clone(), tris, normals, edges, face_edges, diag: cage.bbox_diagonal() }
+        let mut faces = Vec::with_capacity(tris.len());
+        for (t, &n) in tris.iter().zip(&normals) {
+            let p = t.map(|i| pos[i as usize]);
+            let mut e = [0u32; 3];
+            let mut m = [DVec3::ZERO; 3];
+            let mut len = [0.0; 3];
+            for l in 0..3 {
+                let (a, b) = (t[l], t[(l + 1) % 3]);
+                let key = (a.min(b), a.max(b));
+                e[l] = *map.entry(key).or_insert_with(|| {
+                    edges.push([key.0, key.1]);
+                    (edges.len() - 1) as u32
+                });
+                let d = p[(l + 1) % 3] - p[l];
+                len[l] = d.length();
+                m[l] = d.cross(n) / len[l];
+            }
+            let two_a = (p[1] - p[0]).cross(p[2] - p[0]).length();
+            let lb = [0, 1, 2].map(|k| len[(k + 1) % 3] / two_a);
+            // ∇b_k = −m_{k+1} ℓ_{k+1} / 2A.
+            let gm = [0, 1, 2].map(|k| [0, 1, 2].map(|l| -lb[k] * m[(k + 1) % 3].dot(m[l])));
+            faces.push(Face { v: *t, e, n, two_a, m, lb, gm });
+        }
+        let edge_len = edges.iter().map(|&[a, b]| (pos[a as usize] - pos[b as usize]).length()).collect();
+        GreenCage { diag: cage.bbox_diagonal(), pos, tris, normals, edges, edge_len, faces }
     }
 
     /// Columns of a row: #C + #F.
@@ -102,151 +172,161 @@ impl GreenCage {
         self.pos.len() + self.tris.len()
     }
 
-    /// φ (#C) and ψ (#F) of one point η (overwritten). Same values as [`green_point_reference`]; the
-    /// edge integrals II (η, a, b) are computed once per edge, angles come from dot/cross products
-    /// (no acos/sin/cos), and the two logarithms of each GCTriInt are merged into one.
-    ///
-    /// The closed forms lose accuracy very near the cage (Σφ off by up to 1e-2 within 1e-6·diag of a
-    /// vertex, 0·log 0 on it). When a row is non-finite or |Σφ − 1| > 1e-8 and η is within 1e-2·diag of
-    /// the nearest face j (closest point q), it is evaluated at η' = q + 1e-6 (centroid − q) − δ n_j just
-    /// inside, with δ = 1e-4, 1e-3, 1e-2 ·diag until Σφ(η') is accurate, and moved back with face j's
-    /// affine coordinates: φ += α(η) − α(η'), ψ_j += α_4(η) − α_4(η'). Σφ = 1 and the reproduction
-    /// of η stay exact; the weights are those of a point ≤ 1e-2·diag away, corrected to first order.
-    pub fn point(&self, eta: DVec3, phi: &mut [f64], psi: &mut [f64], s: &mut GreenScratch) {
-        self.point_closed_form(eta, phi, psi, s);
-        if self.accurate(phi, psi) {
-            return;
+    /// The row (#C φ then #F ψ, overwritten) of one point η.
+    pub fn point(&self, eta: DVec3, row: &mut [f64], s: &mut GreenScratch) {
+        self.block([eta, eta], 1, row, s);
+    }
+
+    /// Rows of the points xs[..len] (len ≤ 2) into `out` (len × columns): both through the two-lane
+    /// kernel, then the exterior extension; a point the kernel flags (within ~1e-5 of an edge or
+    /// on a vertex) or whose Σφ is off by more than 1e-8 takes [`GreenCage::near_cage`].
+    fn block(&self, xs: [DVec3; 2], len: usize, out: &mut [f64], s: &mut GreenScratch) {
+        let cols = self.columns();
+        let flags = self.kernel(xs, s);
+        let mut redo = [false; 2];
+        for (b, &flagged) in flags.iter().enumerate().take(len) {
+            let row = &mut out[b * cols..(b + 1) * cols];
+            self.write_lane(s, b, row);
+            let (phi, psi) = row.split_at_mut(self.pos.len());
+            if !flagged {
+                exterior_extension(&self.pos, &self.tris, &self.normals, xs[b], phi, psi);
+            }
+            redo[b] = flagged || !accurate(phi, psi);
         }
+        // After both lanes are written: the near-cage path reuses the scratch.
+        for b in (0..len).filter(|&b| redo[b]) {
+            self.near_cage(xs[b], &mut out[b * cols..(b + 1) * cols], s);
+        }
+    }
+
+    /// The closed forms lose accuracy very near the cage (the edge logarithms, 0·log 0 on a vertex).
+    /// η within 1e-2·diag of its nearest face j (closest point q) is evaluated at η' = q +
+    /// 1e-6 (centroid − q) − δ n_j just inside, with δ = 1e-4, 1e-3, 1e-2 ·diag until η' is accurate, and
+    /// moved back with face j's affine coordinates: φ += α(η) − α(η'), ψ_j += α_4(η) − α_4(η'). Σφ = 1
+    /// and the reproduction of η stay exact; the weights are those of a point ≤ 1e-2·diag away,
+    /// corrected to first order.
+    fn near_cage(&self, eta: DVec3, row: &mut [f64], s: &mut GreenScratch) {
+        let nc = self.pos.len();
         let j = nearest_face(&self.pos, &self.tris, eta);
         let t = self.tris[j];
         let [a, b, c] = t.map(|i| self.pos[i as usize]);
         let q = closest_point_on_triangle(eta, a, b, c);
-        if (q - eta).length() > 1e-2 * self.diag {
-            return; // Far from the cage: nothing better to offer.
-        }
         let centroid = (a + b + c) / 3.0;
         let mut inner = eta;
         for delta in [1e-4, 1e-3, 1e-2] {
             inner = q + (centroid - q) * 1e-6 - self.normals[j] * (delta * self.diag);
-            self.point_closed_form(inner, phi, psi, s);
-            if self.accurate(phi, psi) {
+            let flagged = self.kernel([inner, inner], s)[0];
+            self.write_lane(s, 0, row);
+            let (phi, psi) = row.split_at_mut(nc);
+            exterior_extension(&self.pos, &self.tris, &self.normals, inner, phi, psi);
+            if !flagged && accurate(phi, psi) {
                 break;
             }
         }
+        let (phi, psi) = row.split_at_mut(nc);
         let a_eta = affine_coords(&self.pos, t, self.normals[j], eta);
         let a_in = affine_coords(&self.pos, t, self.normals[j], inner);
         add_affine(t, j, a_eta, 1.0, phi, psi);
         add_affine(t, j, a_in, -1.0, phi, psi);
     }
 
-    fn accurate(&self, phi: &[f64], psi: &[f64]) -> bool {
-        let sum: f64 = phi.iter().sum();
-        (sum - 1.0).abs() <= 1e-8 && phi.iter().chain(psi.iter()).all(|v| v.is_finite())
-    }
-
-    fn point_closed_form(&self, eta: DVec3, phi: &mut [f64], psi: &mut [f64], s: &mut GreenScratch) {
-        phi.fill(0.0);
-        psi.fill(0.0);
-        s.v.clear();
-        s.v.extend(self.pos.iter().map(|p| *p - eta));
-        s.ii.clear();
-        s.ne.clear();
-        for &[a, b] in &self.edges {
-            let (va, vb) = (s.v[a as usize], s.v[b as usize]);
-            s.ii.push(tri_int_apex(vb, va));
-            s.ne.push(vb.cross(va).normalize_or_zero());
+    /// Lane `b` of the kernel's result into a row (#C φ, #F ψ).
+    fn write_lane(&self, s: &GreenScratch, b: usize, row: &mut [f64]) {
+        let (phi, psi) = row.split_at_mut(self.pos.len());
+        for (o, w) in phi.iter_mut().zip(&s.w) {
+            *o = w.to_array()[b];
         }
-        for (j, t) in self.tris.iter().enumerate() {
-            let n = self.normals[j];
-            let v = t.map(|i| s.v[i as usize]);
-            let h = v[0].dot(n);
-            let p = h * n;
-            let mut sum_i = 0.0;
-            let mut w = DVec3::ZERO;
-            let mut nn = [DVec3::ZERO; 3];
-            for l in 0..3 {
-                let (a, b) = (v[l], v[(l + 1) % 3]);
-                let sl = (a - p).cross(b - p).dot(n).signum();
-                sum_i += sl * tri_int_foot(p, a, b, h * h);
-                let (e, sign) = self.face_edges[j][l];
-                nn[l] = s.ne[e as usize] * sign;
-                w += nn[l] * s.ii[e as usize];
-            }
-            let big_i = -sum_i.abs();
-            psi[j] = -big_i;
-            w += n * big_i;
-            if w.length_squared() > 1e-300 {
-                for l in 0..3 {
-                    let nl = nn[(l + 1) % 3];
-                    let den = nl.dot(v[l]);
-                    if den != 0.0 {
-                        phi[t[l] as usize] += nl.dot(w) / den;
-                    }
-                }
-            }
+        for (o, p) in psi.iter_mut().zip(&s.psi) {
+            *o = p.to_array()[b];
         }
-        exterior_extension(&self.pos, &self.tris, &self.normals, eta, phi, psi);
+    }
+
+    /// φ (into `s.w`) and ψ (into `s.psi`) of two points, one per lane, by the closed forms of the
+    /// module doc (no exterior extension). Returns, per lane, whether the point is so near an edge
+    /// or vertex that the result is not to be trusted.
+    fn kernel(&self, xs: [DVec3; 2], s: &mut GreenScratch) -> [bool; 2] {
+        let one = V::splat(1.0);
+        let zero = V::splat(0.0);
+        let px = V::new(xs[0].x, xs[1].x);
+        let py = V::new(xs[0].y, xs[1].y);
+        let pz = V::new(xs[0].z, xs[1].z);
+        for (i, v) in self.pos.iter().enumerate() {
+            let (ax, ay, az) = (V::splat(v.x) - px, V::splat(v.y) - py, V::splat(v.z) - pz);
+            s.ax[i] = ax;
+            s.ay[i] = ay;
+            s.az[i] = az;
+            s.r[i] = (ax * ax + ay * ay + az * az).sqrt();
+        }
+        let mut special = zero;
+        let inv_4pi = V::splat(1.0 / (4.0 * PI));
+        for (e, (&[a, b], &l)) in self.edges.iter().zip(&self.edge_len).enumerate() {
+            let (a, b) = (a as usize, b as usize);
+            s.dot[e] = s.ax[a] * s.ax[b] + s.ay[a] * s.ay[b] + s.az[a] * s.az[b];
+            let sum = s.r[a] + s.r[b];
+            let lv = V::splat(l);
+            let den = sum - lv;
+            special = V::select(den.ge(V::splat(NEAR_EDGE_REL * l)), special, one);
+            s.lg[e] = lanes::ln((sum + lv) / den) * inv_4pi;
+        }
+        for w in s.w.iter_mut() {
+            *w = zero;
+        }
+        let inv_2pi = V::splat(1.0 / (2.0 * PI));
+        for (f, face) in self.faces.iter().enumerate() {
+            let [v0, v1, v2] = face.v.map(|i| i as usize);
+            let [e0, e1, e2] = face.e.map(|i| i as usize);
+            let h = s.ax[v0] * V::splat(face.n.x) + s.ay[v0] * V::splat(face.n.y) + s.az[v0] * V::splat(face.n.z);
+            let (r0, r1, r2) = (s.r[v0], s.r[v1], s.r[v2]);
+            let den = r0 * r1 * r2 + s.dot[e0] * r2 + s.dot[e1] * r0 + s.dot[e2] * r1;
+            let det = V::splat(face.two_a) * h;
+            let half = lanes::atan2_pos(det.abs(), den);
+            // Ω/4π.
+            let om = V::select(det.lt(zero), lanes::neg(half), half) * inv_2pi;
+            let (l0, l1, l2) = (s.lg[e0], s.lg[e1], s.lg[e2]);
+            let d = |l: usize, v: usize| {
+                let m = face.m[l];
+                s.ax[v] * V::splat(m.x) + s.ay[v] * V::splat(m.y) + s.az[v] * V::splat(m.z)
+            };
+            let (d0, d1, d2) = (d(0, v0), d(1, v1), d(2, v2));
+            s.psi[f] = d0 * l0 + d1 * l1 + d2 * l2 - h * om;
+            let g = &face.gm;
+            let term = |k: usize, dk: V| {
+                V::splat(face.lb[k]) * dk * om
+                    - h * (V::splat(g[k][0]) * l0 + V::splat(g[k][1]) * l1 + V::splat(g[k][2]) * l2)
+            };
+            s.w[v0] = s.w[v0] + term(0, d1);
+            s.w[v1] = s.w[v1] + term(1, d2);
+            s.w[v2] = s.w[v2] + term(2, d0);
+        }
+        let sp = special.to_array();
+        [sp[0] != 0.0, sp[1] != 0.0]
     }
 }
 
-/// atan for any sign, through the vectorisable Cephes atan of the MVC kernel.
-#[inline]
-fn fast_atan(x: f64) -> f64 {
-    crate::mvc::atan2_pos(x.abs(), 1.0).copysign(x)
+/// Σφ = 1 to 1e-8 and every weight finite.
+fn accurate(phi: &[f64], psi: &[f64]) -> bool {
+    let sum: f64 = phi.iter().sum();
+    (sum - 1.0).abs() <= 1e-8 && phi.iter().chain(psi.iter()).all(|v| v.is_finite())
 }
 
-/// GCTriInt(p, v1, v2, 0) for p the foot of η = 0 on the face plane, c = |p|² = `c`.
-fn tri_int_foot(p: DVec3, v1: DVec3, v2: DVec3, c: f64) -> f64 {
-    let e = v2 - v1;
-    let f = p - v1;
-    let g = v1 - p;
-    let hh = v2 - p;
-    let gxh = g.cross(hh).length();
-    let (le, lf, lg, lh) = (e.length(), f.length(), g.length(), hh.length());
-    let scale = le.max(lf).max(lh);
-    if gxh <= 1e-14 * scale * scale || scale == 0.0 {
-        return 0.0;
+/// Baseline: the paper's Algorithm 1 ([`green_point_reference`]) for every point, with the exterior
+/// extension. Returns #P×(#C+#F) like [`green`]. Slow; kept to measure the fast version against.
+pub fn green_reference(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
+    cage.check_closed()?;
+    let tris = cage.outward_triangles();
+    let normals = face_normals(&cage.positions, &tris);
+    let (nc, cols) = (cage.num_vertices(), cage.num_vertices() + tris.len());
+    let mut out = vec![0.0; points.len() * cols];
+    let step = (points.len() / 100).max(1);
+    for (r, &x) in points.iter().enumerate() {
+        let (phi, psi) = out[r * cols..(r + 1) * cols].split_at_mut(nc);
+        green_point_reference(&cage.positions, &tris, &normals, x, phi, psi);
+        if (r + 1) % step == 0 {
+            progress((r + 1) as f64 / points.len() as f64);
+        }
     }
-    let exf = e.cross(f).length();
-    let (sa, ca) = (exf / (le * lf), e.dot(f) / (le * lf));
-    let (sb, cb) = (gxh / (lg * lh), g.dot(hh) / (lg * lh));
-    let beta = crate::mvc::atan2_pos(gxh, g.dot(hh));
-    let lambda = (exf / le) * (exf / le);
-    // θ1 = π − α, θ2 = π − α − β.
-    let (s1, c1) = (sa, -ca);
-    let (s2, c2) = (sa * cb + ca * sb, -(ca * cb - sa * sb));
-    let sc = c.sqrt();
-    let sl = lambda.sqrt();
-    let term = |sn: f64, cs: f64| -> (f64, f64) {
-        let t1 = 2.0 * sc * fast_atan(sc * cs / (lambda + sn * sn * c).sqrt());
-        let inner = 1.0 - 2.0 * c * cs / (c * (1.0 + cs) + lambda + (lambda * lambda + lambda * c * sn * sn).sqrt());
-        (t1, 2.0 * sl * sn * sn / ((1.0 - cs) * (1.0 - cs)) * inner)
-    };
-    let (a1, l1) = term(s1, c1);
-    let (a2, l2) = term(s2, c2);
-    let logs = if sl > 0.0 { sl * (l1 / l2).ln() } else { 0.0 };
-    let diff = -0.5 * ((a1 - a2) + logs);
-    -1.0 / (4.0 * PI) * (diff - sc * beta).abs()
-}
-
-/// GCTriInt(0, v1, v2, 0): η = 0 at the apex, c = 0, so only the logarithm is left:
-/// −1/(4π) |√λ ln(S1(1−C2) / (S2(1−C1)))|.
-fn tri_int_apex(v1: DVec3, v2: DVec3) -> f64 {
-    let e = v2 - v1;
-    let f = -v1;
-    let (le, lf, lh) = (e.length(), f.length(), v2.length());
-    let g_x_h = v1.cross(v2).length();
-    let scale = le.max(lf).max(lh);
-    if g_x_h <= 1e-14 * scale * scale || scale == 0.0 {
-        return 0.0;
-    }
-    let exf = e.cross(f).length();
-    let (sa, ca) = (exf / (le * lf), e.dot(f) / (le * lf));
-    let (sb, cb) = (g_x_h / (lf * lh), v1.dot(v2) / (lf * lh));
-    let sl = exf / le;
-    let (s1, c1) = (sa, -ca);
-    let (s2, c2) = (sa * cb + ca * sb, -(ca * cb - sa * sb));
-    -1.0 / (4.0 * PI) * (sl * ((s1 * (1.0 - c2)) / (s2 * (1.0 - c1))).ln()).abs()
+    progress(1.0);
+    Ok(out)
 }
 
 /// Unit outward normals of the triangles (#F×3).

@@ -1,6 +1,6 @@
 //! Two f64 lanes for the MVC kernel: `core::arch::wasm32` simd128 when the wasm build enables it
 //! (`-C target-feature=+simd128`), SSE2 on x86_64 (always present), plain arrays elsewhere.
-//! Only the handful of operations the kernel needs.
+//! Only the handful of operations the MVC and Green kernels need.
 
 #![allow(clippy::excessive_precision)]
 
@@ -60,6 +60,14 @@ mod imp {
         #[inline(always)]
         pub fn lt(self, o: V) -> M {
             f64x2_lt(self.0, o.0)
+        }
+        /// (m, e) with self = m·2^e, m ∈ [0.5, 1), for positive normal finite lanes (frexp).
+        #[inline(always)]
+        pub fn frexp(self) -> (V, V) {
+            let bits = self.0;
+            let mant = v128_or(v128_and(bits, i64x2_splat(0x000F_FFFF_FFFF_FFFF)), i64x2_splat(0x3FE0_0000_0000_0000));
+            let ex = v128_or(u64x2_shr(bits, 52), i64x2_splat(0x4330_0000_0000_0000));
+            (V(mant), V(f64x2_sub(ex, f64x2_splat(4503599627370496.0 + 1022.0))))
         }
         /// m ? a : b per lane.
         #[inline(always)]
@@ -127,6 +135,20 @@ mod imp {
         pub fn lt(self, o: V) -> M {
             unsafe { _mm_cmplt_pd(self.0, o.0) }
         }
+        /// (m, e) with self = m·2^e, m ∈ [0.5, 1), for positive normal finite lanes (frexp).
+        #[inline(always)]
+        pub fn frexp(self) -> (V, V) {
+            unsafe {
+                let bits = _mm_castpd_si128(self.0);
+                let mant = _mm_or_si128(
+                    _mm_and_si128(bits, _mm_set1_epi64x(0x000F_FFFF_FFFF_FFFF)),
+                    _mm_set1_epi64x(0x3FE0_0000_0000_0000),
+                );
+                // The biased exponent (< 2^11) in the low mantissa bits of 2^52, minus 2^52 + 1022.
+                let ex = _mm_or_si128(_mm_srli_epi64(bits, 52), _mm_set1_epi64x(0x4330_0000_0000_0000));
+                (V(_mm_castsi128_pd(mant)), V(_mm_sub_pd(_mm_castsi128_pd(ex), _mm_set1_pd(4503599627370496.0 + 1022.0))))
+            }
+        }
         #[inline(always)]
         pub fn select(m: M, a: V, b: V) -> V {
             unsafe { V(_mm_or_pd(_mm_and_pd(m, a.0), _mm_andnot_pd(m, b.0))) }
@@ -187,6 +209,16 @@ mod imp {
         #[inline(always)]
         pub fn lt(self, o: V) -> M {
             [self.0[0] < o.0[0], self.0[1] < o.0[1]]
+        }
+        /// (m, e) with self = m·2^e, m ∈ [0.5, 1), for positive normal finite lanes (frexp).
+        #[inline(always)]
+        pub fn frexp(self) -> (V, V) {
+            let f = |x: f64| {
+                let b = x.to_bits();
+                (f64::from_bits((b & 0x000F_FFFF_FFFF_FFFF) | 0x3FE0_0000_0000_0000), ((b >> 52) as f64) - 1022.0)
+            };
+            let (a, b) = (f(self.0[0]), f(self.0[1]));
+            (V([a.0, b.0]), V([a.1, b.1]))
         }
         #[inline(always)]
         pub fn select(m: M, a: V, b: V) -> V {
@@ -255,4 +287,76 @@ pub fn atan2_pos(y: V, x: V) -> V {
     let mut r = base + (z + z * zz * (p / q));
     r = V::select(big, (V::splat(FRAC_PI_2) - r) + V::splat(MOREBITS), r);
     V::select(x.lt(V::splat(0.0)), (V::splat(PI) - r) + V::splat(2.0 * MOREBITS), r)
+}
+
+/// Natural logarithm of positive, finite, normal lanes (Cephes `log`: x = m·2^e, m ∈ [√½, √2),
+/// log(1+z) = z − z²/2 + z³ P(z)/Q(z)), ≤ ~1 ulp. Other inputs give unspecified finite values.
+#[inline(always)]
+pub fn ln(x: V) -> V {
+    const SQRTH: f64 = std::f64::consts::FRAC_1_SQRT_2;
+    let (m, e) = x.frexp();
+    let small = m.lt(V::splat(SQRTH));
+    let one = V::splat(1.0);
+    let z = V::select(small, (m + m) - one, m - one);
+    let e = V::select(small, e - one, e);
+    let zz = z * z;
+    let p = ((((V::splat(1.01875663804580931796e-4) * z + V::splat(4.97494994976747001425e-1)) * z
+        + V::splat(4.70579119878881725854e0))
+        * z
+        + V::splat(1.44989225341610930846e1))
+        * z
+        + V::splat(1.79368678507819816313e1))
+        * z
+        + V::splat(7.70838733755885391666e0);
+    let q = ((((z + V::splat(1.12873587189167450590e1)) * z + V::splat(4.52279145837532221105e1)) * z
+        + V::splat(8.29875266912776603211e1))
+        * z
+        + V::splat(7.11544750618563894466e1))
+        * z
+        + V::splat(2.31251620126765340583e1);
+    let mut y = z * (zz * p / q);
+    y = y - e * V::splat(2.121944400546905827679e-4);
+    y = y - V::splat(0.5) * zz;
+    (z + y) + e * V::splat(0.693359375)
+}
+
+/// −x per lane.
+#[inline(always)]
+pub fn neg(x: V) -> V {
+    V::splat(0.0) - x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ln_matches_std_to_an_ulp() {
+        let mut s = 0x9E37_79B9_7F4A_7C15u64;
+        let mut worst: f64 = 0.0;
+        for k in 0..200_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            // Magnitudes from 1e-300 to 1e300, and many near 1 where cancellation would show.
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            let x = if k % 2 == 0 { 10f64.powf(600.0 * u - 300.0) } else { 1.0 + (u - 0.5) * 1e-3 };
+            let [a, b] = ln(V::new(x, 1.0 / x)).to_array();
+            for (got, want) in [(a, x.ln()), (b, (1.0 / x).ln())] {
+                let err = (got - want).abs() / want.abs().max(f64::MIN_POSITIVE);
+                worst = worst.max(if want == 0.0 { got.abs() } else { err });
+            }
+        }
+        assert!(worst < 4e-16, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn frexp_splits_mantissa_and_exponent() {
+        for x in [1.0, 0.5, 0.75, 3.0, 1e-300, 1e300, 123.456] {
+            let (m, e) = V::splat(x).frexp();
+            let (m, e) = (m.to_array()[0], e.to_array()[0]);
+            assert!((0.5..1.0).contains(&m), "{x}: mantissa {m}");
+            assert_eq!(m * 2f64.powi(e as i32), x);
+        }
+    }
 }

@@ -17,12 +17,12 @@
 //!
 //! Output: W, #P×#C row-major, each row sums to 1 (partition of unity) and Σ_i W_pi v_i = x_p.
 
-#![allow(clippy::excessive_precision, clippy::neg_cmp_op_on_partial_ord)]
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::lanes::{self, V};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::PI;
 use std::ops::Range;
 
 /// Points per block in the vectorised kernel.
@@ -344,46 +344,6 @@ fn robust_point(pre: &Precomputed, x: DVec3, row: &mut [f64]) {
         // Cannot happen for a closed cage and a point off it; keep a valid row anyway.
         row.fill(0.0);
         row[best.1] = 1.0;
-    }
-}
-
-/// atan2(y, x) for y ≥ 0 (result in [0, π]), branch-free so it vectorises: Cephes atan
-/// (rational 4/5 on [0, 0.66], one reduction step), ≤ ~2 ulp.
-#[inline(always)]
-pub(crate) fn atan2_pos(y: f64, x: f64) -> f64 {
-    const P: [f64; 5] = [
-        -8.750608600031904122785e-1,
-        -1.615753718733365076637e1,
-        -7.500855792314704667340e1,
-        -1.228866684490136173410e2,
-        -6.485021904942025371773e1,
-    ];
-    const Q: [f64; 5] = [
-        2.485846490142306297962e1,
-        1.650270098316988542046e2,
-        4.328810604912902668951e2,
-        4.853903996359136964868e2,
-        1.945506571482613964425e2,
-    ];
-    const MOREBITS: f64 = 6.123233995736765886130e-17;
-    let ax = x.abs();
-    let big = y > ax;
-    let num = if big { ax } else { y };
-    let den = if big { y } else { ax };
-    // t = num/den ∈ [0,1]; above 0.66 reduce with atan t = π/4 + atan((t−1)/(t+1)).
-    let mid = num > 0.66 * den;
-    let m = if mid { 1.0 } else { 0.0 };
-    let z = (num - m * den) / (den + m * num);
-    let zz = z * z;
-    let p = (((P[0] * zz + P[1]) * zz + P[2]) * zz + P[3]) * zz + P[4];
-    let q = ((((zz + Q[0]) * zz + Q[1]) * zz + Q[2]) * zz + Q[3]) * zz + Q[4];
-    let base = if mid { FRAC_PI_4 + 0.5 * MOREBITS } else { 0.0 };
-    let mut r = base + (z + z * zz * (p / q));
-    r = if big { (FRAC_PI_2 - r) + MOREBITS } else { r };
-    if x < 0.0 {
-        (PI - r) + 2.0 * MOREBITS
-    } else {
-        r
     }
 }
 

@@ -157,22 +157,38 @@ fn fast_path_matches_the_papers_algorithm() {
     let mut pts = star_points(&mut rng, &cage, 200);
     pts.extend((0..50).map(|_| rng.unit() * rng.range(1.6, 3.0)));
     let w = green::green(&cage, &pts, &mut noop()).unwrap();
+    let reference = green::green_reference(&cage, &pts, &mut noop()).unwrap();
     let (nc, nf) = (cage.num_vertices(), cage.num_triangles());
-    let tris = cage.outward_triangles();
-    let n = normals(&cage);
-    let mut phi = vec![0.0; nc];
-    let mut psi = vec![0.0; nf];
-    let mut err: f64 = 0.0;
+    let mesh = cage.trimesh();
+    let q = cagelab_mesh::query::MeshQuery::new(&mesh);
+    let (mut err_far, mut err_all): (f64, f64) = (0.0, 0.0);
     for (r, &x) in pts.iter().enumerate() {
-        green::green_point_reference(&cage.positions, &tris, &n, x, &mut phi, &mut psi);
         let row = &w[r * (nc + nf)..(r + 1) * (nc + nf)];
-        for (a, b) in row.iter().zip(phi.iter().chain(&psi)) {
-            err = err.max((a - b).abs());
+        let e = row.iter().zip(&reference[r * (nc + nf)..]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        err_all = err_all.max(e);
+        if q.distance(x) > 0.05 {
+            err_far = err_far.max(e);
         }
     }
-    // Same closed form, different rounding paths (cancellation in 1 − cos near degenerate sub-triangles);
-    // the definitions themselves are checked by the reproduction and quadrature tests.
-    assert!(err < 1e-8, "fast vs paper: {err:e}");
+    // Which is nearer the truth: the reproduction error Σφ v + Σψ n − η of each.
+    let n = normals(&cage);
+    let repro = |w: &[f64]| {
+        (0..pts.len())
+            .map(|r| {
+                let row = &w[r * (nc + nf)..(r + 1) * (nc + nf)];
+                let p: DVec3 = (0..nc).map(|i| cage.positions[i] * row[i]).sum::<DVec3>()
+                    + (0..nf).map(|j| n[j] * row[nc + j]).sum::<DVec3>();
+                (p - pts[r]).length()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (rf, rr) = (repro(&w), repro(&reference));
+    eprintln!("Green fast vs paper: max |Δ| = {err_all:e} (points ≥ 0.05 from the cage: {err_far:e}); reproduction error fast {rf:e}, paper {rr:e}");
+    // Same integrals, different closed forms. The paper's GCTriInt loses digits to cancellation
+    // (1 − cos of small angles when η projects near a face's edge line), so the two agree to ~1e-10 and
+    // the fast one is the accurate one: it reproduces η to rounding, the paper's to ~1e-11.
+    assert!(err_all < 1e-9, "fast vs paper: {err_all:e}");
+    assert!(rf < 1e-13 && rf <= rr, "reproduction error fast {rf:e}, paper {rr:e}");
 }
 
 /// Points near and on the cage (faces, edges, vertices): Green coordinates stay finite and still
