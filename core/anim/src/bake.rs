@@ -3,7 +3,7 @@
 
 use crate::AnimError;
 use cagelab_coords::deform::{controls, DeformerF32};
-use cagelab_coords::{green, mvc, Cage, CoordsKind};
+use cagelab_coords::{Cage, CoordsKind};
 use glam::DVec3;
 
 /// `mvc` | `green` → bound coordinates; `none` → the character does not follow the cage (CageLab's
@@ -14,7 +14,7 @@ pub fn parse_coords(s: &str) -> Result<Option<CoordsKind>, AnimError> {
     }
     CoordsKind::parse(s)
         .map(Some)
-        .ok_or_else(|| AnimError::invalid(format!("unknown coordinates `{s}` (use mvc, green or none)")))
+        .ok_or_else(|| AnimError::invalid(format!("unknown coordinates `{s}` (use mvc, green, qmvc, harmonic or none)")))
 }
 
 /// Weights for [`bake`]: the app's matrix, or compute them here.
@@ -68,10 +68,7 @@ pub fn bake(
         Weights::Compute => {
             cage.check_closed()?;
             let mut bind_progress = |x: f64| progress(0.9 * x);
-            let w = match kind {
-                CoordsKind::Mvc => mvc::mvc(cage, positions, &mut bind_progress),
-                CoordsKind::Green => green::green(cage, positions, &mut bind_progress),
-            }?;
+            let w = cagelab_coords::bind(kind, cage, positions, &mut bind_progress)?;
             (DeformerF32::new(&w, rows, cols)?, 0.9)
         }
     };
@@ -129,7 +126,7 @@ mod tests {
     fn given_columns_equal_computed_weights() {
         let cage = cube();
         let pts = vec![DVec3::new(0.1, -0.2, 0.3), DVec3::new(0.7, 0.1, -0.6)];
-        let w = mvc::mvc(&cage, &pts, &mut |_| {}).unwrap();
+        let w = cagelab_coords::mvc::mvc(&cage, &pts, &mut |_| {}).unwrap();
         let (rows, cols) = (2, 8);
         let mut wt = vec![0f32; rows * cols];
         for r in 0..rows {

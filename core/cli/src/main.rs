@@ -13,12 +13,12 @@ const COMMANDS: &[Command] = &[
     ("info", "cagelab info MESH                      counts, bbox, closed, manifold, genus", cmd::info::run),
     ("skeleton", "cagelab skeleton MESH -o OUT.{skel,cg,tgf} [--resolution N --prune S]  automatic curve skeleton", cmd::skeleton::run),
     ("bending", "cagelab bending MESH SKELETON -o BN.txt [--smooth S --threshold T --extrema|--steepest]  suggest bending nodes", cmd::bending::run),
-    ("weights", "cagelab weights --coords mvc|green MESH CAGE -o W.txt  bind MESH to CAGE, write the weight file", cmd::weights::run),
-    ("deform", "cagelab deform --coords mvc|green MESH CAGE DEFORMED_CAGE -o OUT.obj  pose MESH with a deformed cage", cmd::deform::run),
+    ("weights", "cagelab weights --coords mvc|green|qmvc|harmonic MESH CAGE -o W.txt  bind MESH to CAGE, write the weight file", cmd::weights::run),
+    ("deform", "cagelab deform --coords mvc|green|qmvc|harmonic MESH CAGE DEFORMED_CAGE -o OUT.obj  pose MESH with a deformed cage", cmd::deform::run),
     ("trace", "cagelab trace MESH SKELETON POINTS.txt -o HITS.txt [--spacing H --max-unknowns N]  trace points to the skin along the guiding field", cmd::trace::run),
     ("section", "cagelab section MESH SKELETON --node I [--radius-frac 0.2 --seeds 20] -o G.txt  cutting-section points G_p", cmd::section::run),
-    ("export-gltf", "cagelab export-gltf --coords mvc|green|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth --with-cage --no-normals]  animation as glTF morph targets", cmd::export_gltf::run),
-    ("anim-frames", "cagelab anim-frames --coords mvc|green|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR  one file per keyframe (character + cage)", cmd::anim_frames::run),
+    ("export-gltf", "cagelab export-gltf --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth --with-cage --no-normals]  animation as glTF morph targets", cmd::export_gltf::run),
+    ("anim-frames", "cagelab anim-frames --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR  one file per keyframe (character + cage)", cmd::anim_frames::run),
 ];
 
 fn usage() -> String {

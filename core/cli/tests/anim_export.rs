@@ -1,4 +1,4 @@
-//! `cagelab export-gltf` and `cagelab anim-frames` on a small octahedron in a cube cage.
+//! `cagelab export-gltf`, `anim-frames`, `weights` and `deform` on a small octahedron in a cube cage.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -63,5 +63,32 @@ fn anim_frames_writes_one_file_per_key() {
     // Cage scaled by 2 → the character scaled by 2 (Green reproduces similarities).
     let m = cagelab_mesh::io::read_path(d.join("frames/f_0.5.obj")).unwrap();
     assert!((m.positions[0] - glam::DVec3::new(1.0, 0.0, 0.0)).length() < 1e-5, "{}", m.positions[0]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn weights_and_deform_for_every_coordinates_kind() {
+    let d = setup("kinds");
+    let mut big = String::new();
+    for i in 0..8 {
+        big += &format!("v {} {} {}\n", ((i & 1) * 2 - 1) * 2, (((i >> 1) & 1) * 2 - 1) * 2, (((i >> 2) & 1) * 2 - 1) * 2);
+    }
+    big += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+    std::fs::write(d.join("big.obj"), big).unwrap();
+    for (kind, cols) in [("mvc", 8), ("green", 20), ("qmvc", 8), ("harmonic", 8)] {
+        let o = cagelab(&d, &["weights", "--coords", kind, "octa.obj", "cage.obj", "-o", "w.txt"]);
+        assert!(o.status.success(), "{kind}: {}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(d.join("w.txt")).unwrap();
+        let rows: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')).collect();
+        assert_eq!(rows.len(), 6, "{kind}: one row per character vertex");
+        assert!(rows.iter().all(|r| r.split_whitespace().count() == cols), "{kind}: {cols} columns");
+        // The cage scaled by 2: coordinates with linear precision scale the character by 2.
+        let o = cagelab(&d, &["deform", "--coords", kind, "octa.obj", "cage.obj", "big.obj", "-o", "out.obj"]);
+        assert!(o.status.success(), "{kind}: {}", String::from_utf8_lossy(&o.stderr));
+        let m = cagelab_mesh::io::read_path(d.join("out.obj")).unwrap();
+        assert!((m.positions[0] - glam::DVec3::new(1.0, 0.0, 0.0)).length() < 1e-5, "{kind}: {}", m.positions[0]);
+    }
+    let o = cagelab(&d, &["weights", "--coords", "bogus", "octa.obj", "cage.obj", "-o", "w.txt"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("harmonic"));
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -1,7 +1,8 @@
 //! Bind and deformation timings (prints figures; single thread, native).
 //! `cargo bench -p cagelab-coords --bench bind`. Best of a few runs (the machine may be shared).
 
-use cagelab_coords::{deform::DeformerF32, green, mvc, Cage};
+use cagelab_coords::harmonic::{self, HarmonicOptions};
+use cagelab_coords::{deform::DeformerF32, green, mvc, qmvc, Cage};
 use glam::DVec3;
 use std::time::Instant;
 
@@ -20,6 +21,9 @@ fn best<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 fn main() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/");
     let quick = std::env::args().any(|a| a == "--quick");
+    // `cargo bench --bench bind -- green` runs only the sections whose name contains "green".
+    let filter = std::env::args().skip(1).find(|a| !a.starts_with("--"));
+    let run = |name: &str| filter.as_deref().is_none_or(|f| name.contains(f));
     let mesh = match cagelab_mesh::io::read_path(format!("{data}meshes/beast.obj")) {
         Ok(m) => m,
         Err(e) => {
@@ -30,19 +34,47 @@ fn main() {
     let pts = &mesh.positions;
     println!("beast: {} points, cage {} vertices / {} triangles", pts.len(), cage.num_vertices(), cage.num_triangles());
     let runs = if quick { 1 } else { 3 };
-    let (t_ref, w_ref) = best(runs, || mvc::mvc_reference(&cage, pts, &mut |_| {}).unwrap());
-    println!("bind MVC reference (scalar, paper pseudo-code): {t_ref:8.1} ms");
-    let (t_opt, w_opt) = best(runs, || mvc::mvc(&cage, pts, &mut |_| {}).unwrap());
-    println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms   speed-up {:.2}x", t_ref / t_opt);
-    let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    println!("  max |reference - optimised| = {diff:.2e}");
-    let (t_gref, g_ref) = best(1, || green::green_reference(&cage, pts, &mut |_| {}).unwrap());
-    println!("bind Green reference (scalar, paper Alg. 1):    {t_gref:8.1} ms");
-    let (t_green, g_opt) = best(runs, || green::green(&cage, pts, &mut |_| {}).unwrap());
-    println!("bind Green optimised (f64x2, closed forms):     {t_green:8.1} ms   speed-up {:.2}x", t_gref / t_green);
-    let diff = g_ref.iter().zip(&g_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-    println!("  max |reference - optimised| = {diff:.2e}");
+    if run("mvc") {
+        let (t_ref, w_ref) = best(runs, || mvc::mvc_reference(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind MVC reference (scalar, paper pseudo-code): {t_ref:8.1} ms");
+        let (t_opt, w_opt) = best(runs, || mvc::mvc(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms   speed-up {:.2}x", t_ref / t_opt);
+        let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        println!("  max |reference - optimised| = {diff:.2e}");
+    }
+    if run("green") {
+        let (t_gref, g_ref) = best(1, || green::green_reference(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind Green reference (scalar, paper Alg. 1):    {t_gref:8.1} ms");
+        let (t_green, g_opt) = best(runs, || green::green(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind Green optimised (f64x2, closed forms):     {t_green:8.1} ms   speed-up {:.2}x", t_gref / t_green);
+        let diff = g_ref.iter().zip(&g_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        println!("  max |reference - optimised| = {diff:.2e}");
+    }
+    if run("qmvc") {
+        let poly = Cage::read_path(format!("{data}cages/beast_cage_poly.obj")).unwrap();
+        let quads = poly.polygons.iter().filter(|p| p.len() == 4).count();
+        let (t_q, _) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
+        println!("bind QMVC (beast_cage_poly, {quads} quads + {} triangles): {t_q:8.1} ms", poly.polygons.len() - quads);
+    }
+    if run("harmonic") {
+        let t = Instant::now();
+        let (_, st) = harmonic::harmonic_with(&cage, pts, &HarmonicOptions::default(), &mut |_| {}).unwrap();
+        println!(
+            "bind harmonic (grid {:?}, h {:.4}, {} unknowns, {} CG iterations over {} solves, {} projected points): {:8.1} ms, {:.1} MB",
+            st.grid,
+            st.h,
+            st.unknowns,
+            st.iterations,
+            cage.num_vertices(),
+            st.projected,
+            t.elapsed().as_secs_f64() * 1e3,
+            st.bytes as f64 / 1e6
+        );
+    }
 
+    if !run("deform") {
+        return;
+    }
     // Per-frame deformation, 100k vertices × 200 controls, f32.
     let (rows, cols) = (100_000usize, 200usize);
     let mut s = 1u32;

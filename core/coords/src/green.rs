@@ -25,7 +25,7 @@
 //! Output: #P×(#C+#F) row-major, φ columns then ψ columns (triangles in `Cage::triangles` order).
 
 use crate::lanes::{self, V};
-use crate::mvc::check_rows;
+use crate::rows::{check_rows, for_blocks};
 use crate::{Cage, CoordsError};
 use cagelab_mesh::query::closest_point_on_triangle;
 use glam::DVec3;
@@ -56,21 +56,9 @@ pub fn green_rows(
     let n = rows.len();
     let mut out = vec![0.0; n * cols];
     let mut s = GreenScratch::new(&gc);
-    let step = (n / 100).max(2);
-    let mut next_report = step;
-    let mut start = 0;
-    while start < n {
-        let len = 2.min(n - start);
-        let a = points[rows.start + start];
-        let xs = [a, points[rows.start + start + len - 1]];
-        gc.block(xs, len, &mut out[start * cols..(start + len) * cols], &mut s);
-        start += len;
-        if start >= next_report {
-            progress(start as f64 / n as f64);
-            next_report += step;
-        }
-    }
-    progress(1.0);
+    for_blocks(rows, cols, 2, &mut out, progress, |first, len, rows_out| {
+        gc.block([points[first], points[first + len - 1]], len, rows_out, &mut s);
+    });
     Ok(out)
 }
 

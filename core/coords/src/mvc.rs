@@ -20,6 +20,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::lanes::{self, V};
+use crate::rows::{check_rows, for_blocks};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -56,35 +57,14 @@ pub fn mvc_rows(
     let n = rows.len();
     let mut out = vec![0.0; n * nc];
     let mut scratch = Scratch::new(&pre);
-    let step = (n / 100).max(BLOCK);
-    let mut next_report = step;
-    let mut start = 0;
-    while start < n {
-        let len = BLOCK.min(n - start);
-        let mut xs = [points[rows.start + start]; BLOCK];
+    for_blocks(rows, nc, BLOCK, &mut out, progress, |first, len, rows_out| {
+        let mut xs = [points[first]; BLOCK];
         for b in 0..len {
-            xs[b] = points[rows.start + start + b];
+            xs[b] = points[first + b];
         }
-        let rows_out = &mut out[start * nc..(start + len) * nc];
         block_kernel(&pre, &xs, len, rows_out, &mut scratch);
-        start += len;
-        if start >= next_report {
-            progress(start as f64 / n as f64);
-            next_report += step;
-        }
-    }
-    progress(1.0);
+    });
     Ok(out)
-}
-
-pub(crate) fn check_rows(n: usize, rows: &Range<usize>) -> Result<(), CoordsError> {
-    if rows.start > rows.end || rows.end > n {
-        return Err(CoordsError::Invalid(format!(
-            "Row range {}..{} is outside the {} points",
-            rows.start, rows.end, n
-        )));
-    }
-    Ok(())
 }
 
 /// Per-cage data shared by all points: unique edges and, per face, its edges with orientation signs.

@@ -1,6 +1,7 @@
-//! The CageLab weight file: plain text, one row per character vertex, one column per cage vertex,
-//! values separated by spaces; for Green coordinates the #C φ columns come first, then the #F ψ columns
-//! (one per cage triangle). Blank lines and lines starting with `#` are ignored.
+//! The CageLab weight file: plain text, one row per character vertex, one column per cage vertex
+//! (MVC, QMVC: column i is cage vertex i in the cage file's order), values separated by spaces; for
+//! Green coordinates the #C φ columns come first, then the #F ψ columns (one per cage triangle of the
+//! fan triangulation, in polygon order). Blank lines and lines starting with `#` are ignored.
 
 use crate::{CoordsError, CoordsKind};
 
@@ -25,12 +26,12 @@ pub fn write(weights: &[f64], cols: usize) -> String {
 }
 
 /// Read a weight file and check it against what it must fit: `rows` character vertices and `cols`
-/// columns (MVC: #C; Green: #C + #F, see [`CoordsKind::columns`]). Returns #rows×cols row-major.
+/// columns (MVC, QMVC: #C; Green: #C + #F, see [`CoordsKind::columns`]). Returns #rows×cols row-major.
 /// `kind` only words the messages.
 pub fn read(text: &str, rows: usize, cols: usize, kind: CoordsKind) -> Result<Vec<f64>, CoordsError> {
     let err = |m: String| CoordsError::WeightsFile(m);
     let cols_what = match kind {
-        CoordsKind::Mvc => "one per cage vertex".to_string(),
+        CoordsKind::Mvc | CoordsKind::Qmvc | CoordsKind::Harmonic => "one per cage vertex".to_string(),
         CoordsKind::Green => "cage vertices (φ) then cage triangles (ψ)".to_string(),
     };
     let mut out = Vec::with_capacity(rows.saturating_mul(cols).min(1 << 28));

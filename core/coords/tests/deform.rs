@@ -1,7 +1,7 @@
 //! Deformation: f64 and f32 paths agree, delta updates equal full products, and the shared beast pose.
 
 mod common;
-use cagelab_coords::{deform, enclosure, green, mvc, Cage, CoordsKind};
+use cagelab_coords::{deform, enclosure, Cage, CoordsKind};
 use common::*;
 use glam::DVec3;
 
@@ -10,11 +10,8 @@ fn f32_full_and_delta_match_f64() {
     let mut rng = Rng::new(31);
     let cage = star_cage(&mut rng, 1);
     let pts = star_points(&mut rng, &cage, 5000);
-    for kind in [CoordsKind::Mvc, CoordsKind::Green] {
-        let w = match kind {
-            CoordsKind::Mvc => mvc::mvc(&cage, &pts, &mut |_| {}).unwrap(),
-            CoordsKind::Green => green::green(&cage, &pts, &mut |_| {}).unwrap(),
-        };
+    for kind in [CoordsKind::Mvc, CoordsKind::Green, CoordsKind::Qmvc] {
+        let w = cagelab_coords::bind(kind, &cage, &pts, &mut |_| {}).unwrap();
         let posed: Vec<DVec3> = cage.positions.iter().map(|p| *p + DVec3::new(rng.range(-0.1, 0.1), 0.0, p.z * 0.2)).collect();
         let k = deform::controls(kind, &cage, &posed).unwrap();
         let reference = deform::deform(&w, &k).unwrap();
@@ -67,10 +64,7 @@ fn beast_shared_pose() {
     let still: Vec<usize> = (0..cage.num_vertices()).filter(|&i| (cage.positions[i] - posed.positions[i]).length() == 0.0).collect();
     assert!(!still.is_empty());
     for kind in [CoordsKind::Mvc, CoordsKind::Green] {
-        let w = match kind {
-            CoordsKind::Mvc => mvc::mvc(&cage, &pts, &mut |_| {}).unwrap(),
-            CoordsKind::Green => green::green(&cage, &pts, &mut |_| {}).unwrap(),
-        };
+        let w = cagelab_coords::bind(kind, &cage, &pts, &mut |_| {}).unwrap();
         let out = deform::deform_cage(kind, &w, &cage, &posed.positions).unwrap();
         assert!(out.iter().all(|p| p.is_finite()));
         let moves: Vec<f64> = out.iter().zip(&pts).map(|(a, b)| (*a - *b).length()).collect();

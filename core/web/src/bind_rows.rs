@@ -1,7 +1,7 @@
 //! Worker-pool side of binding: each pool worker keeps the character's positions (sent once per
 //! model) and binds a range of rows on request, so N workers split one bind.
 
-use cagelab_coords::{green, mvc, CoordsKind};
+use cagelab_coords::CoordsKind;
 use glam::DVec3;
 use js_sys::{Float32Array, Object};
 use std::cell::RefCell;
@@ -42,7 +42,7 @@ pub fn bind_rows(
     end: usize,
     progress: &js_sys::Function,
 ) -> Result<Object, JsError> {
-    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
+    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc, green, qmvc or harmonic)"))?;
     let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
     let mut cb = js_progress(progress);
@@ -51,11 +51,7 @@ pub fn bind_rows(
         if p.is_empty() {
             return Err(JsError::new("the bind worker has no character (setBindPoints first)"));
         }
-        match kind {
-            CoordsKind::Mvc => mvc::mvc_rows(&cage, &p, start..end, &mut cb),
-            CoordsKind::Green => green::green_rows(&cage, &p, start..end, &mut cb),
-        }
-        .map_err(|e| JsError::new(&e.to_string()))
+        cagelab_coords::bind_rows(kind, &cage, &p, start..end, &mut cb).map_err(|e| JsError::new(&e.to_string()))
     })?;
     let rows = end - start;
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());

@@ -230,12 +230,11 @@ impl Viewer {
         self.update_weight_view();
     }
 
-    /// The active coordinates: "mvc", "green" or "" (none).
+    /// The active coordinates: "mvc", "green", "qmvc", "harmonic" or "" (none).
     #[wasm_bindgen(js_name = boundKind)]
     pub fn bound_kind(&self) -> String {
         match self.cage.as_ref().and_then(|c| c.bound.as_ref()) {
-            Some((CoordsKind::Mvc, _)) => "mvc".into(),
-            Some((CoordsKind::Green, _)) => "green".into(),
+            Some((kind, _)) => kind.id().into(),
             None => String::new(),
         }
     }

@@ -122,16 +122,12 @@ pub fn bind_weights(
     kind: &str,
     progress: &js_sys::Function,
 ) -> Result<Object, JsError> {
-    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
+    let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc, green, qmvc or harmonic)"))?;
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
     let mut cb = js_progress(progress);
-    let w = match kind {
-        CoordsKind::Mvc => mvc::mvc(&cage, &mesh.positions, &mut cb),
-        CoordsKind::Green => green::green(&cage, &mesh.positions, &mut cb),
-    }
-    .map_err(|e| JsError::new(&e.to_string()))?;
+    let w = cagelab_coords::bind(kind, &cage, &mesh.positions, &mut cb).map_err(|e| JsError::new(&e.to_string()))?;
     let rows = mesh.num_vertices();
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
     let wt = to_columns_f32(&w, rows, cols);

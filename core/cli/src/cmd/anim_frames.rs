@@ -1,4 +1,4 @@
-//! `cagelab anim-frames --coords mvc|green|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR`:
+//! `cagelab anim-frames --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR`:
 //! one file per keyframe for the deformed character (`P<time>.<ext>`) and the posed cage
 //! (`Pcage_<time>.<ext>`, polygons kept), as CageLab's Export Character / Export Cage.
 

@@ -1,4 +1,4 @@
-//! `cagelab deform --coords mvc|green MESH CAGE DEFORMED_CAGE -o OUT.obj`: bind MESH to CAGE, pose the cage
+//! `cagelab deform --coords mvc|green|qmvc|harmonic MESH CAGE DEFORMED_CAGE -o OUT.obj`: bind MESH to CAGE, pose the cage
 //! as DEFORMED_CAGE (same vertices, same order) and write the deformed mesh as OBJ.
 
 use crate::args::Args;

@@ -1,4 +1,4 @@
-//! `cagelab export-gltf --coords mvc|green|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth]
+//! `cagelab export-gltf --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth]
 //! [--with-cage] [--no-normals]`: bind MESH to CAGE, bake every keyframe of the CageLab animation
 //! ANIM.txt and write a .glb with one morph target per keyframe and a weights animation.
 

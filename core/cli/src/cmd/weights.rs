@@ -1,8 +1,8 @@
-//! `cagelab weights --coords mvc|green MESH CAGE -o W.txt`: bind a character to a cage and write the
+//! `cagelab weights --coords mvc|green|qmvc|harmonic MESH CAGE -o W.txt`: bind a character to a cage and write the
 //! CageLab weight file (one row per mesh vertex; MVC: #C columns; Green: #C φ then #F ψ columns).
 
 use crate::args::Args;
-use cagelab_coords::{enclosure, green, mvc, weights_file, Cage, CoordsKind};
+use cagelab_coords::{enclosure, weights_file, Cage, CoordsKind};
 use cagelab_mesh::io;
 
 pub fn run(a: Args) -> Result<(), String> {
@@ -27,19 +27,14 @@ pub fn run(a: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// `--coords mvc|green` (default mvc).
+/// `--coords mvc|green|qmvc|harmonic|harmonic` (default mvc).
 pub fn coords_kind(a: &Args) -> Result<CoordsKind, String> {
     let s = a.flag("--coords").unwrap_or("mvc");
-    CoordsKind::parse(s).ok_or_else(|| format!("--coords: `{s}` is not one of mvc, green"))
+    CoordsKind::parse(s).ok_or_else(|| format!("--coords: `{s}` is not one of mvc, green, qmvc, harmonic"))
 }
 
 pub fn compute(kind: CoordsKind, cage: &Cage, pts: &[glam::DVec3]) -> Result<Vec<f64>, String> {
-    let mut noop = |_| {};
-    match kind {
-        CoordsKind::Mvc => mvc::mvc(cage, pts, &mut noop),
-        CoordsKind::Green => green::green(cage, pts, &mut noop),
-    }
-    .map_err(|e| e.to_string())
+    cagelab_coords::bind(kind, cage, pts, &mut |_| {}).map_err(|e| e.to_string())
 }
 
 pub fn warn_outside(cage: &Cage, pts: &[glam::DVec3]) {

@@ -164,3 +164,16 @@ pub fn random_rotation(rng: &mut Rng) -> glam::DMat3 {
     let q = glam::DQuat::from_xyzw(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)).normalize();
     glam::DMat3::from_quat(q)
 }
+
+/// A cube [−1,1]³ of six quads (outward), corners moved by up to `jitter` so the quads are not planar.
+pub fn quad_cube(rng: &mut Rng, jitter: f64) -> Cage {
+    let mut v = Vec::new();
+    for k in 0..8 {
+        let c = DVec3::new(if k & 1 != 0 { 1.0 } else { -1.0 }, if k & 2 != 0 { 1.0 } else { -1.0 }, if k & 4 != 0 { 1.0 } else { -1.0 });
+        v.push(c + DVec3::new(rng.range(-jitter, jitter), rng.range(-jitter, jitter), rng.range(-jitter, jitter)));
+    }
+    let f = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
+    let cage = Cage::new(v, f).unwrap();
+    assert!(cage.signed_volume() > 0.0);
+    cage
+}
