@@ -5,6 +5,7 @@
 // takes. Workers are spawned on the first bind and kept; each gets the character's positions once
 // per model. Cancel cancels every worker; a crash in one is reported and restarts them all.
 
+import type { BindKind } from './project';
 import { WorkerCrashError } from './protocol';
 import { WorkerClient, type WorkerLike } from './worker-client';
 
@@ -15,7 +16,7 @@ export type BindArgs = {
   positions: Float64Array;
   sizes: Uint32Array;
   indices: Uint32Array;
-  kind: 'mvc' | 'green';
+  kind: BindKind;
 };
 export type BoundWeights = { weights: Float32Array; rows: number; cols: number };
 export type BindOptions = {
@@ -122,7 +123,8 @@ export class BindPool {
     const rows = args.points.length / 3;
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
-    const ranges = nw === 1 ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
+    // Harmonic coordinates solve on the whole cage whatever the rows: one chunk.
+    const ranges = nw === 1 || args.kind === 'harmonic' ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
     const workers = Math.min(nw, ranges.length);
     const done = new Array<number>(ranges.length).fill(0);
     const chunks: Chunk[] = [];

@@ -5,7 +5,7 @@
 import type { Viewer } from '../pkg/cagelab_web.js';
 import { CancelledError } from './protocol';
 import type { WorkerClient } from './worker-client';
-import type { AnimData } from './project';
+import type { AnimData, Coords } from './project';
 import { errorMessage, formatMs } from './format';
 
 /** What an export needs from the app state. */
@@ -14,7 +14,7 @@ export type ExportInputs = {
   meshName: string;
   /** Column-major f32 weights (cols × rows) bound to `rest`, or null to compute them. */
   weights: Float32Array | null;
-  kind: 'mvc' | 'green' | 'none';
+  kind: Coords;
   rest: Float64Array;
   sizes: Uint32Array;
   indices: Uint32Array;

@@ -9,7 +9,7 @@ import { BindPool, poolSize } from './bind-pool';
 import { Viewport, type Mode } from './viewport';
 import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
-import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData as ProjectSkeleton } from './project';
+import { COORDS_NAMES, newProject, offsetsOf, poseOf, validateProject, type BindKind, type Coords, type ModelRef, type Project, type SkeletonData as ProjectSkeleton } from './project';
 import { Storage, sha256Hex } from './storage';
 import { decodeShare, encodeShare, ShareLinkError } from './share';
 import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
@@ -45,7 +45,6 @@ type ParsedCage = {
 type Weights = { weights: Float32Array; rows: number; cols: number };
 /** The skeleton (kept current by the Skeleton tool after every edit; see skeleton-edit.ts). */
 type ParsedSkeleton = SkeletonData;
-type Coords = 'mvc' | 'green' | 'none';
 
 /** The app state. */
 const state = {
@@ -57,7 +56,7 @@ const state = {
   /** Whether the worker holds a field for the current character and skeleton. */
   field: false,
   /** Weights bound to the current rest cage, per coordinates. */
-  weights: {} as Partial<Record<'mvc' | 'green', Weights>>,
+  weights: {} as Partial<Record<BindKind, Weights>>,
   samples: [] as Sample[],
   backend: '',
   /** The project's identity and animation; the rest of a Project is read live (see snapshot()). */
@@ -125,9 +124,9 @@ let lastMesh: ParsedMesh | null = null;
 type CompareMode = 'off' | 'coords' | 'cages';
 const compare = {
   mode: 'off' as CompareMode,
-  coords2: 'green' as 'mvc' | 'green',
+  coords2: 'green' as BindKind,
   cage2: null as null | { name: string; parsed: ParsedCage },
-  weights2: {} as Partial<Record<'mvc' | 'green', Weights>>,
+  weights2: {} as Partial<Record<BindKind, Weights>>,
 };
 let viewer2: Viewer | null = null;
 let viewport2: Viewport | null = null;
@@ -779,16 +778,16 @@ async function bindCurrent(): Promise<void> {
 
 /** Weights of `kind` for the rest cage of `v` (cached in `cache`); null when cancelled or failed. */
 async function weightsFor(
-  kind: 'mvc' | 'green',
+  kind: BindKind,
   v: Viewer,
   cage: ParsedCage,
-  cache: Partial<Record<'mvc' | 'green', Weights>>,
+  cache: Partial<Record<BindKind, Weights>>,
 ): Promise<Weights | null> {
   const hit = cache[kind];
   if (hit) return hit;
   if (!state.model) return null;
   const t0 = performance.now();
-  const name = kind === 'mvc' ? 'Mean Value' : 'Green';
+  const name = COORDS_NAMES[kind];
   try {
     const w = await pool.bind({
       points: state.model.points,
@@ -861,7 +860,7 @@ async function refreshCompare(): Promise<void> {
   c2.hidden = false;
   if (lastMesh) viewer2.setMesh(lastMesh.vertices, lastMesh.triangles, lastMesh.edges, lastMesh.bbox, false);
   linkCameras(viewer);
-  let kind: 'mvc' | 'green' | null = null;
+  let kind: BindKind | null = null;
   let w: Weights | null = null;
   if (compare.mode === 'coords') {
     if (state.cage) {
@@ -915,10 +914,10 @@ function refreshLegend(): void {
 }
 
 /** Rows and columns a weight file must have for the loaded character, cage and coordinates. */
-function weightShape(kind: 'mvc' | 'green'): { rows: number; cols: number } | null {
+function weightShape(kind: BindKind): { rows: number; cols: number } | null {
   if (!state.model || !state.cage) return null;
   const p = state.cage.parsed;
-  return { rows: state.model.info.vertices, cols: kind === 'mvc' ? p.vertices : p.vertices + p.triangles };
+  return { rows: state.model.info.vertices, cols: kind === 'green' ? p.vertices + p.triangles : p.vertices };
 }
 
 function refreshUndo(): void {
@@ -977,7 +976,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
   });
   const coords2 = $<HTMLSelectElement>('coords2');
   coords2.addEventListener('change', () => {
-    compare.coords2 = coords2.value as 'mvc' | 'green';
+    compare.coords2 = coords2.value as BindKind;
     void refreshCompare();
   });
   const cage2Input = $<HTMLInputElement>('cage2-input');
@@ -1005,7 +1004,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
     redraw();
   });
   $('btn-save-weights').addEventListener('click', async () => {
-    const kind = v.boundKind() as 'mvc' | 'green';
+    const kind = v.boundKind() as BindKind;
     const w = state.weights[kind];
     if (!w) {
       showMessage('These weights were not computed here; bind them first.');
@@ -1033,7 +1032,7 @@ function setupCagePanel(v: Viewer, vp: Viewport): void {
       v.setWeights(kind, shape.rows, shape.cols, weights);
       state.weights[kind] = { weights, ...shape };
       hideMessage();
-      hints.set(`Loaded ${kind === 'mvc' ? 'Mean Value' : 'Green'} weights from ${f.name}.`);
+      hints.set(`Loaded ${COORDS_NAMES[kind]} weights from ${f.name}.`);
       redraw();
     } catch (e) {
       if (e instanceof CancelledError) return;

@@ -1,7 +1,12 @@
 // The project: everything a user makes, as plain data (Excalidraw style). Stored in IndexedDB,
 // written to project files and (compressed) to share links. Pure: no DOM, no wasm.
 
-export type Coords = 'mvc' | 'green' | 'none';
+/** Coordinates a character can be bound with. */
+export type BindKind = 'mvc' | 'green' | 'qmvc' | 'harmonic';
+export type Coords = BindKind | 'none';
+export const BIND_KINDS: readonly BindKind[] = ['mvc', 'green', 'qmvc', 'harmonic'];
+/** Names for messages and menus. */
+export const COORDS_NAMES: Record<BindKind, string> = { mvc: 'Mean Value', green: 'Green', qmvc: 'QMVC', harmonic: 'Harmonic' };
 export type Interp = 'linear' | 'smooth';
 
 /** Where the character comes from. A local file is identified by its SHA-256 content hash. */
@@ -234,7 +239,8 @@ export function validateProject(v: unknown): Project {
   const p = v as Record<string, unknown>;
   if (p.version !== 1) fail(`unsupported version ${String(p.version)}`);
   const cage = validateCage(p.cage);
-  const coords = p.coords === 'green' || p.coords === 'none' ? p.coords : p.coords === 'mvc' || p.coords === undefined ? 'mvc' : fail('unknown coordinates');
+  const coords: Coords =
+    p.coords === undefined ? 'mvc' : p.coords === 'none' || BIND_KINDS.includes(p.coords as BindKind) ? (p.coords as Coords) : fail('unknown coordinates');
   const camera = p.camera === null || p.camera === undefined ? null : str(p.camera, 'camera', 512);
   return {
     version: 1,

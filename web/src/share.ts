@@ -200,7 +200,8 @@ export function shareQuantum(rest: number[]): number {
 }
 
 // ---------- encode ----------
-const COORDS = ['mvc', 'green', 'none'] as const;
+// Appended kinds keep older links' indices.
+const COORDS = ['mvc', 'green', 'none', 'qmvc', 'harmonic'] as const;
 
 /** Encode a project into a URL fragment (without '#'). */
 export function encodeShare(p: Project): string {
@@ -314,7 +315,7 @@ export function decodeShare(fragment: string): Project {
   const name = r.str(200);
   const model = readModel(r);
   const ci = r.byte();
-  if (ci > 2) throw new ShareLinkError('The link names unknown coordinates.');
+  if (ci >= COORDS.length) throw new ShareLinkError('The link names unknown coordinates.');
   const camera = r.str(512) || null;
   const flags = r.byte();
   const speed = r.f64();

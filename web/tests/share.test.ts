@@ -51,6 +51,14 @@ function project(n: number, keys: number, moved: number, seed = 7): Project {
 }
 
 describe('share links', () => {
+  it('carry every coordinates kind (older links keep their indices)', () => {
+    for (const coords of ['mvc', 'green', 'none', 'qmvc', 'harmonic'] as const) {
+      const p = project(20, 1, 4);
+      p.coords = coords;
+      expect(decodeShare('#' + encodeShare(p)).coords).toBe(coords);
+    }
+  });
+
   it('round-trip: every number back within half a grid step, structure exact', () => {
     const p = project(150, 10, 40);
     const f = encodeShare(p);

@@ -21,9 +21,11 @@ fn best<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, T) {
 fn main() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/");
     let quick = std::env::args().any(|a| a == "--quick");
-    // `cargo bench --bench bind -- green` runs only the sections whose name contains "green".
-    let filter = std::env::args().skip(1).find(|a| !a.starts_with("--"));
-    let run = |name: &str| filter.as_deref().is_none_or(|f| name.contains(f));
+    // `cargo bench --bench bind -- green,qmvc` runs only those sections (mvc-reference, mvc,
+    // green-reference, green, qmvc, harmonic, deform); no list: all.
+    let filter: Option<Vec<String>> =
+        std::env::args().skip(1).find(|a| !a.starts_with("--")).map(|f| f.split(',').map(String::from).collect());
+    let run = |name: &str| filter.as_ref().is_none_or(|f| f.iter().any(|x| x == name));
     let mesh = match cagelab_mesh::io::read_path(format!("{data}meshes/beast.obj")) {
         Ok(m) => m,
         Err(e) => {
@@ -34,21 +36,31 @@ fn main() {
     let pts = &mesh.positions;
     println!("beast: {} points, cage {} vertices / {} triangles", pts.len(), cage.num_vertices(), cage.num_triangles());
     let runs = if quick { 1 } else { 3 };
+    let w_ref = run("mvc-reference").then(|| {
+        let (t, w) = best(runs, || mvc::mvc_reference(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind MVC reference (scalar, paper pseudo-code): {t:8.1} ms");
+        (t, w)
+    });
     if run("mvc") {
-        let (t_ref, w_ref) = best(runs, || mvc::mvc_reference(&cage, pts, &mut |_| {}).unwrap());
-        println!("bind MVC reference (scalar, paper pseudo-code): {t_ref:8.1} ms");
         let (t_opt, w_opt) = best(runs, || mvc::mvc(&cage, pts, &mut |_| {}).unwrap());
-        println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms   speed-up {:.2}x", t_ref / t_opt);
-        let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        println!("  max |reference - optimised| = {diff:.2e}");
+        println!("bind MVC optimised (blocked, shared edges):     {t_opt:8.1} ms");
+        if let Some((t_ref, w_ref)) = &w_ref {
+            let diff = w_ref.iter().zip(&w_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            println!("  speed-up {:.2}x, max |reference - optimised| = {diff:.2e}", t_ref / t_opt);
+        }
     }
+    let g_ref = run("green-reference").then(|| {
+        let (t, w) = best(1, || green::green_reference(&cage, pts, &mut |_| {}).unwrap());
+        println!("bind Green reference (scalar, paper Alg. 1):    {t:8.1} ms");
+        (t, w)
+    });
     if run("green") {
-        let (t_gref, g_ref) = best(1, || green::green_reference(&cage, pts, &mut |_| {}).unwrap());
-        println!("bind Green reference (scalar, paper Alg. 1):    {t_gref:8.1} ms");
         let (t_green, g_opt) = best(runs, || green::green(&cage, pts, &mut |_| {}).unwrap());
-        println!("bind Green optimised (f64x2, closed forms):     {t_green:8.1} ms   speed-up {:.2}x", t_gref / t_green);
-        let diff = g_ref.iter().zip(&g_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        println!("  max |reference - optimised| = {diff:.2e}");
+        println!("bind Green optimised (f64x2, closed forms):     {t_green:8.1} ms");
+        if let Some((t_ref, g_ref)) = &g_ref {
+            let diff = g_ref.iter().zip(&g_opt).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            println!("  speed-up {:.2}x, max |reference - optimised| = {diff:.2e}", t_ref / t_green);
+        }
     }
     if run("qmvc") {
         let poly = Cage::read_path(format!("{data}cages/beast_cage_poly.obj")).unwrap();

@@ -87,8 +87,8 @@ struct Face {
     m: [DVec3; 3],
     /// b_k(η) = d_{k+1} · lb_k (distance to the opposite edge over the height).
     lb: [f64; 3],
-    /// ∇b_k · m_l.
-    gm: [[f64; 3]; 3],
+    /// Cosines between edge normals: m0·m1, m1·m2, m2·m0 (∇b_k = −lb_k m_{k+1}, so ∇b_k·m_l = −lb_k m_{k+1}·m_l).
+    c: [f64; 3],
 }
 
 /// Reusable per-point lanes (two points at a time): per vertex a_k and r_k, per edge a_a·a_b and
@@ -148,8 +148,8 @@ impl GreenCage {
             let two_a = (p[1] - p[0]).cross(p[2] - p[0]).length();
             let lb = [0, 1, 2].map(|k| len[(k + 1) % 3] / two_a);
             // ∇b_k = −m_{k+1} ℓ_{k+1} / 2A.
-            let gm = [0, 1, 2].map(|k| [0, 1, 2].map(|l| -lb[k] * m[(k + 1) % 3].dot(m[l])));
-            faces.push(Face { v: *t, e, n, two_a, m, lb, gm });
+            let c = [m[0].dot(m[1]), m[1].dot(m[2]), m[2].dot(m[0])];
+            faces.push(Face { v: *t, e, n, two_a, m, lb, c });
         }
         let edge_len = edges.iter().map(|&[a, b]| (pos[a as usize] - pos[b as usize]).length()).collect();
         GreenCage { diag: cage.bbox_diagonal(), pos, tris, normals, edges, edge_len, faces }
@@ -174,12 +174,19 @@ impl GreenCage {
         let mut redo = [false; 2];
         for (b, &flagged) in flags.iter().enumerate().take(len) {
             let row = &mut out[b * cols..(b + 1) * cols];
-            self.write_lane(s, b, row);
-            let (phi, psi) = row.split_at_mut(self.pos.len());
-            if !flagged {
-                exterior_extension(&self.pos, &self.tris, &self.normals, xs[b], phi, psi);
+            // Σφ (and, through the total, finiteness: a finite sum has no inf or NaN term).
+            let sums = self.write_lane(s, b, row);
+            if flagged || !(sums.0 + sums.1).is_finite() {
+                redo[b] = true;
+                continue;
             }
-            redo[b] = flagged || !accurate(phi, psi);
+            let mut sum_phi = sums.0;
+            if sum_phi < 0.5 {
+                let (phi, psi) = row.split_at_mut(self.pos.len());
+                exterior_extension(&self.pos, &self.tris, &self.normals, xs[b], phi, psi);
+                sum_phi = phi.iter().sum();
+            }
+            redo[b] = (sum_phi - 1.0).abs() > 1e-8;
         }
         // After both lanes are written: the near-cage path reuses the scratch.
         for b in (0..len).filter(|&b| redo[b]) {
@@ -218,15 +225,19 @@ impl GreenCage {
         add_affine(t, j, a_in, -1.0, phi, psi);
     }
 
-    /// Lane `b` of the kernel's result into a row (#C φ, #F ψ).
-    fn write_lane(&self, s: &GreenScratch, b: usize, row: &mut [f64]) {
+    /// Lane `b` of the kernel's result into a row (#C φ, #F ψ). Returns (Σφ, Σψ).
+    fn write_lane(&self, s: &GreenScratch, b: usize, row: &mut [f64]) -> (f64, f64) {
         let (phi, psi) = row.split_at_mut(self.pos.len());
+        let (mut sp, mut sq) = (0.0, 0.0);
         for (o, w) in phi.iter_mut().zip(&s.w) {
             *o = w.to_array()[b];
+            sp += *o;
         }
         for (o, p) in psi.iter_mut().zip(&s.psi) {
             *o = p.to_array()[b];
+            sq += *o;
         }
+        (sp, sq)
     }
 
     /// φ (into `s.w`) and ψ (into `s.psi`) of two points, one per lane, by the closed forms of the
@@ -277,14 +288,14 @@ impl GreenCage {
             };
             let (d0, d1, d2) = (d(0, v0), d(1, v1), d(2, v2));
             s.psi[f] = d0 * l0 + d1 * l1 + d2 * l2 - h * om;
-            let g = &face.gm;
-            let term = |k: usize, dk: V| {
-                V::splat(face.lb[k]) * dk * om
-                    - h * (V::splat(g[k][0]) * l0 + V::splat(g[k][1]) * l1 + V::splat(g[k][2]) * l2)
-            };
-            s.w[v0] = s.w[v0] + term(0, d1);
-            s.w[v1] = s.w[v1] + term(1, d2);
-            s.w[v2] = s.w[v2] + term(2, d0);
+            // φ_k += lb_k (d_{k+1} Ω + h Σ_l (m_{k+1}·m_l) L_l).
+            let [c01, c12, c20] = face.c.map(V::splat);
+            let s0 = l0 + c01 * l1 + c20 * l2;
+            let s1 = l1 + c12 * l2 + c01 * l0;
+            let s2 = l2 + c20 * l0 + c12 * l1;
+            s.w[v0] = s.w[v0] + V::splat(face.lb[0]) * (d1 * om + h * s1);
+            s.w[v1] = s.w[v1] + V::splat(face.lb[1]) * (d2 * om + h * s2);
+            s.w[v2] = s.w[v2] + V::splat(face.lb[2]) * (d0 * om + h * s0);
         }
         let sp = special.to_array();
         [sp[0] != 0.0, sp[1] != 0.0]
