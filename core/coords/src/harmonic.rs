@@ -106,7 +106,7 @@ pub fn harmonic_with(
     // Classify; coarsen while the inside count exceeds the budget.
     let (grid, flags, cuts) = loop {
         // Shifted by an irrational fraction of h so axis-aligned cage faces do not pass through nodes.
-        let grid = Grid::covering(lo - DVec3::new(0.318, 0.271, 0.223) * h, hi, h, 1);
+        let grid = Grid::covering(lo - DVec3::new(0.307, 0.271, 0.223) * h, hi, h, 1);
         let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(&mesh, &grid, a)).collect();
         let mut votes = vec![0u8; grid.len()];
         for s in &scans {

@@ -59,9 +59,7 @@ pub fn mvc_rows(
     let mut scratch = Scratch::new(&pre);
     for_blocks(rows, nc, BLOCK, &mut out, progress, |first, len, rows_out| {
         let mut xs = [points[first]; BLOCK];
-        for b in 0..len {
-            xs[b] = points[first + b];
-        }
+        xs[..len].copy_from_slice(&points[first..first + len]);
         block_kernel(&pre, &xs, len, rows_out, &mut scratch);
     });
     Ok(out)
