@@ -149,6 +149,8 @@ mod tests {
         let none = bake(&pts, &cage, None, Weights::Compute, &[pose.clone()], &mut |_| {}).unwrap();
         assert_eq!(none[0], pts);
         assert!(bake(&pts, &cage, None, Weights::Compute, &[pose[..3].to_vec()], &mut |_| {}).is_err());
-        assert!(parse_coords("harmonic").is_err());
+        assert!(parse_coords("bogus").unwrap_err().to_string().contains("harmonic"));
+        assert_eq!(parse_coords("QMVC").unwrap(), Some(CoordsKind::Qmvc));
+        assert_eq!(parse_coords("harmonic").unwrap(), Some(CoordsKind::Harmonic));
     }
 }
