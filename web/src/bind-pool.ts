@@ -118,7 +118,8 @@ export class BindPool {
     const rows = args.points.length / 3;
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
-    const ranges = nw === 1 ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
+    // Harmonic coordinates solve on the whole cage whatever the rows: one chunk.
+    const ranges = nw === 1 || args.kind === 'harmonic' ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
     const workers = Math.min(nw, ranges.length);
     const done = new Array<number>(ranges.length).fill(0);
     const chunks: WeightChunk[] = [];

@@ -3,6 +3,7 @@
 
 import { createViewer, type Viewer } from '../../pkg/cagelab_web.js';
 import { errorMessage, formatMs } from '../format';
+import { COORDS_NAMES } from '../project';
 import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
@@ -18,7 +19,7 @@ export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: Weigh
   const model = s().model;
   if (!model) return null;
   const t0 = performance.now();
-  const name = kind === 'mvc' ? 'Mean Value' : 'Green';
+  const name = COORDS_NAMES[kind];
   try {
     const w = await app.pool.bind({ points: model.points, cage, kind }, { onProgress: progress });
     cache[kind] = w;
@@ -61,7 +62,7 @@ export function weightShape(kind: BoundKind): { rows: number; cols: number } | n
   const { model, cage } = s();
   if (!model || !cage) return null;
   const p = cage.parsed;
-  return { rows: model.info.vertices, cols: kind === 'mvc' ? p.vertices : p.vertices + p.triangles };
+  return { rows: model.info.vertices, cols: kind === 'green' ? p.vertices + p.triangles : p.vertices };
 }
 
 /** Link the other view's camera to `from`'s (split view). */

@@ -7,7 +7,7 @@ import { loadCageFile } from '../app/load';
 import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
 import { errorMessage, formatCount } from '../format';
-import { offsetsOf, poseOf, type Coords } from '../project';
+import { COORDS_NAMES, offsetsOf, poseOf, type Coords } from '../project';
 import { CancelledError, type BoundKind } from '../protocol';
 
 export function mount(app: App): void {
@@ -40,7 +40,7 @@ export function mount(app: App): void {
       v().setWeights(kind, shape.rows, shape.cols, weights);
       s.weights[kind] = { weights, ...shape };
       hideMessage();
-      hints.set(`Loaded ${kind === 'mvc' ? 'Mean Value' : 'Green'} weights from ${f.name}.`);
+      hints.set(`Loaded ${COORDS_NAMES[kind]} weights from ${f.name}.`);
       store.touch('weights');
       cageEdited();
     } catch (e) {
