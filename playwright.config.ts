@@ -11,6 +11,9 @@ const base = [
   '--disable-quic',
 ];
 const PORT = Number(process.env.E2E_PORT ?? 4317);
+// The built site to serve: scripts/e2e.sh (npm test) builds into dist-e2e/ so a running `npm start`
+// keeps its dist/; a plain `vite build && playwright test` serves dist/.
+const DIST = process.env.E2E_DIST ?? 'dist';
 
 export default defineConfig({
   testDir: 'e2e',
@@ -26,7 +29,9 @@ export default defineConfig({
     deviceScaleFactor: 1,
   },
   webServer: {
-    command: `node_modules/.bin/vite preview --host 127.0.0.1 --port ${PORT} --strictPort`,
+    // --bypass-lock: Vite allows one preview per project; this one has its own port (and folder), so it
+    // runs beside `npm start`'s.
+    command: `node_modules/.bin/vite preview --bypass-lock --outDir ../${DIST} --host 127.0.0.1 --port ${PORT} --strictPort`,
     url: `http://127.0.0.1:${PORT}/`,
     reuseExistingServer: false,
     timeout: 60_000,

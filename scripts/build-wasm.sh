@@ -8,6 +8,10 @@ source scripts/env.sh
 
 OUT=web/pkg
 WASM="$OUT/cagelab_web_bg.wasm"
+# One build at a time per clone (npm start and npm test together): the second waits, then finds it up to date.
+mkdir -p "$OUT"
+exec 9>"$OUT/.lock"
+flock 9
 # The stamp is taken when a build starts, so sources edited during a build trigger the next one.
 STAMP="$OUT/.built-from"
 if [ -f "$WASM" ] && [ -f "$STAMP" ] && [ -z "$(find core .cargo Cargo.toml Cargo.lock -newer "$STAMP" -type f \( -name '*.rs' -o -name '*.toml' -o -name '*.wgsl' -o -name 'Cargo.lock' \) 2>/dev/null | head -1)" ]; then

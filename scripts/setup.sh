@@ -8,6 +8,10 @@ source scripts/env.sh
 step() { printf '\033[1m[setup]\033[0m %s\n' "$*"; }
 as_root() { if [ "$(id -u)" = 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else "$@"; fi; }
 
+# One setup at a time per clone: `npm start` and `npm test` started together must not both run npm ci.
+exec 8>"${TMPDIR:-/tmp}/cagelab-setup-$(printf %s "$PWD" | cksum | cut -d' ' -f1).lock"
+flock 8
+
 command -v cargo >/dev/null || { echo "Rust (cargo) is required: https://rustup.rs" >&2; exit 1; }
 command -v npm >/dev/null || { echo "Node.js 20+ with npm is required" >&2; exit 1; }
 

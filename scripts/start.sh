@@ -4,7 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 source scripts/env.sh
-PORT="${PORT:-8080}"
+# The first free port from 8080 unless PORT is given (a second clone serving gets 8081).
+PORT="${PORT:-$(node scripts/free-port.mjs 8080)}"
 echo
 echo "  CageLab Web: http://127.0.0.1:${PORT}/"
 echo

@@ -14,5 +14,4 @@ tsc --noEmit -p .
 echo "== TypeScript unit tests =="
 vitest run
 echo "== e2e (Playwright, headless Chromium) =="
-vite build --logLevel warn
-playwright test
+bash scripts/e2e.sh
