@@ -16,6 +16,7 @@ import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
 import { Animator } from './animator';
 import { Exports } from './exports';
 import { SkeletonTool, type SkeletonData } from './skeleton-edit';
+import { registerOffline } from './offline';
 
 type MeshInfo = {
   vertices: number;
@@ -1668,6 +1669,7 @@ async function start(): Promise<void> {
   }
   await samples;
   document.body.dataset.ready = 'true';
+  registerOffline();
   if (viewer) await restoreSession();
   document.body.dataset.restored = 'true';
 }
