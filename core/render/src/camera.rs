@@ -98,6 +98,17 @@ impl Camera {
         self.distance = r / half.sin() * 1.05;
     }
 
+    /// Move back along the view direction (target and angles kept) until the box [lo, hi] fits a
+    /// view of `aspect`: e.g. a camera shared from a wide screen, opened on a phone. Never moves
+    /// closer. The sphere around the target through the box's far side must fit the narrower of
+    /// the two fields of view (the same margin as `frame`).
+    pub fn keep_in_view(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
+        let r = (hi - lo).length() * 0.5 + ((lo + hi) * 0.5 - self.target).length();
+        let half_x = ((self.fov_y * 0.5).tan() * aspect.max(1e-3)).atan();
+        let half = (self.fov_y * 0.5).min(half_x);
+        self.distance = self.distance.max(r.max(1e-9) / half.sin() * 1.05);
+    }
+
     /// Front view of the box (yaw 0, pitch 0), then frame.
     pub fn reset_view(&mut self, lo: Vec3, hi: Vec3, aspect: f32) {
         self.yaw = 0.0;
@@ -219,6 +230,37 @@ mod tests {
             let (x, _, _) = c.project(p, 200.0, 500.0).unwrap();
             assert!((0.0..=200.0).contains(&x), "corner off a narrow screen: {x}");
         }
+    }
+
+    #[test]
+    fn keep_in_view_fits_a_wide_screen_camera_on_a_narrow_screen() {
+        let (lo, hi) = (Vec3::new(-2.0, 0.0, -0.5), Vec3::new(2.0, 1.5, 0.5));
+        let corners = |c: &Camera, w: f32, h: f32| {
+            (0..8).all(|i| {
+                let p = Vec3::new([lo.x, hi.x][i & 1], [lo.y, hi.y][(i >> 1) & 1], [lo.z, hi.z][(i >> 2) & 1]);
+                c.project(p, w, h).is_some_and(|(x, y, _)| (0.0..=w).contains(&x) && (0.0..=h).contains(&y))
+            })
+        };
+        let mut c = Camera::default();
+        c.frame(lo, hi, 820.0 / 690.0);
+        c.orbit(60.0, -20.0);
+        c.pan(30.0, 10.0, 690.0);
+        // On the screen it was made for, keep_in_view never moves closer.
+        let d0 = c.distance;
+        c.keep_in_view(lo, hi, 820.0 / 690.0);
+        assert!(c.distance >= d0);
+        // A phone in portrait: the wide box was cut on the sides; after keep_in_view it is whole,
+        // seen from the same direction about the same target.
+        let (w, h) = (412.0, 600.0);
+        let before = c.clone();
+        assert!(!corners(&c, w, h), "the test needs a camera that cuts the box");
+        c.keep_in_view(lo, hi, w / h);
+        assert!(corners(&c, w, h), "box still cut at distance {}", c.distance);
+        assert_eq!((c.target, c.yaw, c.pitch, c.fov_y), (before.target, before.yaw, before.pitch, before.fov_y));
+        // Idempotent once it fits.
+        let d1 = c.distance;
+        c.keep_in_view(lo, hi, w / h);
+        assert_eq!(c.distance, d1);
     }
 
     #[test]

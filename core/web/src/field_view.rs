@@ -132,6 +132,50 @@ pub fn slice_view(field: &Field, lo: DVec3, hi: DVec3, axis: usize, t: f64, res:
     SliceView { tri_vertices: tv, tri_indices: ti, iso_vertices: iv, iso_indices: ii, plane: [n[0], n[1], n[2], origin[axis] as f32] }
 }
 
+/// Whether `p` (on the slice plane orthogonal to `axis`) lies on the drawn slice: inside one of its
+/// triangles (`tri_vertices` #N×6, `tri_indices` #T×3, as in [`SliceView`]), i.e. inside the skin.
+/// Tested in the plane's two other coordinates; edges count as inside.
+pub fn slice_contains(tri_vertices: &[f32], tri_indices: &[u32], axis: usize, p: DVec3) -> bool {
+    let (a, b) = ((axis.min(2) + 1) % 3, (axis.min(2) + 2) % 3);
+    let q = |k: u32| {
+        let i = 6 * k as usize;
+        tri_vertices.get(i..i + 3).map(|v| (v[a] as f64, v[b] as f64))
+    };
+    let (x, y) = (p[a], p[b]);
+    let side = |(ax, ay): (f64, f64), (bx, by): (f64, f64)| (bx - ax) * (y - ay) - (by - ay) * (x - ax);
+    tri_indices.chunks_exact(3).any(|t| {
+        let (Some(u), Some(v), Some(w)) = (q(t[0]), q(t[1]), q(t[2])) else { return false };
+        let (d0, d1, d2) = (side(u, v), side(v, w), side(w, u));
+        (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
+    })
+}
+
+/// Sphere instances (x y z r, r g b, 0: #S×8) that draw an integral line `path` (#P×3) visibly
+/// from any distance: beads of radius `r` at most `r` apart along the polyline, the seed (white)
+/// and the end (red) 1.8 × larger. At most `max_beads` beads (then spaced further apart).
+pub fn trace_beads(path: &[DVec3], r: f64, max_beads: usize) -> Vec<f32> {
+    let mut out = Vec::new();
+    let mut put = |p: DVec3, r: f64, c: [f32; 3]| out.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32, r as f32, c[0], c[1], c[2], 0.0]);
+    let (Some(&first), Some(&last)) = (path.first(), path.last()) else { return Vec::new() };
+    let length: f64 = path.windows(2).map(|w| (w[1] - w[0]).length()).sum();
+    let gap = r.max(length / max_beads.max(1) as f64);
+    let line = [1.0f32, 0.35, 0.1];
+    // Walk the polyline and drop a bead every `gap` of arc length.
+    let mut next = gap;
+    let mut walked = 0.0;
+    for w in path.windows(2) {
+        let l = (w[1] - w[0]).length();
+        while next <= walked + l && l > 0.0 {
+            put(w[0] + (w[1] - w[0]) * ((next - walked) / l), r, line);
+            next += gap;
+        }
+        walked += l;
+    }
+    put(first, 1.8 * r, [1.0, 1.0, 1.0]);
+    put(last, 1.8 * r, [1.0, 0.05, 0.05]);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,6 +219,46 @@ mod tests {
         }
         // 4 − 1.8² = 0.76; a slice stopping at the last pixel centre inside loses ≈ 8 % of it.
         assert!((band - 0.76).abs() < 0.76 * 0.02, "band area {band}, expected 0.76");
+    }
+
+    #[test]
+    fn slice_contains_exactly_the_drawn_triangles() {
+        // Two triangles making the square [0, 2]² in the z = 0.5 plane (axis 2), plus a far one.
+        let tv = [0., 0., 0.5, 0., 0., 0., 2., 0., 0.5, 0., 0., 0., 2., 2., 0.5, 0., 0., 0., 0., 2., 0.5, 0., 0., 0.];
+        let ti = [0u32, 1, 2, 0, 2, 3];
+        let on = |x: f64, y: f64| slice_contains(&tv, &ti, 2, DVec3::new(x, y, 0.5));
+        assert!(on(1.0, 1.0) && on(0.1, 1.9) && on(1.9, 0.1) && on(2.0, 2.0));
+        assert!(!on(-0.01, 1.0) && !on(1.0, 2.01) && !on(3.0, 3.0));
+        // Clockwise triangles count too; indices out of range are ignored, never a panic.
+        assert!(slice_contains(&tv, &[0, 2, 1], 2, DVec3::new(1.5, 0.5, 0.5)));
+        assert!(!slice_contains(&tv, &[0, 1, 99], 2, DVec3::new(1.5, 0.5, 0.5)));
+        // Axis 0: the (y, z) coordinates are tested.
+        let tx = [0.5f32, 0., 0., 0., 0., 0., 0.5, 1., 0., 0., 0., 0., 0.5, 0., 1., 0., 0., 0.];
+        assert!(slice_contains(&tx, &[0, 1, 2], 0, DVec3::new(0.5, 0.2, 0.2)));
+        assert!(!slice_contains(&tx, &[0, 1, 2], 0, DVec3::new(0.5, 0.8, 0.8)));
+    }
+
+    #[test]
+    fn trace_beads_cover_the_line_without_gaps() {
+        let path = vec![DVec3::ZERO, DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.0, 0.5, 0.0)];
+        let r = 0.05;
+        let b = trace_beads(&path, r, 1000);
+        let beads: Vec<DVec3> = b.chunks_exact(8).map(|s| DVec3::new(s[0] as f64, s[1] as f64, s[2] as f64)).collect();
+        let n = beads.len();
+        // Seed and end markers last, larger.
+        assert_eq!(beads[n - 2], path[0]);
+        assert!((beads[n - 1] - path[2]).length() < 1e-6);
+        assert!(b[8 * (n - 1) + 3] > r as f32);
+        // Every point of the polyline is within r of a bead (so the drawn line has no gaps).
+        for k in 0..=300 {
+            let s = 1.5 * k as f64 / 300.0;
+            let p = if s <= 1.0 { DVec3::new(s, 0.0, 0.0) } else { DVec3::new(1.0, s - 1.0, 0.0) };
+            let d = beads.iter().map(|q| (*q - p).length()).fold(f64::INFINITY, f64::min);
+            assert!(d <= r + 1e-6, "gap at {p}: nearest bead {d}");
+        }
+        // A bead budget spaces them further apart instead of growing without bound.
+        assert!(trace_beads(&path, 1e-6, 50).len() / 8 <= 52);
+        assert!(trace_beads(&[], r, 10).is_empty());
     }
 
     #[test]

@@ -22,3 +22,4 @@ pub mod field_view;
 pub mod posing;
 pub mod anim;
 pub mod skeleton_edit;
+pub mod skeleton_pose;

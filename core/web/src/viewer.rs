@@ -32,6 +32,11 @@ pub struct Viewer {
     /// The GPU holds the bound weights and deforms (see viewer_gpu); `force_cpu` is a test hook.
     pub(crate) gpu_deform: bool,
     pub(crate) force_cpu: bool,
+    /// The drawn slice's triangles (#N×6 vertices, #T×3 indices) and its axis, to tell a press on
+    /// the slice inside the skin from one on the empty part of its plane.
+    slice_tris: Option<(Vec<f32>, Vec<u32>, usize)>,
+    /// The skeleton's drawn points bound to the cage, so it is drawn posed with the character.
+    skel_pose: crate::skeleton_pose::PointBinding,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -53,6 +58,8 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         skel_ui: Default::default(),
         gpu_deform: false,
         force_cpu: false,
+        skel_pose: Default::default(),
+        slice_tris: None,
     })
 }
 
@@ -144,6 +151,8 @@ impl Viewer {
         self.gpu.set_triangles("slice", tri_v, tri_i);
         self.gpu.set_lines("slice-iso", iso_v, iso_i);
         self.style.clip = Some([plane[0], plane[1], plane[2], plane[3]]);
+        let axis = (0..3).max_by(|&a, &b| plane[a].abs().total_cmp(&plane[b].abs())).unwrap_or(2);
+        self.slice_tris = Some((tri_v.to_vec(), tri_i.to_vec(), axis));
         Ok(())
     }
 
@@ -152,7 +161,9 @@ impl Viewer {
         self.gpu.set_triangles("slice", &[], &[]);
         self.gpu.set_lines("slice-iso", &[], &[]);
         self.gpu.set_lines("xray-trace", &[], &[]);
+        self.gpu.set_spheres("xray-trace-beads", &[]);
         self.style.clip = None;
+        self.slice_tris = None;
     }
 
     /// Show an integral line (`path` #P×3) through the skin.
@@ -162,6 +173,20 @@ impl Viewer {
         let v: Vec<f32> = path.chunks_exact(3).flat_map(|p| [p[0] as f32, p[1] as f32, p[2] as f32, 1.0, 0.1, 0.1]).collect();
         let idx: Vec<u32> = (1..n as u32).flat_map(|i| [i - 1, i]).collect();
         self.gpu.set_lines("xray-trace", &v, &idx);
+        // A 1 px line a few pixels long is easy to miss: beads along it, seed and end marked.
+        let pts: Vec<DVec3> = path.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
+        let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length()) as f64;
+        self.gpu.set_spheres("xray-trace-beads", &crate::field_view::trace_beads(&pts, diag * 0.003, 400));
+    }
+
+    /// Like `slicePoint`, but only where the slice is drawn (inside the skin): empty elsewhere.
+    #[wasm_bindgen(js_name = sliceHit)]
+    pub fn slice_hit(&self, x: f32, y: f32, w: f32, h: f32) -> Vec<f64> {
+        let p = self.slice_point(x, y, w, h);
+        match (&self.slice_tris, p.as_slice()) {
+            (Some((tv, ti, axis)), [a, b, c]) if crate::field_view::slice_contains(tv, ti, *axis, DVec3::new(*a, *b, *c)) => p,
+            _ => Vec::new(),
+        }
     }
 
     /// Where the view ray through (x, y) CSS px of a w×h view meets the slice plane
@@ -200,6 +225,7 @@ impl Viewer {
         self.cage = None;
         self.update_cage_overlay();
         self.show_rest_character();
+        self.skel_follow_pose();
     }
 
     #[wasm_bindgen(js_name = hasCage)]
@@ -217,6 +243,7 @@ impl Viewer {
         self.sync_deform_path();
         self.redeform();
         self.update_weight_view();
+        self.skel_follow_pose();
         Ok(())
     }
 
@@ -228,6 +255,7 @@ impl Viewer {
         }
         self.show_rest_character();
         self.update_weight_view();
+        self.skel_follow_pose();
     }
 
     /// The active coordinates: "mvc", "green" or "" (none).
@@ -259,6 +287,7 @@ impl Viewer {
             c.rebase().map_err(|e| JsError::new(&e))?;
         }
         self.show_rest_character();
+        self.skel_follow_pose();
         Ok(())
     }
 
@@ -529,6 +558,16 @@ impl Viewer {
         }
     }
     /// Front view, framed.
+    /// Move back (same target and angles) until the character fits this view: a camera made
+    /// on a wider screen (share link) opened on a narrow one.
+    #[wasm_bindgen(js_name = keepInView)]
+    pub fn keep_in_view(&mut self) {
+        if let Some((lo, hi)) = self.bbox {
+            let a = self.aspect();
+            self.camera.keep_in_view(lo, hi, a);
+        }
+    }
+
     #[wasm_bindgen(js_name = resetView)]
     pub fn reset_view(&mut self) {
         if let Some((lo, hi)) = self.bbox {
@@ -614,6 +653,7 @@ impl Viewer {
     fn after_edit(&mut self) {
         self.update_cage_overlay();
         self.redeform();
+        self.skel_follow_pose();
     }
 
     pub(crate) fn redeform(&mut self) {

@@ -78,6 +78,12 @@ impl Viewer {
         Ok(())
     }
 
+    /// Whether the skeleton is drawn posed (then the Skeleton tool does not edit it).
+    #[wasm_bindgen(js_name = skelPosed)]
+    pub fn skel_posed_js(&self) -> bool {
+        self.skel_posed()
+    }
+
     /// Draw the skeleton or not ("Draw skeleton").
     #[wasm_bindgen(js_name = skelSetShown)]
     pub fn skel_set_shown(&mut self, on: bool) {
@@ -101,6 +107,9 @@ impl Viewer {
     /// Hover at (x, y): true when the highlight changed (redraw).
     #[wasm_bindgen(js_name = skelHover)]
     pub fn skel_hover(&mut self, x: f32, y: f32, w: f32, h: f32) -> bool {
+        if self.skel_posed() {
+            return false;
+        }
         let Some(e) = self.skel_ui.edit.as_mut() else { return false };
         let changed = with_screen(&self.camera, w, h, |s| e.hover_at(s, DVec2::new(x as f64, y as f64), PICK_PX));
         if changed {
@@ -109,11 +118,15 @@ impl Viewer {
         changed
     }
 
-    /// Left button down: "bending", "node", "curve" or "none" (nothing under the cursor).
+    /// Left button down: "bending", "node", "curve", "none" (nothing under the cursor) or
+    /// "posed" (the character is posed: the skeleton is drawn posed and cannot be edited).
     #[wasm_bindgen(js_name = skelDown)]
     pub fn skel_down(&mut self, x: f32, y: f32, w: f32, h: f32, ctrl: bool, alt: bool) -> String {
         if self.skel_ui.hidden {
             return "none".into();
+        }
+        if self.skel_posed() {
+            return "posed".into();
         }
         let Some(e) = self.skel_ui.edit.as_mut() else { return "none".into() };
         with_screen(&self.camera, w, h, |s| e.down(s, DVec2::new(x as f64, y as f64), PICK_PX, ctrl, alt)).into()
@@ -309,6 +322,19 @@ impl Viewer {
     }
 
     /// Draw the edited skeleton (x-ray layers; highlight last so it is on top).
+    /// Redraw the skeleton after the cage pose or binding changed (it is drawn posed).
+    pub(super) fn skel_follow_pose(&mut self) {
+        if self.skel_ui.edit.is_some() {
+            self.skel_redraw();
+        }
+    }
+
+    /// The skeleton is drawn posed (bound cage away from its rest pose): edits, which work on the
+    /// rest skeleton, wait until the pose is reset.
+    pub(super) fn skel_posed(&self) -> bool {
+        self.cage.as_ref().is_some_and(|c| c.bound.is_some() && c.pose.current != c.cage.positions)
+    }
+
     pub(super) fn skel_redraw(&mut self) {
         let Some(e) = self.skel_ui.edit.as_ref().filter(|_| !self.skel_ui.hidden) else {
             self.skel_clear_layers();
@@ -316,9 +342,14 @@ impl Viewer {
         };
         let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length());
         let r = diag * 0.004;
-        let (v, i) = e.line_buffers();
-        let inst = e.sphere_instances(r, self.skel_ui.tool);
-        let hl = e.highlight_instances(r);
+        let (mut v, i) = e.line_buffers();
+        let mut inst = e.sphere_instances(r, self.skel_ui.tool);
+        let mut hl = e.highlight_instances(r);
+        // Posed character: the skeleton follows with the same coordinates (an open cage has none:
+        // then it stays at rest, like the character).
+        if let Some((c, kind)) = self.cage.as_ref().and_then(|c| Some((c, c.bound.as_ref()?.0))).filter(|(c, _)| c.pose.current != c.cage.positions) {
+            let _ = self.skel_pose.pose_buffers(kind, &c.cage, &c.pose.current, &mut [(&mut v, 6), (&mut inst, 8), (&mut hl, 8)]);
+        }
         self.gpu.set_lines("xray-skeleton", &v, &i);
         self.gpu.set_spheres("xray-skeleton-nodes", &inst);
         self.gpu.set_spheres("xray-skeleton-hl", &hl);
