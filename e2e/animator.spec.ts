@@ -6,20 +6,7 @@ import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import validator from 'gltf-validator';
 import { unzipSync } from 'fflate';
-import { canvasImage, diffFraction, dropFile, openApp, settle, sharedMesh } from './helpers';
-
-/** Close the message box if one is shown (it overlays the canvas in screenshots). */
-async function dismiss(page: Page): Promise<void> {
-  if (await page.locator('#message').isVisible()) await page.click('#message-close');
-}
-
-async function loadBeast(page: Page): Promise<void> {
-  await page.selectOption('#sample-select', 'beast');
-  await expect(page.locator('#info-vertices')).toHaveText('28,388');
-  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
-  await dismiss(page);
-  await settle(page);
-}
+import { canvasImage, diffFraction, dismiss, dropFile, loadBeast, openApp, sharedMesh } from './helpers';
 
 /** Select the `count` handles with the largest x (a limb side) and move them by (dx, dy, dz) with
  * the nudge fields (the same path as a user typing exact moves). */

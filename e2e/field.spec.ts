@@ -1,13 +1,9 @@
 // The Field view (issue 5, app part): slice coloured by f with isolines, draggable; click traces.
 import { expect, test } from '@playwright/test';
-import { canvasImage, diffFraction, openApp, pickSample } from './helpers';
+import { canvasImage, diffFraction, dinopetWithSkeleton } from './helpers';
 
 test('field slice shows f, follows the slider and a drag in the view, and a click traces an integral line', async ({ page }) => {
-  await openApp(page);
-  await pickSample(page, 'dinopet', '4,500');
-  await page.locator('#skeleton-panel summary').click();
-  await page.click('#btn-auto-skeleton');
-  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
+  await dinopetWithSkeleton(page);
   await page.uncheck('#show-skeleton');
   const plain = await canvasImage(page);
   await page.locator('#field-panel summary').click();
@@ -41,7 +37,7 @@ test('field slice shows f, follows the slider and a drag in the view, and a clic
   await page.waitForTimeout(800);
   const before = await canvasImage(page);
   await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
-  await expect(page.locator('#trace-info')).toContainText(/Reached|Stuck|LeftVolume/);
+  await expect(page.locator('#trace-info')).toContainText(/Reached|Stopped|outside|left the character/);
   await expect(page.locator('#trace-info')).toContainText('Reached');
   const traced = await canvasImage(page);
   expect(diffFraction(before, traced)).toBeGreaterThan(0);

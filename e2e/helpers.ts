@@ -20,6 +20,29 @@ export async function openApp(page: Page): Promise<void> {
   expect(errors, 'no uncaught page errors at start').toEqual([]);
 }
 
+/** Close the message box if one is shown (it overlays the canvas in screenshots). */
+export async function dismiss(page: Page): Promise<void> {
+  if (await page.locator('#message').isVisible()) await page.click('#message-close');
+}
+
+/** The beast sample with its cage, Mean Value coordinates bound, message closed. */
+export async function loadBeast(page: Page): Promise<void> {
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#info-vertices')).toHaveText('28,388');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
+  await dismiss(page);
+  await settle(page);
+}
+
+/** Dinopet with its automatic skeleton (drawn), the Skeleton panel open. */
+export async function dinopetWithSkeleton(page: Page): Promise<void> {
+  await openApp(page);
+  await pickSample(page, 'dinopet', '4,500');
+  await page.locator('#skeleton-panel summary').click();
+  await page.click('#btn-auto-skeleton');
+  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
+}
+
 export async function pickSample(page: Page, id: string, vertices: string): Promise<void> {
   await page.selectOption('#sample-select', id);
   await expect(page.locator('#info-vertices')).toHaveText(vertices);

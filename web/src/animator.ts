@@ -82,7 +82,8 @@ export class Animator {
         else this.play();
       } else if (e.key === 'i' || e.key === 'I') {
         if (e.ctrlKey || e.metaKey || e.altKey) return;
-        this.addAt(this.host.anim().time);
+        // The same as the Add key button: at the time in the Key at box.
+        this.addAtField();
       }
     });
   }
@@ -173,11 +174,16 @@ export class Animator {
       return;
     }
     const a = this.host.anim();
+    const before = a.keys.length;
     this.selected = addKey(a, t, off);
     a.time = t;
     // Next suggested time: one second after the last key.
     $<HTMLInputElement>('key-time').value = String(Math.round((duration(a) + 1) * 1000) / 1000);
-    this.host.hint(`Key ${this.selected + 1} at ${formatTime(t)}.`);
+    this.host.hint(
+      a.keys.length === before
+        ? `Key ${this.selected + 1} at ${formatTime(t)} replaced with the current pose (a key was already there).`
+        : `Key ${this.selected + 1} added at ${formatTime(t)}.`,
+    );
     this.refresh();
     this.host.changed();
   }

@@ -47,3 +47,26 @@ export function errorMessage(e: unknown): string {
     return String(e);
   }
 }
+
+/** What a traced integral line did, in words (`status` as the worker names it: Reached, Stuck,
+ * LeftVolume; `path` #P×3). */
+export function traceSummary(status: string, path: ArrayLike<number>): string {
+  const n = Math.floor(path.length / 3);
+  let length = 0;
+  for (let i = 3; i + 2 < path.length; i += 3) {
+    length += Math.hypot(path[i] - path[i - 3], path[i + 1] - path[i - 2], path[i + 2] - path[i - 1]);
+  }
+  const pts = `${formatCount(n)} point${n === 1 ? '' : 's'}`;
+  switch (status) {
+    case 'Reached':
+      return `Reached the skin: a line of ${pts}, ${formatNumber(length)} long.`;
+    case 'Stuck':
+      return `Stopped after ${pts}: the field has no slope there (a saddle, e.g. near a branching node).`;
+    case 'LeftVolume':
+      return n <= 1
+        ? 'That point is outside the character: click the coloured slice inside it to trace a line to the skin.'
+        : `The line left the character without crossing the skin (through a hole?) after ${pts}.`;
+    default:
+      return `${status}: ${pts}.`;
+  }
+}

@@ -7,9 +7,9 @@ import { CancelledError } from './protocol';
 import { WorkerClient } from './worker-client';
 import { BindPool, poolSize } from './bind-pool';
 import { Viewport, type Mode } from './viewport';
-import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, yesNo } from './format';
+import { errorMessage, fileSizeProblem, formatCount, formatMs, formatVec, traceSummary, yesNo } from './format';
 import { loadSampleIndex, type Sample } from './samples';
-import { newProject, offsetsOf, poseOf, validateProject, type ModelRef, type Project, type SkeletonData as ProjectSkeleton } from './project';
+import { newProject, offsetsOf, poseOf, projectForLoad, validateProject, type ModelRef, type Project, type ViewState, type SkeletonData as ProjectSkeleton } from './project';
 import { Storage, sha256Hex } from './storage';
 import { decodeShare, encodeShare, ShareLinkError } from './share';
 import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
@@ -17,6 +17,7 @@ import { Animator } from './animator';
 import { Exports } from './exports';
 import { SkeletonTool, type SkeletonData } from './skeleton-edit';
 import { registerOffline } from './offline';
+import { setupNarrow } from './narrow';
 
 type MeshInfo = {
   vertices: number;
@@ -68,10 +69,20 @@ const state = {
 const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
 
 // ---------- messages and status ----------
-function showMessage(text: string, kind: 'error' | 'warning' | 'info' = 'error'): void {
+/** Show a message; `action` adds a button (e.g. a way back) that runs it and closes the message. */
+function showMessage(text: string, kind: 'error' | 'warning' | 'info' = 'error', action?: { label: string; run: () => void }): void {
   const box = $('message');
   box.dataset.kind = kind;
   $('message-text').textContent = text;
+  const b = $<HTMLButtonElement>('message-action');
+  b.hidden = !action;
+  b.textContent = action?.label ?? '';
+  b.onclick = action
+    ? () => {
+        hideMessage();
+        action.run();
+      }
+    : null;
   box.hidden = false;
 }
 function hideMessage(): void {
@@ -163,6 +174,8 @@ async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef, frame
     });
     if (viewer) viewer.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, frame);
     lastMesh = mesh;
+    // The Sample menu names what is loaded (nothing for a file of the user's).
+    $<HTMLSelectElement>('sample-select').value = modelRef.kind === 'sample' ? modelRef.id : '';
     compare.weights2 = {};
     state.skeleton = null;
     state.field = false;
@@ -209,8 +222,8 @@ async function loadFile(file: File): Promise<void> {
       await offerPendingFile(bytes);
       return;
     }
-    await forkIfKeyed(file.name);
-    await loadBytes(file.name, bytes);
+    const fork = await prepareLoad('character', file.name);
+    if (await loadBytes(file.name, bytes)) announceFork(fork);
   } catch (e) {
     showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
   }
@@ -228,11 +241,12 @@ async function loadSample(id: string): Promise<void> {
   try {
     const bytes = await fetchSampleFile(s.file);
     pending = null;
-    await forkIfKeyed(s.name);
+    const fork = await prepareLoad('character', s.file);
     // Drop the old cage first so the character binds once, when its own cage arrives.
     if (s.cage) clearCage();
     if (!(await loadBytes(s.file, bytes, { kind: 'sample', id: s.id, name: s.file }))) return;
     if (s.cage) await loadCageBytes(s.cage, await fetchSampleFile(s.cage));
+    announceFork(fork);
   } catch (e) {
     showMessage(`Could not fetch the sample ${s.name}: ${errorMessage(e)}`);
   }
@@ -296,7 +310,7 @@ function skeletonData(): ProjectSkeleton | null {
 }
 
 /** The whole project as plain data, read from the live app state. */
-function snapshot(): Project & { display: Record<string, string | boolean> } {
+function snapshot(): Project {
   const v = viewer;
   const c = state.cage;
   const cage =
@@ -312,7 +326,11 @@ function snapshot(): Project & { display: Record<string, string | boolean> } {
     coords: state.coords,
     camera: v && state.model ? v.cameraText() : null,
     skeleton: skeletonData(),
-    display: displaySettings(),
+    view: {
+      tool: viewport?.mode ?? 'camera',
+      selection: v && c ? Array.from(v.selection()).flatMap((f, i) => (f ? [i] : [])) : [],
+      display: displaySettings(),
+    },
   };
 }
 
@@ -365,17 +383,54 @@ async function saveNow(): Promise<boolean> {
   }
 }
 
-/** Before a new character or cage replaces a keyed project, keep that project and start another. */
-async function forkIfKeyed(name: string): Promise<void> {
-  if (!state.project.anim.keys.length) {
-    if (state.project.name === 'Untitled') state.project.name = name.replace(/\.[^.]*$/, '');
-    return;
+/** A project kept as it was when a load started a new one (see `prepareLoad`). */
+type Fork = { id: string; name: string; keys: number; cage: boolean };
+
+/** Before a character or a cage named `file` is loaded: a project that would lose its keyframes
+ * (or, for a new character, its cage) is saved as it is and a new project starts; otherwise the
+ * project goes on, its automatic name following the character (see `projectForLoad`). Returns the
+ * kept project when it forked, for `announceFork` once the load is done. */
+async function prepareLoad(what: 'character' | 'cage', file: string): Promise<Fork | null> {
+  if (restoring) return null;
+  const p = state.project;
+  const r = projectForLoad({ name: p.name, keys: p.anim.keys.length, hasCage: !!state.cage, modelName: state.model?.name ?? null }, what, file);
+  if (r.action === 'keep') {
+    if (r.name !== p.name) {
+      p.name = r.name;
+      refreshProjectPanel();
+    }
+    return null;
   }
-  await saveNow();
-  const old = state.project.name;
-  state.project = newProject(name.replace(/\.[^.]*$/, ''));
+  const saved = await saveNow();
+  const old: Fork = { id: p.id, name: p.name, keys: p.anim.keys.length, cage: !!state.cage };
+  state.project = newProject(r.name);
+  if (what === 'character') clearCage();
   refreshProjectPanel();
-  hints.set(`Started a new project; “${old}” and its keyframes are kept in the project list.`);
+  return saved && storage.available ? old : { ...old, id: '' };
+}
+
+/** Say that a load started a new project, with a way back to the kept one. A message the load
+ * itself showed (a warning) stays, above this one. */
+function announceFork(f: Fork | null): void {
+  if (!f) return;
+  const kept = [f.keys ? `${f.keys} keyframe${f.keys === 1 ? '' : 's'}` : '', f.cage ? 'its cage' : ''].filter(Boolean).join(' and ');
+  const text = `This started a new project, “${state.project.name}”: “${f.name}”${kept ? ` keeps ${kept}` : ''}${f.id ? ' in the project list.' : ', but it could not be saved.'}`;
+  const box = $('message');
+  const before = box.hidden ? '' : `${$('message-text').textContent}\n`;
+  const kind = box.hidden ? 'info' : (box.dataset.kind as 'error' | 'warning' | 'info');
+  showMessage(before + text, kind, f.id ? { label: `Back to “${f.name}”`, run: () => void openStoredProject(f.id) } : undefined);
+  hints.set(`New project “${state.project.name}”; “${f.name}” is kept.`);
+}
+
+/** Open a project from the browser's storage by id (current work saved first). */
+async function openStoredProject(id: string): Promise<void> {
+  try {
+    const raw = await storage.loadProject(id);
+    if (!raw) throw new Error('it is no longer stored');
+    await openProject(validateProject(raw));
+  } catch (e) {
+    showMessage(`Cannot open the project: ${errorMessage(e)}`);
+  }
 }
 
 function refreshAnim(): void {
@@ -406,7 +461,8 @@ async function refreshProjectList(): Promise<void> {
       ...list.map((p) => {
         const o = document.createElement('option');
         o.value = p.id;
-        o.textContent = projectLabel(p, p.id === state.project.id);
+        // The open project's row shows its live name (the stored one may be a save behind).
+        o.textContent = p.id === state.project.id ? projectLabel({ ...p, name: state.project.name }, true) : projectLabel(p, false);
         return o;
       }),
     );
@@ -474,7 +530,7 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
     state.project = { ...state.project, id: p.id, name: p.name, created: p.created, modified: p.modified, anim: p.anim };
     state.coords = p.coords;
     $<HTMLSelectElement>('coords').value = p.coords;
-    applyDisplaySettings((p as { display?: unknown }).display);
+    applyDisplaySettings(p.view?.display);
     if (modelBytes && p.model) {
       if (!(await loadBytes(p.model.name, modelBytes, p.model, !p.camera))) return false;
     }
@@ -495,6 +551,7 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
       }
     }
     linkCameras(viewer);
+    restoreView(p.view);
     refreshCagePanel();
     refreshProjectPanel();
     refreshAnim();
@@ -505,6 +562,19 @@ async function openProject(p: Project, bytes?: ArrayBuffer | null): Promise<bool
   }
   await saveNow();
   return true;
+}
+
+/** The selection and the active tool as they were (a Skeleton tool without a skeleton: Camera). */
+function restoreView(view: ViewState | undefined): void {
+  if (!viewer) return;
+  if (viewer.hasCage()) {
+    const flags = new Uint8Array(viewer.selection().length);
+    for (const i of view?.selection ?? []) if (i < flags.length) flags[i] = 1;
+    viewer.setSelection(flags);
+    mirrorEdits();
+  }
+  const tool = view?.tool ?? 'camera';
+  setMode(tool === 'skeleton' && !state.skeleton ? 'camera' : tool);
 }
 
 async function restoreSkeleton(k: ProjectSkeleton): Promise<void> {
@@ -542,12 +612,23 @@ async function openShareLink(fragment: string): Promise<boolean> {
     p = decodeShare(fragment);
   } catch (e) {
     showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)}`);
+    dropFragment();
     return false;
   }
   p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;
   const ok = await openProject(p);
-  if (ok || pending) history.replaceState(null, '', location.pathname + location.search);
+  if (ok || pending) dropFragment();
+  if (ok && viewer) {
+    // The sender's camera, on a screen maybe narrower than theirs: the character stays whole.
+    viewer.keepInView();
+    viewport?.request();
+  }
   return ok;
+}
+
+/** Take the link fragment out of the address bar (opened, or refused with a message). */
+function dropFragment(): void {
+  history.replaceState(null, '', location.pathname + location.search);
 }
 
 function modelForFile(): { name: string; bytes: Uint8Array } | null {
@@ -564,16 +645,9 @@ function setupProjectPanel(): void {
     void saveNow();
   });
   const list = $<HTMLSelectElement>('project-list');
-  $('btn-project-open').addEventListener('click', async () => {
+  $('btn-project-open').addEventListener('click', () => {
     const id = list.value;
-    if (!id || id === state.project.id) return;
-    try {
-      const raw = await storage.loadProject(id);
-      if (!raw) throw new Error('it is no longer stored');
-      await openProject(validateProject(raw));
-    } catch (e) {
-      showMessage(`Cannot open the project: ${errorMessage(e)}`);
-    }
+    if (id && id !== state.project.id) void openStoredProject(id);
   });
   $('btn-project-new').addEventListener('click', async () => {
     await saveNow();
@@ -592,6 +666,7 @@ function setupProjectPanel(): void {
     refreshProjectPanel();
     refreshAnim();
     viewport?.request();
+    $<HTMLSelectElement>('sample-select').value = '';
     hints.set('New project: drop a mesh or pick a sample.');
     void saveNow();
   });
@@ -684,21 +759,22 @@ async function restoreSession(): Promise<void> {
   } catch {
     storageFailed();
   }
+  /** A refused link's message, shown again once the last project is back (its load clears messages). */
+  let refused: { text: string; kind: 'error' | 'warning' | 'info' } | null = null;
   if (h && !own) {
     if (await openShareLink(h)) return;
     if (pending) return;
+    if (!$('message').hidden) refused = { text: $('message-text').textContent ?? '', kind: $('message').dataset.kind as 'error' };
   }
   if (lastId) {
     try {
       const raw = await storage.loadProject(lastId);
-      if (raw) {
-        await openProject(validateProject(raw));
-        return;
-      }
+      if (raw) await openProject(validateProject(raw));
     } catch (e) {
       showMessage(`The last project could not be restored: ${errorMessage(e)}`, 'warning');
     }
   }
+  if (refused) showMessage(refused.text, refused.kind);
   refreshProjectPanel();
 }
 
@@ -721,17 +797,19 @@ async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<boolean>
     const parsed = await worker.run<ParsedCage>('parseCage', { bytes, name, ...mesh });
     // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
     // otherwise the keyed project is kept as it was and the new cage starts a new one.
-    if (!restoring && state.cage?.parsed.vertices !== parsed.vertices) await forkIfKeyed(name);
+    const fork = state.cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
     viewer?.setCage(parsed.positions, parsed.sizes, parsed.indices);
     state.cage = { name, parsed };
     state.weights = {};
     hideMessage();
+    hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
     refreshCagePanel();
     refreshAnim();
     projectChanged();
     viewport?.request();
     if (parsed.closedError) {
       showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
+      announceFork(fork);
       return true;
     }
     if (parsed.outside) {
@@ -739,6 +817,7 @@ async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<boolean>
     }
     await bindCurrent();
     await refreshCompare();
+    announceFork(fork);
     return true;
   } catch (e) {
     if (e instanceof CancelledError) return false;
@@ -929,6 +1008,7 @@ function refreshUndo(): void {
 
 function setMode(m: Mode): void {
   if (!viewport) return;
+  if (viewport.mode !== m) projectChanged();
   viewport.mode = m;
   if (viewport2) viewport2.mode = m;
   for (const b of document.querySelectorAll<HTMLButtonElement>('#modes button')) b.classList.toggle('on', b.dataset.mode === m);
@@ -1190,6 +1270,9 @@ async function updateSlice(): Promise<void> {
   }
 }
 
+/** How far a drag in the view can push the slice (fraction of the box along its axis). */
+const SLICE_DRAG_MAX = 0.95;
+
 function setupFieldPanel(v: Viewer, vp: Viewport): void {
   $('btn-field').addEventListener('click', async () => {
     if (!state.model) return;
@@ -1240,7 +1323,8 @@ function setupFieldPanel(v: Viewer, vp: Viewport): void {
       if (!state.field || !state.model || !$<HTMLInputElement>('show-slice').checked) return false;
       const w = vp.canvas.clientWidth;
       const h = vp.canvas.clientHeight;
-      const p = v.slicePoint(x, y, w, h);
+      // Only a press on the drawn slice (inside the skin) grabs it; elsewhere the drag orbits.
+      const p = v.sliceHit(x, y, w, h);
       if (p.length !== 3) return false;
       const axis = Number($<HTMLSelectElement>('slice-axis').value);
       const i = state.model.info;
@@ -1261,7 +1345,9 @@ function setupFieldPanel(v: Viewer, vp: Viewport): void {
       grab.moved = true;
       const t = grab.t0 + (dx * grab.s[0] + dy * grab.s[1]) / (grab.s[0] ** 2 + grab.s[1] ** 2);
       const pos = $<HTMLInputElement>('slice-pos');
-      pos.value = String(Math.min(1, Math.max(0, t)));
+      // A drag keeps the plane inside the model (the slider still reaches the ends): at 0 or 1
+      // it would cut the whole character away.
+      pos.value = String(Math.min(SLICE_DRAG_MAX, Math.max(1 - SLICE_DRAG_MAX, t)));
       void reslice();
     },
     up(x, y) {
@@ -1280,7 +1366,9 @@ function setupFieldPanel(v: Viewer, vp: Viewport): void {
     try {
       const r = await worker.run<{ path: Float64Array; status: string }>('fieldTrace', { p: Array.from(p) });
       v.setTrace(r.path);
-      $('trace-info').textContent = `${r.status}, ${r.path.length / 3} points`;
+      const said = traceSummary(r.status, r.path);
+      $('trace-info').textContent = said;
+      hints.set(said);
       vp.request();
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`Trace: ${errorMessage(e)}`);
@@ -1344,6 +1432,7 @@ function setupSkeletonPanel(v: Viewer, vp: Viewport): void {
         meshName: state.model.name,
       });
       showSkeleton(f.name, parsed);
+      hints.set(`Loaded the skeleton ${f.name}: ${formatCount(parsed.nodes.length / 3)} nodes, ${formatCount(parsed.bending.length / 3)} bending nodes suggested.`);
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)}${state.skeleton ? ' The previous skeleton is kept.' : ''}`);
     }
@@ -1633,6 +1722,7 @@ function setupAnimator(v: Viewer): void {
 
 // ---------- start ----------
 async function start(): Promise<void> {
+  setupNarrow();
   setupInputs();
   setupProjectPanel();
   const samples = setupSamples();

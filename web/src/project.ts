@@ -45,7 +45,15 @@ export type Project = {
   camera: string | null;
   anim: AnimData;
   skeleton: SkeletonData | null;
+  /** How the work was being looked at, restored on reopening (not part of share links). */
+  view?: ViewState;
 };
+
+export const TOOLS = ['camera', 'select', 'deselect', 'deform', 'skeleton'] as const;
+export type Tool = (typeof TOOLS)[number];
+/** The active tool, the selected cage handles (#S indices) and the display settings (input id →
+ * value). */
+export type ViewState = { tool: Tool; selection: number[]; display: Record<string, string | boolean> };
 
 export function emptyAnim(): AnimData {
   return { keys: [], interp: 'linear', loop: true, speed: 1, time: 0 };
@@ -67,6 +75,30 @@ export function newProject(name = 'Untitled'): Project {
     anim: emptyAnim(),
     skeleton: null,
   };
+}
+
+/** A file name without its extension: a project's automatic name ("beast.obj" → "beast"). */
+export function fileStem(name: string): string {
+  return name.replace(/\.[^.]*$/, '') || name;
+}
+
+/** The current project as far as a load is concerned. */
+export type LoadTarget = { name: string; keys: number; hasCage: boolean; modelName: string | null };
+
+/** What loading a character or a cage named `file` does to the current project `p`:
+ * * `fork`: the project would lose something (its keyframes; for a new character also its cage,
+ *   since a new character starts without one): it is kept as it is and a new project `name` starts;
+ * * `keep`: the project goes on as `name` — its name follows its character while the user has not
+ *   renamed it (it is still "Untitled" or its character's file name), so it reads the same in the
+ *   Name box and the project list. */
+export function projectForLoad(p: LoadTarget, what: 'character' | 'cage', file: string): { action: 'keep' | 'fork'; name: string } {
+  const auto = p.name === 'Untitled' || (p.modelName !== null && p.name === fileStem(p.modelName));
+  if (what === 'character') {
+    const loses = p.keys > 0 || (p.hasCage && p.modelName !== null);
+    return { action: loses ? 'fork' : 'keep', name: loses || auto ? fileStem(file) : p.name };
+  }
+  if (p.keys > 0) return { action: 'fork', name: `${p.name} · ${fileStem(file)}` };
+  return { action: 'keep', name: p.name };
 }
 
 export function newId(): string {
@@ -228,6 +260,24 @@ export function validateSkeleton(v: unknown): SkeletonData | null {
   return { name: str(s.name, 'skeleton name', 512), nodes, edges, radii, bending, bendingParams };
 }
 
+/** The view state of a stored project, cleaned: UI state never refuses a project, so what is not
+ * understood is dropped (an unknown tool → camera, handle indices outside the `handles` of the
+ * cage, odd display entries). */
+export function validateView(v: unknown, handles: number): ViewState | undefined {
+  if (typeof v !== 'object' || v === null) return undefined;
+  const o = v as Record<string, unknown>;
+  const tool = TOOLS.find((t) => t === o.tool) ?? 'camera';
+  const sel = Array.isArray(o.selection) ? o.selection : [];
+  const selection = [...new Set(sel.filter((i): i is number => Number.isInteger(i) && i >= 0 && i < handles))].sort((a, b) => a - b);
+  const display: Record<string, string | boolean> = {};
+  if (typeof o.display === 'object' && o.display !== null) {
+    for (const [k, x] of Object.entries(o.display).slice(0, 64)) {
+      if (/^[\w-]{1,32}$/.test(k) && (typeof x === 'boolean' || (typeof x === 'string' && x.length <= 32))) display[k] = x;
+    }
+  }
+  return { tool, selection, display };
+}
+
 /** Check an untrusted object and return a clean Project (throws a readable Error). */
 export function validateProject(v: unknown): Project {
   if (typeof v !== 'object' || v === null) fail('not an object');
@@ -249,5 +299,6 @@ export function validateProject(v: unknown): Project {
     camera,
     anim: validateAnim(p.anim, cage ? cage.rest.length : null),
     skeleton: validateSkeleton(p.skeleton),
+    view: validateView(p.view ?? (p.display ? { display: p.display } : undefined), cage ? cage.rest.length / 3 : 0),
   };
 }

@@ -58,6 +58,8 @@ function isTyping(e: KeyboardEvent): boolean {
   return !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT');
 }
 
+const POSED_HINT = 'Skeleton · drawn posed with the character: Reset pose (Cage panel) to edit it · drag: rotate the view';
+
 export class SkeletonTool {
   sub: 'bending' | 'nodes' = 'bending';
   /** Duration of the last pick on pointer down, ms (shown in the panel's title; for figures). */
@@ -94,6 +96,7 @@ export class SkeletonTool {
   }
 
   hint(): string {
+    if (this.v.skelPosed()) return POSED_HINT;
     const both = 'drag a node: move · Ctrl+click curve: insert node · Alt+click curve: select branch · X: delete · 1/2: sub-mode · Esc: camera';
     return this.sub === 'bending'
       ? `Skeleton · bending nodes: click a curve to add, click one to remove, drag to slide · ${both}`
@@ -196,6 +199,11 @@ export class SkeletonTool {
     const t0 = performance.now();
     const r = this.v.skelDown(x, y, this.w(), this.h(), e.ctrlKey || e.metaKey, e.altKey);
     this.lastPickMs = performance.now() - t0;
+    if (r === 'posed') {
+      // The drag orbits; the hint (see hint()) says why the skeleton does not take it.
+      this.hooks.hint(POSED_HINT);
+      return false;
+    }
     return r !== 'none';
   }
 

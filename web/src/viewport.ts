@@ -27,7 +27,23 @@ export function effectiveMode(mode: Mode, e: { shiftKey: boolean; altKey: boolea
   return mode;
 }
 
+/** Wheel steps for `Viewer.zoomAt` (distance × 0.9^steps) for a pinch whose finger distance went
+ * from `d0` to `d1` px: the picture scales with the fingers (spread = closer). */
+export function pinchSteps(d0: number, d1: number): number {
+  return d0 > 0 && d1 > 0 ? Math.log(d1 / d0) / Math.log(1 / 0.9) : 0;
+}
+
+type Touch = { x: number; y: number };
+/** Distance and midpoint of the first two touches. */
+function pinchOf(t: Map<number, Touch>): { d: number; x: number; y: number } {
+  const [a, b] = [...t.values()];
+  return { d: Math.hypot(b.x - a.x, b.y - a.y), x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
+}
+
 export class Viewport {
+  /** Touch points down on the canvas (client px); two make a pinch: zoom + pan, never an edit. */
+  private touches = new Map<number, Touch>();
+  private pinch: { d: number; x: number; y: number } | null = null;
   private dirty = false;
   private scheduled = false;
   private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode | 'grab'; editing: boolean } | null = null;
@@ -113,6 +129,18 @@ export class Viewport {
     this.canvas.focus();
     this.onActivate();
     this.canvas.setPointerCapture(e.pointerId);
+    if (e.pointerType === 'touch') {
+      this.touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (this.touches.size >= 2) {
+        // A second finger: the one-finger gesture stops where it is and the pinch takes over.
+        if (!this.pinch) this.pinch = pinchOf(this.touches);
+        this.drag = null;
+        const band = document.getElementById('band');
+        if (band) band.hidden = true;
+        this.hints.set('Pinch: zoom · move both fingers: pan');
+        return;
+      }
+    }
     if (this.mode === 'skeleton' && e.button === 0 && this.tool) {
       const [x, y] = this.local(e);
       if (this.tool.down(x, y, e)) {
@@ -141,6 +169,19 @@ export class Viewport {
   }
 
   private onMove(e: PointerEvent): void {
+    if (e.pointerType === 'touch' && this.touches.has(e.pointerId)) {
+      this.touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (this.pinch && this.touches.size >= 2) {
+        const p = pinchOf(this.touches);
+        const r = this.canvas.getBoundingClientRect();
+        this.viewer.pan(p.x - this.pinch.x, p.y - this.pinch.y, this.canvas.clientHeight);
+        this.viewer.zoomAt(pinchSteps(this.pinch.d, p.d), p.x - r.left, p.y - r.top, r.width, r.height);
+        this.pinch = p;
+        this.onCameraChange();
+        this.request();
+        return;
+      }
+    }
     if (!this.drag) {
       if (this.mode === 'skeleton' && this.tool) this.tool.hover(...this.local(e));
       return;
@@ -192,6 +233,14 @@ export class Viewport {
 
   private onUp(e: PointerEvent): void {
     if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId);
+    this.touches.delete(e.pointerId);
+    if (this.pinch) {
+      // Lifting one finger of a pinch ends it; the other does nothing until it is lifted too.
+      if (this.touches.size < 2) this.pinch = null;
+      this.drag = null;
+      this.hints.set(this.idleHint());
+      return;
+    }
     const d = this.drag;
     this.drag = null;
     const band = document.getElementById('band');

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { MAX_FILE_BYTES, errorMessage, fileSizeProblem, formatCount, formatNumber, formatVec } from '../src/format';
+import { MAX_FILE_BYTES, errorMessage, fileSizeProblem, formatCount, formatNumber, formatVec, traceSummary } from '../src/format';
 
 describe('format', () => {
   it('file size limits', () => {
@@ -20,5 +20,17 @@ describe('format', () => {
     expect(errorMessage(new Error('boom'))).toBe('boom');
     expect(errorMessage('plain')).toBe('plain');
     expect(errorMessage({ a: 1 })).toBe('{"a":1}');
+  });
+});
+
+describe('trace summary', () => {
+  it('says what the line did, in words, with its length from the path', () => {
+    // A 3-4-5 right angle: length 3 + 4 = 7.
+    expect(traceSummary('Reached', [0, 0, 0, 3, 0, 0, 3, 4, 0])).toBe('Reached the skin: a line of 3 points, 7 long.');
+    expect(traceSummary('LeftVolume', [1, 2, 3])).toMatch(/^That point is outside the character/);
+    expect(traceSummary('LeftVolume', [0, 0, 0, 1, 0, 0])).toMatch(/left the character without crossing the skin .* 2 points/);
+    expect(traceSummary('Stuck', [0, 0, 0, 0, 1, 0])).toMatch(/^Stopped after 2 points: .*saddle/);
+    // The raw status names never reach the user.
+    for (const s of ['Stuck', 'LeftVolume']) expect(traceSummary(s, [0, 0, 0, 1, 1, 1])).not.toContain(s);
   });
 });

@@ -61,3 +61,52 @@ describe('project file', () => {
     expect(() => readProjectFile(zipSync({ 'project.json': strToU8('{"version":1}') }))).toThrow(/not a CageLab Web project/);
   });
 });
+
+import { fileStem, projectForLoad } from '../src/project';
+
+describe('project for a load (one name; nothing lost silently)', () => {
+  const t = (name: string, keys: number, hasCage: boolean, modelName: string | null) => ({ name, keys, hasCage, modelName });
+  it('a project without keys or cage continues; its automatic name follows the character', () => {
+    expect(projectForLoad(t('Untitled', 0, false, null), 'character', 'fertility.off')).toEqual({ action: 'keep', name: 'fertility' });
+    expect(projectForLoad(t('fertility', 0, false, 'fertility.off'), 'character', 'gargoyle.obj')).toEqual({ action: 'keep', name: 'gargoyle' });
+    // Renamed by the user: the name stays.
+    expect(projectForLoad(t('My dragon', 0, false, 'fertility.off'), 'character', 'gargoyle.obj')).toEqual({ action: 'keep', name: 'My dragon' });
+  });
+  it('a new character starts a new project when the old one has a cage or keys (they stay in it)', () => {
+    expect(projectForLoad(t('beast', 0, true, 'beast.obj'), 'character', 'armadillo.obj')).toEqual({ action: 'fork', name: 'armadillo' });
+    expect(projectForLoad(t('My beast', 2, false, 'beast.obj'), 'character', 'armadillo.obj')).toEqual({ action: 'fork', name: 'armadillo' });
+    // A cage loaded before any character is the new character's cage.
+    expect(projectForLoad(t('Untitled', 0, true, null), 'character', 'beast.obj')).toEqual({ action: 'keep', name: 'beast' });
+  });
+  it('a cage (of another vertex count) forks only a keyed project', () => {
+    expect(projectForLoad(t('beast', 3, true, 'beast.obj'), 'cage', 'other_cage.obj')).toEqual({ action: 'fork', name: 'beast · other_cage' });
+    expect(projectForLoad(t('beast', 0, true, 'beast.obj'), 'cage', 'other_cage.obj')).toEqual({ action: 'keep', name: 'beast' });
+  });
+  it('file stems', () => {
+    expect(fileStem('a.b.obj')).toBe('a.b');
+    expect(fileStem('.obj')).toBe('.obj');
+    expect(fileStem('noext')).toBe('noext');
+  });
+});
+
+import { validateView } from '../src/project';
+
+describe('view state (tool, selection, display) of a stored project', () => {
+  it('round-trips through validateProject with the cage', () => {
+    const p = newProject('x');
+    p.cage = { name: 'c', rest: [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1], sizes: [3, 3, 3, 3], indices: [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3], pose: [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1] };
+    p.view = { tool: 'deform', selection: [1, 3], display: { shading: 'flat', 'show-cage': false } };
+    expect(validateProject(JSON.parse(JSON.stringify(p))).view).toEqual(p.view);
+  });
+  it('drops what it does not understand instead of refusing the project', () => {
+    expect(validateView({ tool: 'hack', selection: [5, 1, 1, -1, 2.5, 'x', 99], display: { ok: 'a', 'bad key!': 'b', long: 'x'.repeat(40), n: 3 } }, 10)).toEqual({
+      tool: 'camera',
+      selection: [1, 5],
+      display: { ok: 'a' },
+    });
+    expect(validateView(null, 10)).toBeUndefined();
+    expect(validateView('deform', 10)).toBeUndefined();
+    // Older projects stored only the display settings, at the top level.
+    expect(validateProject({ ...JSON.parse(JSON.stringify(newProject())), display: { wireframe: true } }).view).toEqual({ tool: 'camera', selection: [], display: { wireframe: true } });
+  });
+});
