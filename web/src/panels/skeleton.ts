@@ -1,6 +1,7 @@
-// The Skeleton edit tool (issue 6): toolbar "Skeleton" / key K. Input goes to the wasm Viewer
-// (picking, drags, edits and undo live in Rust: core/web/src/skeleton_edit.rs); this module wires
-// the panel, the keys, and copies the edited skeleton back into the app state after each edit.
+// The Skeleton panel: compute or load a skeleton, and the Skeleton edit tool (issue 6): toolbar
+// "Skeleton" / key K. Input goes to the wasm Viewer (picking, drags, edits and undo live in Rust:
+// core/web/src/skeleton_edit.rs); this module wires the panel and copies the edited skeleton back
+// into the app state after each edit. Its keys are actions (app/actions.ts).
 //
 // Sub-modes (keys 1 / 2, like Blender's select modes): *Bending nodes* — click a curve to add a
 // bending node, click one to remove it, drag one to slide it along its branch; *Nodes* — click a
@@ -8,55 +9,13 @@
 // Ctrl+click a curve inserts a node, Alt+click a curve selects its branch, X / Delete deletes the
 // selection, Ctrl+Z / Ctrl+Shift+Z undo / redo.
 
-import type { Viewer } from '../pkg/cagelab_web.js';
-import type { Mode, Viewport } from './viewport';
-
-/** The skeleton as the app keeps it (`state.skeleton.parsed`). */
-export type SkeletonData = {
-  /** #N×3 node positions. */
-  nodes: Float64Array;
-  /** #E×2 node ids. */
-  edges: Uint32Array;
-  /** #N radii (distance to the skin), or empty. */
-  radii: Float64Array;
-  /** #N edge counts (1 = leaf, ≥ 3 = branching). */
-  valences: Uint32Array;
-  leaves: number;
-  branching: number;
-  /** #B×3 bending node positions. */
-  bending: Float64Array;
-  /** #B×2 (branch id, t = arc-length fraction along the branch), same order as `bending`. */
-  bendingParams?: Float64Array;
-  /** Number of nodes outside the character. */
-  outside: number;
-  /** Ids of the nodes outside the character. */
-  outsideNodes?: Uint32Array;
-};
-
-export type SkeletonToolHooks = {
-  /** The current skeleton entry of the app state (null = none). */
-  skeleton(): { name: string; parsed: SkeletonData } | null;
-  /** After every edit (the parsed skeleton was updated in place). */
-  changed(): void;
-  setMode(m: Mode): void;
-  hint(text: string): void;
-  message(text: string, kind?: 'error' | 'warning' | 'info'): void;
-};
-
-const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.getElementById(id) as T;
-
-function download(text: string, name: string): void {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type: 'text/plain' }));
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
-}
-
-function isTyping(e: KeyboardEvent): boolean {
-  const t = e.target as HTMLElement | null;
-  return !!t && (t.tagName === 'INPUT' || t.tagName === 'TEXTAREA' || t.tagName === 'SELECT');
-}
+import type { Viewer } from '../../pkg/cagelab_web.js';
+import type { App } from '../app/context';
+import { showSkeleton } from '../app/session';
+import { $, downloadText, hints, progress, showMessage, stem } from '../app/ui';
+import { errorMessage, formatCount, formatMs } from '../format';
+import { CancelledError, type ParsedSkeleton } from '../protocol';
+import type { Viewport } from '../viewport';
 
 const POSED_HINT = 'Skeleton · drawn posed with the character: Reset pose (Cage panel) to edit it · drag: rotate the view';
 
@@ -68,7 +27,7 @@ export class SkeletonTool {
   constructor(
     private v: Viewer,
     private vp: Viewport,
-    private hooks: SkeletonToolHooks,
+    private app: App,
   ) {
     vp.tool = {
       down: (x, y, e) => this.down(x, y, e),
@@ -82,7 +41,11 @@ export class SkeletonTool {
       hint: () => this.hint(),
     };
     this.setupPanel();
-    this.setupKeys();
+    app.store.subscribe(['mode'], () => this.modeChanged());
+  }
+
+  private skeleton() {
+    return this.app.store.state.skeleton;
   }
 
   private w(): number {
@@ -104,21 +67,20 @@ export class SkeletonTool {
   }
 
   /** A new skeleton was computed or loaded: start editing it. Fills `parsed.bendingParams`. */
-  load(parsed: SkeletonData): void {
+  load(parsed: ParsedSkeleton): void {
     try {
       this.v.skelLoad(parsed.nodes, parsed.edges, parsed.radii ?? new Float64Array(), parsed.bending, parsed.outsideNodes ?? new Uint32Array());
-      this.v.skelSetShown($<HTMLInputElement>('show-skeleton').checked);
+      this.v.skelSetShown(this.app.store.state.display['show-skeleton']);
       this.v.skelSetTool(this.active(), this.sub);
     } catch (e) {
-      this.hooks.message(`Skeleton: ${e instanceof Error ? e.message : String(e)}`);
+      showMessage(`Skeleton: ${errorMessage(e)}`);
       return;
     }
     this.readBack(parsed);
-    this.refresh();
   }
 
   /** Copy the viewer's edited skeleton into `parsed` (in place). */
-  private readBack(parsed: SkeletonData): void {
+  private readBack(parsed: ParsedSkeleton): void {
     const v = this.v;
     parsed.nodes = new Float64Array(v.skelNodes());
     parsed.edges = new Uint32Array(v.skelEdges());
@@ -138,18 +100,18 @@ export class SkeletonTool {
     parsed.outside = parsed.outsideNodes.length;
   }
 
-  /** After an edit: state, panel, undo buttons, redraw. */
+  /** After an edit: state (the panels and undo buttons follow), redraw. */
   private edited(): void {
-    const sk = this.hooks.skeleton();
+    const sk = this.skeleton();
     if (sk) this.readBack(sk.parsed);
-    this.refresh();
-    this.hooks.changed();
+    // The field was built for the skeleton before the edit.
+    this.app.store.set({ skeleton: sk, field: false });
     this.vp.request();
   }
 
   /** Panel facts and button states. */
   refresh(): void {
-    const sk = this.hooks.skeleton();
+    const sk = this.skeleton();
     const p = sk?.parsed;
     $('skel-bending').textContent = p ? String(p.bending.length / 3) : '—';
     $('skel-outside').textContent = p ? String(p.outside) : '—';
@@ -160,23 +122,18 @@ export class SkeletonTool {
     for (const id of ['btn-skel-suggest', 'btn-skel-clear', 'btn-skel-save', 'btn-skel-save-bending']) $<HTMLButtonElement>(id).disabled = !p;
     $<HTMLButtonElement>('btn-skel-delete').disabled = !sel;
     $<HTMLButtonElement>('btn-skel-delete-branch').disabled = !(sel.startsWith('node') || sel.startsWith('branch'));
-    if (this.active()) this.refreshUndo();
   }
 
-  private refreshUndo(): void {
-    $<HTMLButtonElement>('btn-undo').disabled = !this.v.skelCanUndo();
-    $<HTMLButtonElement>('btn-redo').disabled = !this.v.skelCanRedo();
+  canUndo(): boolean {
+    return this.v.skelCanUndo();
+  }
+  canRedo(): boolean {
+    return this.v.skelCanRedo();
   }
 
   /** The app's tool changed. */
-  modeChanged(m: Mode): void {
-    this.v.skelSetTool(m === 'skeleton', this.sub);
-    if (m === 'skeleton') this.refreshUndo();
-    else {
-      // back to the cage's undo (same rule as main.ts refreshUndo)
-      $<HTMLButtonElement>('btn-undo').disabled = !this.v.hasCage();
-      $<HTMLButtonElement>('btn-redo').disabled = !this.v.hasCage();
-    }
+  private modeChanged(): void {
+    this.v.skelSetTool(this.active(), this.sub);
     this.vp.request();
   }
 
@@ -184,24 +141,18 @@ export class SkeletonTool {
     this.sub = s;
     $<HTMLSelectElement>('skel-submode').value = s;
     this.v.skelSetTool(this.active(), s);
-    this.hooks.hint(this.hint());
-    this.vp.request();
-  }
-
-  /** "Draw skeleton" ticked / unticked. */
-  setShown(on: boolean): void {
-    this.v.skelSetShown(on);
+    hints.set(this.hint());
     this.vp.request();
   }
 
   private down(x: number, y: number, e: PointerEvent): boolean {
-    if (!this.hooks.skeleton()) return false;
+    if (!this.skeleton()) return false;
     const t0 = performance.now();
     const r = this.v.skelDown(x, y, this.w(), this.h(), e.ctrlKey || e.metaKey, e.altKey);
     this.lastPickMs = performance.now() - t0;
     if (r === 'posed') {
       // The drag orbits; the hint (see hint()) says why the skeleton does not take it.
-      this.hooks.hint(POSED_HINT);
+      hints.set(POSED_HINT);
       return false;
     }
     return r !== 'none';
@@ -218,12 +169,12 @@ export class SkeletonTool {
       selected: `Selected ${this.v.skelSelection()}.`,
     };
     if (r === 'moved') {
-      const sk = this.hooks.skeleton();
+      const sk = this.skeleton();
       const out = this.v.skelOutside().length;
-      if (out && sk && out > sk.parsed.outside) this.hooks.hint(`Node moved outside the character (${out} outside: drawn red).`);
-      else this.hooks.hint(msg[r]);
-    } else if (msg[r]) this.hooks.hint(msg[r]);
-    if (r === 'selected') this.refresh();
+      if (out && sk && out > sk.parsed.outside) hints.set(`Node moved outside the character (${out} outside: drawn red).`);
+      else hints.set(msg[r]);
+    } else if (msg[r]) hints.set(msg[r]);
+    if (r === 'selected') this.app.store.touch('skeleton');
     else if (r) this.edited();
     this.vp.request();
   }
@@ -239,11 +190,11 @@ export class SkeletonTool {
     try {
       const what = this.v.skelDeleteSelected();
       if (what) {
-        this.hooks.hint(`Deleted the ${what}.`);
+        hints.set(`Deleted the ${what}.`);
         this.edited();
-      } else this.hooks.hint('Select a node or a branch first (Nodes sub-mode, or Alt+click a curve).');
+      } else hints.set('Select a node or a branch first (Nodes sub-mode, or Alt+click a curve).');
     } catch (e) {
-      this.hooks.message(`Skeleton: ${e instanceof Error ? e.message : String(e)}`);
+      showMessage(`Skeleton: ${errorMessage(e)}`);
     }
   }
 
@@ -256,10 +207,10 @@ export class SkeletonTool {
       };
       try {
         const k = this.v.skelSuggest(num('skel-smoothing', 1), num('skel-threshold', 0.15));
-        this.hooks.hint(`${k} bending nodes suggested (one undo step).`);
+        hints.set(`${k} bending nodes suggested (one undo step).`);
         this.edited();
       } catch (e) {
-        this.hooks.message(`Suggest bending nodes: ${e instanceof Error ? e.message : String(e)}`);
+        showMessage(`Suggest bending nodes: ${errorMessage(e)}`);
       }
     });
     $('btn-skel-clear').addEventListener('click', () => {
@@ -269,69 +220,76 @@ export class SkeletonTool {
     $('btn-skel-delete-branch').addEventListener('click', () => {
       try {
         if (this.v.skelDeleteBranch()) {
-          this.hooks.hint('Deleted the branch.');
+          hints.set('Deleted the branch.');
           this.edited();
         }
       } catch (e) {
-        this.hooks.message(`Skeleton: ${e instanceof Error ? e.message : String(e)}`);
+        showMessage(`Skeleton: ${errorMessage(e)}`);
       }
     });
-    const base = () => (this.hooks.skeleton()?.name ?? 'skeleton').replace(/\.[^.]*$/, '');
+    const base = () => stem(this.skeleton()?.name ?? 'skeleton');
     $('btn-skel-save').addEventListener('click', () => {
       const fmt = $<HTMLSelectElement>('skel-format').value;
       try {
-        download(this.v.skelText(fmt), `${base()}.${fmt}`);
+        downloadText(this.v.skelText(fmt), `${base()}.${fmt}`);
       } catch (e) {
-        this.hooks.message(`Saving the skeleton failed: ${e instanceof Error ? e.message : String(e)}`);
+        showMessage(`Saving the skeleton failed: ${errorMessage(e)}`);
       }
     });
-    $('btn-skel-save-bending').addEventListener('click', () => download(this.v.skelBendingText(), `${base()}_bending.txt`));
-    // Toolbar Undo / Redo act on the skeleton while its tool is active (capture: before the cage's).
-    for (const [id, f] of [['btn-undo', () => this.undo()], ['btn-redo', () => this.redo()]] as const) {
-      $(id).addEventListener(
-        'click',
-        (e) => {
-          if (!this.active()) return;
-          e.stopImmediatePropagation();
-          f();
-        },
-        { capture: true },
-      );
-    }
+    $('btn-skel-save-bending').addEventListener('click', () => downloadText(this.v.skelBendingText(), `${base()}_bending.txt`));
   }
+}
 
-  private setupKeys(): void {
-    // Capture phase on window: runs before main.ts's key handlers and hides the keys it takes.
-    window.addEventListener(
-      'keydown',
-      (e) => {
-        if (isTyping(e)) return;
-        const k = e.key.toLowerCase();
-        if (!this.active()) {
-          if (k === 'k' && !e.ctrlKey && !e.metaKey && !e.altKey) {
-            this.hooks.setMode('skeleton');
-            e.stopImmediatePropagation();
-          }
-          return;
-        }
-        let done = true;
-        if ((e.ctrlKey || e.metaKey) && k === 'z') {
-          if (e.shiftKey) this.redo();
-          else this.undo();
-        } else if ((e.ctrlKey || e.metaKey) && k === 'y') this.redo();
-        else if (e.ctrlKey || e.metaKey || e.altKey) done = false;
-        else if (k === 'x' || k === 'delete' || k === 'backspace') this.deleteSelected();
-        else if (k === '1') this.setSub('bending');
-        else if (k === '2') this.setSub('nodes');
-        else if (k === 'k') {
-          /* already on */
-        } else done = false;
-        if (done) {
-          e.preventDefault();
-          e.stopImmediatePropagation();
-        }
-      },
-      { capture: true },
-    );
-  }
+/** The Skeleton panel and tool. */
+export function mount(app: App): void {
+  const { store } = app;
+  const s = store.state;
+  const tool = new SkeletonTool(app.viewer!, app.viewport!, app);
+  app.skeleton = tool;
+  $('btn-auto-skeleton').addEventListener('click', async () => {
+    const model = s.model;
+    if (!model) return;
+    const t0 = performance.now();
+    try {
+      const parsed = await app.worker.run('autoSkeleton', {
+        meshBytes: model.bytes.slice(0),
+        meshName: model.name,
+        resolution: Math.round(Number($<HTMLInputElement>('skel-res').value) || 96),
+        prune: Number($<HTMLInputElement>('skel-prune').value) || 0,
+      }, { onProgress: progress });
+      showSkeleton('automatic', parsed);
+      hints.set(`Skeleton computed in ${formatMs(performance.now() - t0)}.`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Skeleton: ${errorMessage(e)}`);
+    }
+  });
+  const input = $<HTMLInputElement>('skeleton-input');
+  $('btn-load-skeleton').addEventListener('click', () => input.click());
+  input.addEventListener('change', async () => {
+    const f = input.files?.[0];
+    input.value = '';
+    const model = s.model;
+    if (!f || !model) return;
+    try {
+      const parsed = await app.worker.run('parseSkeleton', {
+        bytes: await f.arrayBuffer(),
+        name: f.name,
+        meshBytes: model.bytes.slice(0),
+        meshName: model.name,
+      });
+      showSkeleton(f.name, parsed);
+      hints.set(`Loaded the skeleton ${f.name}: ${formatCount(parsed.nodes.length / 3)} nodes, ${formatCount(parsed.bending.length / 3)} bending nodes suggested.`);
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)}${s.skeleton ? ' The previous skeleton is kept.' : ''}`);
+    }
+  });
+  store.subscribe(['model', 'skeleton'], () => {
+    $<HTMLButtonElement>('btn-auto-skeleton').disabled = !s.model;
+    $<HTMLButtonElement>('btn-load-skeleton').disabled = !s.model;
+    const k = s.skeleton;
+    $('skel-info').textContent = k
+      ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
+      : '—';
+    tool.refresh();
+  });
 }
