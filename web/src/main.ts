@@ -8,7 +8,7 @@ import init, { createViewer } from '../pkg/cagelab_web.js';
 import { app } from './app/context';
 import { loadBytes, loadCageBytes } from './app/load';
 import { autosave, saveNow, snapshot } from './app/persist';
-import { restoreSession } from './app/session';
+import { openStorage, restoreSession } from './app/session';
 import { actions, attachViewport } from './app/tools';
 import { $, hints, showMessage } from './app/ui';
 import { errorMessage, formatMs } from './format';
@@ -36,18 +36,26 @@ async function start(): Promise<void> {
   helpPanel.mount(app, actions);
   actions.listen(window);
   const samples = toolbar.loadSamples(app);
+  // Start-up marks (e2e/startup.spec.ts reads them): wasm compiled, GPU adapter + device ready,
+  // first frame drawn, UI ready.
+  $('status-backend').textContent = 'starting the 3D view…';
   try {
     await init();
+    performance.mark('cagelab-wasm');
     const canvas = $<HTMLCanvasElement>('canvas');
     const dpr = Math.min(window.devicePixelRatio || 1, 2);
     const viewer = await createViewer(canvas, Math.max(1, canvas.clientWidth * dpr), Math.max(1, canvas.clientHeight * dpr));
+    performance.mark('cagelab-viewer');
     app.viewer = viewer;
     app.store.set({ backend: viewer.backend() });
     $('status-backend').textContent = app.store.state.backend;
     const viewport = new Viewport(canvas, viewer, hints);
     app.viewport = viewport;
     hints.idleText = () => (app.store.state.model ? viewport.idleHint() : 'Drop a mesh here, or pick a sample.');
-    viewport.onFrame = (ms) => ($('status-frame').textContent = `frame ${formatMs(ms)}`);
+    viewport.onFrame = (ms) => {
+      if (!performance.getEntriesByName('cagelab-first-frame').length) performance.mark('cagelab-first-frame');
+      $('status-frame').textContent = `frame ${formatMs(ms)}`;
+    };
     viewport.onError = (e) => showMessage(`Drawing failed: ${errorMessage(e)}`);
     attachViewport();
     displayPanel.mount(app);
@@ -63,13 +71,24 @@ async function start(): Promise<void> {
     autosave();
     viewport.request();
   } catch (e) {
-    $('status-backend').textContent = 'no GPU';
-    showMessage(`3D view unavailable: ${errorMessage(e)}. Files can still be inspected.`);
+    // Say only what is missing: drawing and posing. The worker work runs without a canvas.
+    $('status-backend').textContent = 'no 3D view';
+    showMessage(
+      `3D view unavailable (${errorMessage(e)}): characters, cages and skeletons cannot be drawn or posed in this browser. ` +
+        'Meshes still load and are checked, skeletons and fields are computed, skeletons can be saved, and projects are stored.',
+      'warning',
+    );
+    skeletonPanel.mount(app);
+    fieldPanel.mount(app);
+    autosave();
+    app.store.touch('model', 'skeleton', 'project');
   }
   await samples;
+  performance.mark('cagelab-ready');
   document.body.dataset.ready = 'true';
   registerOffline();
   if (app.viewer) await restoreSession();
+  else await openStorage();
   document.body.dataset.restored = 'true';
 }
 

@@ -105,6 +105,7 @@ export type Ops = {
   autoSkeleton: Op<MeshFile & { resolution: number; prune: number }, ParsedSkeleton>;
   parseSkeleton: Op<MeshFile & { bytes: ArrayBuffer; name: string }, ParsedSkeleton>;
   skeletonFromArrays: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array }, ParsedSkeleton>;
+  skeletonText: Op<{ nodes: Float64Array; edges: Uint32Array; format: string }, string>;
   fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, { stats: string; warnings: string[] }>;
   fieldSlice: Op<{ axis: number; t: number; res: number }, SliceData>;
   fieldTrace: Op<{ p: number[] }, { path: Float64Array; status: string }>;

@@ -81,6 +81,9 @@ const handlers: Handlers = {
   fieldTrace(args) {
     return out(wasm.fieldTrace(args.p[0], args.p[1], args.p[2]));
   },
+  skeletonText(args) {
+    return { result: wasm.skeletonText(args.nodes, args.edges, args.format) };
+  },
   skeletonFromArrays(args) {
     return out(wasm.skeletonFromArrays(args.nodes, args.edges, args.radii, new Uint8Array(args.meshBytes), args.meshName));
   },

@@ -28,7 +28,7 @@ impl PointBinding {
             self.rows.clear();
         }
         let mut missing: Vec<DVec3> = points.iter().copied().filter(|p| !self.rows.contains_key(&bits(*p))).collect();
-        missing.sort_by(|a, b| bits(*a).cmp(&bits(*b)));
+        missing.sort_by_key(|p| bits(*p));
         missing.dedup();
         if !missing.is_empty() {
             let w = match kind {

@@ -244,6 +244,22 @@ pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_by
     skeleton_object(&s, &q)
 }
 
+/// A skeleton (`nodes` #N×3, `edges` #E×2) as the text of `format` ("skel", "cg" or "tgf"): Save
+/// skeleton on a page without a 3D view (with one, the viewer's Skeleton tool writes its own edit).
+/// Errors: inconsistent arrays, unknown format.
+#[wasm_bindgen(js_name = skeletonText)]
+pub fn skeleton_text(nodes: &[f64], edges: &[u32], format: &str) -> Result<String, JsError> {
+    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 {
+        return Err(JsError::new("skeleton arrays have inconsistent sizes"));
+    }
+    let s = cagelab_skeleton::Skeleton::new(
+        nodes.chunks_exact(3).map(|p| cagelab_mesh::DVec3::new(p[0], p[1], p[2])).collect(),
+        edges.chunks_exact(2).map(|e| [e[0], e[1]]).collect(),
+    );
+    s.validate().map_err(|e| JsError::new(&e.to_string()))?;
+    cagelab_skeleton::io::write_str(&s, &format!("skeleton.{format}")).map_err(|e| JsError::new(&e.to_string()))
+}
+
 thread_local! {
     /// The last guiding field built in this worker, with the character's bbox (for slices).
     static FIELD: std::cell::RefCell<Option<(cagelab_field::Field, cagelab_mesh::DVec3, cagelab_mesh::DVec3)>> = const { std::cell::RefCell::new(None) };

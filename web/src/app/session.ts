@@ -21,9 +21,8 @@ export const OWN_LINK_KEY = 'cagelab-own-link';
 
 /** Show a computed, loaded or restored skeleton and start editing it. */
 export function showSkeleton(name: string, parsed: ParsedSkeleton): void {
-  if (!app.viewer) return;
   app.skeleton?.load(parsed);
-  app.viewer.clearSlice();
+  app.viewer?.clearSlice();
   app.store.set({ skeleton: { name, parsed }, field: false });
   if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
   app.viewport?.request();
@@ -218,11 +217,16 @@ export async function startNewProject(): Promise<void> {
   void saveNow();
 }
 
+/** Open the browser's storage (IndexedDB); a failure is said once, in the Project panel and a message. */
+export async function openStorage(): Promise<void> {
+  await app.storage.open();
+  if (!app.storage.available) storageFailed();
+}
+
 /** Start-up: open storage, then a share link in the URL, else the last project. */
 export async function restoreSession(): Promise<void> {
   const storage = app.storage;
-  await storage.open();
-  if (!storage.available) storageFailed();
+  await openStorage();
   const h = location.hash.slice(1);
   const own = h && h === sessionStorage.getItem(OWN_LINK_KEY);
   let lastId: string | null = null;

@@ -244,8 +244,23 @@ export class SkeletonTool {
 export function mount(app: App): void {
   const { store } = app;
   const s = store.state;
-  const tool = new SkeletonTool(app.viewer!, app.viewport!, app);
+  // Without a 3D view (no WebGL) the worker still computes, loads and saves skeletons; only the
+  // Skeleton tool (drawing, picking, editing) needs the view.
+  const tool = app.viewer && app.viewport ? new SkeletonTool(app.viewer, app.viewport, app) : null;
   app.skeleton = tool;
+  if (!tool) {
+    $('btn-skel-save').addEventListener('click', async () => {
+      const k = s.skeleton;
+      if (!k) return;
+      const format = $<HTMLSelectElement>('skel-format').value;
+      try {
+        const text = await app.worker.run('skeletonText', { nodes: k.parsed.nodes, edges: k.parsed.edges, format });
+        downloadText(text, `${stem(k.name)}.${format}`);
+      } catch (e) {
+        if (!(e instanceof CancelledError)) showMessage(`Saving the skeleton failed: ${errorMessage(e)}`);
+      }
+    });
+  }
   $('btn-auto-skeleton').addEventListener('click', async () => {
     const model = s.model;
     if (!model) return;
@@ -290,6 +305,7 @@ export function mount(app: App): void {
     $('skel-info').textContent = k
       ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
       : '—';
-    tool.refresh();
+    if (tool) tool.refresh();
+    else $<HTMLButtonElement>('btn-skel-save').disabled = !k;
   });
 }
