@@ -28,6 +28,28 @@ import * as toolbar from './panels/toolbar';
 import { setupNarrow } from './narrow';
 import { registerOffline } from './offline';
 
+/** Resolves once the page has been painted (first contentful paint), or after `ms`. Asking for
+ * the GPU adapter earlier holds the first paint back until the GPU process has it: WebGPU on
+ * SwiftShader painted the page at 1.5 s instead of 0.27 s (e2e/startup.spec.ts). */
+function afterFirstPaint(ms = 600): Promise<void> {
+  return new Promise((resolve) => {
+    if (performance.getEntriesByName('first-contentful-paint').length) return resolve();
+    let obs: PerformanceObserver | null = null;
+    const done = () => {
+      clearTimeout(timer);
+      obs?.disconnect();
+      resolve();
+    };
+    const timer = setTimeout(done, ms);
+    try {
+      obs = new PerformanceObserver(done);
+      obs.observe({ type: 'paint', buffered: true });
+    } catch {
+      /* no paint timing: the timeout decides */
+    }
+  });
+}
+
 async function start(): Promise<void> {
   setupNarrow();
   toolbar.mount(app, actions);
@@ -40,8 +62,9 @@ async function start(): Promise<void> {
   // first frame drawn, UI ready.
   $('status-backend').textContent = 'starting the 3D view…';
   try {
-    await init();
-    performance.mark('cagelab-wasm');
+    // The wasm module compiles while the page paints; the GPU adapter is asked for only after
+    // the first paint (see afterFirstPaint).
+    await Promise.all([init().then(() => performance.mark('cagelab-wasm')), afterFirstPaint()]);
     const canvas = $<HTMLCanvasElement>('canvas');
     const dpr = Math.min(window.devicePixelRatio || 1, 2);
     const viewer = await createViewer(canvas, Math.max(1, canvas.clientWidth * dpr), Math.max(1, canvas.clientHeight * dpr));
