@@ -71,9 +71,7 @@ test('bench: bind MVC (reference vs optimised, 1 vs N workers) and Green for the
     const c = app.state.cage.parsed;
     const args = (kind: string) => ({
       points: app.state.model.points,
-      positions: new Float64Array(v.cageRestPositions()),
-      sizes: c.sizes,
-      indices: c.indices,
+      cage: { positions: new Float64Array(v.cageRestPositions()), sizes: c.sizes, indices: c.indices },
       kind,
     });
     const time = async (kind: string, workers: number) => {
