@@ -218,7 +218,7 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
     const idx: number[] = [];
     for (let j = 0; j < rings - 1; j++)
       for (let i = 0; i < around; i++) idx.push(j * around + i, j * around + ((i + 1) % around), (j + 1) * around + ((i + 1) % around), (j + 1) * around + i);
-    v.setCage(new Float64Array(cage), new Uint32Array(idx.length / 4).fill(4), new Uint32Array(idx));
+    v.setCage({ positions: new Float64Array(cage), sizes: new Uint32Array(idx.length / 4).fill(4), indices: new Uint32Array(idx) });
     // Smooth weights that sum to 1 per vertex (the values don't matter for timing).
     const wt = new Float32Array(cols * rows);
     for (let c = 0; c < cols; c++) for (let r = 0; r < rows; r++) wt[c * rows + r] = (1 + 0.5 * Math.sin(0.001 * r + c)) / cols;

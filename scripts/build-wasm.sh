@@ -16,9 +16,10 @@ else
   mkdir -p "$OUT"
   touch "$OUT/.build-started"
   echo "[wasm] cargo build (profile wasm)"
-  cargo build -p cagelab-web --target wasm32-unknown-unknown --profile wasm
+  cargo build -p cagelab-wasm --target wasm32-unknown-unknown --profile wasm
   echo "[wasm] wasm-bindgen"
-  wasm-bindgen --target web --out-dir "$OUT" "$CARGO_TARGET_DIR/wasm32-unknown-unknown/wasm/cagelab_web.wasm"
+  # The JS module keeps the name cagelab_web (web/pkg/cagelab_web.js), the one the front end imports.
+  wasm-bindgen --target web --out-dir "$OUT" --out-name cagelab_web "$CARGO_TARGET_DIR/wasm32-unknown-unknown/wasm/cagelab_wasm.wasm"
   echo "[wasm] wasm-opt -Os"
   node_modules/.bin/wasm-opt -Os --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
     --enable-mutable-globals --enable-reference-types --enable-multivalue --enable-simd "$WASM" -o "$WASM.opt"

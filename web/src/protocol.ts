@@ -2,13 +2,15 @@
 // arguments and the result of operation K, so `worker.run('parseMesh', …)` is checked at compile
 // time and needs no cast; worker.ts implements exactly these ops.
 
+import type { CageArrays } from '../pkg/cagelab_web.js';
 import type { Coords, Interp } from './project';
+
+/** A cage as it crosses to the core (declared in Rust: core/wasm/src/cage_arg.rs): rest positions
+ * #C×3, polygon sizes #P, flat polygon indices. */
+export type { CageArrays };
 
 /** The coordinates that bind a cage (Coords without "none"). */
 export type BoundKind = Exclude<Coords, 'none'>;
-
-/** A cage as it crosses to the core: rest positions #C×3, polygon sizes #P, flat polygon indices. */
-export type CageArrays = { positions: Float64Array; sizes: Uint32Array; indices: Uint32Array };
 
 export type MeshInfo = {
   vertices: number;
@@ -80,6 +82,7 @@ export type MeshFile = { meshBytes: ArrayBuffer; meshName: string };
 /** What an export needs: the character, its weights (null: computed in the worker), the rest cage
  * and the keys (times #K, absolute poses K×C×3). */
 export type ExportArgs = MeshFile & {
+  /** Column-major cols × rows, or null to bind in the worker. */
   weights: Float32Array | null;
   kind: Coords;
   cage: CageArrays;

@@ -7,10 +7,9 @@ import { zipSync } from 'fflate';
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
 const ctx = self as unknown as Ctx;
 
-/** The leading arguments exportGlb and exportFrames share. */
-function exportInputs(a: ExportArgs) {
-  const c = a.cage;
-  return [new Uint8Array(a.meshBytes), a.meshName, a.weights ?? undefined, a.kind, c.positions, c.sizes, c.indices, a.times, a.poses] as const;
+/** The core's input for exportGlb and exportFrames. */
+function exportInput(a: ExportArgs): wasm.ExportInput {
+  return { ...a, meshBytes: new Uint8Array(a.meshBytes) };
 }
 
 type Progress = (f: number, label?: string) => void;
@@ -27,7 +26,7 @@ function buffersOf(o: object): Transferable[] {
 }
 
 /** A result object from the core, with its typed arrays transferred. The core builds these objects
- * field by field (core/web/src/worker.rs); their shapes are the ones protocol.ts declares. */
+ * field by field (core/wasm/src/worker.rs); their shapes are the ones protocol.ts declares. */
 function out<T extends object>(r: object): { result: T; transfer: Transferable[] } {
   return { result: r as T, transfer: buffersOf(r) };
 }
@@ -45,9 +44,7 @@ const handlers: Handlers = {
     return { result: wasm.setBindPoints(args.points) };
   },
   bindRows(args, progress) {
-    const c = args.cage;
-    const r = wasm.bindRows(c.positions, c.sizes, c.indices, args.kind, args.start, args.end, (f: number) => progress(f, 'Binding'));
-    return out(r);
+    return out(wasm.bindRows(args.cage, args.kind, args.start, args.end, (f: number) => progress(f, 'Binding')));
   },
   weightsText(args) {
     return { result: wasm.weightsText(args.weights, args.rows, args.cols) };
@@ -61,8 +58,7 @@ const handlers: Handlers = {
     return out(r);
   },
   cageText(args) {
-    const c = args.cage;
-    return { result: wasm.cageText(c.positions, c.sizes, c.indices, args.format) };
+    return { result: wasm.cageText(args.cage, args.format) };
   },
   autoSkeleton(args, progress) {
     const p = (f: number) => progress(f, 'Skeleton');
@@ -91,12 +87,12 @@ const handlers: Handlers = {
     return out(wasm.parseAnim(args.text, args.cageVertices));
   },
   exportGlb(args, progress) {
-    const b = wasm.exportGlb(...exportInputs(args), args.interp, args.withCage, (f: number) => progress(f, 'glTF'));
+    const b = wasm.exportGlb(exportInput(args), args.interp, args.withCage, (f: number) => progress(f, 'glTF'));
     return { result: b, transfer: [b.buffer as ArrayBuffer] };
   },
   exportFrames(args, progress) {
     const files: { name: string; bytes: Uint8Array }[] = wasm.exportFrames(
-      ...exportInputs(args),
+      exportInput(args),
       args.format,
       args.prefix,
       (f: number) => progress(f, 'Frames'),

@@ -11,6 +11,7 @@ pub mod anim_text;
 pub mod animation;
 pub mod bake;
 pub mod error;
+pub mod export;
 pub mod frames;
 pub mod gltf_export;
 pub mod interp;

@@ -56,6 +56,34 @@ impl Cage {
         Ok(Cage { positions, polygons, triangles, triangle_polygon })
     }
 
+    /// A cage from flat arrays, as the browser holds it: `positions` #C×3, polygon `sizes` #P and
+    /// `indices` (#Σsizes, polygon after polygon). Errors (clear messages) on bad counts.
+    pub fn from_flat(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<Cage, CoordsError> {
+        if !positions.len().is_multiple_of(3) {
+            return Err(CoordsError::Invalid("cage positions must come in triples".into()));
+        }
+        let total: u64 = sizes.iter().map(|&s| s as u64).sum();
+        if total != indices.len() as u64 {
+            return Err(CoordsError::CountMismatch { what: "cage polygon indices".into(), expected: total as usize, found: indices.len() });
+        }
+        let pos: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+        let mut polys = Vec::with_capacity(sizes.len());
+        let mut k = 0;
+        for &s in sizes {
+            polys.push(indices[k..k + s as usize].to_vec());
+            k += s as usize;
+        }
+        Cage::new(pos, polys)
+    }
+
+    /// The flat arrays of [`Cage::from_flat`]: positions #C×3, polygon sizes #P, indices.
+    pub fn to_flat(&self) -> (Vec<f64>, Vec<u32>, Vec<u32>) {
+        let pos = self.positions.iter().flat_map(|p| p.to_array()).collect();
+        let sizes = self.polygons.iter().map(|p| p.len() as u32).collect();
+        let idx = self.polygons.iter().flatten().copied().collect();
+        (pos, sizes, idx)
+    }
+
     /// A cage whose polygons are the triangles of `mesh`.
     pub fn from_trimesh(mesh: &TriMesh) -> Result<Cage, CoordsError> {
         Cage::new(mesh.positions.clone(), mesh.triangles.iter().map(|t| t.to_vec()).collect())

@@ -32,6 +32,22 @@ fn obj_off_round_trips_keep_polygons() {
 }
 
 #[test]
+fn flat_arrays_round_trip_and_bad_counts_are_refused() {
+    let c = Cage::read_bytes(QUAD_BOX_OBJ.as_bytes(), "box.obj").unwrap();
+    let (p, sizes, idx) = c.to_flat();
+    assert_eq!((p.len(), sizes, idx.len()), (24, vec![4; 6], 24));
+    assert_eq!(Cage::from_flat(&p, &vec![4; 6], &idx).unwrap(), c);
+    let e = Cage::from_flat(&p[..23], &[4; 6], &idx).unwrap_err().to_string();
+    assert!(e.contains("triples"), "{e}");
+    let e = Cage::from_flat(&p, &[4; 5], &idx).unwrap_err().to_string();
+    assert!(e.contains("indices"), "{e}");
+    let mut bad = idx.clone();
+    bad[3] = 8;
+    let e = Cage::from_flat(&p, &[4; 6], &bad).unwrap_err().to_string();
+    assert!(e.contains("vertex 9"), "{e}");
+}
+
+#[test]
 fn obj_corner_syntax_and_negative_indices() {
     let src = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1/1/1 3/2/2 2/3/3\nf -4 -3 -1\nf 1//1 4//1 3//1\nf 2 3 4\n";
     let c = Cage::read_bytes(src.as_bytes(), "t.obj").unwrap();

@@ -3,7 +3,7 @@
 
 import { createViewer, type Viewer } from '../../pkg/cagelab_web.js';
 import { errorMessage, formatMs } from '../format';
-import { CancelledError, type BoundKind, type ParsedCage, type Weights } from '../protocol';
+import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
 import type { WeightCache } from './store';
@@ -11,8 +11,8 @@ import { $, hints, progress, showMessage } from './ui';
 
 const s = () => app.store.state;
 
-/** Weights of `kind` for the rest cage of `v` (cached in `cache`); null when cancelled or failed. */
-export async function weightsFor(kind: BoundKind, v: Viewer, cage: ParsedCage, cache: WeightCache): Promise<Weights | null> {
+/** Weights of `kind` for the rest cage `cage` (cached in `cache`); null when cancelled or failed. */
+export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: WeightCache): Promise<Weights | null> {
   const hit = cache[kind];
   if (hit) return hit;
   const model = s().model;
@@ -20,8 +20,7 @@ export async function weightsFor(kind: BoundKind, v: Viewer, cage: ParsedCage, c
   const t0 = performance.now();
   const name = kind === 'mvc' ? 'Mean Value' : 'Green';
   try {
-    const rest = { positions: new Float64Array(v.cageRestPositions()), sizes: cage.sizes, indices: cage.indices };
-    const w = await app.pool.bind({ points: model.points, cage: rest, kind }, { onProgress: progress });
+    const w = await app.pool.bind({ points: model.points, cage, kind }, { onProgress: progress });
     cache[kind] = w;
     hints.set(`${name} coordinates bound in ${formatMs(performance.now() - t0)}.`);
     return w;
@@ -49,7 +48,7 @@ export async function bindCurrent(): Promise<void> {
   const kind = s().coords;
   if (kind === 'none') v.clearWeights();
   else {
-    const w = await weightsFor(kind, v, cage.parsed, s().weights);
+    const w = await weightsFor(kind, cage.parsed, s().weights);
     if (!w || s().coords !== kind) return; // failed, or switched while computing
     useWeights(v, kind, w);
   }
@@ -118,7 +117,8 @@ export async function refreshCompare(): Promise<void> {
   const cmp = s().compare;
   if (cmp.mode === 'off') {
     c2.hidden = true;
-    $('compare-panel').dataset.bound2 = '';
+    cmp.bound2 = '';
+    app.store.touch('compare');
     return;
   }
   const viewer = app.viewer;
@@ -134,19 +134,21 @@ export async function refreshCompare(): Promise<void> {
   if (cmp.mode === 'coords') {
     if (cage) {
       const p = cage.parsed;
-      viewer2.setCage(new Float64Array(viewer.cageRestPositions()), p.sizes, p.indices);
+      viewer2.setCage(p);
       mirrorEdits();
       kind = cmp.coords2;
-      if (!p.closedError) w = await weightsFor(kind, viewer2, p, s().weights);
+      if (!p.closedError) w = await weightsFor(kind, p, s().weights);
     } else viewer2.clearCage();
   } else if (cmp.cage2) {
     const p = cmp.cage2.parsed;
-    if (!viewer2.hasCage()) viewer2.setCage(p.positions, p.sizes, p.indices);
-    kind = s().coords === 'none' ? null : (s().coords as BoundKind);
-    if (kind && !p.closedError) w = await weightsFor(kind, viewer2, p, cmp.weights2);
+    if (!viewer2.hasCage()) viewer2.setCage(p);
+    const coords = s().coords;
+    kind = coords === 'none' ? null : coords;
+    if (kind && !p.closedError) w = await weightsFor(kind, p, cmp.weights2);
     if (!kind) viewer2.clearWeights();
   } else viewer2.clearCage();
   if (kind && w) useWeights(viewer2, kind, w, 'Right view: ');
-  $('compare-panel').dataset.bound2 = viewer2.boundKind();
+  s().compare.bound2 = viewer2.boundKind();
+  app.store.touch('compare');
   app.viewport2?.request();
 }

@@ -105,7 +105,7 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<b
     // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
     // otherwise the keyed project is kept as it was and the new cage starts a new one.
     if (!s().restoring && s().cage?.parsed.vertices !== parsed.vertices) await forkIfKeyed(name);
-    app.viewer?.setCage(parsed.positions, parsed.sizes, parsed.indices);
+    app.viewer?.setCage(parsed);
     app.store.set({ cage: { name, parsed }, weights: {} });
     hideMessage();
     app.viewport?.request();

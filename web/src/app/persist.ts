@@ -29,8 +29,8 @@ export function snapshot(): Project & { display: Display } {
   const st = s();
   const c = st.cage;
   const cage =
-    c && v && v.hasCage()
-      ? { name: c.name, rest: Array.from(v.cageRestPositions()), sizes: Array.from(c.parsed.sizes), indices: Array.from(c.parsed.indices), pose: Array.from(v.cagePositions()) }
+    c && v
+      ? { name: c.name, rest: Array.from(c.parsed.positions), sizes: Array.from(c.parsed.sizes), indices: Array.from(c.parsed.indices), pose: Array.from(v.cagePositions()) }
       : null;
   return {
     ...st.project,

@@ -79,6 +79,8 @@ export type CompareState = {
   weights2: WeightCache;
   /** The view that last got pointer input; in two-cages mode edits go to it. */
   active: 'left' | 'right';
+  /** The coordinates the right view is bound with ('' none). */
+  bound2: string;
 };
 
 export type AppState = {
@@ -120,7 +122,7 @@ export function initialState(): AppState {
     weights: {},
     skeleton: null,
     field: false,
-    compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left' },
+    compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '' },
     project: newProject(),
     display: defaultDisplay(),
     mode: 'camera',

@@ -104,8 +104,8 @@ export function attachViewport(): void {
 /** Show the cage at rest + offsets (playback, scrubbing, a clicked key, video frames); no undo step. */
 export function showOffsets(off: Float64Array): void {
   const v = app.viewer;
-  if (!v || !v.hasCage()) return;
-  const rest = v.cageRestPositions();
+  const rest = app.store.state.cage?.parsed.positions;
+  if (!v || !rest) return;
   if (rest.length !== off.length) return;
   v.mirrorPose(poseOf(off, rest));
   mirrorEdits();

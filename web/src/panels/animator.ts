@@ -305,7 +305,7 @@ export function mount(app: App): void {
   let own = false;
   const animator = new Animator({
     anim: () => s.project.anim,
-    currentOffsets: () => (s.cage && v().hasCage() ? offsetsOf(v().cagePositions(), v().cageRestPositions()) : null),
+    currentOffsets: () => (s.cage ? offsetsOf(v().cagePositions(), s.cage.parsed.positions) : null),
     showOffsets,
     changed: () => {
       own = true;

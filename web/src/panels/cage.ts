@@ -70,7 +70,11 @@ export function mount(app: App): void {
     void bindCurrent();
   });
   button('btn-rebind').addEventListener('click', () => {
-    const oldRest = new Float64Array(v().cageRestPositions());
+    const c = s.cage;
+    if (!c) return;
+    const oldRest = c.parsed.positions;
+    // The posed cage becomes the rest cage.
+    const newRest = new Float64Array(v().cagePositions());
     try {
       v().rebaseCage();
     } catch (e) {
@@ -78,9 +82,8 @@ export function mount(app: App): void {
       return;
     }
     // Keyframes keep their absolute poses: re-express their offsets from the new rest cage.
-    const newRest = new Float64Array(v().cageRestPositions());
     for (const k of s.project.anim.keys) k.offsets = offsetsOf(poseOf(k.offsets, oldRest), newRest);
-    store.set({ weights: {}, coords: s.coords === 'none' ? 'mvc' : s.coords });
+    store.set({ cage: { ...c, parsed: { ...c.parsed, positions: newRest } }, weights: {}, coords: s.coords === 'none' ? 'mvc' : s.coords });
     store.touch('project');
     void bindCurrent().then(refreshCompare);
   });

@@ -38,7 +38,7 @@ export function mount(app: App): void {
       const parsed = await app.worker.run('parseCage', { bytes: await f.arrayBuffer(), name: f.name });
       const v2 = await ensureViewer2();
       if (!v2) return;
-      v2.setCage(parsed.positions, parsed.sizes, parsed.indices);
+      v2.setCage(parsed);
       cmp().cage2 = { name: f.name, parsed };
       cmp().weights2 = {};
       app.store.touch('compare');
@@ -51,5 +51,6 @@ export function mount(app: App): void {
   });
   app.store.subscribe(['compare'], (s) => {
     $<HTMLButtonElement>('btn-open-cage2').disabled = s.compare.mode !== 'cages';
+    $('compare-panel').dataset.bound2 = s.compare.bound2;
   });
 }

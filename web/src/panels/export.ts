@@ -213,8 +213,8 @@ export function mount(app: App, baseName: () => string): void {
       const keys = app.anim?.packedKeys();
       const v = app.viewer;
       const { model, cage } = s;
-      if (!model || !cage || !v?.hasCage() || !keys) return null;
-      const rest = new Float64Array(v.cageRestPositions());
+      if (!model || !cage || !v || !keys) return null;
+      const rest = cage.parsed.positions;
       const poses = new Float64Array(keys.offsets.length);
       for (let i = 0; i < poses.length; i++) poses[i] = rest[i % rest.length] + keys.offsets[i];
       const kind = cage.parsed.closedError ? 'none' : s.coords;

@@ -1,6 +1,6 @@
 // The Skeleton panel: compute or load a skeleton, and the Skeleton edit tool (issue 6): toolbar
 // "Skeleton" / key K. Input goes to the wasm Viewer (picking, drags, edits and undo live in Rust:
-// core/web/src/skeleton_edit.rs); this module wires the panel and copies the edited skeleton back
+// core/edit/src/skeleton_edit.rs); this module wires the panel and copies the edited skeleton back
 // into the app state after each edit. Its keys are actions (app/actions.ts).
 //
 // Sub-modes (keys 1 / 2, like Blender's select modes): *Bending nodes* — click a curve to add a

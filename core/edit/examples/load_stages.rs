@@ -1,5 +1,5 @@
 //! Times the stages of loading a mesh for display (what the worker does), natively:
-//! `cargo run --release -p cagelab-web --example load_stages -- MESH`.
+//! `cargo run --release -p cagelab-edit --example load_stages -- MESH`.
 use std::time::Instant;
 
 fn main() {
@@ -12,7 +12,7 @@ fn main() {
     let topo = cagelab_mesh::topology::analyze(&mesh);
     let analyze = t.elapsed();
     let t = Instant::now();
-    let p = cagelab_web::mesh_payload::MeshPayload::new(&mesh);
+    let p = cagelab_edit::mesh_payload::MeshPayload::new(&mesh);
     let payload = t.elapsed();
     println!(
         "{path}: {} faces; parse {:.1} ms, topology {:.1} ms, draw buffers {:.1} ms ({} edges)",

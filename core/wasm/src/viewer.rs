@@ -6,8 +6,9 @@ use cagelab_render::{gpu::Gpu, style, Camera, Shading, Style};
 use glam::{DVec3, Vec3};
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::{cage_from_arrays, interleave_with_normals, CageView};
-use crate::posing::{drag_rotation, drag_translation, SelectOp};
+use crate::cage_arg::CageArrays;
+use cagelab_edit::cage_view::{interleave_with_normals, CageView};
+use cagelab_edit::posing::{drag_rotation, drag_translation, SelectOp};
 
 mod skel_bindings;
 
@@ -185,11 +186,11 @@ impl Viewer {
 
     // ---- cage ----
 
-    /// Show a cage: `positions` #C×3 (f64), polygons as `sizes` (#P) and flat `indices`.
-    /// Replaces any previous cage (and its binding). Errors leave the previous cage.
+    /// Show a cage (its rest positions, polygon sizes and indices). Replaces any previous cage (and
+    /// its binding). Errors leave the previous cage.
     #[wasm_bindgen(js_name = setCage)]
-    pub fn set_cage(&mut self, positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<(), JsError> {
-        let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+    pub fn set_cage(&mut self, cage: &CageArrays) -> Result<(), JsError> {
+        let cage = cage.to_cage()?;
         self.cage = Some(CageView::new(cage));
         self.update_cage_overlay();
         Ok(())

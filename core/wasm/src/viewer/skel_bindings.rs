@@ -3,7 +3,7 @@
 //! and exports it. Coordinates are CSS px in a w×h view, like the cage tools.
 
 use super::Viewer;
-use crate::skeleton_edit::{Character, Item, Screen, SkeletonEdit, SubMode};
+use cagelab_edit::skeleton_edit::{Character, Item, Screen, SkeletonEdit, SubMode};
 use cagelab_render::Camera;
 use cagelab_skeleton::{bending, Skeleton};
 use glam::{DVec2, DVec3};
@@ -298,7 +298,7 @@ impl Viewer {
 }
 
 impl Viewer {
-    fn skel_doc(&self) -> Option<&crate::skeleton_edit::Doc> {
+    fn skel_doc(&self) -> Option<&cagelab_edit::skeleton_edit::Doc> {
         self.skel_ui.edit.as_ref().map(|e| e.doc())
     }
 

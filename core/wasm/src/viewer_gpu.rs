@@ -8,7 +8,7 @@
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::GpuPose;
+use cagelab_edit::cage_view::GpuPose;
 use crate::viewer::Viewer;
 
 thread_local! {

@@ -20,6 +20,8 @@ use cagelab_skeleton::branches::{self, Branch};
 use cagelab_skeleton::{edit, pick, rebind, Skeleton};
 use glam::{DVec2, DVec3};
 
+use crate::history::History;
+
 /// What the tool edits: the skeleton, its bending nodes (sorted by branch, then t) and the
 /// per-node outside flags (#N; kept with the snapshot so undo restores them without queries).
 #[derive(Clone, Debug, PartialEq)]
@@ -44,53 +46,6 @@ impl Character {
     }
     pub fn distance(&self, p: DVec3) -> f64 {
         naive::closest_point(&self.mesh, p).distance
-    }
-}
-
-/// Snapshot undo/redo (a skeleton is small: a few hundred nodes).
-#[derive(Clone, Debug)]
-pub struct History<T> {
-    undo: Vec<T>,
-    redo: Vec<T>,
-    limit: usize,
-}
-
-impl<T> History<T> {
-    pub fn new(limit: usize) -> Self {
-        History { undo: Vec::new(), redo: Vec::new(), limit: limit.max(1) }
-    }
-    /// Record the state before an edit; clears redo. Keeps at most `limit` steps.
-    pub fn push(&mut self, before: T) {
-        self.undo.push(before);
-        self.redo.clear();
-        if self.undo.len() > self.limit {
-            self.undo.remove(0);
-        }
-    }
-    /// The state to go back to (`current` goes to redo), or None.
-    pub fn undo(&mut self, current: T) -> Result<T, T> {
-        match self.undo.pop() {
-            Some(prev) => {
-                self.redo.push(current);
-                Ok(prev)
-            }
-            None => Err(current),
-        }
-    }
-    pub fn redo(&mut self, current: T) -> Result<T, T> {
-        match self.redo.pop() {
-            Some(next) => {
-                self.undo.push(current);
-                Ok(next)
-            }
-            None => Err(current),
-        }
-    }
-    pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
-    }
-    pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
     }
 }
 
@@ -671,26 +626,6 @@ mod tests {
 
     fn editor() -> SkeletonEdit {
         SkeletonEdit::new(tee(), &[], None, Some(Character::new(box_mesh())))
-    }
-
-    #[test]
-    fn history_undoes_and_redoes_in_order_and_a_new_edit_clears_redo() {
-        let mut h = History::new(10);
-        h.push(1);
-        h.push(2);
-        assert_eq!(h.undo(3), Ok(2));
-        assert_eq!(h.undo(2), Ok(1));
-        assert_eq!(h.undo(1), Err(1));
-        assert_eq!(h.redo(1), Ok(2));
-        h.push(2);
-        assert!(!h.can_redo());
-        let mut h = History::new(2);
-        for i in 0..5 {
-            h.push(i);
-        }
-        assert_eq!(h.undo(5), Ok(4));
-        assert_eq!(h.undo(4), Ok(3));
-        assert!(!h.can_undo(), "limit");
     }
 
     #[test]

@@ -7,7 +7,7 @@ use js_sys::{Float32Array, Object};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::cage_from_arrays;
+use crate::cage_arg::CageArrays;
 use crate::worker::{js_progress, set, to_columns_f32};
 
 thread_local! {
@@ -32,18 +32,9 @@ pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
 /// `sizes`, flat `indices`); `kind` "mvc" | "green". Returns `{ weights: Float32Array
 /// (column-major cols × (end − start)), start, rows: end − start, cols }`.
 #[wasm_bindgen(js_name = bindRows)]
-#[allow(clippy::too_many_arguments)]
-pub fn bind_rows(
-    positions: &[f64],
-    sizes: &[u32],
-    indices: &[u32],
-    kind: &str,
-    start: usize,
-    end: usize,
-    progress: &js_sys::Function,
-) -> Result<Object, JsError> {
+pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progress: &js_sys::Function) -> Result<Object, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc or green)"))?;
-    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+    let cage = cage.to_cage()?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
     let mut cb = js_progress(progress);
     let w = POINTS.with(|p| {

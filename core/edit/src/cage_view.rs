@@ -187,26 +187,6 @@ fn vec4(k: &[DVec3]) -> Vec<f32> {
     k.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32, 0.0]).collect()
 }
 
-/// Build a cage from flat arrays (what JS passes): `positions` #C×3, polygon `sizes` #P and flat
-/// `indices`. Clear messages for bad counts.
-pub fn cage_from_arrays(positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<Cage, String> {
-    if positions.len() % 3 != 0 {
-        return Err("cage positions must come in triples".into());
-    }
-    let pos: Vec<DVec3> = positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
-    let total: u64 = sizes.iter().map(|&s| s as u64).sum();
-    if total != indices.len() as u64 {
-        return Err("cage polygon sizes do not match the index count".into());
-    }
-    let mut polys = Vec::with_capacity(sizes.len());
-    let mut k = 0;
-    for &s in sizes {
-        polys.push(indices[k..k + s as usize].to_vec());
-        k += s as usize;
-    }
-    Cage::new(pos, polys).map_err(|e| e.to_string())
-}
-
 /// Recompute #V×6 interleaved position+normal from #V×3 positions and #F×3 triangles.
 pub fn interleave_with_normals(pos: &[f32], triangles: &[u32]) -> Vec<f32> {
     let nv = pos.len() / 3;

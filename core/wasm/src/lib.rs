@@ -2,6 +2,9 @@
 //! * [`viewer`] — main thread: camera + wgpu renderer on the page's canvas;
 //! * [`worker`] — Web Worker: parsing and every heavy geometry computation.
 //!
+//! Glue only: the model code lives in plain crates (`cagelab-edit` for posing, skeleton editing and
+//! the cage view; `cagelab-anim` for exports), tested natively.
+//!
 //! Panics: the hook stores the panic message; JS reads it with `last_panic()` after catching
 //! the trap, shows it, and (in the worker) restarts the instance.
 
@@ -15,10 +18,7 @@ mod viewer_gpu;
 pub mod worker;
 #[cfg(target_arch = "wasm32")]
 pub mod bind_rows;
-
-pub mod mesh_payload;
-pub mod cage_view;
-pub mod field_view;
-pub mod posing;
+#[cfg(target_arch = "wasm32")]
+mod cage_arg;
+#[cfg(target_arch = "wasm32")]
 pub mod anim;
-pub mod skeleton_edit;

@@ -6,8 +6,8 @@ use cagelab_mesh::{io, topology, TriMesh};
 use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array};
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::cage_from_arrays;
-use crate::mesh_payload::MeshPayload;
+use crate::cage_arg::CageArrays;
+use cagelab_edit::mesh_payload::MeshPayload;
 
 pub(crate) fn set(o: &Object, k: &str, v: impl Into<JsValue>) {
     let _ = Reflect::set(o, &JsValue::from_str(k), &v.into());
@@ -88,10 +88,8 @@ pub(crate) fn js_progress(f: &js_sys::Function) -> impl FnMut(f64) + '_ {
 pub fn parse_cage(bytes: &[u8], name: &str, mesh_bytes: Option<Vec<u8>>, mesh_name: Option<String>) -> Result<Object, JsError> {
     let cage = Cage::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
     let o = Object::new();
-    let pos: Vec<f64> = cage.positions.iter().flat_map(|p| p.to_array()).collect();
+    let (pos, sizes, idx) = cage.to_flat();
     set(&o, "positions", js_sys::Float64Array::from(&pos[..]));
-    let sizes: Vec<u32> = cage.polygons.iter().map(|p| p.len() as u32).collect();
-    let idx: Vec<u32> = cage.polygons.iter().flatten().copied().collect();
     set(&o, "sizes", Uint32Array::from(&sizes[..]));
     set(&o, "indices", Uint32Array::from(&idx[..]));
     set(&o, "vertices", cage.num_vertices() as u32);
@@ -161,8 +159,8 @@ pub fn bench_bind(mesh_bytes: &[u8], mesh_name: &str, cage_bytes: &[u8], cage_na
 
 /// A posed cage as text, keeping its polygons: `format` "obj" | "off" | "ply" (ASCII).
 #[wasm_bindgen(js_name = cageText)]
-pub fn cage_text(positions: &[f64], sizes: &[u32], indices: &[u32], format: &str) -> Result<String, JsError> {
-    let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+pub fn cage_text(cage: &CageArrays, format: &str) -> Result<String, JsError> {
+    let cage = cage.to_cage()?;
     Ok(match format {
         "obj" => cage.to_obj(),
         "off" => cage.to_off(),
@@ -280,7 +278,7 @@ pub fn field_slice(axis: usize, t: f64, res: usize) -> Result<Object, JsError> {
     FIELD.with(|c| {
         let c = c.borrow();
         let (f, lo, hi) = c.as_ref().ok_or_else(|| JsError::new("compute the field first"))?;
-        let v = crate::field_view::slice_view(f, *lo, *hi, axis, t, res.clamp(16, 1024));
+        let v = cagelab_edit::field_view::slice_view(f, *lo, *hi, axis, t, res.clamp(16, 1024));
         let o = Object::new();
         set(&o, "triVertices", Float32Array::from(&v.tri_vertices[..]));
         set(&o, "triIndices", Uint32Array::from(&v.tri_indices[..]));

@@ -5,6 +5,8 @@
 use cagelab_render::Camera;
 use glam::{DQuat, DVec3, Vec3};
 
+use crate::history::History;
+
 /// The cage's pose and the handle selection.
 ///
 /// * `rest`: #C×3 rest positions (what coordinates were bound to).
@@ -16,8 +18,7 @@ pub struct Pose {
     pub current: Vec<DVec3>,
     pub selected: Vec<bool>,
     pub locked: bool,
-    undo: Vec<Vec<DVec3>>,
-    redo: Vec<Vec<DVec3>>,
+    history: History<Vec<DVec3>>,
 }
 
 /// How a rubber band or click changes the selection.
@@ -49,8 +50,7 @@ impl Pose {
         if self.locked || !self.selected.iter().any(|s| *s) {
             return false;
         }
-        self.undo.push(self.current.clone());
-        self.redo.clear();
+        self.history.push(self.current.clone());
         true
     }
 
@@ -87,31 +87,26 @@ impl Pose {
     }
 
     pub fn undo(&mut self) -> bool {
-        match self.undo.pop() {
-            Some(p) => {
-                self.redo.push(std::mem::replace(&mut self.current, p));
-                true
-            }
-            None => false,
-        }
+        self.step(true)
     }
 
     pub fn redo(&mut self) -> bool {
-        match self.redo.pop() {
-            Some(p) => {
-                self.undo.push(std::mem::replace(&mut self.current, p));
-                true
-            }
-            None => false,
-        }
+        self.step(false)
+    }
+
+    /// Undo (or redo): swap the current pose with the stored one; false when there is none.
+    fn step(&mut self, undo: bool) -> bool {
+        let cur = std::mem::take(&mut self.current);
+        let r = if undo { self.history.undo(cur) } else { self.history.redo(cur) };
+        let done = r.is_ok();
+        self.current = r.unwrap_or_else(|p| p);
+        done
     }
 
     /// Back to the rest pose (undoable).
     pub fn reset(&mut self) {
         if self.current != self.rest {
-            self.undo.push(self.current.clone());
-            self.redo.clear();
-            self.current = self.rest.clone();
+            self.history.push(std::mem::replace(&mut self.current, self.rest.clone()));
         }
     }
 
@@ -121,10 +116,10 @@ impl Pose {
     }
 
     pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
+        self.history.can_undo()
     }
     pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
+        self.history.can_redo()
     }
 
     /// The handle nearest to pixel (x, y) within `radius_px`, in a w×h view.
