@@ -6,8 +6,9 @@ use cagelab_render::{gpu::Gpu, style, Camera, Shading, Style};
 use glam::{DVec3, Vec3};
 use wasm_bindgen::prelude::*;
 
-use crate::cage_view::{cage_from_arrays, interleave_with_normals, CageView};
-use crate::posing::{drag_rotation, drag_translation, SelectOp};
+use crate::cage_arg::CageArrays;
+use cagelab_edit::cage_view::{interleave_with_normals, CageView};
+use cagelab_edit::posing::{drag_rotation, drag_translation, SelectOp};
 
 mod skel_bindings;
 
@@ -36,7 +37,7 @@ pub struct Viewer {
     /// the slice inside the skin from one on the empty part of its plane.
     slice_tris: Option<(Vec<f32>, Vec<u32>, usize)>,
     /// The skeleton's drawn points bound to the cage, so it is drawn posed with the character.
-    skel_pose: crate::skeleton_pose::PointBinding,
+    skel_pose: cagelab_edit::skeleton_pose::PointBinding,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -176,7 +177,7 @@ impl Viewer {
         // A 1 px line a few pixels long is easy to miss: beads along it, seed and end marked.
         let pts: Vec<DVec3> = path.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
         let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length()) as f64;
-        self.gpu.set_spheres("xray-trace-beads", &crate::field_view::trace_beads(&pts, diag * 0.003, 400));
+        self.gpu.set_spheres("xray-trace-beads", &cagelab_edit::field_view::trace_beads(&pts, diag * 0.003, 400));
     }
 
     /// Like `slicePoint`, but only where the slice is drawn (inside the skin): empty elsewhere.
@@ -184,7 +185,7 @@ impl Viewer {
     pub fn slice_hit(&self, x: f32, y: f32, w: f32, h: f32) -> Vec<f64> {
         let p = self.slice_point(x, y, w, h);
         match (&self.slice_tris, p.as_slice()) {
-            (Some((tv, ti, axis)), [a, b, c]) if crate::field_view::slice_contains(tv, ti, *axis, DVec3::new(*a, *b, *c)) => p,
+            (Some((tv, ti, axis)), [a, b, c]) if cagelab_edit::field_view::slice_contains(tv, ti, *axis, DVec3::new(*a, *b, *c)) => p,
             _ => Vec::new(),
         }
     }
@@ -210,11 +211,11 @@ impl Viewer {
 
     // ---- cage ----
 
-    /// Show a cage: `positions` #C×3 (f64), polygons as `sizes` (#P) and flat `indices`.
-    /// Replaces any previous cage (and its binding). Errors leave the previous cage.
+    /// Show a cage (its rest positions, polygon sizes and indices). Replaces any previous cage (and
+    /// its binding). Errors leave the previous cage.
     #[wasm_bindgen(js_name = setCage)]
-    pub fn set_cage(&mut self, positions: &[f64], sizes: &[u32], indices: &[u32]) -> Result<(), JsError> {
-        let cage = cage_from_arrays(positions, sizes, indices).map_err(|e| JsError::new(&e))?;
+    pub fn set_cage(&mut self, cage: &CageArrays) -> Result<(), JsError> {
+        let cage = cage.to_cage()?;
         self.cage = Some(CageView::new(cage));
         self.update_cage_overlay();
         Ok(())
