@@ -8,6 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
+export NO_COLOR=1   # plain URLs in the servers' output
 SPEC="${1:-e2e/viewer.spec.ts}"
 ROOT_A="$PWD"
 ROOT_B="$(mktemp -d)/clone-b"
@@ -21,7 +22,10 @@ trap cleanup EXIT
 
 [ -f web/pkg/cagelab_web_bg.wasm ] || bash scripts/build-wasm.sh
 git worktree add --detach -q "$ROOT_B" HEAD
-ln -s "$ROOT_A/node_modules" "$ROOT_B/node_modules"
+# A hard-linked copy of node_modules (never a symlink: an npm ci in the copy would empty this
+# clone's), and the lock file's time, so setup sees node_modules as current and installs nothing.
+cp -al "$ROOT_A/node_modules" "$ROOT_B/node_modules"
+touch -r "$ROOT_A/package-lock.json" "$ROOT_B/package-lock.json"
 cp -a web/pkg "$ROOT_B/web/pkg"
 touch "$ROOT_B/web/pkg/.built-from"   # the same sources: no wasm rebuild in the copy
 
@@ -35,6 +39,7 @@ for r in "$ROOT_A" "$ROOT_B"; do
 done
 
 status=0
+seen=""
 for r in "$ROOT_A" "$ROOT_B"; do
   n=$(basename "$r")
   url=""
@@ -44,11 +49,16 @@ for r in "$ROOT_A" "$ROOT_B"; do
     url=""
     sleep 1
   done
-  if [ -n "$url" ]; then echo "[check] npm start in $n answers at $url"; else echo "[check] npm start in $n did not answer" >&2; tail -5 "$LOGS/start-$n.log" >&2; status=1; fi
+  if [ -n "$url" ] && [ "$url" = "$seen" ]; then
+    echo "[check] npm start in $n claims $url, which the other clone serves" >&2; status=1
+  elif [ -n "$url" ] && ! kill -0 "${pids[$([ "$r" = "$ROOT_A" ] && echo 0 || echo 2)]}" 2>/dev/null; then
+    echo "[check] npm start in $n exited:" >&2; tail -5 "$LOGS/start-$n.log" >&2; status=1
+  elif [ -n "$url" ]; then echo "[check] npm start in $n answers at $url"; seen="$url"; else echo "[check] npm start in $n did not answer" >&2; tail -5 "$LOGS/start-$n.log" >&2; status=1; fi
 done
-for i in 1 3; do
-  n=$(basename "$([ "$i" = 1 ] && echo "$ROOT_A" || echo "$ROOT_B")")
-  if wait "${pids[$i]}"; then
+names=("$(basename "$ROOT_A")" "$(basename "$ROOT_B")")
+for k in 0 1; do
+  n="${names[$k]}"
+  if wait "${pids[$((2 * k + 1))]}"; then
     echo "[check] e2e in $n passed ($(grep -Eo '[0-9]+ passed' "$LOGS/e2e-$n.log" | tail -1), $(grep -o 'http://127.0.0.1:[0-9]*/' "$LOGS/e2e-$n.log" | head -1))"
   else
     echo "[check] e2e in $n failed:" >&2
