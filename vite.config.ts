@@ -1,4 +1,5 @@
 import { defineConfig } from 'vite';
+import { serviceWorker } from './web/sw/plugin.ts';
 
 // Content-Security-Policy of the built page: only what the app needs. Scripts, workers, styles and
 // the wasm module come from the site itself ('wasm-unsafe-eval' lets it compile WebAssembly, not
@@ -28,9 +29,10 @@ const csp = {
 // Static site: relative asset paths so `dist/` works from any static host or sub-folder.
 export default defineConfig({
   root: 'web',
-  plugins: [csp],
   base: './',
   publicDir: '../public',
+  // sw.js: offline after the first visit (build only; `npm run dev` has no service worker).
+  plugins: [csp, serviceWorker()],
   build: { outDir: '../dist', emptyOutDir: true, target: 'es2022' },
   worker: { format: 'es' },
   server: { host: '127.0.0.1', port: 5173 },

@@ -113,7 +113,7 @@ export const ACTIONS: Action<ActionHost>[] = [
     enabled: (h) => h.store.state.project.anim.keys.length > 1,
     perform: (h) => h.playPause(),
   },
-  { id: 'add-key', label: 'Add a key at the playhead', tool: 'Animator', keys: [{ key: 'i' }], perform: (h) => h.addKey() },
+  { id: 'add-key', label: 'Add a key at the Key at time', tool: 'Animator', keys: [{ key: 'i' }], perform: (h) => h.addKey() },
 ];
 
 /** Mouse and modifier gestures per tool (the viewport implements them; listed in the help). */

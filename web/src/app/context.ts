@@ -19,6 +19,8 @@ export type AnimApi = {
   seek(t: number): void;
   /** Capture the current pose as a key at `t`. */
   addAt(t: number): void;
+  /** Capture it at the time in the Key at box (the Add key button and the I key). */
+  addAtField(): void;
   /** Keys flattened for the core: times (#K) and offsets (K×C×3). */
   packedKeys(): { times: Float64Array; offsets: Float64Array; c: number } | null;
   offsetsAt(t: number): Float64Array | null;

@@ -7,7 +7,7 @@ import { CancelledError } from '../protocol';
 import { sha256Hex } from '../storage';
 import { bindCurrent, refreshCompare } from './binding';
 import { app } from './context';
-import { forkIfKeyed, storageFailed } from './persist';
+import { prepareLoad, storageFailed } from './persist';
 import { hideMessage, hints, progress, showMessage } from './ui';
 
 const s = () => app.store.state;
@@ -82,11 +82,13 @@ export async function loadSample(id: string): Promise<void> {
   try {
     const bytes = await fetchSampleFile(sm.file);
     app.store.set({ pending: null });
-    await forkIfKeyed(sm.name);
-    // Drop the old cage first so the character binds once, when its own cage arrives.
-    if (sm.cage) clearCage();
+    const fork = await prepareLoad('character', sm.file);
+    // Drop the old cage first so the character binds once, when its own cage arrives (a new
+    // character never keeps the previous one's cage: it stays in its project).
+    if (sm.cage || fork) clearCage();
     if (!(await loadBytes(sm.file, bytes, { kind: 'sample', id: sm.id, name: sm.file }))) return;
     if (sm.cage) await loadCageBytes(sm.cage, await fetchSampleFile(sm.cage));
+    if (fork) app.store.set({ forked: fork });
   } catch (e) {
     showMessage(`Could not fetch the sample ${sm.name}: ${errorMessage(e)}`);
   }
@@ -104,20 +106,22 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<b
     const parsed = await app.worker.run('parseCage', { bytes, name, ...mesh });
     // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
     // otherwise the keyed project is kept as it was and the new cage starts a new one.
-    if (!s().restoring && s().cage?.parsed.vertices !== parsed.vertices) await forkIfKeyed(name);
+    const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
     app.viewer?.setCage(parsed);
     app.store.set({ cage: { name, parsed }, weights: {} });
     hideMessage();
+    hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
     app.viewport?.request();
     if (parsed.closedError) {
       showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
-      return true;
+    } else {
+      if (parsed.outside) {
+        showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
+      }
+      await bindCurrent();
+      await refreshCompare();
     }
-    if (parsed.outside) {
-      showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
-    }
-    await bindCurrent();
-    await refreshCompare();
+    if (fork) app.store.set({ forked: fork });
     return true;
   } catch (e) {
     if (e instanceof CancelledError) return false;

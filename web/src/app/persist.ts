@@ -2,10 +2,10 @@
 // and when the tab is hidden; storage failures said once, in words; keyed projects forked before
 // a new character or cage would overwrite their keys.
 
-import { newProject, type Project, type SkeletonData } from '../project';
+import { newProject, projectForLoad, type Project, type SkeletonData } from '../project';
 import { app } from './context';
-import type { AppState, Display, Key } from './store';
-import { $, hints, showMessage, stem } from './ui';
+import type { AppState, Fork, Key } from './store';
+import { $, showMessage } from './ui';
 
 const s = () => app.store.state;
 
@@ -24,7 +24,7 @@ function skeletonData(): SkeletonData | null {
 }
 
 /** The whole project as plain data, from the app state (the pose and camera from the viewer). */
-export function snapshot(): Project & { display: Display } {
+export function snapshot(): Project {
   const v = app.viewer;
   const st = s();
   const c = st.cage;
@@ -41,7 +41,11 @@ export function snapshot(): Project & { display: Display } {
     coords: st.coords,
     camera: v && st.model ? v.cameraText() : null,
     skeleton: skeletonData(),
-    display: { ...st.display },
+    view: {
+      tool: st.mode,
+      selection: v && c ? Array.from(v.selection()).flatMap((f, i) => (f ? [i] : [])) : [],
+      display: { ...st.display },
+    },
   };
 }
 
@@ -55,7 +59,7 @@ export function projectChanged(): void {
 }
 
 /** The parts of the state a project holds: a change to any of them saves the project. */
-const SAVED: Key[] = ['model', 'cage', 'coords', 'skeleton', 'project', 'display', 'edits'];
+const SAVED: Key[] = ['model', 'cage', 'coords', 'skeleton', 'project', 'display', 'edits', 'mode'];
 
 /** Save after every change of a saved part of the state. */
 export function autosave(): void {
@@ -106,18 +110,25 @@ export async function saveNow(): Promise<boolean> {
   }
 }
 
-/** Before a new character or cage replaces a keyed project, keep that project and start another. */
-export async function forkIfKeyed(name: string): Promise<void> {
+/** Before a character or a cage named `file` is loaded: a project that would lose its keyframes
+ * (or, for a new character, its cage) is saved as it is and a new project starts; otherwise the
+ * project goes on, its automatic name following the character (see `projectForLoad`). Returns the
+ * kept project when it forked; the caller clears the old cage for a new character and, once the
+ * load is done, sets `forked` (the Project panel says so, with a way back). */
+export async function prepareLoad(what: 'character' | 'cage', file: string): Promise<Fork | null> {
   const st = s();
-  if (!st.project.anim.keys.length) {
-    if (st.project.name === 'Untitled') {
-      st.project.name = stem(name);
+  if (st.restoring) return null;
+  const p = st.project;
+  const r = projectForLoad({ name: p.name, keys: p.anim.keys.length, hasCage: !!st.cage, modelName: st.model?.name ?? null }, what, file);
+  if (r.action === 'keep') {
+    if (r.name !== p.name) {
+      p.name = r.name;
       app.store.touch('project');
     }
-    return;
+    return null;
   }
-  await saveNow();
-  const old = st.project.name;
-  app.store.set({ project: newProject(stem(name)) });
-  hints.set(`Started a new project; “${old}” and its keyframes are kept in the project list.`);
+  const saved = (await saveNow()) && app.storage.available;
+  const old: Fork = { id: saved ? p.id : '', name: p.name, keys: p.anim.keys.length, cage: !!st.cage };
+  app.store.set({ project: newProject(r.name) });
+  return old;
 }

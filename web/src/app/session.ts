@@ -3,7 +3,7 @@
 // skeleton the whole app shares.
 
 import { errorMessage, fileSizeProblem, formatCount } from '../format';
-import { newProject, validateProject, type ModelRef, type Project, type SkeletonData } from '../project';
+import { newProject, validateProject, type ModelRef, type Project, type SkeletonData, type ViewState } from '../project';
 import { CancelledError, type ParsedSkeleton } from '../protocol';
 import { ShareLinkError } from '../share';
 import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
@@ -11,9 +11,10 @@ import { sha256Hex } from '../storage';
 import { linkCameras, mirrorEdits } from './binding';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
-import { forkIfKeyed, saveNow, storageFailed } from './persist';
+import { prepareLoad, saveNow, storageFailed } from './persist';
 import { mergeDisplay } from './store';
-import { hideMessage, hints, showMessage } from './ui';
+import { host } from './tools';
+import { currentMessage, hideMessage, hints, showMessage } from './ui';
 
 const s = () => app.store.state;
 /** Share fragments this tab made itself (a reload must not import them as new projects). */
@@ -21,9 +22,8 @@ export const OWN_LINK_KEY = 'cagelab-own-link';
 
 /** Show a computed, loaded or restored skeleton and start editing it. */
 export function showSkeleton(name: string, parsed: ParsedSkeleton): void {
-  if (!app.viewer) return;
   app.skeleton?.load(parsed);
-  app.viewer.clearSlice();
+  app.viewer?.clearSlice();
   app.store.set({ skeleton: { name, parsed }, field: false });
   if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
   app.viewport?.request();
@@ -111,7 +111,7 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
     clearCage();
     viewer.clearSkeleton();
     const project = { ...s().project, id: p.id, name: p.name, created: p.created, modified: p.modified, anim: p.anim };
-    const display = mergeDisplay(s().display, (p as { display?: unknown }).display);
+    const display = mergeDisplay(s().display, p.view?.display);
     app.store.set({ pending: null, skeleton: null, project, coords: p.coords, display });
     if (modelBytes && p.model) {
       if (!(await loadBytes(p.model.name, modelBytes, p.model, !p.camera))) return false;
@@ -135,6 +135,7 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
       }
     }
     linkCameras(viewer);
+    restoreView(p.view);
     app.store.touch('project');
     app.viewport?.request();
     hints.set(`Opened “${p.name}”${p.anim.keys.length ? ` with ${p.anim.keys.length} keyframes` : ''}.`);
@@ -143,6 +144,25 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
   }
   await saveNow();
   return true;
+}
+
+/** The selection and the active tool as they were (the Skeleton tool without a skeleton: Camera). */
+function restoreView(view: ViewState | undefined): void {
+  const v = app.viewer;
+  if (v?.hasCage()) {
+    const flags = new Uint8Array(v.selection().length);
+    for (const i of view?.selection ?? []) if (i < flags.length) flags[i] = 1;
+    v.setSelection(flags);
+    mirrorEdits();
+    app.store.set({ edits: s().edits + 1 });
+  }
+  const tool = view?.tool ?? 'camera';
+  host.setMode(tool === 'skeleton' && !s().skeleton ? 'camera' : tool);
+}
+
+/** Take the link fragment out of the address bar (the link was opened, or refused with a message). */
+function dropFragment(): void {
+  history.replaceState(null, '', location.pathname + location.search);
 }
 
 /** Import a share link fragment as a new project. Errors leave the current work alone. */
@@ -155,11 +175,17 @@ export async function openShareLink(fragment: string): Promise<boolean> {
     p = r.project;
   } catch (e) {
     showMessage(e instanceof ShareLinkError ? `This share link cannot be opened: ${e.message} Your current work is unchanged.` : `Share link: ${errorMessage(e)} Your current work is unchanged.`);
+    dropFragment();
     return false;
   }
   p.name = p.name.startsWith('Shared: ') ? p.name : `Shared: ${p.name}`;
   const ok = await openProject(p);
-  if (ok || s().pending) history.replaceState(null, '', location.pathname + location.search);
+  if (ok || s().pending) dropFragment();
+  if (ok && app.viewer) {
+    // The sender's camera, on a screen maybe narrower than theirs: the character stays whole.
+    app.viewer.keepInView();
+    app.viewport?.request();
+  }
   return ok;
 }
 
@@ -179,8 +205,9 @@ export async function openFile(file: File): Promise<void> {
       await openProject(pending, bytes);
       return;
     }
-    await forkIfKeyed(file.name);
-    await loadBytes(file.name, bytes);
+    const fork = await prepareLoad('character', file.name);
+    if (fork) clearCage();
+    if ((await loadBytes(file.name, bytes)) && fork) app.store.set({ forked: fork });
   } catch (e) {
     showMessage(`${file.name}: could not read the file (${errorMessage(e)}).`);
   }
@@ -201,11 +228,16 @@ export async function startNewProject(): Promise<void> {
   void saveNow();
 }
 
+/** Open the browser's storage (IndexedDB); a failure is said once, in the Project panel and a message. */
+export async function openStorage(): Promise<void> {
+  await app.storage.open();
+  if (!app.storage.available) storageFailed();
+}
+
 /** Start-up: open storage, then a share link in the URL, else the last project. */
 export async function restoreSession(): Promise<void> {
   const storage = app.storage;
-  await storage.open();
-  if (!storage.available) storageFailed();
+  await openStorage();
   const h = location.hash.slice(1);
   const own = h && h === sessionStorage.getItem(OWN_LINK_KEY);
   let lastId: string | null = null;
@@ -214,20 +246,21 @@ export async function restoreSession(): Promise<void> {
   } catch {
     storageFailed();
   }
+  // A refused link's message, shown again once the last project is back (its load clears messages).
+  let refused: ReturnType<typeof currentMessage> = null;
   if (h && !own) {
     if (await openShareLink(h)) return;
     if (s().pending) return;
+    refused = currentMessage();
   }
   if (lastId) {
     try {
       const raw = await storage.loadProject(lastId);
-      if (raw) {
-        await openProject(validateProject(raw));
-        return;
-      }
+      if (raw) await openProject(validateProject(raw));
     } catch (e) {
       showMessage(`The last project could not be restored: ${errorMessage(e)}`, 'warning');
     }
   }
+  if (refused) showMessage(refused.text, refused.kind);
   app.store.touch('project');
 }

@@ -109,7 +109,12 @@ export type AppState = {
   savedAt: number;
   /** The keyboard-and-mouse help overlay is open. */
   help: boolean;
+  /** The project a load last set aside when it started a new one (the Project panel offers it). */
+  forked: Fork | null;
 };
+
+/** A project kept as it was when a load started a new one; `id` empty when it could not be saved. */
+export type Fork = { id: string; name: string; keys: number; cage: boolean };
 
 export type Key = keyof AppState;
 export type Listener<S> = (state: S, changed: ReadonlySet<keyof S>) => void;
@@ -133,6 +138,7 @@ export function initialState(): AppState {
     restoring: false,
     savedAt: 0,
     help: false,
+    forked: null,
   };
 }
 

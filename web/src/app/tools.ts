@@ -78,7 +78,8 @@ export const host: ActionHost = {
     if (a?.isPlaying) a.pause();
     else a?.play();
   },
-  addKey: () => app.anim?.addAt(s().project.anim.time),
+  // At the Key at time, like the Add key button (README).
+  addKey: () => app.anim?.addAtField(),
   setHelp: (open: boolean) => app.store.set({ help: open }),
   helpOpen: () => s().help,
 };

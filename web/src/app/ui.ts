@@ -5,11 +5,27 @@ export const $ = <T extends HTMLElement = HTMLElement>(id: string) => document.g
 
 export type MessageKind = 'error' | 'warning' | 'info';
 
-export function showMessage(text: string, kind: MessageKind = 'error'): void {
+/** Show a message; `action` adds a button (e.g. a way back) that closes the message and runs it. */
+export function showMessage(text: string, kind: MessageKind = 'error', action?: { label: string; run: () => void }): void {
   const box = $('message');
   box.dataset.kind = kind;
   $('message-text').textContent = text;
+  const b = $<HTMLButtonElement>('message-action');
+  b.hidden = !action;
+  b.textContent = action?.label ?? '';
+  b.onclick = action
+    ? () => {
+        hideMessage();
+        action.run();
+      }
+    : null;
   box.hidden = false;
+}
+
+/** The message shown now, or null. */
+export function currentMessage(): { text: string; kind: MessageKind } | null {
+  const box = $('message');
+  return box.hidden ? null : { text: $('message-text').textContent ?? '', kind: (box.dataset.kind as MessageKind) ?? 'error' };
 }
 
 export function hideMessage(): void {
@@ -56,4 +72,4 @@ export function filePicker(button: string, input: string, f: (file: File) => voi
 }
 
 /** A file name without its extension. */
-export const stem = (name: string) => name.replace(/\.[^.]*$/, '');
+export { fileStem as stem } from '../project';

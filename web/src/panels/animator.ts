@@ -147,7 +147,8 @@ export class Animator {
     );
   }
 
-  private addAtField(): void {
+  /** Add a key at the time in the Key at box (the button and the I key). */
+  addAtField(): void {
     const f = $<HTMLInputElement>('key-time');
     const t = Number(f.value);
     if (!(t >= 0) || !Number.isFinite(t)) {
@@ -165,11 +166,16 @@ export class Animator {
       return;
     }
     const a = this.host.anim();
+    const before = a.keys.length;
     this.selected = addKey(a, t, off);
     a.time = t;
     // Next suggested time: one second after the last key.
     $<HTMLInputElement>('key-time').value = String(Math.round((duration(a) + 1) * 1000) / 1000);
-    this.host.hint(`Key ${this.selected + 1} at ${formatTime(t)}.`);
+    this.host.hint(
+      a.keys.length === before
+        ? `Key ${this.selected + 1} at ${formatTime(t)} replaced with the current pose (a key was already there).`
+        : `Key ${this.selected + 1} added at ${formatTime(t)}.`,
+    );
     this.refresh();
     this.host.changed();
   }

@@ -4,7 +4,7 @@
 import type { App } from '../app/context';
 import { projectLabel, saveNow, snapshot, storageFailed } from '../app/persist';
 import { OWN_LINK_KEY, openProject, openShareLink, startNewProject } from '../app/session';
-import { $, download, filePicker, hints, showMessage } from '../app/ui';
+import { $, currentMessage, download, filePicker, hints, showMessage } from '../app/ui';
 import { errorMessage, formatCount } from '../format';
 import { newProject, validateProject } from '../project';
 import { PROJECT_EXT, writeProjectFile } from '../project-file';
@@ -29,7 +29,8 @@ export function mount(app: App): void {
         ...rows.map((p) => {
           const o = document.createElement('option');
           o.value = p.id;
-          o.textContent = projectLabel(p, p.id === s.project.id);
+          // The open project's row shows its live name (the stored one may be a save behind).
+          o.textContent = p.id === s.project.id ? projectLabel({ ...p, name: s.project.name }, true) : projectLabel(p, false);
           return o;
         }),
       );
@@ -44,9 +45,7 @@ export function mount(app: App): void {
     nameInput.value = s.project.name;
     void saveNow();
   });
-  $('btn-project-open').addEventListener('click', async () => {
-    const id = list.value;
-    if (!id || id === s.project.id) return;
+  async function openStored(id: string): Promise<void> {
     try {
       const raw = await storage.loadProject(id);
       if (!raw) throw new Error('it is no longer stored');
@@ -54,6 +53,22 @@ export function mount(app: App): void {
     } catch (e) {
       showMessage(`Cannot open the project: ${errorMessage(e)}`);
     }
+  }
+  $('btn-project-open').addEventListener('click', () => {
+    const id = list.value;
+    if (id && id !== s.project.id) void openStored(id);
+  });
+  // A load started a new project: say so, with a way back. A message the load showed (a warning)
+  // stays, above this one.
+  store.subscribe(['forked'], () => {
+    const f = s.forked;
+    if (!f) return;
+    const kept = [f.keys ? `${f.keys} keyframe${f.keys === 1 ? '' : 's'}` : '', f.cage ? 'its cage' : ''].filter(Boolean).join(' and ');
+    const where = f.id ? ' in the project list.' : ', but it could not be saved.';
+    const text = `This started a new project, “${s.project.name}”: “${f.name}”${kept ? ` keeps ${kept}` : ''}${where}`;
+    const shown = currentMessage();
+    showMessage(shown ? `${shown.text}\n${text}` : text, shown?.kind ?? 'info', f.id ? { label: `Back to “${f.name}”`, run: () => void openStored(f.id) } : undefined);
+    hints.set(`New project “${s.project.name}”; “${f.name}” is kept.`);
   });
   $('btn-project-new').addEventListener('click', () => void startNewProject());
   $('btn-project-dup').addEventListener('click', async () => {

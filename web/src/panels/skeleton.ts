@@ -17,6 +17,8 @@ import { errorMessage, formatCount, formatMs } from '../format';
 import { CancelledError, type ParsedSkeleton } from '../protocol';
 import type { Viewport } from '../viewport';
 
+const POSED_HINT = 'Skeleton · drawn posed with the character: Reset pose (Cage panel) to edit it · drag: rotate the view';
+
 export class SkeletonTool {
   sub: 'bending' | 'nodes' = 'bending';
   /** Duration of the last pick on pointer down, ms (shown in the panel's title; for figures). */
@@ -57,6 +59,7 @@ export class SkeletonTool {
   }
 
   hint(): string {
+    if (this.v.skelPosed()) return POSED_HINT;
     const both = 'drag a node: move · Ctrl+click curve: insert node · Alt+click curve: select branch · X: delete · 1/2: sub-mode · Esc: camera';
     return this.sub === 'bending'
       ? `Skeleton · bending nodes: click a curve to add, click one to remove, drag to slide · ${both}`
@@ -147,6 +150,11 @@ export class SkeletonTool {
     const t0 = performance.now();
     const r = this.v.skelDown(x, y, this.w(), this.h(), e.ctrlKey || e.metaKey, e.altKey);
     this.lastPickMs = performance.now() - t0;
+    if (r === 'posed') {
+      // The drag orbits; the hint (see hint()) says why the skeleton does not take it.
+      hints.set(POSED_HINT);
+      return false;
+    }
     return r !== 'none';
   }
 
@@ -236,8 +244,23 @@ export class SkeletonTool {
 export function mount(app: App): void {
   const { store } = app;
   const s = store.state;
-  const tool = new SkeletonTool(app.viewer!, app.viewport!, app);
+  // Without a 3D view (no WebGL) the worker still computes, loads and saves skeletons; only the
+  // Skeleton tool (drawing, picking, editing) needs the view.
+  const tool = app.viewer && app.viewport ? new SkeletonTool(app.viewer, app.viewport, app) : null;
   app.skeleton = tool;
+  if (!tool) {
+    $('btn-skel-save').addEventListener('click', async () => {
+      const k = s.skeleton;
+      if (!k) return;
+      const format = $<HTMLSelectElement>('skel-format').value;
+      try {
+        const text = await app.worker.run('skeletonText', { nodes: k.parsed.nodes, edges: k.parsed.edges, format });
+        downloadText(text, `${stem(k.name)}.${format}`);
+      } catch (e) {
+        if (!(e instanceof CancelledError)) showMessage(`Saving the skeleton failed: ${errorMessage(e)}`);
+      }
+    });
+  }
   $('btn-auto-skeleton').addEventListener('click', async () => {
     const model = s.model;
     if (!model) return;
@@ -270,6 +293,7 @@ export function mount(app: App): void {
         meshName: model.name,
       });
       showSkeleton(f.name, parsed);
+      hints.set(`Loaded the skeleton ${f.name}: ${formatCount(parsed.nodes.length / 3)} nodes, ${formatCount(parsed.bending.length / 3)} bending nodes suggested.`);
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)}${s.skeleton ? ' The previous skeleton is kept.' : ''}`);
     }
@@ -281,6 +305,7 @@ export function mount(app: App): void {
     $('skel-info').textContent = k
       ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
       : '—';
-    tool.refresh();
+    if (tool) tool.refresh();
+    else $<HTMLButtonElement>('btn-skel-save').disabled = !k;
   });
 }

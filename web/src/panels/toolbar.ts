@@ -53,7 +53,11 @@ export function mount(app: App, actions: AppActions): void {
     $<HTMLButtonElement>('btn-undo').disabled = !actions.enabled('undo');
     $<HTMLButtonElement>('btn-redo').disabled = !actions.enabled('redo');
   });
-  store.subscribe(['model'], (s) => ($('dropzone').hidden = !!s.model));
+  store.subscribe(['model'], (s) => {
+    $('dropzone').hidden = !!s.model;
+    // The Sample menu names what is loaded (nothing for a file of the user's).
+    sel.value = s.model?.ref.kind === 'sample' ? s.model.ref.id : '';
+  });
 }
 
 /** Fill the Sample menu from the bundled index. */
