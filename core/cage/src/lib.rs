@@ -1,10 +1,289 @@
 //! Skeleton-driven cage generation (S. Casti, *Cages and Skeletons in Digital Animation*, ch. 4).
 //!
 //! One module per step of the thesis, in pipeline order, so a reader of the paper finds each:
-//! * base complex (§4.1.2–§4.1.4): control nodes, sections, tubes, branch joints, symmetry, assembly;
-//! * valid cage (§4.1.5 and beyond): pre-inflation, inflation, validity.
+//! * base complex (§4.1.2–§4.1.4): [`control_nodes`] → [`section`] (G_p, PCA, n-gon) →
+//!   [`symmetry`] → [`tube`] + [`branch_joint`] (hull on a sphere, [`hull`], exact
+//!   [`predicates`]) → [`assemble`]; figures in [`report`];
+//! * valid cage (§4.1.5 and beyond): pre-inflation, inflation, validity (next issue).
 //!
 //! The cage type is [`cagelab_coords::Cage`] (positions + polygons + their fan triangulation),
 //! the same one the app binds coordinates on, so every stage's output can be drawn, saved and bound.
+//!
+//! ```no_run
+//! # use cagelab_cage::{base_complex, BaseOptions};
+//! # let (mesh, skel) = (cagelab_mesh::TriMesh::default(), cagelab_skeleton::Skeleton::default());
+//! let field = cagelab_field::Field::build(&mesh, &skel, &Default::default(), &mut |_| {}).unwrap();
+//! let bending = cagelab_skeleton::bending::suggest(&skel, &Default::default()).unwrap();
+//! let bc = base_complex(&mesh, &skel, &field, &bending, &BaseOptions::default(), &mut |_, _| {}).unwrap();
+//! println!("{} vertices, {} faces", bc.cage.num_vertices(), bc.cage.polygons.len());
+//! ```
+//!
+//! # What the base complex gives the later stages
+//! [`BaseComplex`]: the cage; the sections (vertex k of section s is cage vertex s·n + k);
+//! per vertex its section ([`BaseComplex::vertex_section`]) and control node; the mirror vertex
+//! of every vertex when symmetry is on ([`BaseComplex::mirror`]: `mirror[i] = Some(j)`, with
+//! `j == i` for a vertex on the plane) and the plane; the report.
+
+pub mod assemble;
+pub mod branch_joint;
+pub mod control_nodes;
+pub mod error;
+pub mod hull;
+pub mod pca;
+pub mod predicates;
+pub mod report;
+pub mod section;
+pub mod symmetry;
+pub mod tube;
 
 pub use cagelab_coords::Cage;
+pub use control_nodes::{ControlKind, ControlNode};
+pub use error::CageError;
+pub use report::BaseReport;
+pub use section::Section;
+pub use symmetry::Plane;
+
+use cagelab_field::Field;
+use cagelab_mesh::TriMesh;
+use cagelab_skeleton::bending::BendingNode;
+use cagelab_skeleton::{branches, Skeleton};
+
+/// *Symmetry* setting.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SymmetryMode {
+    /// Detect a reflection plane; use it when its error is ≤ `BaseOptions::symmetry_threshold`.
+    Auto,
+    Off,
+    /// Use this plane (e.g. detected once per mesh and kept while the user edits).
+    Plane(Plane),
+}
+
+/// Settings of [`base_complex`]. `Default` is the thesis's setup with quads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseOptions {
+    /// Polygon sides of every section (3..=12). Default 4 (the thesis's quads).
+    pub sides: usize,
+    /// Seeds per section (thesis: 20) and their circle radius as a fraction of r(p) (thesis: 0.2).
+    pub seeds: usize,
+    pub radius_frac: f64,
+    pub symmetry: SymmetryMode,
+    /// Largest plane error (mean distance of the reflected surface / bbox diagonal) accepted in
+    /// `Auto` mode. Default 0.01.
+    pub symmetry_threshold: f64,
+    /// Quads (and leaf caps) stay single polygons when non-planar by at most this fraction of
+    /// their size; 0 triangulates everything (the thesis's cages). Default 0.05.
+    pub flatness: f64,
+    /// Bending nodes within `min_gap`·r of a leaf or branching node are ignored (warned). Default 0.1.
+    pub min_gap: f64,
+}
+
+impl Default for BaseOptions {
+    fn default() -> Self {
+        BaseOptions {
+            sides: 4,
+            seeds: 20,
+            radius_frac: 0.2,
+            symmetry: SymmetryMode::Auto,
+            symmetry_threshold: 0.01,
+            flatness: 0.05,
+            min_gap: 0.1,
+        }
+    }
+}
+
+/// The base complex and everything later stages need (see the crate docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BaseComplex {
+    pub cage: Cage,
+    pub control_nodes: Vec<ControlNode>,
+    /// One per control node, same order; vertex k of section s is cage vertex s·n + k.
+    pub sections: Vec<Section>,
+    /// #C: section (= control node) of each cage vertex; `u32::MAX` for a kept Steiner vertex.
+    pub vertex_section: Vec<u32>,
+    /// #C: mirror vertex under the symmetry plane (itself on the plane); None without symmetry
+    /// or for a vertex whose section has no partner.
+    pub mirror: Vec<Option<u32>>,
+    pub plane: Option<Plane>,
+    pub report: BaseReport,
+}
+
+impl BaseComplex {
+    /// Symmetric vertex pairs (i < j), from [`BaseComplex::mirror`].
+    pub fn symmetric_pairs(&self) -> Vec<[u32; 2]> {
+        self.mirror
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.filter(|&j| (i as u32) < j).map(|j| [i as u32, j]))
+            .collect()
+    }
+}
+
+/// Build the base complex (thesis §4.1.3–§4.1.4).
+///
+/// * `mesh`: the skin M (V: #V×3, F: #F×3), the one `field` was built on;
+/// * `skel`: the skeleton the bending nodes refer to (#N nodes; its branches are
+///   `cagelab_skeleton::branches::branches(skel)`), inside M;
+/// * `field`: the guiding field built for `skel` on `mesh`;
+/// * `bending`: bending nodes (branch id, t) — the user's set or `bending::suggest`'s;
+/// * `progress(stage, fraction)`: called at each stage with the overall fraction done.
+///
+/// Errors name the node, branch or branching node at fault (see [`CageError`]); the returned
+/// cage is always closed, consistently oriented, 2-manifold and of the skeleton's genus.
+pub fn base_complex(
+    mesh: &TriMesh,
+    skel: &Skeleton,
+    field: &Field,
+    bending: &[BendingNode],
+    opts: &BaseOptions,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<BaseComplex, CageError> {
+    use report::now_ms;
+    check_options(opts)?;
+    skel.validate().map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?;
+    let mut rep = BaseReport { sides: opts.sides, ..Default::default() };
+    let mut clock = now_ms();
+    let mut lap = |rep: &mut BaseReport, name: &str| {
+        let t = now_ms();
+        rep.stage_ms.push((name.to_string(), t - clock));
+        clock = t;
+    };
+    let q = field.mesh_query();
+    let diag = field.bbox_diagonal();
+
+    progress("control nodes", 0.0);
+    let bs = branches::branches(skel);
+    let radius = |p: glam::DVec3| field.max_ball_radius(p);
+    let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, bending, &radius, opts.min_gap)?;
+    rep.warnings.extend(warns);
+    // A leaf joint on or outside the skin (common in rigs): slide it inward along its branch.
+    for cn in nodes.iter_mut() {
+        let ControlKind::Leaf(v) = cn.kind else { continue };
+        if q.winding_number(cn.position).abs() > 0.5 && field.max_ball_radius(cn.position) > 1e-6 * diag {
+            continue;
+        }
+        let b = &bs[cn.branch as usize];
+        let dir = if cn.t < 0.5 { 1.0 } else { -1.0 };
+        let found = (1..=32).map(|k| cn.t + dir * 0.5 * k as f64 / 32.0).find(|&t| {
+            let p = b.point_at(skel, t);
+            q.winding_number(p).abs() > 0.5 && field.max_ball_radius(p) > 1e-6 * diag
+        });
+        match found {
+            Some(t) => {
+                cn.t = t;
+                cn.position = b.point_at(skel, t);
+                cn.tangent = control_nodes::smooth_tangent(skel, b, t, field.max_ball_radius(cn.position));
+                rep.warnings.push(format!("leaf node {} lies on or outside the skin; its section moved inward (t {:.3})", v + 1, t));
+            }
+            None => {
+                return Err(CageError::Section {
+                    node: cn.describe(),
+                    reason: format!("branch {} lies outside the mesh", cn.branch),
+                })
+            }
+        }
+    }
+    rep.control_nodes = nodes.len();
+    rep.bending_nodes = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Bending(_))).count();
+    rep.leaves = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Leaf(_))).count();
+    rep.middle_sections = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Middle)).count();
+    rep.branches = bs.len();
+    rep.branching_nodes = skel.valences().iter().filter(|&&d| d >= 3).count();
+    lap(&mut rep, "control_nodes");
+
+    let so = section::SectionOptions { sides: opts.sides, seeds: opts.seeds, radius_frac: opts.radius_frac };
+    let mut sections = Vec::with_capacity(nodes.len());
+    for (i, cn) in nodes.iter().enumerate() {
+        progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
+        let s = section::section(field, i as u32, cn, &so)?;
+        rep.traces += s.seeds;
+        rep.traces_reached += s.hits.len();
+        sections.push(s);
+    }
+    rep.sections = sections.len();
+    lap(&mut rep, "sections");
+
+    progress("symmetry", 0.65);
+    let plane = match opts.symmetry {
+        SymmetryMode::Off => None,
+        SymmetryMode::Plane(p) => Some(p),
+        SymmetryMode::Auto => {
+            let d = symmetry::detect(mesh, q, 600);
+            rep.symmetry_plane = d.map(|d| d.plane);
+            rep.symmetry_error = d.map(|d| d.error);
+            d.filter(|d| d.error <= opts.symmetry_threshold).map(|d| d.plane)
+        }
+    };
+    let n = opts.sides;
+    let mut mirror = Vec::new();
+    if let Some(pl) = plane {
+        rep.symmetry_plane = Some(pl);
+        rep.symmetry_used = true;
+        let m = symmetry::symmetrize(&mut sections, &pl);
+        rep.sections_paired = 2 * m.pairs.len();
+        rep.sections_self_symmetric = m.selfs.len();
+        mirror = m
+            .mirror
+            .iter()
+            .flat_map(|v| v.iter().map(|x| x.map(|(s, k)| s * n as u32 + k)))
+            .collect::<Vec<_>>();
+    }
+    lap(&mut rep, "symmetry");
+
+    progress("assembly", 0.8);
+    let (_, ncomp) = skel.components();
+    let cycles = skel.edges.len() as i64 - skel.nodes.len() as i64 + ncomp as i64;
+    let asm = assemble::assemble(&sections, &per, &skel.nodes, cycles, opts.flatness)?;
+    lap(&mut rep, "tubes_joints_assembly");
+    mirror.resize(asm.cage.num_vertices(), None);
+    if let Some(pl) = plane {
+        rep.symmetry_residual = mirror
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.map(|j| (pl.reflect(asm.cage.positions[i]) - asm.cage.positions[j as usize]).length()))
+            .fold(0.0, f64::max)
+            / diag;
+    }
+    rep.steiner_added = asm.steiner_added;
+    rep.steiner_removed = asm.steiner_removed;
+    rep.vertices = asm.cage.num_vertices();
+    rep.faces = asm.cage.polygons.len();
+    rep.triangles = asm.cage.polygons.iter().filter(|p| p.len() == 3).count();
+    rep.quads = asm.cage.polygons.iter().filter(|p| p.len() == 4).count();
+    rep.ngons = rep.faces - rep.triangles - rep.quads;
+    rep.genus = asm.genus;
+    rep.skeleton_cycles = cycles;
+    rep.components = asm.components;
+    progress("done", 1.0);
+    Ok(BaseComplex {
+        cage: asm.cage,
+        control_nodes: nodes,
+        sections,
+        vertex_section: asm.vertex_section,
+        mirror,
+        plane,
+        report: rep,
+    })
+}
+
+fn check_options(o: &BaseOptions) -> Result<(), CageError> {
+    if !(3..=12).contains(&o.sides) {
+        return Err(CageError::Options(format!("sides must be 3 to 12 (got {})", o.sides)));
+    }
+    if o.seeds < o.sides || o.seeds > 10_000 {
+        return Err(CageError::Options(format!("seeds must be {} to 10000 (got {})", o.sides, o.seeds)));
+    }
+    if !(o.radius_frac > 0.0 && o.radius_frac < 1.0) {
+        return Err(CageError::Options(format!("the seed radius fraction must be in (0, 1) (got {})", o.radius_frac)));
+    }
+    for (name, v) in [("symmetry threshold", o.symmetry_threshold), ("flatness", o.flatness), ("minimum gap", o.min_gap)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(CageError::Options(format!("the {name} must be a finite number ≥ 0 (got {v})")));
+        }
+    }
+    if let SymmetryMode::Plane(p) = o.symmetry {
+        if !(p.normal.is_finite() && (p.normal.length() - 1.0).abs() < 1e-6 && p.offset.is_finite()) {
+            return Err(CageError::Options("the symmetry plane needs a unit normal and a finite offset".into()));
+        }
+    }
+    Ok(())
+}

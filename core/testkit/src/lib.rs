@@ -3,6 +3,8 @@
 
 pub mod icosphere;
 pub mod polycube;
+pub mod shapes;
 
 pub use icosphere::{icosphere, subdivide};
 pub use polycube::{even, polycube};
+pub use shapes::{cylinder, torus};

@@ -29,34 +29,7 @@ pub fn icosphere(c: DVec3, r: f64, level: u32) -> TriMesh {
     TriMesh::new(m.positions.iter().map(|p| c + *p * r).collect(), m.triangles)
 }
 
-/// Closed cylinder along z: radius r, z in [-l/2, l/2], `n` sides, `rings` segments along z.
-pub fn cylinder(r: f64, l: f64, n: usize, rings: usize) -> TriMesh {
-    let mut v = Vec::new();
-    let mut f = Vec::new();
-    for k in 0..=rings {
-        let z = -l / 2.0 + l * k as f64 / rings as f64;
-        for i in 0..n {
-            let a = std::f64::consts::TAU * i as f64 / n as f64;
-            v.push(DVec3::new(r * a.cos(), r * a.sin(), z));
-        }
-    }
-    let id = |k: usize, i: usize| (k * n + i % n) as u32;
-    for k in 0..rings {
-        for i in 0..n {
-            f.push([id(k, i), id(k, i + 1), id(k + 1, i + 1)]);
-            f.push([id(k, i), id(k + 1, i + 1), id(k + 1, i)]);
-        }
-    }
-    let c0 = v.len() as u32;
-    v.push(DVec3::new(0.0, 0.0, -l / 2.0));
-    let c1 = v.len() as u32;
-    v.push(DVec3::new(0.0, 0.0, l / 2.0));
-    for i in 0..n {
-        f.push([c0, id(0, i + 1), id(0, i)]);
-        f.push([c1, id(rings, i), id(rings, i + 1)]);
-    }
-    TriMesh::new(v, f)
-}
+pub use cagelab_testkit::cylinder;
 
 /// Limbs: the skeleton's edges grouped into branches between nodes of valence ≠ 2.
 /// Returns a limb id per edge (#E) and the number of limbs.

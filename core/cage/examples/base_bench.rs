@@ -1,0 +1,76 @@
+//! Base-complex timing per shared mesh, with the skeleton, bending nodes and field precomputed
+//! (issue goal ≤ 50 ms native for 20k–50k faces). Best of `RUNS` runs; also the symmetry
+//! detection alone (part of the base complex in `Auto` mode). Run:
+//! `cargo run --release -p cagelab-cage --example base_bench [model…]`.
+
+use cagelab_cage::{base_complex, symmetry, BaseOptions};
+use cagelab_field::{Field, FieldOptions};
+use cagelab_mesh::query::MeshQuery;
+use cagelab_skeleton::{auto, bending};
+use std::time::Instant;
+
+const MODELS: [&str; 18] = [
+    "animal", "arm", "armadillo", "beast", "bunny", "cat", "cheburashka", "cow", "dance", "dinopet", "elephant", "homer",
+    "homer_simple", "horse", "knight", "lion", "ogre", "spot",
+];
+const RUNS: usize = 5;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let names: Vec<&str> = if args.is_empty() { MODELS.to_vec() } else { args.iter().map(|s| s.as_str()).collect() };
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes");
+    println!(
+        "{:<13} {:>6} {:>7} {:>7} {:>4} {:>5} {:>5} {:>8} {:>8} {:>8} {:>8}",
+        "model", "faces", "skel ms", "fieldms", "CN", "C_v4", "C_f4", "sym ms", "base4 ms", "base6 ms", "sym err"
+    );
+    for name in names {
+        let mesh = cagelab_mesh::io::read_path(format!("{data}/{name}.obj")).unwrap();
+        let q = MeshQuery::new(&mesh);
+        let t = Instant::now();
+        let s = auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).unwrap();
+        let bn = bending::suggest_inside(&s, &q, &bending::SuggestOptions::default()).unwrap();
+        let t_skel = t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
+        let field = Field::build(&mesh, &s, &FieldOptions::default(), &mut |_| {}).unwrap();
+        let t_field = t.elapsed().as_secs_f64() * 1e3;
+        let best = |f: &mut dyn FnMut()| {
+            (0..RUNS)
+                .map(|_| {
+                    let t = Instant::now();
+                    f();
+                    t.elapsed().as_secs_f64() * 1e3
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let t_sym = best(&mut || {
+            std::hint::black_box(symmetry::detect(&mesh, field.mesh_query(), 600));
+        });
+        let mut last = None;
+        let mut t_base = [0.0; 2];
+        for (k, sides) in [4, 6].into_iter().enumerate() {
+            let opts = BaseOptions { sides, ..Default::default() };
+            t_base[k] = best(&mut || {
+                let bc = base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {});
+                if sides == 4 {
+                    last = Some(bc);
+                }
+            });
+        }
+        match last.unwrap() {
+            Ok(bc) => {
+                let r = &bc.report;
+                println!(
+                    "{name:<13} {:>6} {t_skel:>7.0} {t_field:>7.0} {:>4} {:>5} {:>5} {t_sym:>8.1} {:>8.1} {:>8.1} {:>8.4}",
+                    mesh.num_faces(),
+                    r.control_nodes,
+                    r.vertices,
+                    r.faces,
+                    t_base[0],
+                    t_base[1],
+                    r.symmetry_error.unwrap_or(f64::NAN)
+                );
+            }
+            Err(e) => println!("{name:<13} {:>6} error: {e}", mesh.num_faces()),
+        }
+    }
+}

@@ -1,0 +1,66 @@
+//! The 18 shared meshes, fully automatic (automatic skeleton, suggested bending nodes, field),
+//! n = 4 and n = 6: closed, oriented, 2-manifold, genus = mesh genus, vertex count
+//! n·(|B| + |L| + middles) with no Steiner vertex left, sections pairwise disjoint. Prints per
+//! model the control nodes, vertices, faces, symmetry error and base-complex time.
+mod common;
+
+use cagelab_cage::{base_complex, BaseOptions};
+use cagelab_mesh::topology;
+
+fn check(name: &str) {
+    let mesh = common::load(name);
+    let genus = topology::analyze(&mesh).genus.unwrap();
+    let (skel, bn, field) = common::auto_setup(&mesh);
+    let leaves = skel.valences().iter().filter(|&&v| v == 1).count();
+    for sides in [4, 6] {
+        let opts = BaseOptions { sides, ..Default::default() };
+        let t0 = std::time::Instant::now();
+        let bc = match base_complex(&mesh, &skel, &field, &bn, &opts, &mut |_, _| {}) {
+            Ok(bc) => bc,
+            Err(e) => panic!("{name} n={sides}: {e}"),
+        };
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        let r = &bc.report;
+        let what = format!("{name} n={sides}");
+        common::assert_closed_manifold(&bc, genus, &what);
+        common::assert_section_edges_in_cage(&bc, &what);
+        assert_eq!(r.leaves, leaves, "{what}: one section per leaf");
+        assert!(r.bending_nodes <= bn.len());
+        assert_eq!(r.control_nodes, r.bending_nodes + r.leaves + r.middle_sections);
+        assert_eq!(r.steiner_added, r.steiner_removed, "{what}: Steiner vertices left");
+        assert_eq!(bc.cage.num_vertices(), sides * r.control_nodes, "{what}: C_v = n·(|B| + |L| + middles)");
+        let touching = common::touching_sections(&bc);
+        println!(
+            "{name:<13} n={sides} faces {:>6}  BN {:>3}/{:<3} leaves {:>2} middles {:>2} control {:>3}  C_v {:>4} C_f {:>4} \
+             (tri {:>4} quad {:>3})  steiner +{}  sym err {:.4} used {}  residual {:.1e}  touching {:?}  {ms:.1} ms",
+            mesh.num_faces(),
+            r.bending_nodes,
+            bn.len(),
+            r.leaves,
+            r.middle_sections,
+            r.control_nodes,
+            r.vertices,
+            r.faces,
+            r.triangles,
+            r.quads,
+            r.steiner_added,
+            r.symmetry_error.unwrap_or(f64::NAN),
+            r.symmetry_used,
+            r.symmetry_residual,
+            touching
+        );
+        for w in &r.warnings {
+            println!("  warning: {w}");
+        }
+        assert!(touching.is_empty(), "{what}: sections {touching:?} intersect");
+    }
+}
+
+macro_rules! models {
+    ($($name:ident),*) => { $( #[test] fn $name() { check(stringify!($name)); } )* };
+}
+
+models!(
+    animal, arm, armadillo, beast, bunny, cat, cheburashka, cow, dance, dinopet, elephant, homer, homer_simple, horse,
+    knight, lion, ogre, spot
+);
