@@ -47,35 +47,50 @@ pub struct Joint {
 pub fn joint(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centres: &[DVec3]) -> Result<Joint, String> {
     let n0 = pos.len();
     let mut first_err = None;
-    for k in 0..=centres.len() {
-        pos.truncate(n0);
-        match joint_at(loops, pos, if k == 0 { None } else { Some(centres[k - 1]) }) {
-            Ok(j) => return Ok(j),
-            Err(e) => {
-                first_err.get_or_insert(e);
+    for alpha in [1.0, 0.5, 0.25, 0.1] {
+        for k in 0..=centres.len() {
+            pos.truncate(n0);
+            match joint_at(loops, pos, if k == 0 { None } else { Some(centres[k - 1]) }, alpha) {
+                Ok(j) => return Ok(j),
+                Err(e) => {
+                    first_err.get_or_insert(e);
+                }
             }
         }
     }
+    pos.truncate(n0);
     Err(first_err.unwrap_or_default())
 }
 
-/// [`joint`] with one sphere centre (None: the centroid of the section vertices).
-fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>) -> Result<Joint, String> {
+/// [`joint`] with one sphere centre (None: the centroid of the section vertices) and each
+/// section's projected polygon shrunk by `alpha` about its mean direction (1 = the thesis's
+/// projection; smaller separates sections that overlap seen from the centre, for the
+/// connectivity only — the vertices keep their positions).
+fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alpha: f64) -> Result<Joint, String> {
     let mut loops: Vec<Vec<u32>> = loops.to_vec();
-    let mut all: Vec<u32> = loops.iter().flatten().copied().collect();
     {
-        let mut u = all.clone();
+        let mut u: Vec<u32> = loops.iter().flatten().copied().collect();
+        let all_len = u.len();
         u.sort_unstable();
         u.dedup();
-        if u.len() != all.len() {
+        if u.len() != all_len {
             return Err("a section appears twice".into());
         }
     }
+    let c = centre.unwrap_or_else(|| {
+        let v: Vec<u32> = loops.iter().flatten().copied().collect();
+        v.iter().map(|&i| pos[i as usize]).sum::<DVec3>() / v.len() as f64
+    });
     let mut steiner: Vec<Steiner> = Vec::new();
     let mut rounds = 0;
     let hull_faces = loop {
-        let c = centre.unwrap_or_else(|| all.iter().map(|&i| pos[i as usize]).sum::<DVec3>() / all.len() as f64);
-        let sph: Vec<DVec3> = all.iter().map(|&i| (pos[i as usize] - c).normalize_or_zero()).collect();
+        let dir = |i: u32| (pos[i as usize] - c).normalize_or_zero();
+        let mut sph: Vec<DVec3> = Vec::new();
+        for lp in &loops {
+            let mean = lp.iter().map(|&i| dir(i)).sum::<DVec3>().normalize_or_zero();
+            sph.extend(lp.iter().map(|&i| (mean + alpha * (dir(i) - mean)).normalize_or_zero()));
+        }
+        let all: Vec<u32> = loops.iter().flatten().copied().collect();
         for (a, p) in sph.iter().enumerate() {
             if *p == DVec3::ZERO {
                 return Err("a section vertex lies at the centre of the joint".into());
@@ -104,7 +119,6 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>) -> 
                     let m = pos.len() as u32;
                     pos.push(0.5 * (pos[u as usize] + pos[v as usize]));
                     lp.insert(k + 1, m);
-                    all.push(m);
                     steiner.push(Steiner { m, u, v });
                     missing = true;
                     k += 1;

@@ -6,7 +6,7 @@
 
 use crate::predicates::orient3d;
 use glam::DVec3;
-use std::collections::HashMap;
+use std::collections::HashSet;
 
 /// Convex hull of `pts` (#P×3).
 ///
@@ -40,12 +40,13 @@ pub fn convex_hull(pts: &[DVec3]) -> Result<(Vec<[u32; 3]>, Vec<u32>), String> {
             off.push(i as u32);
             continue;
         }
-        let mut owner: HashMap<(u32, u32), usize> = HashMap::with_capacity(faces.len() * 3);
-        for (k, f) in faces.iter().enumerate() {
-            for e in 0..3 {
-                owner.insert((f[e], f[(e + 1) % 3]), k);
-            }
-        }
+        // horizon: directed edges of visible faces whose reverse is not on a visible face
+        let vis_edges: HashSet<(u32, u32)> = faces
+            .iter()
+            .zip(&visible)
+            .filter(|(_, &v)| v)
+            .flat_map(|(f, _)| (0..3).map(move |e| (f[e], f[(e + 1) % 3])))
+            .collect();
         let mut next = Vec::with_capacity(faces.len() + 2);
         let mut added = Vec::new();
         for (k, f) in faces.iter().enumerate() {
@@ -55,7 +56,7 @@ pub fn convex_hull(pts: &[DVec3]) -> Result<(Vec<[u32; 3]>, Vec<u32>), String> {
             }
             for e in 0..3 {
                 let (u, v) = (f[e], f[(e + 1) % 3]);
-                if owner.get(&(v, u)).is_some_and(|&o| !visible[o]) {
+                if !vis_edges.contains(&(v, u)) {
                     added.push([u, v, i as u32]);
                 }
             }
@@ -89,7 +90,7 @@ mod tests {
     use super::*;
 
     fn check_closed_outward(pts: &[DVec3], faces: &[[u32; 3]]) {
-        let mut dir = HashMap::new();
+        let mut dir = std::collections::HashMap::new();
         for f in faces {
             for e in 0..3 {
                 assert!(dir.insert((f[e], f[(e + 1) % 3]), ()).is_none(), "directed edge used twice");

@@ -27,6 +27,7 @@
 pub mod assemble;
 pub mod branch_joint;
 pub mod control_nodes;
+pub mod disjoint;
 pub mod error;
 pub mod hull;
 pub mod pca;
@@ -152,82 +153,134 @@ pub fn base_complex(
 
     progress("control nodes", 0.0);
     let bs = branches::branches(skel);
-    let radius = |p: glam::DVec3| field.max_ball_radius(p);
-    let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, bending, &radius, opts.min_gap)?;
-    rep.warnings.extend(warns);
-    // A leaf joint on or outside the skin (common in rigs): slide it inward along its branch.
-    for cn in nodes.iter_mut() {
-        let ControlKind::Leaf(v) = cn.kind else { continue };
-        if q.winding_number(cn.position).abs() > 0.5 && field.max_ball_radius(cn.position) > 1e-6 * diag {
-            continue;
+    let plane = match opts.symmetry {
+        SymmetryMode::Off => None,
+        SymmetryMode::Plane(p) => Some(p),
+        SymmetryMode::Auto => {
+            let d = symmetry::detect(mesh, q, 400);
+            rep.symmetry_plane = d.map(|d| d.plane);
+            rep.symmetry_error = d.map(|d| d.error);
+            d.filter(|d| d.error <= opts.symmetry_threshold).map(|d| d.plane)
         }
-        let b = &bs[cn.branch as usize];
-        let dir = if cn.t < 0.5 { 1.0 } else { -1.0 };
-        let found = (1..=32).map(|k| cn.t + dir * 0.5 * k as f64 / 32.0).find(|&t| {
-            let p = b.point_at(skel, t);
-            q.winding_number(p).abs() > 0.5 && field.max_ball_radius(p) > 1e-6 * diag
+    };
+    lap(&mut rep, "symmetry_plane");
+    // Sections are cut, symmetrised and checked for contact; a bending node whose section touches
+    // another one is dropped (warned) and the rest redone (sections come from a cache).
+    let so = section::SectionOptions { sides: opts.sides, seeds: opts.seeds, radius_frac: opts.radius_frac };
+    let mut skip = vec![false; bending.len()];
+    let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    let mut cache: std::collections::HashMap<(u32, u64), Section> = std::collections::HashMap::new();
+    let (nodes, per, sections, matching) = loop {
+        let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
+        let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
+        let radius = |p: glam::DVec3| field.max_ball_radius(p);
+        let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap)?;
+        for cn in nodes.iter_mut() {
+            if let ControlKind::Bending(i) = cn.kind {
+                cn.kind = ControlKind::Bending(kept[i as usize] as u32);
+            }
+        }
+        let mut warns = warns;
+        slide_leaves_inside(&mut nodes, skel, &bs, field, &mut warns)?;
+        // leaves whose section touched another one move inward by steps of 10 % of the gap to
+        // their neighbouring control node
+        for bn in &per {
+            let m = bn.nodes.len();
+            let ends: &[(usize, Option<usize>)] =
+                if m == 1 { &[(0, None)] } else { &[(0, Some(1)), (m - 1, Some(m - 2))] };
+            for &(pos_in, nb) in ends {
+                let k = bn.nodes[pos_in];
+                let ControlKind::Leaf(v) = nodes[k as usize].kind else { continue };
+                let Some(&steps) = leaf_steps.get(&v) else { continue };
+                let t0 = nodes[k as usize].t;
+                let other = nb.map_or(if t0 < 0.5 { 1.0 } else { 0.0 }, |j| nodes[bn.nodes[j] as usize].t);
+                let cn = &mut nodes[k as usize];
+                cn.t += 0.1 * steps as f64 * (other - cn.t);
+                let b = &bs[cn.branch as usize];
+                cn.position = b.point_at(skel, cn.t);
+                cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
+            }
+        }
+        let mut sections = Vec::with_capacity(nodes.len());
+        for (i, cn) in nodes.iter().enumerate() {
+            progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
+            let key = (cn.branch, cn.t.to_bits());
+            let mut s = match cache.get(&key) {
+                Some(s) => s.clone(),
+                None => {
+                    let s = section::section(field, i as u32, cn, &so)?;
+                    cache.insert(key, s.clone());
+                    s
+                }
+            };
+            s.node = i as u32;
+            sections.push(s);
+        }
+        let matching = plane.map(|pl| symmetry::symmetrize(&mut sections, &pl));
+        let polys: Vec<&[glam::DVec3]> = sections.iter().map(|s| s.points.as_slice()).collect();
+        let touching = disjoint::touching_pairs(&polys);
+        let drop = touching.iter().find_map(|&(i, j)| {
+            [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                ControlKind::Bending(b) => Some((b as usize, i, j)),
+                _ => None,
+            })
         });
-        match found {
-            Some(t) => {
-                cn.t = t;
-                cn.position = b.point_at(skel, t);
-                cn.tangent = control_nodes::smooth_tangent(skel, b, t, field.max_ball_radius(cn.position));
-                rep.warnings.push(format!("leaf node {} lies on or outside the skin; its section moved inward (t {:.3})", v + 1, t));
+        match drop {
+            Some((b, i, j)) => {
+                skip[b] = true;
+                rep.warnings.push(format!(
+                    "the sections at {} and {} intersect; bending node {} dropped",
+                    nodes[i].describe(),
+                    nodes[j].describe(),
+                    b + 1
+                ));
             }
             None => {
-                return Err(CageError::Section {
-                    node: cn.describe(),
-                    reason: format!("branch {} lies outside the mesh", cn.branch),
-                })
+                let leaf = touching.iter().find_map(|&(i, j)| {
+                    [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                        ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
+                        _ => None,
+                    })
+                });
+                if let Some((v, i, j)) = leaf {
+                    *leaf_steps.entry(v).or_insert(0) += 1;
+                    rep.warnings.push(format!(
+                        "the sections at {} and {} intersect; leaf node {}'s section moved inward",
+                        nodes[i].describe(),
+                        nodes[j].describe(),
+                        v + 1
+                    ));
+                    continue;
+                }
+                for &(i, j) in &touching {
+                    warns.push(format!("the sections at {} and {} intersect", nodes[i].describe(), nodes[j].describe()));
+                }
+                rep.warnings.extend(warns);
+                break (nodes, per, sections, matching);
             }
         }
-    }
+    };
     rep.control_nodes = nodes.len();
     rep.bending_nodes = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Bending(_))).count();
     rep.leaves = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Leaf(_))).count();
     rep.middle_sections = nodes.iter().filter(|c| matches!(c.kind, ControlKind::Middle)).count();
     rep.branches = bs.len();
     rep.branching_nodes = skel.valences().iter().filter(|&&d| d >= 3).count();
-    lap(&mut rep, "control_nodes");
-
-    let so = section::SectionOptions { sides: opts.sides, seeds: opts.seeds, radius_frac: opts.radius_frac };
-    let mut sections = Vec::with_capacity(nodes.len());
-    for (i, cn) in nodes.iter().enumerate() {
-        progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
-        let s = section::section(field, i as u32, cn, &so)?;
+    rep.sections = sections.len();
+    for s in &sections {
         rep.traces += s.seeds;
         rep.traces_reached += s.hits.len();
-        sections.push(s);
     }
-    rep.sections = sections.len();
-    lap(&mut rep, "sections");
-
-    progress("symmetry", 0.65);
-    let plane = match opts.symmetry {
-        SymmetryMode::Off => None,
-        SymmetryMode::Plane(p) => Some(p),
-        SymmetryMode::Auto => {
-            let d = symmetry::detect(mesh, q, 600);
-            rep.symmetry_plane = d.map(|d| d.plane);
-            rep.symmetry_error = d.map(|d| d.error);
-            d.filter(|d| d.error <= opts.symmetry_threshold).map(|d| d.plane)
-        }
-    };
     let n = opts.sides;
     let mut mirror = Vec::new();
-    if let Some(pl) = plane {
+    if let (Some(pl), Some(m)) = (plane, matching) {
         rep.symmetry_plane = Some(pl);
         rep.symmetry_used = true;
-        let m = symmetry::symmetrize(&mut sections, &pl);
         rep.sections_paired = 2 * m.pairs.len();
         rep.sections_self_symmetric = m.selfs.len();
-        mirror = m
-            .mirror
-            .iter()
-            .flat_map(|v| v.iter().map(|x| x.map(|(s, k)| s * n as u32 + k)))
-            .collect::<Vec<_>>();
+        mirror = m.mirror.iter().flat_map(|v| v.iter().map(|x| x.map(|(s, k)| s * n as u32 + k))).collect::<Vec<_>>();
     }
-    lap(&mut rep, "symmetry");
+    lap(&mut rep, "sections_symmetry");
 
     progress("assembly", 0.8);
     let (_, ncomp) = skel.components();
@@ -263,6 +316,36 @@ pub fn base_complex(
         plane,
         report: rep,
     })
+}
+
+/// A leaf joint on or outside the skin (common in rigs): its section slides inward along the
+/// branch (warned); an error names the leaf when the whole branch is outside.
+fn slide_leaves_inside(
+    nodes: &mut [ControlNode],
+    skel: &Skeleton,
+    bs: &[branches::Branch],
+    field: &Field,
+    warnings: &mut Vec<String>,
+) -> Result<(), CageError> {
+    let q = field.mesh_query();
+    let diag = field.bbox_diagonal();
+    let ok = |p: glam::DVec3| q.winding_number(p).abs() > 0.5 && field.max_ball_radius(p) > 1e-6 * diag;
+    for cn in nodes.iter_mut() {
+        let ControlKind::Leaf(v) = cn.kind else { continue };
+        if ok(cn.position) {
+            continue;
+        }
+        let b = &bs[cn.branch as usize];
+        let dir = if cn.t < 0.5 { 1.0 } else { -1.0 };
+        let Some(t) = (1..=32).map(|k| cn.t + dir * 0.5 * k as f64 / 32.0).find(|&t| ok(b.point_at(skel, t))) else {
+            return Err(CageError::Section { node: cn.describe(), reason: format!("branch {} lies outside the mesh", cn.branch) });
+        };
+        cn.t = t;
+        cn.position = b.point_at(skel, t);
+        cn.tangent = control_nodes::smooth_tangent(skel, b, t, field.max_ball_radius(cn.position));
+        warnings.push(format!("leaf node {} lies on or outside the skin; its section moved inward (t {:.3})", v + 1, t));
+    }
+    Ok(())
 }
 
 fn check_options(o: &BaseOptions) -> Result<(), CageError> {

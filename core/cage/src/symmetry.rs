@@ -87,20 +87,20 @@ pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected>
     }
     let (_, axes) = crate::pca::symmetric_eigen(m);
     let diag = mesh.bbox_diagonal().max(1e-300);
-    let error = |pl: &Plane| pts.iter().map(|&p| q.distance(pl.reflect(p))).sum::<f64>() / pts.len() as f64 / diag;
     let mut best: Option<Detected> = None;
     for n in axes {
         let mut pl = Plane { normal: n, offset: n.dot(c) };
-        let mut err = error(&pl);
-        for _ in 0..6 {
-            let Some(next) = icp_step(&pl, &pts, q) else { break };
-            let e2 = error(&next);
+        // each ICP pass measures the current plane's error and proposes the next plane
+        let (mut err, mut next) = icp_step(&pl, &pts, q);
+        for _ in 0..4 {
+            let Some(cand) = next else { break };
+            let (e2, n2) = icp_step(&cand, &pts, q);
             if e2 >= err {
                 break;
             }
-            pl = next;
-            err = e2;
+            (pl, err, next) = (cand, e2, n2);
         }
+        let err = err / diag;
         if best.is_none_or(|b| err < b.error) {
             best = Some(Detected { plane: pl, error: err });
         }
@@ -108,19 +108,24 @@ pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected>
     best
 }
 
-/// One ICP refinement of a reflection plane (None when it degenerates).
-fn icp_step(pl: &Plane, pts: &[DVec3], q: &MeshQuery) -> Option<Plane> {
+/// One ICP pass for a reflection plane: (mean distance of the reflected samples to the surface,
+/// the refined plane — None when it degenerates).
+fn icp_step(pl: &Plane, pts: &[DVec3], q: &MeshQuery) -> (f64, Option<Plane>) {
     let mut n = DVec3::ZERO;
+    let mut err = 0.0;
     let mut mids = Vec::with_capacity(pts.len());
     for &p in pts {
-        let c = q.closest_point(pl.reflect(p)).point;
+        let r = pl.reflect(p);
+        let c = q.closest_point(r).point;
+        err += (r - c).length();
         let d = p - c;
         n += if d.dot(pl.normal) >= 0.0 { d } else { -d };
         mids.push(0.5 * (p + c));
     }
-    let n = n.try_normalize()?;
+    let err = err / pts.len().max(1) as f64;
+    let Some(n) = n.try_normalize() else { return (err, None) };
     let d = mids.iter().map(|m| n.dot(*m)).sum::<f64>() / mids.len() as f64;
-    Some(Plane { normal: n, offset: d })
+    (err, Some(Plane { normal: n, offset: d }))
 }
 
 /// What [`symmetrize`] did: matched pairs (i, j, σ: vertex k of j ↔ vertex σ[k] of i), self-matched

@@ -49,6 +49,8 @@ fn check(name: &str) {
             r.symmetry_residual,
             touching
         );
+        let stages: Vec<String> = r.stage_ms.iter().map(|(s, t)| format!("{s} {t:.1}")).collect();
+        println!("  stages (ms): {}", stages.join(", "));
         for w in &r.warnings {
             println!("  warning: {w}");
         }

@@ -1,6 +1,6 @@
 //! Checks shared by the cage tests, computed independently of the code under test: topology from
-//! the fan-triangulated polygons, exact segment/triangle crossings (robust predicates) for the
-//! section disjointness, and the automatic setup (skeleton, suggested bending nodes, field).
+//! the polygons themselves (directed edge counts, Euler characteristic), and the automatic setup
+//! (skeleton, suggested bending nodes, field).
 #![allow(dead_code)]
 
 use cagelab_cage::BaseComplex;
@@ -9,7 +9,6 @@ use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{topology, DVec3, TriMesh};
 use cagelab_skeleton::bending::{self, BendingNode};
 use cagelab_skeleton::{auto, Skeleton};
-use robust::{orient3d, Coord3D};
 use std::collections::HashMap;
 
 pub const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
@@ -59,54 +58,11 @@ pub fn assert_closed_manifold(bc: &BaseComplex, genus: i64, what: &str) {
     assert!(c.signed_volume() > 0.0, "{what}: faces point inward");
 }
 
-fn c3(p: DVec3) -> Coord3D<f64> {
-    Coord3D { x: p.x, y: p.y, z: p.z }
-}
-fn o3(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
-    orient3d(c3(a), c3(b), c3(c), c3(d))
-}
-
-/// Does segment pq touch triangle abc? (exact; a segment lying in the triangle's plane counts as
-/// not touching — coplanar overlaps do not occur between distinct cutting sections)
-pub fn segment_touches_triangle(p: DVec3, q: DVec3, a: DVec3, b: DVec3, c: DVec3) -> bool {
-    let (sp, sq) = (o3(a, b, c, p), o3(a, b, c, q));
-    if (sp > 0.0 && sq > 0.0) || (sp < 0.0 && sq < 0.0) || (sp == 0.0 && sq == 0.0) {
-        return false;
-    }
-    let (s1, s2, s3) = (o3(p, q, a, b), o3(p, q, b, c), o3(p, q, c, a));
-    (s1 >= 0.0 && s2 >= 0.0 && s3 >= 0.0) || (s1 <= 0.0 && s2 <= 0.0 && s3 <= 0.0)
-}
-
-pub fn triangles_touch(t: [DVec3; 3], u: [DVec3; 3]) -> bool {
-    (0..3).any(|k| segment_touches_triangle(t[k], t[(k + 1) % 3], u[0], u[1], u[2]))
-        || (0..3).any(|k| segment_touches_triangle(u[k], u[(k + 1) % 3], t[0], t[1], t[2]))
-}
-
-fn fan(p: &[DVec3]) -> Vec<[DVec3; 3]> {
-    (1..p.len() - 1).map(|k| [p[0], p[k], p[k + 1]]).collect()
-}
-
-/// Pairs of sections (i, j) whose polygons (fan-triangulated) touch.
+/// Pairs of sections (i, j) whose polygons (fan-triangulated) touch, by the crate's exact
+/// triangle test (itself checked on hand-made pairs in `predicates`).
 pub fn touching_sections(bc: &BaseComplex) -> Vec<(usize, usize)> {
-    let tris: Vec<Vec<[DVec3; 3]>> = bc.sections.iter().map(|s| fan(&s.points)).collect();
-    let bbox = |s: &[DVec3]| {
-        let lo = s.iter().fold(DVec3::splat(f64::INFINITY), |a, b| a.min(*b));
-        let hi = s.iter().fold(DVec3::splat(f64::NEG_INFINITY), |a, b| a.max(*b));
-        (lo, hi)
-    };
-    let mut out = Vec::new();
-    for i in 0..tris.len() {
-        for j in i + 1..tris.len() {
-            let (a, b) = (bbox(&bc.sections[i].points), bbox(&bc.sections[j].points));
-            if (0..3).any(|k| a.1[k] < b.0[k] || b.1[k] < a.0[k]) {
-                continue;
-            }
-            if tris[i].iter().any(|t| tris[j].iter().any(|u| triangles_touch(*t, *u))) {
-                out.push((i, j));
-            }
-        }
-    }
-    out
+    let polys: Vec<&[DVec3]> = bc.sections.iter().map(|s| s.points.as_slice()).collect();
+    cagelab_cage::disjoint::touching_pairs(&polys)
 }
 
 /// Every edge of every section is an edge of the cage (both directions used).

@@ -1,0 +1,27 @@
+// node wasm_time.mjs <wasm_time.wasm> <mesh.obj>… — times `base(4)` and `base(6)` per mesh in V8
+// (skeleton, bending suggestion and field precomputed by `setup()`); best of 5 runs.
+import { readFileSync } from "node:fs";
+import { basename } from "node:path";
+const [wasmPath, ...meshes] = process.argv.slice(2);
+const { instance } = await WebAssembly.instantiate(readFileSync(wasmPath), {});
+const x = instance.exports;
+console.log("model          faces    BN  C_v4  C_f4  base4 ms  base6 ms");
+for (const m of meshes) {
+  const bytes = readFileSync(m);
+  const p = x.alloc(bytes.length);
+  new Uint8Array(x.memory.buffer, p, bytes.length).set(bytes);
+  const faces = x.load(p, bytes.length);
+  const bn = x.setup();
+  const best = (sides) => {
+    let t = Infinity, v = 0;
+    for (let k = 0; k < 5; k++) {
+      const t0 = performance.now();
+      v = x.base(sides);
+      t = Math.min(t, performance.now() - t0);
+    }
+    return [t, v];
+  };
+  const [t6] = best(6);
+  const [t4, v4] = best(4);
+  console.log(`${basename(m, ".obj").padEnd(13)} ${String(faces).padStart(6)} ${String(bn).padStart(5)} ${String(v4).padStart(5)} ${String(x.faces()).padStart(5)} ${t4.toFixed(1).padStart(9)} ${t6.toFixed(1).padStart(9)}`);
+}
