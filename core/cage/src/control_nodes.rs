@@ -66,6 +66,9 @@ pub struct BranchNodes {
     pub nodes: Vec<u32>,
 }
 
+/// (#K control nodes, one [`BranchNodes`] per branch, warnings).
+pub type ControlNodes = (Vec<ControlNode>, Vec<BranchNodes>, Vec<String>);
+
 /// Control nodes of the whole skeleton: (#K nodes, one [`BranchNodes`] per branch, warnings).
 ///
 /// * `s`: the skeleton (#N nodes) the bending nodes refer to; `bs` = `branches(s)`.
@@ -80,7 +83,7 @@ pub fn control_nodes(
     bending: &[BendingNode],
     radius: &dyn Fn(DVec3) -> f64,
     min_gap: f64,
-) -> Result<(Vec<ControlNode>, Vec<BranchNodes>, Vec<String>), CageError> {
+) -> Result<ControlNodes, CageError> {
     if bs.is_empty() {
         return Err(CageError::Skeleton("it has no branch (at least one edge is needed)".into()));
     }

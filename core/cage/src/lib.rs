@@ -24,6 +24,10 @@
 //! of every vertex when symmetry is on ([`BaseComplex::mirror`]: `mirror[i] = Some(j)`, with
 //! `j == i` for a vertex on the plane) and the plane; the report.
 
+// Index loops over small fixed arrays read better than zipped iterators; `!(x > 0.0)` is the
+// deliberate NaN-rejecting form.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod assemble;
 pub mod branch_joint;
 pub mod control_nodes;

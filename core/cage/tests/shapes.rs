@@ -132,7 +132,7 @@ fn mirrored_character() -> TriMesh {
     polycube(&xs, &ys, &[0.0, 1.0, 2.0], |i, j, k| {
         let leg = (i == 2 || i == 4) && j < 4 && k == 0;
         let torso = (2..=4).contains(&i) && (4..7).contains(&j);
-        let arm = j == 6 && (i < 2 || i > 4) && k == 0;
+        let arm = j == 6 && !(2..=4).contains(&i) && k == 0;
         let head = i == 3 && j >= 7;
         leg || torso || arm || head
     })

@@ -1,0 +1,160 @@
+//! `cagelab cage MESH [--skeleton FILE.{tgf,skel,cg}] [--bending FILE.txt|auto|none] [--sides N]
+//! [--symmetry auto|off] [--stage base] -o CAGE.{obj,off,ply} [--report REPORT.json]`:
+//! skeleton-driven cage (thesis ch. 4). Without `--skeleton` the automatic skeleton is computed;
+//! `--bending auto` (default) uses the §4.2 suggestion. Stage `base` is the base complex
+//! (§4.1.3–§4.1.4); later stages extend [`run`] (see [`Inputs`] and [`base`]).
+//! The report lists per-stage times (ms), counts and the symmetry plane and error.
+
+use crate::args::Args;
+use crate::cmd::trace::field_options;
+use cagelab_cage::{base_complex, BaseComplex, BaseOptions, SymmetryMode};
+use cagelab_field::Field;
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::TriMesh;
+use cagelab_skeleton::bending::{self, BendingNode};
+use cagelab_skeleton::{auto, io, radius, Skeleton};
+use std::time::Instant;
+
+/// Everything the stages start from, with the time each input took (ms).
+pub struct Inputs {
+    pub mesh: TriMesh,
+    pub skeleton: Skeleton,
+    pub bending: Vec<BendingNode>,
+    pub field: Field,
+    pub times: Vec<(String, f64)>,
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// Mesh, skeleton (file or automatic), bending nodes (file, auto or none) and field.
+pub fn inputs(a: &Args) -> Result<Inputs, String> {
+    let mesh_path = a.pos(0, "MESH")?;
+    let t = Instant::now();
+    let mesh = cagelab_mesh::io::read_path(mesh_path).map_err(|e| e.to_string())?;
+    let mut times = vec![("read".to_string(), ms(t))];
+    let q = MeshQuery::new(&mesh);
+    let t = Instant::now();
+    let skeleton = match a.flag("--skeleton") {
+        Some(p) => {
+            let s = io::read_path(p).map_err(|e| e.to_string())?;
+            if s.radii.is_some() {
+                radius::with_radii(&s, &q)
+            } else {
+                // a rig: the same resampling as `cagelab bending`, so its bending files apply
+                radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0)
+            }
+        }
+        None => auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).map_err(|e| e.to_string())?,
+    };
+    times.push(("skeleton".into(), ms(t)));
+    let t = Instant::now();
+    let bending = match a.flag("--bending").unwrap_or("auto") {
+        "auto" => bending::suggest_inside(&skeleton, &q, &bending::SuggestOptions::default()).map_err(|e| e.to_string())?,
+        "none" => Vec::new(),
+        path => {
+            let txt = std::fs::read_to_string(path).map_err(|e| format!("cannot read `{path}`: {e}"))?;
+            bending::read_txt(&txt).map_err(|e| e.to_string())?
+        }
+    };
+    times.push(("bending".into(), ms(t)));
+    let t = Instant::now();
+    let field = Field::build(&mesh, &skeleton, &field_options(a)?, &mut |_| {}).map_err(|e| e.to_string())?;
+    for w in field.warnings() {
+        eprintln!("field warning: {w}");
+    }
+    times.push(("field".into(), ms(t)));
+    Ok(Inputs { mesh, skeleton, bending, field, times })
+}
+
+/// Base-complex options from `--sides`, `--symmetry`, `--seeds`, `--radius-frac`, `--flatness`.
+pub fn base_options(a: &Args) -> Result<BaseOptions, String> {
+    let d = BaseOptions::default();
+    let symmetry = match a.flag("--symmetry").unwrap_or("auto") {
+        "auto" => SymmetryMode::Auto,
+        "off" => SymmetryMode::Off,
+        s => return Err(format!("--symmetry: `{s}` is not auto or off")),
+    };
+    Ok(BaseOptions {
+        sides: a.num("--sides", d.sides)?,
+        seeds: a.num("--seeds", d.seeds)?,
+        radius_frac: a.num("--radius-frac", d.radius_frac)?,
+        flatness: a.num("--flatness", d.flatness)?,
+        symmetry,
+        ..d
+    })
+}
+
+/// The base complex stage; its per-stage times are appended to `times`.
+pub fn base(inp: &Inputs, opts: &BaseOptions, times: &mut Vec<(String, f64)>) -> Result<BaseComplex, String> {
+    let t = Instant::now();
+    let bc = base_complex(&inp.mesh, &inp.skeleton, &inp.field, &inp.bending, opts, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    times.push(("base_complex".into(), ms(t)));
+    Ok(bc)
+}
+
+/// The cage file by extension: .obj, .off, .ply (polygons kept).
+pub fn write_cage(cage: &cagelab_cage::Cage, out: &str) -> Result<(), String> {
+    let lower = out.to_ascii_lowercase();
+    let text = if lower.ends_with(".off") {
+        cage.to_off()
+    } else if lower.ends_with(".ply") {
+        cage.to_ply()
+    } else {
+        cage.to_obj()
+    };
+    std::fs::write(out, text).map_err(|e| format!("cannot write `{out}`: {e}"))
+}
+
+/// Report JSON: the stage report with the CLI's input and stage times added.
+pub fn report_json(bc: &BaseComplex, times: &[(String, f64)]) -> String {
+    let mut r = bc.report.clone();
+    let mut all: Vec<(String, f64)> = times.to_vec();
+    all.extend(r.stage_ms.iter().map(|(s, t)| (format!("base.{s}"), *t)));
+    r.stage_ms = all;
+    r.to_json()
+}
+
+pub fn run(a: Args) -> Result<(), String> {
+    let out = a.out()?;
+    let stage = a.flag("--stage").unwrap_or("base");
+    if stage != "base" {
+        return Err(format!("--stage {stage}: only `base` is available"));
+    }
+    let opts = base_options(&a)?;
+    let inp = inputs(&a)?;
+    let mut times = inp.times.clone();
+    let bc = base(&inp, &opts, &mut times)?;
+    write_cage(&bc.cage, out)?;
+    let r = &bc.report;
+    println!("skeleton        {} nodes, {} branches, {} branching nodes, {} cycles", inp.skeleton.nodes.len(), r.branches, r.branching_nodes, r.skeleton_cycles);
+    println!("control nodes   {} ({} bending of {} given, {} leaves, {} middles)", r.control_nodes, r.bending_nodes, inp.bending.len(), r.leaves, r.middle_sections);
+    println!("sections        {} × {} sides; {}/{} traces reached the skin", r.sections, r.sides, r.traces_reached, r.traces);
+    println!("steiner         {} added, {} removed", r.steiner_added, r.steiner_removed);
+    println!("cage            {} vertices, {} faces ({} triangles, {} quads, {} larger), genus {}", r.vertices, r.faces, r.triangles, r.quads, r.ngons, r.genus);
+    match (&r.symmetry_plane, r.symmetry_error) {
+        (Some(p), e) => println!(
+            "symmetry        plane n ({:.4}, {:.4}, {:.4}) d {:.4}, error {}, {}",
+            p.normal.x,
+            p.normal.y,
+            p.normal.z,
+            p.offset,
+            e.map_or("given".into(), |e| format!("{e:.4}")),
+            if r.symmetry_used { format!("used ({} paired, {} self-symmetric sections)", r.sections_paired, r.sections_self_symmetric) } else { "not used (above the threshold)".into() }
+        ),
+        _ => println!("symmetry        off"),
+    }
+    for (s, t) in &times {
+        println!("time {s:<11} {t:.1} ms");
+    }
+    for w in &r.warnings {
+        println!("warning         {w}");
+    }
+    if let Some(rp) = a.flag("--report") {
+        std::fs::write(rp, report_json(&bc, &times)).map_err(|e| format!("cannot write `{rp}`: {e}"))?;
+        println!("wrote           {rp}");
+    }
+    println!("wrote           {out}");
+    Ok(())
+}

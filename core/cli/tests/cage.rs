@@ -1,0 +1,59 @@
+//! `cagelab cage` on a shared mesh: a closed cage file with n·(control nodes) vertices and a JSON
+//! report; bad settings and a skeleton outside the mesh give one clear error line, exit 1.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
+
+fn dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cagelab-cli-cage-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn cagelab(d: &PathBuf, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_cagelab")).args(args).current_dir(d).output().unwrap()
+}
+
+fn json_num(text: &str, key: &str) -> f64 {
+    let k = format!("\"{key}\": ");
+    let s = &text[text.find(&k).unwrap_or_else(|| panic!("no {key} in report")) + k.len()..];
+    s[..s.find([',', '\n']).unwrap()].trim().parse().unwrap()
+}
+
+#[test]
+fn cage_writes_a_closed_cage_and_a_report() {
+    let d = dir("ok");
+    let mesh = format!("{DATA}/meshes/homer_simple.obj");
+    for sides in ["4", "6"] {
+        let o = cagelab(&d, &["cage", &mesh, "--sides", sides, "-o", "c.obj", "--report", "r.json"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let cage = cagelab_coords::Cage::read_path(d.join("c.obj")).unwrap();
+        cage.check_closed().unwrap();
+        let r = std::fs::read_to_string(d.join("r.json")).unwrap();
+        let n: f64 = sides.parse().unwrap();
+        assert_eq!(cage.num_vertices() as f64, json_num(&r, "vertices"));
+        assert_eq!(cage.num_vertices() as f64, n * json_num(&r, "control_nodes"));
+        assert_eq!(cage.polygons.len() as f64, json_num(&r, "faces"));
+        assert_eq!(json_num(&r, "genus"), 0.0);
+        assert!(r.contains("\"base.sections_symmetry\"") && r.contains("\"field\"") && r.contains("\"symmetry_error\""), "{r}");
+    }
+}
+
+#[test]
+fn cage_bad_input_says_what_is_wrong() {
+    let d = dir("bad");
+    let mesh = format!("{DATA}/meshes/homer_simple.obj");
+    let o = cagelab(&d, &["cage", &mesh, "--sides", "2", "-o", "c.obj"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("sides must be 3 to 12"), "{err}");
+    // a skeleton far outside the mesh
+    std::fs::write(d.join("far.tgf"), "1 100 100 100\n2 101 100 100\n#\n1 2\n").unwrap();
+    let o = cagelab(&d, &["cage", &mesh, "--skeleton", "far.tgf", "-o", "c.obj"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("skeleton") && err.lines().count() == 1, "{err}");
+    assert!(!d.join("c.obj").exists());
+}
