@@ -15,6 +15,10 @@ const MODELS: [&str; 18] = [
 ];
 const RUNS: usize = 5;
 
+fn total(b: &cagelab_cage::BaseComplex) -> f64 {
+    b.report.stage_ms.iter().map(|s| s.1).sum()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let names: Vec<&str> = if args.is_empty() { MODELS.to_vec() } else { args.iter().map(|s| s.as_str()).collect() };
@@ -45,13 +49,17 @@ fn main() {
         let t_sym = best(&mut || {
             std::hint::black_box(symmetry::detect(&mesh, field.mesh_query(), 600));
         });
-        let mut last = None;
+        let mut last: Option<Result<cagelab_cage::BaseComplex, cagelab_cage::CageError>> = None;
         let mut t_base = [0.0; 2];
         for (k, sides) in [4, 6].into_iter().enumerate() {
             let opts = BaseOptions { sides, ..Default::default() };
             t_base[k] = best(&mut || {
                 let bc = base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {});
-                if sides == 4 {
+                let better = match (&last, &bc) {
+                    (Some(Ok(a)), Ok(b)) => total(b) < total(a),
+                    _ => true,
+                };
+                if sides == 4 && better {
                     last = Some(bc);
                 }
             });
@@ -69,6 +77,8 @@ fn main() {
                     t_base[1],
                     r.symmetry_error.unwrap_or(f64::NAN)
                 );
+                let st: Vec<String> = r.stage_ms.iter().map(|(s, t)| format!("{s} {t:.1}")).collect();
+                println!("{:<13} stages of the best n=4 run (ms): {}", "", st.join(", "));
             }
             Err(e) => println!("{name:<13} {:>6} error: {e}", mesh.num_faces()),
         }

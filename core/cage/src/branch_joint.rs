@@ -47,7 +47,8 @@ pub struct Joint {
 pub fn joint(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centres: &[DVec3]) -> Result<Joint, String> {
     let n0 = pos.len();
     let mut first_err = None;
-    for alpha in [1.0, 0.5, 0.25, 0.1] {
+    // alpha 0 stands for the regular-polygon projection, the last resort
+    for alpha in [1.0, 0.5, 0.25, 0.1, 0.0] {
         for k in 0..=centres.len() {
             pos.truncate(n0);
             match joint_at(loops, pos, if k == 0 { None } else { Some(centres[k - 1]) }, alpha) {
@@ -65,7 +66,9 @@ pub fn joint(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centres: &[DVec3]) -> Res
 /// [`joint`] with one sphere centre (None: the centroid of the section vertices) and each
 /// section's projected polygon shrunk by `alpha` about its mean direction (1 = the thesis's
 /// projection; smaller separates sections that overlap seen from the centre, for the
-/// connectivity only — the vertices keep their positions).
+/// connectivity only — the vertices keep their positions). `alpha` = 0: each section becomes a
+/// small regular polygon about its mean direction, in loop order, starting at its first vertex's
+/// angle (always convex and simple, so only coinciding mean directions can fail).
 fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alpha: f64) -> Result<Joint, String> {
     let mut loops: Vec<Vec<u32>> = loops.to_vec();
     {
@@ -85,10 +88,23 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
     let mut rounds = 0;
     let hull_faces = loop {
         let dir = |i: u32| (pos[i as usize] - c).normalize_or_zero();
+        let means: Vec<DVec3> = loops.iter().map(|lp| lp.iter().map(|&i| dir(i)).sum::<DVec3>().normalize_or_zero()).collect();
         let mut sph: Vec<DVec3> = Vec::new();
-        for lp in &loops {
-            let mean = lp.iter().map(|&i| dir(i)).sum::<DVec3>().normalize_or_zero();
-            sph.extend(lp.iter().map(|&i| (mean + alpha * (dir(i) - mean)).normalize_or_zero()));
+        for (lp, &mean) in loops.iter().zip(&means) {
+            if alpha > 0.0 {
+                sph.extend(lp.iter().map(|&i| (mean + alpha * (dir(i) - mean)).normalize_or_zero()));
+                continue;
+            }
+            // a quarter of the angle to the nearest other section, at most 0.3 rad
+            let sep = means.iter().filter(|m| **m != mean).map(|m| m.dot(mean).clamp(-1.0, 1.0).acos()).fold(std::f64::consts::PI, f64::min);
+            let rho = (0.25 * sep).min(0.3);
+            let u = (dir(lp[0]) - mean * dir(lp[0]).dot(mean)).try_normalize().unwrap_or_else(|| mean.any_orthonormal_vector());
+            let v = mean.cross(u);
+            let m = lp.len();
+            sph.extend((0..m).map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / m as f64;
+                (mean + rho.tan() * (u * a.cos() + v * a.sin())).normalize()
+            }));
         }
         let all: Vec<u32> = loops.iter().flatten().copied().collect();
         for (a, p) in sph.iter().enumerate() {
