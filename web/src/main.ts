@@ -16,6 +16,7 @@ import { PROJECT_EXT, readProjectFile, writeProjectFile } from './project-file';
 import { Animator } from './animator';
 import { Exports } from './exports';
 import { SkeletonTool, type SkeletonData } from './skeleton-edit';
+import { setupCageGenPanel } from './cage-gen';
 
 type MeshInfo = {
   vertices: number;
@@ -99,6 +100,7 @@ worker.onBusyChange = pool.onBusyChange = (busy, op) => {
       parseCage: 'Loading cage…',
       autoSkeleton: 'Computing skeleton…',
       fieldBuild: 'Computing field…',
+      cageBase: 'Generating cage…',
       fieldSlice: 'Slicing…',
       fieldTrace: 'Tracing…',
       parseSkeleton: 'Loading skeleton…',
@@ -117,6 +119,7 @@ $('btn-cancel').addEventListener('click', () => {
 
 let viewer: Viewer | null = null;
 let skelTool: SkeletonTool | null = null;
+let cageGen: { refresh(): void } | null = null;
 let viewport: Viewport | null = null;
 /** The last parsed character, to show it in the right view of a split. */
 let lastMesh: ParsedMesh | null = null;
@@ -1297,6 +1300,7 @@ function refreshSkeletonPanel(): void {
     ? `${k.name}: ${formatCount(k.parsed.nodes.length / 3)} nodes, ${k.parsed.leaves} leaves, ${k.parsed.branching} branching, ${k.parsed.bending.length / 3} bending`
     : '—';
   skelTool?.refresh();
+  cageGen?.refresh();
 }
 
 function showSkeleton(name: string, parsed: ParsedSkeleton): void {
@@ -1660,6 +1664,13 @@ async function start(): Promise<void> {
       message: showMessage,
     });
     setupFieldPanel(viewer, viewport);
+    cageGen = setupCageGenPanel(worker, {
+      model: () => state.model,
+      skeleton: () => state.skeleton?.parsed ?? null,
+      loadCage: loadCageBytes,
+      message: showMessage,
+      progress: (f) => $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f)),
+    });
     setupAnimator(viewer);
     viewport.request();
   } catch (e) {

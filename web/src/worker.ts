@@ -108,6 +108,23 @@ const handlers: Record<string, Handler> = {
       result: wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, (f: number) => progress(f, 'Field')),
     };
   },
+  cageBase(
+    args: { meshBytes: ArrayBuffer; meshName: string; nodes: Float64Array; edges: Uint32Array; radii: Float64Array; bending: Float64Array; sides: number; symmetry: string },
+    progress,
+  ) {
+    const r = wasm.cageBase(
+      new Uint8Array(args.meshBytes),
+      args.meshName,
+      args.nodes,
+      args.edges,
+      args.radii,
+      args.bending,
+      args.sides,
+      args.symmetry,
+      (f: number) => progress(f, 'Cage'),
+    ) as Record<string, unknown>;
+    return { result: r };
+  },
   fieldSlice(args: { axis: number; t: number; res: number }) {
     const r = wasm.fieldSlice(args.axis, args.t, args.res) as Record<string, unknown>;
     return { result: r, transfer: buffersOf(r) };

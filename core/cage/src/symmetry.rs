@@ -3,11 +3,11 @@
 //!
 //! # Plane detection
 //! The thesis uses [PLPZ12]; we use the classic extrinsic shortcut: the three planes through the
-//! area-weighted centroid orthogonal to the principal axes of the surface; the best of them is
-//! refined by a few ICP steps (reflect samples, take their closest surface points q, re-fit
-//! n ∝ Σ ±(p − q) and the offset from the midpoints (p + q)/2). Its error is the mean distance of the reflected samples
-//! to the surface divided by the bbox diagonal; the best plane is used when its error is under
-//! a threshold (a setting).
+//! area-weighted centroid orthogonal to the principal axes of the surface, each refined by a few
+//! ICP steps (reflect samples, take their closest surface points q, re-fit n ∝ Σ ±(p − q) and
+//! the offset from the midpoints (p + q)/2). Its error is the mean distance of the reflected
+//! samples to the surface divided by the bbox diagonal; the best plane is used when its error is
+//! under a threshold (a setting).
 //!
 //! # Symmetrising sections (exactly as §4.1.4)
 //! Each section Q_i is reflected and matched to the closest section Q_j, testing every vertex
@@ -87,24 +87,26 @@ pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected>
     }
     let (_, axes) = crate::pca::symmetric_eigen(m);
     let diag = mesh.bbox_diagonal().max(1e-300);
-    // the three principal planes scored by one pass each; only the best is refined
-    let (mut err, mut next, mut pl) = axes
-        .iter()
-        .map(|&n| Plane { normal: n, offset: n.dot(c) })
-        .map(|p| {
-            let (e, nx) = icp_step(&p, &pts, q);
-            (e, nx, p)
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))?;
-    for _ in 0..4 {
-        let Some(cand) = next else { break };
-        let (e2, n2) = icp_step(&cand, &pts, q);
-        if e2 >= err {
-            break;
+    // each principal plane refined by up to 3 ICP passes; the best refined plane wins (refining
+    // only the best unrefined one picks the wrong axis on the ogre)
+    let mut best: Option<Detected> = None;
+    for n in axes {
+        let mut pl = Plane { normal: n, offset: n.dot(c) };
+        let (mut err, mut next) = icp_step(&pl, &pts, q);
+        for _ in 0..3 {
+            let Some(cand) = next else { break };
+            let (e2, n2) = icp_step(&cand, &pts, q);
+            if e2 >= err {
+                break;
+            }
+            (pl, err, next) = (cand, e2, n2);
         }
-        (pl, err, next) = (cand, e2, n2);
+        let err = err / diag;
+        if best.is_none_or(|b| err < b.error) {
+            best = Some(Detected { plane: pl, error: err });
+        }
     }
-    Some(Detected { plane: pl, error: err / diag })
+    best
 }
 
 /// One ICP pass for a reflection plane: (mean distance of the reflected samples to the surface,

@@ -15,6 +15,8 @@ mod viewer_gpu;
 pub mod worker;
 #[cfg(target_arch = "wasm32")]
 pub mod bind_rows;
+#[cfg(target_arch = "wasm32")]
+pub mod cage_gen;
 
 pub mod mesh_payload;
 pub mod cage_view;
