@@ -1,7 +1,8 @@
 //! Base-complex timing per shared mesh, with the skeleton, bending nodes and field precomputed
 //! (issue goal ≤ 50 ms native for 20k–50k faces). Best of `RUNS` runs; also the symmetry
 //! detection alone (part of the base complex in `Auto` mode). Run:
-//! `cargo run --release -p cagelab-cage --example base_bench [model…]`.
+//! `cargo run --release -p cagelab-cage --example base_bench [model…]`; with `SIDES=3,5,8,12` it
+//! only checks that those side counts build (one line per model and n).
 
 use cagelab_cage::{base_complex, symmetry, BaseOptions};
 use cagelab_field::{Field, FieldOptions};
@@ -37,6 +38,16 @@ fn main() {
         let t = Instant::now();
         let field = Field::build(&mesh, &s, &FieldOptions::default(), &mut |_| {}).unwrap();
         let t_field = t.elapsed().as_secs_f64() * 1e3;
+        if let Ok(list) = std::env::var("SIDES") {
+            for sides in list.split(',').filter_map(|x| x.trim().parse::<usize>().ok()) {
+                let opts = BaseOptions { sides, ..Default::default() };
+                match base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {}) {
+                    Ok(bc) => println!("{name:<13} n={sides:<2} {} vertices, {} faces, genus {}", bc.report.vertices, bc.report.faces, bc.report.genus),
+                    Err(e) => println!("{name:<13} n={sides:<2} error: {e}"),
+                }
+            }
+            continue;
+        }
         let best = |f: &mut dyn FnMut()| {
             (0..RUNS)
                 .map(|_| {
