@@ -77,12 +77,15 @@ pub type ControlNodes = (Vec<ControlNode>, Vec<BranchNodes>, Vec<String>);
 /// * `radius`: r(p), the max-ball radius, used to space and drop nodes.
 /// * `min_gap`: a bending node closer than `min_gap·r` to a branch end with a leaf or branching
 ///   node is dropped with a warning naming it (its section would coincide with that node's).
+/// * `joint_min`: sections at least on a branch between two distinct branching nodes (1; the
+///   caller retries with 2 when a section shared by two joints made the cage non-manifold).
 pub fn control_nodes(
     s: &Skeleton,
     bs: &[Branch],
     bending: &[BendingNode],
     radius: &dyn Fn(DVec3) -> f64,
     min_gap: f64,
+    joint_min: usize,
 ) -> Result<ControlNodes, CageError> {
     if bs.is_empty() {
         return Err(CageError::Skeleton("it has no branch (at least one edge is needed)".into()));
@@ -154,7 +157,7 @@ pub fn control_nodes(
                     2
                 } else {
                     seen_pairs.push(key);
-                    1
+                    joint_min.max(1)
                 }
             }
             _ => 0,

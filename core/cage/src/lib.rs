@@ -171,97 +171,114 @@ pub fn base_complex(
     // Sections are cut, symmetrised and checked for contact; a bending node whose section touches
     // another one is dropped (warned) and the rest redone (sections come from a cache).
     let so = section::SectionOptions { sides: opts.sides, seeds: opts.seeds, radius_frac: opts.radius_frac };
-    let mut skip = vec![false; bending.len()];
-    let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
     let mut cache: std::collections::HashMap<(u32, u64), Section> = std::collections::HashMap::new();
-    let (nodes, per, sections, matching) = loop {
-        let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
-        let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
-        let radius = |p: glam::DVec3| field.max_ball_radius(p);
-        let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap)?;
-        for cn in nodes.iter_mut() {
-            if let ControlKind::Bending(i) = cn.kind {
-                cn.kind = ControlKind::Bending(kept[i as usize] as u32);
-            }
-        }
-        let mut warns = warns;
-        slide_leaves_inside(&mut nodes, skel, &bs, field, &mut warns)?;
-        // leaves whose section touched another one move inward by steps of 10 % of the gap to
-        // their neighbouring control node
-        for bn in &per {
-            let m = bn.nodes.len();
-            let ends: &[(usize, Option<usize>)] =
-                if m == 1 { &[(0, None)] } else { &[(0, Some(1)), (m - 1, Some(m - 2))] };
-            for &(pos_in, nb) in ends {
-                let k = bn.nodes[pos_in];
-                let ControlKind::Leaf(v) = nodes[k as usize].kind else { continue };
-                let Some(&steps) = leaf_steps.get(&v) else { continue };
-                let t0 = nodes[k as usize].t;
-                let other = nb.map_or(if t0 < 0.5 { 1.0 } else { 0.0 }, |j| nodes[bn.nodes[j] as usize].t);
-                let cn = &mut nodes[k as usize];
-                cn.t += 0.1 * steps as f64 * (other - cn.t);
-                let b = &bs[cn.branch as usize];
-                cn.position = b.point_at(skel, cn.t);
-                cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
-            }
-        }
-        let mut sections = Vec::with_capacity(nodes.len());
-        for (i, cn) in nodes.iter().enumerate() {
-            progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
-            let key = (cn.branch, cn.t.to_bits());
-            let mut s = match cache.get(&key) {
-                Some(s) => s.clone(),
-                None => {
-                    let s = section::section(field, i as u32, cn, &so)?;
-                    cache.insert(key, s.clone());
-                    s
+    let (_, ncomp) = skel.components();
+    let cycles = skel.edges.len() as i64 - skel.nodes.len() as i64 + ncomp as i64;
+    let mut joint_min = 1;
+    let (nodes, sections, matching, asm) = loop {
+        let mut skip = vec![false; bending.len()];
+        let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+        let (nodes, per, sections, matching) = loop {
+            let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
+            let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
+            let radius = |p: glam::DVec3| field.max_ball_radius(p);
+            let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap, joint_min)?;
+            for cn in nodes.iter_mut() {
+                if let ControlKind::Bending(i) = cn.kind {
+                    cn.kind = ControlKind::Bending(kept[i as usize] as u32);
                 }
-            };
-            s.node = i as u32;
-            sections.push(s);
-        }
-        let matching = plane.map(|pl| symmetry::symmetrize(&mut sections, &pl));
-        let polys: Vec<&[glam::DVec3]> = sections.iter().map(|s| s.points.as_slice()).collect();
-        let touching = disjoint::touching_pairs(&polys);
-        let drop = touching.iter().find_map(|&(i, j)| {
-            [j, i].into_iter().find_map(|k| match nodes[k].kind {
-                ControlKind::Bending(b) => Some((b as usize, i, j)),
-                _ => None,
-            })
-        });
-        match drop {
-            Some((b, i, j)) => {
-                skip[b] = true;
-                rep.warnings.push(format!(
-                    "the sections at {} and {} intersect; bending node {} dropped",
-                    nodes[i].describe(),
-                    nodes[j].describe(),
-                    b + 1
-                ));
             }
-            None => {
-                let leaf = touching.iter().find_map(|&(i, j)| {
-                    [j, i].into_iter().find_map(|k| match nodes[k].kind {
-                        ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
-                        _ => None,
-                    })
-                });
-                if let Some((v, i, j)) = leaf {
-                    *leaf_steps.entry(v).or_insert(0) += 1;
+            let mut warns = warns;
+            slide_leaves_inside(&mut nodes, skel, &bs, field, &mut warns)?;
+            // leaves whose section touched another one move inward by steps of 10 % of the gap to
+            // their neighbouring control node
+            for bn in &per {
+                let m = bn.nodes.len();
+                let ends: &[(usize, Option<usize>)] =
+                    if m == 1 { &[(0, None)] } else { &[(0, Some(1)), (m - 1, Some(m - 2))] };
+                for &(pos_in, nb) in ends {
+                    let k = bn.nodes[pos_in];
+                    let ControlKind::Leaf(v) = nodes[k as usize].kind else { continue };
+                    let Some(&steps) = leaf_steps.get(&v) else { continue };
+                    let t0 = nodes[k as usize].t;
+                    let other = nb.map_or(if t0 < 0.5 { 1.0 } else { 0.0 }, |j| nodes[bn.nodes[j] as usize].t);
+                    let cn = &mut nodes[k as usize];
+                    cn.t += 0.1 * steps as f64 * (other - cn.t);
+                    let b = &bs[cn.branch as usize];
+                    cn.position = b.point_at(skel, cn.t);
+                    cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
+                }
+            }
+            let mut sections = Vec::with_capacity(nodes.len());
+            for (i, cn) in nodes.iter().enumerate() {
+                progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
+                let key = (cn.branch, cn.t.to_bits());
+                let mut s = match cache.get(&key) {
+                    Some(s) => s.clone(),
+                    None => {
+                        let s = section::section(field, i as u32, cn, &so)?;
+                        cache.insert(key, s.clone());
+                        s
+                    }
+                };
+                s.node = i as u32;
+                sections.push(s);
+            }
+            let matching = plane.map(|pl| symmetry::symmetrize(&mut sections, &pl));
+            let polys: Vec<&[glam::DVec3]> = sections.iter().map(|s| s.points.as_slice()).collect();
+            let touching = disjoint::touching_pairs(&polys);
+            let drop = touching.iter().find_map(|&(i, j)| {
+                [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                    ControlKind::Bending(b) => Some((b as usize, i, j)),
+                    _ => None,
+                })
+            });
+            match drop {
+                Some((b, i, j)) => {
+                    skip[b] = true;
                     rep.warnings.push(format!(
-                        "the sections at {} and {} intersect; leaf node {}'s section moved inward",
+                        "the sections at {} and {} intersect; bending node {} dropped",
                         nodes[i].describe(),
                         nodes[j].describe(),
-                        v + 1
+                        b + 1
                     ));
-                    continue;
                 }
-                for &(i, j) in &touching {
-                    warns.push(format!("the sections at {} and {} intersect", nodes[i].describe(), nodes[j].describe()));
+                None => {
+                    let leaf = touching.iter().find_map(|&(i, j)| {
+                        [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                            ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
+                            _ => None,
+                        })
+                    });
+                    if let Some((v, i, j)) = leaf {
+                        *leaf_steps.entry(v).or_insert(0) += 1;
+                        rep.warnings.push(format!(
+                            "the sections at {} and {} intersect; leaf node {}'s section moved inward",
+                            nodes[i].describe(),
+                            nodes[j].describe(),
+                            v + 1
+                        ));
+                        continue;
+                    }
+                    for &(i, j) in &touching {
+                        warns.push(format!("the sections at {} and {} intersect", nodes[i].describe(), nodes[j].describe()));
+                    }
+                    rep.warnings.extend(warns);
+                    break (nodes, per, sections, matching);
                 }
-                rep.warnings.extend(warns);
-                break (nodes, per, sections, matching);
             }
+        };
+        progress("assembly", 0.8);
+        match assemble::assemble(&sections, &per, &skel.nodes, cycles, opts.flatness) {
+            Ok(asm) => break (nodes, sections, matching, asm),
+            Err(CageError::Topology(m)) if joint_min == 1 => {
+                joint_min = 2;
+                rep.warnings.push(format!(
+                    "the first assembly was not a valid cage ({m}); retried with two sections on every branch between \
+                     two branching nodes"
+                ));
+            }
+            Err(e) => return Err(e),
         }
     };
     rep.control_nodes = nodes.len();
@@ -284,13 +301,7 @@ pub fn base_complex(
         rep.sections_self_symmetric = m.selfs.len();
         mirror = m.mirror.iter().flat_map(|v| v.iter().map(|x| x.map(|(s, k)| s * n as u32 + k))).collect::<Vec<_>>();
     }
-    lap(&mut rep, "sections_symmetry");
-
-    progress("assembly", 0.8);
-    let (_, ncomp) = skel.components();
-    let cycles = skel.edges.len() as i64 - skel.nodes.len() as i64 + ncomp as i64;
-    let asm = assemble::assemble(&sections, &per, &skel.nodes, cycles, opts.flatness)?;
-    lap(&mut rep, "tubes_joints_assembly");
+    lap(&mut rep, "sections_symmetry_assembly");
     mirror.resize(asm.cage.num_vertices(), None);
     if let Some(pl) = plane {
         rep.symmetry_residual = mirror
