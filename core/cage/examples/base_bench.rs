@@ -11,8 +11,24 @@ use cagelab_skeleton::{auto, bending};
 use std::time::Instant;
 
 const MODELS: [&str; 18] = [
-    "animal", "arm", "armadillo", "beast", "bunny", "cat", "cheburashka", "cow", "dance", "dinopet", "elephant", "homer",
-    "homer_simple", "horse", "knight", "lion", "ogre", "spot",
+    "animal",
+    "arm",
+    "armadillo",
+    "beast",
+    "bunny",
+    "cat",
+    "cheburashka",
+    "cow",
+    "dance",
+    "dinopet",
+    "elephant",
+    "homer",
+    "homer_simple",
+    "horse",
+    "knight",
+    "lion",
+    "ogre",
+    "spot",
 ];
 const RUNS: usize = 5;
 
@@ -42,7 +58,10 @@ fn main() {
             for sides in list.split(',').filter_map(|x| x.trim().parse::<usize>().ok()) {
                 let opts = BaseOptions { sides, ..Default::default() };
                 match base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {}) {
-                    Ok(bc) => println!("{name:<13} n={sides:<2} {} vertices, {} faces, genus {}", bc.report.vertices, bc.report.faces, bc.report.genus),
+                    Ok(bc) => println!(
+                        "{name:<13} n={sides:<2} {} vertices, {} faces, genus {}",
+                        bc.report.vertices, bc.report.faces, bc.report.genus
+                    ),
                     Err(e) => println!("{name:<13} n={sides:<2} error: {e}"),
                 }
             }

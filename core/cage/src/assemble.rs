@@ -121,7 +121,10 @@ pub fn assemble(
         bad.push(format!("{} boundary edges", t.boundary_edges));
     }
     if t.nonmanifold_edges > 0 || t.nonmanifold_vertices > 0 {
-        bad.push(format!("{} non-manifold edges, {} non-manifold vertices", t.nonmanifold_edges, t.nonmanifold_vertices));
+        bad.push(format!(
+            "{} non-manifold edges, {} non-manifold vertices",
+            t.nonmanifold_edges, t.nonmanifold_vertices
+        ));
     }
     if t.misoriented_edges > 0 {
         bad.push(format!("{} edges with inconsistent orientation", t.misoriented_edges));
@@ -136,7 +139,14 @@ pub fn assemble(
     if !bad.is_empty() {
         return Err(CageError::Topology(bad.join("; ")));
     }
-    Ok(Assembled { cage, vertex_section, steiner_added: added, steiner_removed: removed, genus, components: t.components })
+    Ok(Assembled {
+        cage,
+        vertex_section,
+        steiner_added: added,
+        steiner_removed: removed,
+        genus,
+        components: t.components,
+    })
 }
 
 /// Insert `m` between consecutive `u`, `v` (either order) of polygon `p`.
@@ -170,7 +180,12 @@ fn cap(ids: Vec<u32>, pos: &[DVec3], outward: DVec3, flatness: f64) -> Vec<Vec<u
 /// Ear clipping of a counter-clockwise polygon (`xy` its 2D points); a fan if no ear is found.
 fn ear_clip(ids: &[u32], xy: &[DVec2]) -> Vec<Vec<u32>> {
     let o2 = |a: DVec2, b: DVec2, c: DVec2| {
-        orient3d(DVec3::new(a.x, a.y, 0.0), DVec3::new(b.x, b.y, 0.0), DVec3::new(c.x, c.y, 0.0), DVec3::new(0.0, 0.0, 1.0))
+        orient3d(
+            DVec3::new(a.x, a.y, 0.0),
+            DVec3::new(b.x, b.y, 0.0),
+            DVec3::new(c.x, c.y, 0.0),
+            DVec3::new(0.0, 0.0, 1.0),
+        )
     };
     let mut idx: Vec<usize> = (0..ids.len()).collect();
     let mut out = Vec::new();
@@ -182,7 +197,10 @@ fn ear_clip(ids: &[u32], xy: &[DVec2]) -> Vec<Vec<u32>> {
             o2(a, b, c) < 0.0
                 && idx.iter().all(|&j| {
                     let p = xy[j];
-                    [idx[(i + m - 1) % m], idx[i], idx[(i + 1) % m]].contains(&j) || o2(a, b, p) > 0.0 || o2(b, c, p) > 0.0 || o2(c, a, p) > 0.0
+                    [idx[(i + m - 1) % m], idx[i], idx[(i + 1) % m]].contains(&j)
+                        || o2(a, b, p) > 0.0
+                        || o2(b, c, p) > 0.0
+                        || o2(c, a, p) > 0.0
                 })
         });
         let Some(i) = ear else {

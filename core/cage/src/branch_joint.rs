@@ -88,7 +88,8 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
     let mut rounds = 0;
     let hull_faces = loop {
         let dir = |i: u32| (pos[i as usize] - c).normalize_or_zero();
-        let means: Vec<DVec3> = loops.iter().map(|lp| lp.iter().map(|&i| dir(i)).sum::<DVec3>().normalize_or_zero()).collect();
+        let means: Vec<DVec3> =
+            loops.iter().map(|lp| lp.iter().map(|&i| dir(i)).sum::<DVec3>().normalize_or_zero()).collect();
         let mut sph: Vec<DVec3> = Vec::new();
         for (lp, &mean) in loops.iter().zip(&means) {
             if alpha > 0.0 {
@@ -96,9 +97,15 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
                 continue;
             }
             // a quarter of the angle to the nearest other section, at most 0.3 rad
-            let sep = means.iter().filter(|m| **m != mean).map(|m| m.dot(mean).clamp(-1.0, 1.0).acos()).fold(std::f64::consts::PI, f64::min);
+            let sep = means
+                .iter()
+                .filter(|m| **m != mean)
+                .map(|m| m.dot(mean).clamp(-1.0, 1.0).acos())
+                .fold(std::f64::consts::PI, f64::min);
             let rho = (0.25 * sep).min(0.3);
-            let u = (dir(lp[0]) - mean * dir(lp[0]).dot(mean)).try_normalize().unwrap_or_else(|| mean.any_orthonormal_vector());
+            let u = (dir(lp[0]) - mean * dir(lp[0]).dot(mean))
+                .try_normalize()
+                .unwrap_or_else(|| mean.any_orthonormal_vector());
             let v = mean.cross(u);
             let m = lp.len();
             sph.extend((0..m).map(|k| {
@@ -112,7 +119,11 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
                 return Err("a section vertex lies at the centre of the joint".into());
             }
             if let Some(b) = sph[..a].iter().position(|q| (*q - *p).length() < 1e-12) {
-                return Err(format!("two section vertices ({} and {}) lie in the same direction from its centre", all[b] + 1, all[a] + 1));
+                return Err(format!(
+                    "two section vertices ({} and {}) lie in the same direction from its centre",
+                    all[b] + 1,
+                    all[a] + 1
+                ));
             }
         }
         let (tris, off) = convex_hull(&sph)?;
@@ -213,7 +224,10 @@ fn remove_caps(faces: &[[u32; 3]], loops: &[Vec<u32>]) -> Result<Vec<[u32; 3]>, 
                 continue;
             }
             if faces[f].iter().any(|x| !own.contains(x)) {
-                return Err(format!("the section of incident branch {} overlaps another one seen from the joint", li + 1));
+                return Err(format!(
+                    "the section of incident branch {} overlaps another one seen from the joint",
+                    li + 1
+                ));
             }
             cap[f] = true;
             for e in 0..3 {

@@ -191,7 +191,13 @@ pub fn control_nodes(
         for &(t, kind) in list {
             let position = b.point_at(s, t);
             ids.push(nodes.len() as u32);
-            nodes.push(ControlNode { kind, branch: bi as u32, t, position, tangent: smooth_tangent(s, b, t, radius(position)) });
+            nodes.push(ControlNode {
+                kind,
+                branch: bi as u32,
+                t,
+                position,
+                tangent: smooth_tangent(s, b, t, radius(position)),
+            });
         }
         per.push(BranchNodes { start: ends[bi].0, end: ends[bi].1, nodes: ids });
     }

@@ -182,7 +182,8 @@ pub fn base_complex(
             let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
             let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
             let radius = |p: glam::DVec3| field.max_ball_radius(p);
-            let (mut nodes, per, warns) = control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap, joint_min)?;
+            let (mut nodes, per, warns) =
+                control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap, joint_min)?;
             for cn in nodes.iter_mut() {
                 if let ControlKind::Bending(i) = cn.kind {
                     cn.kind = ControlKind::Bending(kept[i as usize] as u32);
@@ -261,7 +262,11 @@ pub fn base_complex(
                         continue;
                     }
                     for &(i, j) in &touching {
-                        warns.push(format!("the sections at {} and {} intersect", nodes[i].describe(), nodes[j].describe()));
+                        warns.push(format!(
+                            "the sections at {} and {} intersect",
+                            nodes[i].describe(),
+                            nodes[j].describe()
+                        ));
                     }
                     rep.warnings.extend(warns);
                     break (nodes, per, sections, matching);
@@ -307,7 +312,9 @@ pub fn base_complex(
         rep.symmetry_residual = mirror
             .iter()
             .enumerate()
-            .filter_map(|(i, m)| m.map(|j| (pl.reflect(asm.cage.positions[i]) - asm.cage.positions[j as usize]).length()))
+            .filter_map(|(i, m)| {
+                m.map(|j| (pl.reflect(asm.cage.positions[i]) - asm.cage.positions[j as usize]).length())
+            })
             .fold(0.0, f64::max)
             / diag;
     }
@@ -353,12 +360,19 @@ fn slide_leaves_inside(
         let b = &bs[cn.branch as usize];
         let dir = if cn.t < 0.5 { 1.0 } else { -1.0 };
         let Some(t) = (1..=32).map(|k| cn.t + dir * 0.5 * k as f64 / 32.0).find(|&t| ok(b.point_at(skel, t))) else {
-            return Err(CageError::Section { node: cn.describe(), reason: format!("branch {} lies outside the mesh", cn.branch) });
+            return Err(CageError::Section {
+                node: cn.describe(),
+                reason: format!("branch {} lies outside the mesh", cn.branch),
+            });
         };
         cn.t = t;
         cn.position = b.point_at(skel, t);
         cn.tangent = control_nodes::smooth_tangent(skel, b, t, field.max_ball_radius(cn.position));
-        warnings.push(format!("leaf node {} lies on or outside the skin; its section moved inward (t {:.3})", v + 1, t));
+        warnings.push(format!(
+            "leaf node {} lies on or outside the skin; its section moved inward (t {:.3})",
+            v + 1,
+            t
+        ));
     }
     Ok(())
 }
@@ -373,7 +387,9 @@ fn check_options(o: &BaseOptions) -> Result<(), CageError> {
     if !(o.radius_frac > 0.0 && o.radius_frac < 1.0) {
         return Err(CageError::Options(format!("the seed radius fraction must be in (0, 1) (got {})", o.radius_frac)));
     }
-    for (name, v) in [("symmetry threshold", o.symmetry_threshold), ("flatness", o.flatness), ("minimum gap", o.min_gap)] {
+    for (name, v) in
+        [("symmetry threshold", o.symmetry_threshold), ("flatness", o.flatness), ("minimum gap", o.min_gap)]
+    {
         if !(v.is_finite() && v >= 0.0) {
             return Err(CageError::Options(format!("the {name} must be a finite number ≥ 0 (got {v})")));
         }

@@ -76,7 +76,11 @@ mod tests {
         // R diag(5, 2, 1) Rᵀ with R a rotation about (1, 1, 1)
         let r = glam::DMat3::from_axis_angle(DVec3::ONE.normalize(), 0.7);
         let m = r * glam::DMat3::from_diagonal(DVec3::new(2.0, 5.0, 1.0)) * r.transpose();
-        let a = [[m.x_axis.x, m.y_axis.x, m.z_axis.x], [m.x_axis.y, m.y_axis.y, m.z_axis.y], [m.x_axis.z, m.y_axis.z, m.z_axis.z]];
+        let a = [
+            [m.x_axis.x, m.y_axis.x, m.z_axis.x],
+            [m.x_axis.y, m.y_axis.y, m.z_axis.y],
+            [m.x_axis.z, m.y_axis.z, m.z_axis.z],
+        ];
         let (vals, vecs) = symmetric_eigen(a);
         assert!((vals[0] - 5.0).abs() < 1e-12 && (vals[1] - 2.0).abs() < 1e-12 && (vals[2] - 1.0).abs() < 1e-12);
         assert!((vecs[0].dot(r.y_axis).abs() - 1.0).abs() < 1e-12);

@@ -154,7 +154,9 @@ pub fn polygon(xy: &[DVec2], lambda: [f64; 2], n: usize) -> Option<Vec<usize>> {
         .iter()
         .enumerate()
         .filter(|(_, p)| p.length() > 0.0)
-        .map(|(i, p)| ((p.y.atan2(p.x) - a0 + 0.5 * std::f64::consts::PI / n as f64).rem_euclid(std::f64::consts::TAU), i))
+        .map(|(i, p)| {
+            ((p.y.atan2(p.x) - a0 + 0.5 * std::f64::consts::PI / n as f64).rem_euclid(std::f64::consts::TAU), i)
+        })
         .collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     order.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
@@ -200,12 +202,19 @@ mod tests {
     #[test]
     fn quad_rule_is_the_thesis_sign_pattern() {
         // points on an ellipse; the thesis's maximisers of ±λ1x ± λ2y in the order ++, −+, −−, +−
-        let xy: Vec<DVec2> =
-            (0..20).map(|k| (k as f64 + 0.5) * std::f64::consts::TAU / 20.0 + 0.01).map(|a| DVec2::new(3.0 * a.cos(), a.sin())).collect();
+        let xy: Vec<DVec2> = (0..20)
+            .map(|k| (k as f64 + 0.5) * std::f64::consts::TAU / 20.0 + 0.01)
+            .map(|a| DVec2::new(3.0 * a.cos(), a.sin()))
+            .collect();
         let lam = [4.5, 0.5];
         let got = polygon(&xy, lam, 4).unwrap();
         for (k, (sx, sy)) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)].into_iter().enumerate() {
-            let best = (0..20).max_by(|&a, &b| (sx * lam[0] * xy[a].x + sy * lam[1] * xy[a].y).total_cmp(&(sx * lam[0] * xy[b].x + sy * lam[1] * xy[b].y))).unwrap();
+            let best = (0..20)
+                .max_by(|&a, &b| {
+                    (sx * lam[0] * xy[a].x + sy * lam[1] * xy[a].y)
+                        .total_cmp(&(sx * lam[0] * xy[b].x + sy * lam[1] * xy[b].y))
+                })
+                .unwrap();
             assert_eq!(got[k], best);
         }
     }

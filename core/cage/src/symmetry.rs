@@ -14,7 +14,8 @@
 //! pairing (the n cyclic shifts, both directions: reflection reverses the turning sense); pairs
 //! are taken greedily by cost, each section once, and only when the mean vertex distance is under
 //! the sections' size (mean vertex distance to their centroid): a bending node on one arm only has
-//! no partner. For i ≠ j the average of Q_j and Q_i^Π replaces Q_j and its reflection replaces Q_i. A self-matched section (i = j) is
+//! no partner. For i ≠ j the average of Q_j and Q_i^Π replaces Q_j and its reflection replaces Q_i.
+//! A self-matched section (i = j) is
 //! crossed by Π: the pairing is a reversal k ↔ c − k; its fixed vertices are put on Π and the
 //! other pairs are averaged — the thesis's two cases (two vertices on Π; two edges not crossing
 //! Π) for n = 4, and the same rule for any n.
@@ -187,7 +188,8 @@ pub fn symmetrize(sections: &mut [Section], pl: &Plane) -> Matching {
     }
     cands.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut used = vec![false; m];
-    let mut out = Matching { mirror: sections.iter().map(|s| vec![None; s.points.len()]).collect(), ..Default::default() };
+    let mut out =
+        Matching { mirror: sections.iter().map(|s| vec![None; s.points.len()]).collect(), ..Default::default() };
     for (_, i, j, sigma) in cands {
         if used[i] || used[j] {
             continue;

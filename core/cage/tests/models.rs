@@ -63,6 +63,22 @@ macro_rules! models {
 }
 
 models!(
-    animal, arm, armadillo, beast, bunny, cat, cheburashka, cow, dance, dinopet, elephant, homer, homer_simple, horse,
-    knight, lion, ogre, spot
+    animal,
+    arm,
+    armadillo,
+    beast,
+    bunny,
+    cat,
+    cheburashka,
+    cow,
+    dance,
+    dinopet,
+    elephant,
+    homer,
+    homer_simple,
+    horse,
+    knight,
+    lion,
+    ogre,
+    spot
 );

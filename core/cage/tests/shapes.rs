@@ -30,7 +30,10 @@ fn star(center: DVec3, ends: &[DVec3], k: usize) -> Skeleton {
 
 fn mid_bending(s: &Skeleton, ts: &[f64]) -> Vec<BendingNode> {
     let bs = branches::branches(s);
-    (0..bs.len() as u32).flat_map(|b| ts.iter().map(move |&t| (b, t))).map(|(b, t)| bending::at(s, &bs, b, t).unwrap()).collect()
+    (0..bs.len() as u32)
+        .flat_map(|b| ts.iter().map(move |&t| (b, t)))
+        .map(|(b, t)| bending::at(s, &bs, b, t).unwrap())
+        .collect()
 }
 
 fn polygon_vector_area(p: &[DVec3]) -> DVec3 {
@@ -42,7 +45,10 @@ fn capped_cylinder_sections_on_the_skin_large_and_orthogonal() {
     let (r, l) = (1.0, 6.0);
     let mesh = cylinder(r, l, 96, 24);
     let diag = mesh.bbox_diagonal();
-    let skel = Skeleton::new((0..=8).map(|i| DVec3::new(0.0, 0.0, -2.0 + 0.5 * i as f64)).collect(), (0..8).map(|i| [i, i + 1]).collect());
+    let skel = Skeleton::new(
+        (0..=8).map(|i| DVec3::new(0.0, 0.0, -2.0 + 0.5 * i as f64)).collect(),
+        (0..8).map(|i| [i, i + 1]).collect(),
+    );
     let field = Field::build(&mesh, &skel, &FieldOptions::default(), &mut |_| {}).unwrap();
     let bn = mid_bending(&skel, &[0.25, 0.5, 0.75]);
     let opts = BaseOptions { symmetry: SymmetryMode::Off, ..Default::default() };
@@ -56,10 +62,19 @@ fn capped_cylinder_sections_on_the_skin_large_and_orthogonal() {
         }
     }
     // the three bending sections in the straight middle: area and orthogonality
-    for s in bc.sections.iter().filter(|s| matches!(bc.control_nodes[s.node as usize].kind, cagelab_cage::ControlKind::Bending(_))) {
+    for s in bc
+        .sections
+        .iter()
+        .filter(|s| matches!(bc.control_nodes[s.node as usize].kind, cagelab_cage::ControlKind::Bending(_)))
+    {
         let a = polygon_vector_area(&s.points);
         let angle = a.normalize().dot(DVec3::Z).clamp(-1.0, 1.0).acos().to_degrees();
-        println!("cylinder section at z {:.2}: area {:.4} (2R² = {}), tilt {angle:.3}°", s.center.z, a.length(), 2.0 * r * r);
+        println!(
+            "cylinder section at z {:.2}: area {:.4} (2R² = {}), tilt {angle:.3}°",
+            s.center.z,
+            a.length(),
+            2.0 * r * r
+        );
         assert!(a.length() >= 0.8 * 2.0 * r * r);
         assert!(angle <= 2.0, "section tilted by {angle}°");
     }
@@ -88,7 +103,10 @@ fn check_cross(arms: &[(i32, i32)], what: &str) {
         common::assert_closed_manifold(&bc, 0, &w);
         common::assert_section_edges_in_cage(&bc, &w);
         let r = &bc.report;
-        println!("{w}: {} vertices, {} faces, Steiner +{} −{}, symmetry {:?}", r.vertices, r.faces, r.steiner_added, r.steiner_removed, r.symmetry_error);
+        println!(
+            "{w}: {} vertices, {} faces, Steiner +{} −{}, symmetry {:?}",
+            r.vertices, r.faces, r.steiner_added, r.steiner_removed, r.symmetry_error
+        );
         assert_eq!(r.steiner_added, r.steiner_removed, "{w}: Steiner vertices left");
         assert_eq!(bc.cage.num_vertices(), sides * 2 * arms.len(), "{w}: n·(bending + leaves)");
     }
@@ -109,7 +127,10 @@ fn check_genus(mesh: &TriMesh, genus: i64, what: &str) {
         let opts = BaseOptions { sides, ..Default::default() };
         let bc = base_complex(mesh, &skel, &field, &bn, &opts, &mut |_, _| {}).unwrap();
         common::assert_closed_manifold(&bc, genus, &format!("{what} n={sides}"));
-        println!("{what} n={sides}: {} control nodes, {} vertices, {} faces, genus {}", bc.report.control_nodes, bc.report.vertices, bc.report.faces, bc.report.genus);
+        println!(
+            "{what} n={sides}: {} control nodes, {} vertices, {} faces, genus {}",
+            bc.report.control_nodes, bc.report.vertices, bc.report.faces, bc.report.genus
+        );
     }
 }
 
@@ -184,7 +205,9 @@ fn mirrored_character_gets_exactly_symmetric_sections() {
     );
     let field = Field::build(&mesh, &skel, &FieldOptions::default(), &mut |_| {}).unwrap();
     let bs = branches::branches(&skel);
-    let bn: Vec<BendingNode> = (0..bs.len() as u32).map(|b| bending::at(&skel, &bs, b, if b % 2 == 0 { 0.5 } else { 0.45 }).unwrap()).collect();
+    let bn: Vec<BendingNode> = (0..bs.len() as u32)
+        .map(|b| bending::at(&skel, &bs, b, if b % 2 == 0 { 0.5 } else { 0.45 }).unwrap())
+        .collect();
     // without symmetry the sections are not mirror images (the rig and the field grid are not)
     let off = BaseOptions { symmetry: SymmetryMode::Off, ..Default::default() };
     let plain = base_complex(&mesh, &skel, &field, &bn, &off, &mut |_, _| {}).unwrap();

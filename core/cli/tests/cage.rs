@@ -37,7 +37,12 @@ fn cage_writes_a_closed_cage_and_a_report() {
         assert_eq!(cage.num_vertices() as f64, n * json_num(&r, "control_nodes"));
         assert_eq!(cage.polygons.len() as f64, json_num(&r, "faces"));
         assert_eq!(json_num(&r, "genus"), 0.0);
-        assert!(r.contains("\"base.sections_symmetry_assembly\"") && r.contains("\"field\"") && r.contains("\"symmetry_error\""), "{r}");
+        assert!(
+            r.contains("\"base.sections_symmetry_assembly\"")
+                && r.contains("\"field\"")
+                && r.contains("\"symmetry_error\""),
+            "{r}"
+        );
     }
 }
 

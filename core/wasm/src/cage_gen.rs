@@ -37,7 +37,8 @@ pub fn cage_base(
 ) -> Result<Object, JsError> {
     let err = |m: String| JsError::new(&m);
     let n = nodes.len() / 3;
-    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n) {
+    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n)
+    {
         return Err(err("skeleton or bending arrays have inconsistent sizes".into()));
     }
     let skel = Skeleton {
@@ -50,7 +51,8 @@ pub fn cage_base(
     let mut bn = Vec::with_capacity(bending.len() / 2);
     for (i, c) in bending.chunks_exact(2).enumerate() {
         let b = c[0] as u32;
-        let node = cagelab_skeleton::bending::at(&skel, &bs, b, c[1]).map_err(|e| err(format!("bending node {}: {e}", i + 1)))?;
+        let node = cagelab_skeleton::bending::at(&skel, &bs, b, c[1])
+            .map_err(|e| err(format!("bending node {}: {e}", i + 1)))?;
         bn.push(node);
     }
     let symmetry = match symmetry {
@@ -59,14 +61,16 @@ pub fn cage_base(
         s => return Err(err(format!("symmetry must be auto or off, not {s}"))),
     };
     let opts = BaseOptions { sides, symmetry, ..Default::default() };
-    let key: Key = (mesh_name.to_string(), mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
+    let key: Key =
+        (mesh_name.to_string(), mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
     let now = js_sys::Date::now;
     let mut cb = js_progress(progress);
     let t0 = now();
     let cached = CACHE.with(|c| c.borrow().as_ref().is_some_and(|(k, _, _)| *k == key));
     if !cached {
         let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| err(e.to_string()))?;
-        let field = Field::build(&mesh, &skel, &FieldOptions::default(), &mut |f| cb(0.8 * f)).map_err(|e| err(e.to_string()))?;
+        let field = Field::build(&mesh, &skel, &FieldOptions::default(), &mut |f| cb(0.8 * f))
+            .map_err(|e| err(e.to_string()))?;
         CACHE.with(|c| *c.borrow_mut() = Some((key, mesh, field)));
     }
     let t1 = now();
@@ -84,7 +88,8 @@ pub fn cage_base(
         set(&o, "sides", sides as u32);
         let sec: Vec<f64> = bc.sections.iter().flat_map(|s| s.points.iter().flat_map(|p| p.to_array())).collect();
         set(&o, "sections", Float64Array::from(&sec[..]));
-        let kinds: Vec<u32> = bc.control_nodes.iter().map(|c| matches!(c.kind, cagelab_cage::ControlKind::Bending(_)) as u32).collect();
+        let kinds: Vec<u32> =
+            bc.control_nodes.iter().map(|c| matches!(c.kind, cagelab_cage::ControlKind::Bending(_)) as u32).collect();
         set(&o, "sectionIsBending", Uint32Array::from(&kinds[..]));
         let mut rep = bc.report.clone();
         rep.stage_ms = vec![("field".into(), t1 - t0), ("base_complex".into(), t2 - t1)];

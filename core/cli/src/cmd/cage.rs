@@ -46,12 +46,16 @@ pub fn inputs(a: &Args) -> Result<Inputs, String> {
                 radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0)
             }
         }
-        None => auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).map_err(|e| e.to_string())?,
+        None => {
+            auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).map_err(|e| e.to_string())?
+        }
     };
     times.push(("skeleton".into(), ms(t)));
     let t = Instant::now();
     let bending = match a.flag("--bending").unwrap_or("auto") {
-        "auto" => bending::suggest_inside(&skeleton, &q, &bending::SuggestOptions::default()).map_err(|e| e.to_string())?,
+        "auto" => {
+            bending::suggest_inside(&skeleton, &q, &bending::SuggestOptions::default()).map_err(|e| e.to_string())?
+        }
         "none" => Vec::new(),
         path => {
             let txt = std::fs::read_to_string(path).map_err(|e| format!("cannot read `{path}`: {e}"))?;
@@ -89,7 +93,8 @@ pub fn base_options(a: &Args) -> Result<BaseOptions, String> {
 /// The base complex stage; its per-stage times are appended to `times`.
 pub fn base(inp: &Inputs, opts: &BaseOptions, times: &mut Vec<(String, f64)>) -> Result<BaseComplex, String> {
     let t = Instant::now();
-    let bc = base_complex(&inp.mesh, &inp.skeleton, &inp.field, &inp.bending, opts, &mut |_, _| {}).map_err(|e| e.to_string())?;
+    let bc = base_complex(&inp.mesh, &inp.skeleton, &inp.field, &inp.bending, opts, &mut |_, _| {})
+        .map_err(|e| e.to_string())?;
     times.push(("base_complex".into(), ms(t)));
     Ok(bc)
 }
@@ -128,11 +133,30 @@ pub fn run(a: Args) -> Result<(), String> {
     let bc = base(&inp, &opts, &mut times)?;
     write_cage(&bc.cage, out)?;
     let r = &bc.report;
-    println!("skeleton        {} nodes, {} branches, {} branching nodes, {} cycles", inp.skeleton.nodes.len(), r.branches, r.branching_nodes, r.skeleton_cycles);
-    println!("control nodes   {} ({} bending of {} given, {} leaves, {} middles)", r.control_nodes, r.bending_nodes, inp.bending.len(), r.leaves, r.middle_sections);
-    println!("sections        {} × {} sides; {}/{} traces reached the skin", r.sections, r.sides, r.traces_reached, r.traces);
+    println!(
+        "skeleton        {} nodes, {} branches, {} branching nodes, {} cycles",
+        inp.skeleton.nodes.len(),
+        r.branches,
+        r.branching_nodes,
+        r.skeleton_cycles
+    );
+    println!(
+        "control nodes   {} ({} bending of {} given, {} leaves, {} middles)",
+        r.control_nodes,
+        r.bending_nodes,
+        inp.bending.len(),
+        r.leaves,
+        r.middle_sections
+    );
+    println!(
+        "sections        {} × {} sides; {}/{} traces reached the skin",
+        r.sections, r.sides, r.traces_reached, r.traces
+    );
     println!("steiner         {} added, {} removed", r.steiner_added, r.steiner_removed);
-    println!("cage            {} vertices, {} faces ({} triangles, {} quads, {} larger), genus {}", r.vertices, r.faces, r.triangles, r.quads, r.ngons, r.genus);
+    println!(
+        "cage            {} vertices, {} faces ({} triangles, {} quads, {} larger), genus {}",
+        r.vertices, r.faces, r.triangles, r.quads, r.ngons, r.genus
+    );
     match (&r.symmetry_plane, r.symmetry_error) {
         (Some(p), e) => println!(
             "symmetry        plane n ({:.4}, {:.4}, {:.4}) d {:.4}, error {}, {}",
@@ -141,7 +165,11 @@ pub fn run(a: Args) -> Result<(), String> {
             p.normal.z,
             p.offset,
             e.map_or("given".into(), |e| format!("{e:.4}")),
-            if r.symmetry_used { format!("used ({} paired, {} self-symmetric sections)", r.sections_paired, r.sections_self_symmetric) } else { "not used (above the threshold)".into() }
+            if r.symmetry_used {
+                format!("used ({} paired, {} self-symmetric sections)", r.sections_paired, r.sections_self_symmetric)
+            } else {
+                "not used (above the threshold)".into()
+            }
         ),
         _ => println!("symmetry        off"),
     }
