@@ -15,6 +15,7 @@ import { errorMessage, formatMs } from './format';
 import { Viewport } from './viewport';
 import * as animatorPanel from './panels/animator';
 import * as cagePanel from './panels/cage';
+import * as cagegenPanel from './panels/cagegen';
 import * as cameraPanel from './panels/camera';
 import * as comparePanel from './panels/compare';
 import * as displayPanel from './panels/display';
@@ -87,6 +88,7 @@ async function start(): Promise<void> {
     comparePanel.mount(app);
     skeletonPanel.mount(app);
     fieldPanel.mount(app);
+    cagegenPanel.mount(app);
     animatorPanel.mount(app);
     exportPanel.mount(app, () => animatorPanel.baseName(app));
     // Every panel draws the initial state once.

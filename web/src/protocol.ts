@@ -112,6 +112,10 @@ export type Ops = {
   skeletonText: Op<{ nodes: Float64Array; edges: Uint32Array; format: string }, string>;
   fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, { stats: string; warnings: string[] }>;
   fieldSlice: Op<{ axis: number; t: number; res: number }, SliceData>;
+  cageBase: Op<
+    MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; bending: Float64Array; sides: number; symmetry: string },
+    { obj: string; vertices: number; faces: number; sides: number; sections: Float64Array; report: string; fieldMs: number; baseMs: number; warnings: string[] }
+  >;
   fieldTrace: Op<{ p: number[] }, { path: Float64Array; status: string }>;
   animText: Op<{ times: Float64Array; offsets: Float64Array; cageVertices: number }, string>;
   parseAnim: Op<{ text: string; cageVertices: number }, { times: Float64Array; offsets: Float64Array; notes: string[] }>;
@@ -134,6 +138,7 @@ export const OP_LABELS: Partial<Record<OpName | 'bind', string>> = {
   parseCage: 'Loading cage…',
   autoSkeleton: 'Computing skeleton…',
   fieldBuild: 'Computing field…',
+  cageBase: 'Generating cage…',
   fieldSlice: 'Slicing…',
   fieldTrace: 'Tracing…',
   parseSkeleton: 'Loading skeleton…',

@@ -73,6 +73,11 @@ const handlers: Handlers = {
     const p = (f: number) => progress(f, 'Field');
     return out(wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, p));
   },
+  cageBase(args, progress) {
+    const p = (f: number) => progress(f, 'Cage');
+    const m = new Uint8Array(args.meshBytes);
+    return out(wasm.cageBase(m, args.meshName, args.nodes, args.edges, args.radii, args.bending, args.sides, args.symmetry, p));
+  },
   fieldSlice(args) {
     return out(wasm.fieldSlice(args.axis, args.t, args.res));
   },

@@ -18,3 +18,4 @@ pub fn cube_cage() -> (Vec<glam::DVec3>, Vec<Vec<u32>>) {
     let f = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
     (c, f)
 }
+pub use shapes::{cylinder, torus};

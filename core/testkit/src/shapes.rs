@@ -1,4 +1,4 @@
-//! Analytic test shapes for skeletons (issue 12): a torus, a capsule, a sphere with tapering
+//! Analytic test shapes: a capped cylinder, a torus, a capsule, a sphere with tapering
 //! tentacles, and a bar through a thin wide plate. Each is one closed, manifold, outward-oriented
 //! surface (no overlapping shells), so topology and geodesics on it are meaningful.
 
@@ -7,6 +7,7 @@ use glam::DVec3;
 use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
+/// Closed cylinder along z: radius r, z in [-l/2, l/2], `n` sides, `rings` segments along z,
 /// Torus around the z axis with major radius `big`, minor radius `small`; `nu` × `nv` quads.
 /// Returns V: #V×3 (nu·nv), F: #F×3 (2·nu·nv), genus 1.
 pub fn torus(big: f64, small: f64, nu: usize, nv: usize) -> TriMesh {
@@ -261,6 +262,14 @@ mod tests {
         let t = cagelab_mesh::topology::analyze(m);
         assert!(t.closed && t.manifold && t.oriented && t.components == 1 && t.genus == Some(genus), "{what}: {t:?}");
         assert!(m.signed_volume() > 0.0, "{what}: outward");
+    }
+
+    #[test]
+    fn cylinder_is_closed_outward_with_its_volume() {
+        let c = cylinder(1.0, 4.0, 32, 8);
+        check(&c, 0, "cylinder");
+        let vol = std::f64::consts::PI * 4.0 * (32.0 * (TAU / 32.0).sin() / (2.0 * std::f64::consts::PI));
+        assert!((c.signed_volume() - vol).abs() < 1e-9, "{} vs {vol}", c.signed_volume());
     }
 
     #[test]
