@@ -8,3 +8,9 @@
 //! the same one the app binds coordinates on, so every stage's output can be drawn, saved and bound.
 
 pub use cagelab_coords::Cage;
+
+pub mod predicates;
+pub mod validity;
+pub mod inflate;
+pub mod pre_inflate;
+pub mod proxy;

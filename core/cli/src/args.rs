@@ -14,6 +14,7 @@ impl Args {
     const VALUED: &'static [&'static str] = &[
         "-o", "--out", "--coords", "--node", "--radius-frac", "--seeds", "--resolution", "--prune", "--smooth",
         "--threshold", "--spacing", "--tol", "--max-unknowns", "--interp", "--format", "--prefix",
+        "--clearance", "--genus", "--report",
     ];
 
     pub fn parse(argv: Vec<String>) -> Result<Args, String> {

@@ -19,6 +19,7 @@ const COMMANDS: &[Command] = &[
     ("section", "cagelab section MESH SKELETON --node I [--radius-frac 0.2 --seeds 20] -o G.txt  cutting-section points G_p", cmd::section::run),
     ("export-gltf", "cagelab export-gltf --coords mvc|green|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth --with-cage --no-normals]  animation as glTF morph targets", cmd::export_gltf::run),
     ("anim-frames", "cagelab anim-frames --coords mvc|green|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR  one file per keyframe (character + cage)", cmd::anim_frames::run),
+    ("validate", "cagelab validate MESH CAGE [--clearance 1e-4 --genus G --report R.json]  is CAGE a VALID cage for MESH (exit 0 only if so)", cmd::validate::run),
 ];
 
 fn usage() -> String {

@@ -9,3 +9,4 @@ pub mod trace;
 pub mod section;
 pub mod export_gltf;
 pub mod anim_frames;
+pub mod validate;

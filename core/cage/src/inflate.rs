@@ -1,0 +1,327 @@
+//! Final inflation: push the (pre-inflated) cage out until it is VALID, keeping its connectivity
+//! and symmetry, as tight as the pushes allow, never creating a self-intersection.
+//!
+//! Method (iterative push-out with exact checks and backtracking; our own, not Nested Cages):
+//! 1. *Violations*: mesh vertices outside the cage or closer than the target distance
+//!    (clearance + margin), and, once there are none, mesh triangles touching a cage triangle
+//!    (exact test; an edge of the cage can poke through a mesh face between its vertices).
+//! 2. *Pushes*: each violation x is assigned to its closest cage triangle t (point q, barycentric
+//!    b); the triangle must move δ = n_t·(x − q) + target along its normal n_t at q, which the
+//!    least-norm split gives to its corners as s_k = δ·b_k / Σb² (a push at a corner moves only
+//!    that corner). A vertex gets the vector D whose projection on each of its requests r is at
+//!    least |r| (direction: their normalised mean, as in the thesis's pre-inflation).
+//! 3. *Symmetry*: mirrored vertices take the longer of their two steps (mirrored), and the
+//!    positions are re-mirrored exactly.
+//! 4. *Guard*: the triangles around moved vertices are tested exactly against every triangle;
+//!    vertices of intersecting pairs go back halfway (with their mirror partners), up to
+//!    `backtracks` times, then back to where they were — so every accepted state is free of
+//!    self-intersections (the input must be).
+//!
+//! Only mesh vertices that may have become violations are re-tested: a vertex found inside at
+//! distance d stays inside at distance ≥ d − Δ while the cage's vertices move at most Δ in total
+//! (every point of a linear triangle moves at most as far as its farthest corner).
+//!
+//! What can still fail (reported, never silent): two parts of the mesh closer than twice the
+//! target distance that the cage's connectivity has to pass between (tubes collide and the guard
+//! blocks the push); a cage face that must pass through another part of the mesh to reach its
+//! violation. The result's `stuck` lists where.
+
+use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
+use crate::Cage;
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::DVec3;
+
+/// Settings (fractions are of the mesh's bbox diagonal).
+#[derive(Clone, Debug)]
+pub struct InflateOptions {
+    /// The validity clearance (see [`crate::validity::ValidityOptions::clearance`]).
+    pub clearance: f64,
+    /// Extra distance the pushes aim for beyond the clearance (tightness vs iterations).
+    pub margin: f64,
+    pub max_iterations: usize,
+    /// Halvings of a blocked step before its vertices go back.
+    pub backtracks: usize,
+    /// Genus the result must have (the base complex's), checked in the final report.
+    pub expected_genus: Option<i64>,
+}
+
+impl Default for InflateOptions {
+    fn default() -> Self {
+        InflateOptions {
+            clearance: validity::DEFAULT_CLEARANCE,
+            margin: 2e-3,
+            max_iterations: 300,
+            backtracks: 5,
+            expected_genus: None,
+        }
+    }
+}
+
+/// Outcome of [`inflate`].
+#[derive(Clone, Debug)]
+pub struct Inflated {
+    pub cage: Cage,
+    /// The exact validity report of `cage` (the final word; `report.valid` is the result).
+    pub report: ValidityReport,
+    pub iterations: usize,
+    /// Vertex moves the guard shortened or undid (self-intersections avoided).
+    pub blocked_moves: usize,
+    /// Positions of violations still left when the budget ran out (empty when valid).
+    pub stuck: Vec<DVec3>,
+    pub cancelled: bool,
+}
+
+/// Inflate `cage` around the mesh of `mesh` (see the module doc). `mirror`: vertex pairs kept
+/// mirror images. `progress(iteration fraction)`; `cancel()` true stops at the next iteration
+/// (the result then says `cancelled`, with the last accepted, self-intersection-free cage).
+pub fn inflate(
+    cage: &Cage,
+    mesh: &MeshQuery,
+    mirror: Option<&Mirror>,
+    opts: &InflateOptions,
+    progress: &mut dyn FnMut(f64),
+    cancel: &dyn Fn() -> bool,
+) -> Inflated {
+    let m = mesh.mesh();
+    let diag = m.bbox_diagonal();
+    let clearance = opts.clearance * diag;
+    let target = clearance + opts.margin * diag;
+    let mut pos = cage.positions.clone();
+    if let Some(mi) = mirror {
+        symmetrize_positions(&mut pos, mi);
+    }
+    let nv = pos.len();
+    let nm = m.positions.len();
+    // Budget per mesh vertex: how far the cage may still move before it must be re-tested.
+    let mut slack = vec![f64::NEG_INFINITY; nm];
+    let mut iterations = 0;
+    let mut blocked_moves = 0;
+    let mut stuck = Vec::new();
+    let mut cancelled = false;
+    let mut cur = cage.with_positions(pos.clone()).unwrap_or_else(|_| cage.clone());
+    while iterations < opts.max_iterations {
+        if cancel() {
+            cancelled = true;
+            break;
+        }
+        iterations += 1;
+        progress(iterations as f64 / opts.max_iterations as f64);
+        let tm = cur.trimesh();
+        let cq = MeshQuery::new(&tm);
+        let sign = if tm.signed_volume() < 0.0 { -1.0 } else { 1.0 };
+        // 1. Violations: (point, closest cage triangle) with the needed push δ.
+        let mut pushes: Vec<(u32, DVec3, f64)> = Vec::new(); // (cage triangle, point on it, δ)
+        for i in 0..nm {
+            if slack[i] > 0.0 {
+                continue;
+            }
+            let x = m.positions[i];
+            let w = sign * cq.winding_number(x);
+            let cp = cq.closest_point(x);
+            if cp.face == u32::MAX {
+                continue;
+            }
+            let inside = w > 0.5;
+            let d = if inside { cp.distance } else { -cp.distance };
+            slack[i] = d - target;
+            if slack[i] <= 0.0 {
+                // Inside but too close: out by target − d; outside: by d + target.
+                pushes.push((cp.face, cp.point, target - d));
+            }
+        }
+        if pushes.is_empty() {
+            // Vertices are fine: look for cage triangles touching mesh faces.
+            for [t, f] in validity::mesh_crossings(&cur, mesh, None) {
+                let n = sign * tri_normal(&cur, t as usize);
+                let [a, _, _] = validity::tri(&cur, t as usize);
+                let x = m.tri(f as usize).into_iter().max_by(|p, q| n.dot(*p - a).total_cmp(&n.dot(*q - a))).unwrap_or(a);
+                let [a, b, c] = validity::tri(&cur, t as usize);
+                let q = cagelab_mesh::query::closest_point_on_triangle(x, a, b, c);
+                pushes.push((t, q, n.dot(x - a).max(0.0) + target));
+            }
+            if pushes.is_empty() {
+                break;
+            }
+        }
+        // 2. Per-vertex requests.
+        let mut requests: Vec<Vec<DVec3>> = vec![Vec::new(); nv];
+        for &(t, q, delta) in &pushes {
+            let tri = cur.triangles[t as usize];
+            let [a, b, c] = validity::tri(&cur, t as usize);
+            let bary = barycentric(q, a, b, c);
+            let s2: f64 = bary.iter().map(|x| x * x).sum();
+            let n = sign * tri_normal(&cur, t as usize);
+            for k in 0..3 {
+                if bary[k] > 1e-9 {
+                    requests[tri[k] as usize].push(n * (delta * bary[k] / s2));
+                }
+            }
+        }
+        let mut step: Vec<DVec3> = requests.iter().map(|r| combine(r)).collect();
+        if let Some(mi) = mirror {
+            symmetrize_steps(&mut step, mi);
+        }
+        // 3. Guarded move.
+        let old = pos.clone();
+        let mut scale = vec![1.0f64; nv];
+        let moving: Vec<bool> = step.iter().map(|s| *s != DVec3::ZERO).collect();
+        if !moving.iter().any(|&b| b) {
+            break;
+        }
+        let mut rounds = 0;
+        loop {
+            for v in 0..nv {
+                pos[v] = old[v] + step[v] * scale[v];
+            }
+            if let Some(mi) = mirror {
+                symmetrize_positions(&mut pos, mi);
+            }
+            let trial = cur.with_positions(pos.clone()).unwrap_or_else(|_| cur.clone());
+            let flags: Vec<bool> = (0..trial.triangles.len())
+                .map(|t| trial.triangles[t].iter().any(|&v| moving[v as usize] && scale[v as usize] > 0.0))
+                .collect();
+            let bad = validity::self_intersections(&trial, Some(&flags));
+            if bad.is_empty() {
+                cur = trial;
+                break;
+            }
+            rounds += 1;
+            let hit = vertices_of_pairs(&trial, &bad, mirror);
+            let mut shortened = false;
+            for v in 0..nv {
+                if hit[v] && scale[v] > 0.0 && moving[v] {
+                    blocked_moves += 1;
+                    shortened = true;
+                    scale[v] = if rounds >= opts.backtracks { 0.0 } else { scale[v] * 0.5 };
+                }
+            }
+            if !shortened {
+                // Only possible when the input already intersected itself: undo the whole step.
+                pos.clone_from(&old);
+                break;
+            }
+        }
+        // Budgets: every mesh vertex's distance may have shrunk by the largest move.
+        let moved = pos.iter().zip(&old).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
+        for s in &mut slack {
+            *s -= moved;
+        }
+        if moved == 0.0 {
+            // Every push was blocked: these violations persist.
+            stuck = pushes.iter().map(|p| p.1).collect();
+            break;
+        }
+    }
+    let report = check(
+        &cur,
+        mesh,
+        &ValidityOptions { clearance: opts.clearance, expected_genus: opts.expected_genus, mirror: mirror.cloned() },
+    );
+    if !report.valid && stuck.is_empty() {
+        stuck = report.outside.iter().take(64).map(|&i| m.positions[i as usize]).collect();
+        stuck.extend(report.too_close.iter().take(64).map(|&i| m.positions[i as usize]));
+        for &t in report.triangles_crossing_mesh.iter().take(64) {
+            let [a, b, c] = validity::tri(&cur, t as usize);
+            stuck.push((a + b + c) / 3.0);
+        }
+    }
+    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled }
+}
+
+/// Unit normal of cage triangle t (zero when degenerate).
+fn tri_normal(c: &Cage, t: usize) -> DVec3 {
+    let [a, b, c] = validity::tri(c, t);
+    (b - a).cross(c - a).normalize_or_zero()
+}
+
+/// Barycentric coordinates of q (on or near triangle abc), clamped to the triangle.
+fn barycentric(q: DVec3, a: DVec3, b: DVec3, c: DVec3) -> [f64; 3] {
+    let (v0, v1, v2) = (b - a, c - a, q - a);
+    let (d00, d01, d11, d20, d21) = (v0.dot(v0), v0.dot(v1), v1.dot(v1), v2.dot(v0), v2.dot(v1));
+    let den = d00 * d11 - d01 * d01;
+    if !(den.abs() > 0.0) {
+        return [1.0 / 3.0; 3];
+    }
+    let v = ((d11 * d20 - d01 * d21) / den).clamp(0.0, 1.0);
+    let w = ((d00 * d21 - d01 * d20) / den).clamp(0.0, 1.0);
+    let u = (1.0 - v - w).max(0.0);
+    let s = u + v + w;
+    [u / s, v / s, w / s]
+}
+
+/// One vector whose projection on every request r is ≥ |r|: direction the normalised mean of
+/// the requests, length max |r|²/(r·dir) (capped at 3·max|r| for requests nearly orthogonal).
+fn combine(req: &[DVec3]) -> DVec3 {
+    if req.is_empty() {
+        return DVec3::ZERO;
+    }
+    let sum: DVec3 = req.iter().copied().sum();
+    let longest = req.iter().copied().max_by(|a, b| a.length_squared().total_cmp(&b.length_squared())).unwrap_or(DVec3::ZERO);
+    let dir = sum.try_normalize().unwrap_or_else(|| longest.normalize_or_zero());
+    let cap = 3.0 * longest.length();
+    let mut len: f64 = 0.0;
+    for r in req {
+        let p = r.dot(dir);
+        len = len.max(if p > 1e-12 * r.length() { r.length_squared() / p } else { cap });
+    }
+    dir * len.min(cap)
+}
+
+/// Mirror partners get the average of their steps (one reflected); vertices on the plane lose
+/// the normal component.
+pub(crate) fn symmetrize_steps(step: &mut [DVec3], mi: &Mirror) {
+    let refl = |v: DVec3| v - 2.0 * mi.normal.dot(v) * mi.normal;
+    for &[i, j] in &mi.pairs {
+        let (i, j) = (i as usize, j as usize);
+        if i >= step.len() || j >= step.len() {
+            continue;
+        }
+        if i == j {
+            let s = step[i];
+            step[i] = s - mi.normal.dot(s) * mi.normal;
+        } else {
+            // Keep the larger of the two (mirrored) so neither side loses its push.
+            let (a, b) = (step[i], refl(step[j]));
+            let s = if a.length_squared() >= b.length_squared() { a } else { b };
+            step[i] = s;
+            step[j] = refl(s);
+        }
+    }
+}
+
+/// Exact mirror images: p_j = reflect(p_i) for i < j (the pair's average position first),
+/// p_i on the plane for self-pairs.
+pub fn symmetrize_positions(pos: &mut [DVec3], mi: &Mirror) {
+    for &[i, j] in &mi.pairs {
+        let (i, j) = (i as usize, j as usize);
+        if i >= pos.len() || j >= pos.len() {
+            continue;
+        }
+        if i == j {
+            pos[i] -= (mi.normal.dot(pos[i]) - mi.offset) * mi.normal;
+        } else if i < j {
+            let a = 0.5 * (pos[i] + mi.reflect(pos[j]));
+            pos[i] = a;
+            pos[j] = mi.reflect(a);
+        }
+    }
+}
+
+/// Vertices of the polygons of the given triangle pairs, with their mirror partners (#C flags).
+pub(crate) fn vertices_of_pairs(c: &Cage, pairs: &[[u32; 2]], mirror: Option<&Mirror>) -> Vec<bool> {
+    let mut hit = vec![false; c.positions.len()];
+    for &t in pairs.iter().flatten() {
+        for &v in &c.polygons[c.triangle_polygon[t as usize] as usize] {
+            hit[v as usize] = true;
+        }
+    }
+    if let Some(mi) = mirror {
+        for &[i, j] in &mi.pairs {
+            if let (Some(&a), Some(&b)) = (hit.get(i as usize), hit.get(j as usize)) {
+                hit[i as usize] = a || b;
+                hit[j as usize] = a || b;
+            }
+        }
+    }
+    hit
+}

@@ -1,0 +1,159 @@
+//! Inflation ends VALID (checked by the report and independently), keeps the connectivity and the
+//! symmetry, stays tight: on cages whose vertices lie on the skin (faces inside) built here, and on
+//! the shared beast and ogre cages, which leave mesh vertices outside.
+
+use cagelab_cage::inflate::{inflate, InflateOptions};
+use cagelab_cage::predicates::adjacent_triangles_meet;
+use cagelab_cage::validity::Mirror;
+use cagelab_cage::Cage;
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::{DVec3, TriMesh};
+
+fn data(rel: &str) -> String {
+    format!("{}/../../data/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Independent check of the two properties inflation must never break: no cage triangle pair
+/// meets beyond what it shares (all pairs), every mesh vertex has plain winding number ≈ 1.
+fn independent_valid(c: &Cage, m: &TriMesh) -> (usize, usize) {
+    let t: Vec<[DVec3; 3]> = c.triangles.iter().map(|t| t.map(|i| c.positions[i as usize])).collect();
+    let mut pairs = 0;
+    for i in 0..t.len() {
+        for j in i + 1..t.len() {
+            if adjacent_triangles_meet(c.triangles[i], t[i], c.triangles[j], t[j]) {
+                pairs += 1;
+            }
+        }
+    }
+    let outside = m
+        .positions
+        .iter()
+        .filter(|&&p| {
+            let w: f64 = t
+                .iter()
+                .map(|tr| {
+                    let (a, b, cc) = (tr[0] - p, tr[1] - p, tr[2] - p);
+                    let (la, lb, lc) = (a.length(), b.length(), cc.length());
+                    2.0 * a.dot(b.cross(cc)).atan2(la * lb * lc + a.dot(b) * lc + a.dot(cc) * lb + b.dot(cc) * la)
+                })
+                .sum::<f64>()
+                / (4.0 * std::f64::consts::PI);
+            (w - 1.0).abs() > 1e-6
+        })
+        .count();
+    (pairs, outside)
+}
+
+/// A bumpy sphere (symmetric in x) and a coarse icosphere cage with its vertices on its skin.
+fn bumpy(level: u32) -> TriMesh {
+    let mut m = cagelab_testkit::icosphere(level);
+    for p in &mut m.positions {
+        let r = 1.0 + 0.12 * (3.0 * p.y).sin() * (2.5 * p.z).cos() + 0.08 * (4.0 * p.x * p.x).cos();
+        *p *= r;
+    }
+    m
+}
+
+fn on_skin_cage(mesh: &TriMesh, level: u32) -> Cage {
+    let q = MeshQuery::new(mesh);
+    let s = cagelab_testkit::icosphere(level);
+    let pos = s.positions.iter().map(|&d| q.ray_hit(DVec3::ZERO, d, 10.0).unwrap().point).collect();
+    Cage::new(pos, s.triangles.iter().map(|t| t.to_vec()).collect()).unwrap()
+}
+
+fn x_mirror(c: &Cage) -> Mirror {
+    let pairs = (0..c.positions.len())
+        .map(|i| {
+            let m = c.positions[i] * DVec3::new(-1.0, 1.0, 1.0);
+            let j = (0..c.positions.len())
+                .min_by(|&a, &b| (c.positions[a] - m).length().total_cmp(&(c.positions[b] - m).length()))
+                .unwrap();
+            [i as u32, j as u32]
+        })
+        .collect();
+    Mirror { normal: DVec3::X, offset: 0.0, pairs }
+}
+
+#[test]
+fn bumpy_sphere_from_skin_vertices() {
+    let mesh = bumpy(4);
+    let q = MeshQuery::new(&mesh);
+    let cage = on_skin_cage(&mesh, 1);
+    let mirror = x_mirror(&cage);
+    assert!(mirror.error(&cage.positions) < 1e-9, "the test cage is symmetric");
+    let t0 = std::time::Instant::now();
+    let r = inflate(&cage, &q, Some(&mirror), &InflateOptions { expected_genus: Some(0), ..Default::default() }, &mut |_| {}, &|| false);
+    let secs = t0.elapsed().as_secs_f64();
+    let rep = &r.report;
+    println!(
+        "bumpy sphere: {} iterations, {} blocked, {:.3} s; {}; symmetry {:?}",
+        r.iterations,
+        r.blocked_moves,
+        secs,
+        rep.summary(),
+        rep.symmetry_error
+    );
+    assert!(rep.valid, "{:?}", rep.problems);
+    assert_eq!(r.cage.polygons, cage.polygons, "connectivity kept");
+    assert_eq!(independent_valid(&r.cage, &mesh), (0, 0));
+    assert!(rep.symmetry_error.unwrap() < 1e-9);
+    assert!(rep.volume_ratio < 1.5, "tight: {}", rep.volume_ratio);
+}
+
+fn torus(nu: usize, nv: usize, rr: f64, r: f64, phase: f64) -> (Vec<DVec3>, Vec<Vec<u32>>) {
+    let mut p = Vec::new();
+    for i in 0..nu {
+        let u = std::f64::consts::TAU * i as f64 / nu as f64;
+        for j in 0..nv {
+            let v = std::f64::consts::TAU * (j as f64 + phase) / nv as f64;
+            p.push(DVec3::new((rr + r * v.cos()) * u.cos(), (rr + r * v.cos()) * u.sin(), r * v.sin()));
+        }
+    }
+    let id = |i: usize, j: usize| ((i % nu) * nv + j % nv) as u32;
+    let mut f = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            f.push(vec![id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    (p, f)
+}
+
+#[test]
+fn torus_keeps_genus() {
+    let (p, f) = torus(96, 32, 1.0, 0.3, 0.0);
+    let tris: Vec<[u32; 3]> = f.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+    let mesh = TriMesh::new(p, tris);
+    assert!(mesh.signed_volume() > 0.0);
+    let q = MeshQuery::new(&mesh);
+    // Coarse quad cage, vertices on the torus (faces cut inside).
+    let (cp, cf) = torus(8, 4, 1.0, 0.3, 0.5);
+    let cage = Cage::new(cp, cf).unwrap();
+    let r = inflate(&cage, &q, None, &InflateOptions { expected_genus: Some(1), ..Default::default() }, &mut |_| {}, &|| false);
+    println!("torus: {} iterations; {}", r.iterations, r.report.summary());
+    assert!(r.report.valid, "{:?}", r.report.problems);
+    assert_eq!(r.report.genus, Some(1));
+    assert_eq!(independent_valid(&r.cage, &mesh), (0, 0));
+    assert!(r.report.volume_ratio < 2.5, "{}", r.report.volume_ratio);
+}
+
+#[test]
+fn shared_cages_become_valid() {
+    for name in ["beast", "ogre"] {
+        let mesh = cagelab_mesh::io::read_path(data(&format!("meshes/{name}.obj"))).unwrap();
+        let cage = Cage::read_path(data(&format!("cages/{name}_cage.obj"))).unwrap();
+        let q = MeshQuery::new(&mesh);
+        let t0 = std::time::Instant::now();
+        let r = inflate(&cage, &q, None, &InflateOptions::default(), &mut |_| {}, &|| false);
+        println!(
+            "{name}: {} iterations, {} blocked, {:.2} s; {}",
+            r.iterations,
+            r.blocked_moves,
+            t0.elapsed().as_secs_f64(),
+            r.report.summary()
+        );
+        assert!(r.report.valid, "{name}: {:?}", r.report.problems);
+        assert_eq!(r.cage.polygons, cage.polygons);
+        assert_eq!(independent_valid(&r.cage, &mesh), (0, 0));
+    }
+}
