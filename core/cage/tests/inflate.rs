@@ -45,11 +45,14 @@ fn independent_valid(c: &Cage, m: &TriMesh) -> (usize, usize) {
 }
 
 /// A bumpy sphere (symmetric in x) and a coarse icosphere cage with its vertices on its skin.
+fn bump(p: DVec3) -> DVec3 {
+    p * (1.0 + 0.12 * (3.0 * p.y).sin() * (2.5 * p.z).cos() + 0.08 * (4.0 * p.x * p.x).cos())
+}
+
 fn bumpy(level: u32) -> TriMesh {
     let mut m = cagelab_testkit::icosphere(level);
     for p in &mut m.positions {
-        let r = 1.0 + 0.12 * (3.0 * p.y).sin() * (2.5 * p.z).cos() + 0.08 * (4.0 * p.x * p.x).cos();
-        *p *= r;
+        *p = bump(*p);
     }
     m
 }
@@ -57,7 +60,8 @@ fn bumpy(level: u32) -> TriMesh {
 fn on_skin_cage(mesh: &TriMesh, level: u32) -> Cage {
     let q = MeshQuery::new(mesh);
     let s = cagelab_testkit::icosphere(level);
-    let pos = s.positions.iter().map(|&d| q.ray_hit(DVec3::ZERO, d, 10.0).unwrap().point).collect();
+    // Closest skin point to the smooth surface's point (both symmetric in x).
+    let pos = s.positions.iter().map(|&d| q.closest_point(bump(d)).point).collect();
     Cage::new(pos, s.triangles.iter().map(|t| t.to_vec()).collect()).unwrap()
 }
 
