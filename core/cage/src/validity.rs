@@ -3,8 +3,8 @@
 //! 1. the cage (polygons fan-triangulated) is a closed, consistently oriented 2-manifold with no
 //!    degenerate triangle;
 //! 2. no self-intersection: non-adjacent triangles share no point, adjacent ones only their
-//!    shared edge or vertex ([`crate::predicates::adjacent_triangles_meet`]);
-//! 3. no cage triangle touches or crosses a mesh triangle ([`crate::predicates::triangles_meet`]);
+//!    shared edge or vertex ([`crate::intersect::adjacent_triangles_meet`]);
+//! 3. no cage triangle touches or crosses a mesh triangle ([`crate::intersect::triangles_meet`]);
 //! 4. every mesh vertex is strictly inside (generalized winding number > ½, i.e. ≈ 1 for a closed
 //!    cage) at distance ≥ the clearance (default 1e-4 of the mesh's bbox diagonal);
 //! 5. the genus equals the expected one (the base complex's), when one is given.
@@ -12,7 +12,7 @@
 //! Broad phase: the BVHs of `cagelab_mesh::query::MeshQuery` (boxes slightly enlarged so the
 //! floating-point box tests can only keep too many candidates, never lose one).
 
-use crate::predicates::{adjacent_triangles_meet, triangles_meet};
+use crate::intersect::{adjacent_triangles_meet, triangles_meet};
 use crate::Cage;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{topology, DVec3};
@@ -226,7 +226,7 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
     r.degenerate_triangles = (0..cage.triangles.len())
         .filter(|&t| {
             let [a, b, c] = tri(cage, t);
-            crate::predicates::is_degenerate(a, b, c)
+            crate::intersect::is_degenerate(a, b, c)
         })
         .map(|t| t as u32)
         .collect();

@@ -3,7 +3,7 @@
 //! the shared beast and ogre cages, which leave mesh vertices outside.
 
 use cagelab_cage::inflate::{inflate, InflateOptions};
-use cagelab_cage::predicates::adjacent_triangles_meet;
+use cagelab_cage::intersect::adjacent_triangles_meet;
 use cagelab_cage::validity::Mirror;
 use cagelab_cage::Cage;
 use cagelab_mesh::query::MeshQuery;

@@ -2,7 +2,7 @@
 //! inside/outside, brute-force all-pairs exact tests for self-intersections and mesh crossings
 //! (no BVH), analytic distances on spheres and cubes.
 
-use cagelab_cage::predicates::{adjacent_triangles_meet, triangles_meet};
+use cagelab_cage::intersect::{adjacent_triangles_meet, triangles_meet};
 use cagelab_cage::validity::{check, Mirror, ValidityOptions};
 use cagelab_cage::Cage;
 use cagelab_mesh::query::MeshQuery;

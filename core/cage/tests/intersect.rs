@@ -2,7 +2,7 @@
 //! random small-integer triangles (many coplanar / touching cases) against an independent exact
 //! separating-axis test in i128 arithmetic.
 
-use cagelab_cage::predicates::{adjacent_triangles_meet, segment_meets_triangle, segments_meet, triangles_meet};
+use cagelab_cage::intersect::{adjacent_triangles_meet, segment_meets_triangle, segments_meet, triangles_meet};
 use glam::DVec3;
 
 fn v(x: f64, y: f64, z: f64) -> DVec3 {
