@@ -8,14 +8,16 @@
 //! 2. *Pushes*: each violation x is assigned to its closest cage triangle t (point q, barycentric
 //!    b); the triangle must move δ = n_t·(x − q) + target along its normal n_t at q, which the
 //!    least-norm split gives to its corners as s_k = δ·b_k / Σb² (a push at a corner moves only
-//!    that corner). A vertex gets the vector D whose projection on each of its requests r is at
-//!    least |r| (direction: their normalised mean, as in the thesis's pre-inflation).
+//!    that corner). A vertex moves along the normalised mean of its requests by their largest
+//!    projection on it (the thesis's pre-inflation rule). With `anchors` (a skeleton point per
+//!    mesh vertex), an outside vertex x pushes the triangle where the segment anchor → x leaves
+//!    the cage, toward x: the cage part that owns x, not a neighbouring limb's closer face.
 //! 3. *Symmetry*: mirrored vertices take the longer of their two steps (mirrored), and the
 //!    positions are re-mirrored exactly.
 //! 4. *Guard*: the triangles around moved vertices are tested exactly against every triangle;
 //!    vertices of intersecting pairs go back halfway (with their mirror partners), up to
-//!    `backtracks` times, then back to where they were — so every accepted state is free of
-//!    self-intersections (the input must be).
+//!    `backtracks` times, then back to where they were — so no step creates a self-intersection
+//!    (pairs the input already had do not block; they stay INVALID unless the pushes undo them).
 //!
 //! Only mesh vertices that may have become violations are re-tested: a vertex found inside at
 //! distance d stays inside at distance ≥ d − Δ while the cage's vertices move at most Δ in total
@@ -41,6 +43,12 @@ pub struct InflateOptions {
     pub max_iterations: usize,
     /// Halvings of a blocked step before its vertices go back.
     pub backtracks: usize,
+    /// Longest vertex move per iteration (fraction of the diagonal).
+    pub max_step: f64,
+    /// Farthest a vertex may end from its start (fraction of the diagonal).
+    pub max_travel: f64,
+    /// Stop when the violation count has not dropped by 1 % over this many iterations.
+    pub patience: usize,
     /// Genus the result must have (the base complex's), checked in the final report.
     pub expected_genus: Option<i64>,
 }
@@ -50,8 +58,11 @@ impl Default for InflateOptions {
         InflateOptions {
             clearance: validity::DEFAULT_CLEARANCE,
             margin: 2e-3,
-            max_iterations: 300,
+            max_iterations: 200,
             backtracks: 5,
+            max_step: 0.05,
+            max_travel: 0.2,
+            patience: 25,
             expected_genus: None,
         }
     }
@@ -69,15 +80,20 @@ pub struct Inflated {
     /// Positions of violations still left when the budget ran out (empty when valid).
     pub stuck: Vec<DVec3>,
     pub cancelled: bool,
+    /// Per iteration: (violations pushed, largest vertex move).
+    pub log: Vec<(usize, f64)>,
 }
 
 /// Inflate `cage` around the mesh of `mesh` (see the module doc). `mirror`: vertex pairs kept
-/// mirror images. `progress(iteration fraction)`; `cancel()` true stops at the next iteration
+/// mirror images. `anchors`: per mesh vertex (#M×3) an interior point it belongs to (e.g. its
+/// nearest skeleton point); an outside vertex then pushes the cage part between it and its
+/// anchor instead of merely the closest cage triangle (which may belong to a neighbouring limb). `progress(iteration fraction)`; `cancel()` true stops at the next iteration
 /// (the result then says `cancelled`, with the last accepted, self-intersection-free cage).
 pub fn inflate(
     cage: &Cage,
     mesh: &MeshQuery,
     mirror: Option<&Mirror>,
+    anchors: Option<&[DVec3]>,
     opts: &InflateOptions,
     progress: &mut dyn FnMut(f64),
     cancel: &dyn Fn() -> bool,
@@ -98,6 +114,7 @@ pub fn inflate(
     let mut blocked_moves = 0;
     let mut stuck = Vec::new();
     let mut cancelled = false;
+    let mut log = Vec::new();
     let mut cur = cage.with_positions(pos.clone()).unwrap_or_else(|_| cage.clone());
     while iterations < opts.max_iterations {
         if cancel() {
@@ -110,7 +127,7 @@ pub fn inflate(
         let cq = MeshQuery::new(&tm);
         let sign = if tm.signed_volume() < 0.0 { -1.0 } else { 1.0 };
         // 1. Violations: (point, closest cage triangle) with the needed push δ.
-        let mut pushes: Vec<(u32, DVec3, f64)> = Vec::new(); // (cage triangle, point on it, δ)
+        let mut pushes: Vec<(u32, DVec3, DVec3)> = Vec::new(); // (cage triangle, point on it, push)
         for i in 0..nm {
             if slack[i] > 0.0 {
                 continue;
@@ -125,8 +142,24 @@ pub fn inflate(
             let d = if inside { cp.distance } else { -cp.distance };
             slack[i] = d - target;
             if slack[i] <= 0.0 {
-                // Inside but too close: out by target − d; outside: by d + target.
-                pushes.push((cp.face, cp.point, target - d));
+                // Outside: the triangle the segment anchor → x leaves the cage through (the
+                // part of the cage that owns x) moves toward x, to `target` beyond it; else the
+                // closest triangle. Inside but too close: the closest one, away from x.
+                let n = sign * tri_normal(&cur, cp.face as usize);
+                let owner = anchors.filter(|_| !inside).and_then(|a| {
+                    let s = a[i];
+                    (sign * cq.winding_number(s) > 0.5).then(|| cq.ray_hit(s, x - s, 1.0)).flatten()
+                });
+                match owner {
+                    Some(h) => {
+                        let dir = (x - h.point).try_normalize().unwrap_or(n);
+                        pushes.push((h.face, h.point, dir * ((x - h.point).length() + target)));
+                    }
+                    None => {
+                        let dir = if inside { cp.point - x } else { x - cp.point }.try_normalize().unwrap_or(n);
+                        pushes.push((cp.face, cp.point, dir * (target - d)));
+                    }
+                }
             }
         }
         if pushes.is_empty() {
@@ -137,7 +170,7 @@ pub fn inflate(
                 let x = m.tri(f as usize).into_iter().max_by(|p, q| n.dot(*p - a).total_cmp(&n.dot(*q - a))).unwrap_or(a);
                 let [a, b, c] = validity::tri(&cur, t as usize);
                 let q = cagelab_mesh::query::closest_point_on_triangle(x, a, b, c);
-                pushes.push((t, q, n.dot(x - a).max(0.0) + target));
+                pushes.push((t, q, n * (n.dot(x - a).max(0.0) + target)));
             }
             if pushes.is_empty() {
                 break;
@@ -145,19 +178,32 @@ pub fn inflate(
         }
         // 2. Per-vertex requests.
         let mut requests: Vec<Vec<DVec3>> = vec![Vec::new(); nv];
-        for &(t, q, delta) in &pushes {
+        for &(t, q, push) in &pushes {
             let tri = cur.triangles[t as usize];
             let [a, b, c] = validity::tri(&cur, t as usize);
             let bary = barycentric(q, a, b, c);
             let s2: f64 = bary.iter().map(|x| x * x).sum();
-            let n = sign * tri_normal(&cur, t as usize);
             for k in 0..3 {
                 if bary[k] > 1e-9 {
-                    requests[tri[k] as usize].push(n * (delta * bary[k] / s2));
+                    requests[tri[k] as usize].push(push * (bary[k] / s2));
                 }
             }
         }
-        let mut step: Vec<DVec3> = requests.iter().map(|r| combine(r)).collect();
+        // Long steps are cut (the rest follows in the next iterations, re-aimed).
+        let max_step = opts.max_step * diag;
+        let reach = opts.max_travel * diag;
+        let mut step: Vec<DVec3> = requests
+            .iter()
+            .enumerate()
+            .map(|(v, r)| {
+                // No vertex travels farther than `max_travel` from where it started: a push that
+                // cannot be satisfied (a fold of a faulty input, a thin part pulled from two
+                // sides) must not run away.
+                let s = combine(r).clamp_length_max(max_step);
+                let to = cage.positions[v] + (pos[v] + s - cage.positions[v]).clamp_length_max(reach);
+                to - pos[v]
+            })
+            .collect();
         if let Some(mi) = mirror {
             symmetrize_steps(&mut step, mi);
         }
@@ -168,6 +214,10 @@ pub fn inflate(
         if !moving.iter().any(|&b| b) {
             break;
         }
+        // Pairs that already intersect (only a faulty input has any) do not block a step; the
+        // guard refuses new ones.
+        let flags0: Vec<bool> = cur.triangles.iter().map(|t| t.iter().any(|&v| moving[v as usize])).collect();
+        let before = validity::self_intersections(&cur, Some(&flags0));
         let mut rounds = 0;
         loop {
             for v in 0..nv {
@@ -180,7 +230,8 @@ pub fn inflate(
             let flags: Vec<bool> = (0..trial.triangles.len())
                 .map(|t| trial.triangles[t].iter().any(|&v| moving[v as usize] && scale[v as usize] > 0.0))
                 .collect();
-            let bad = validity::self_intersections(&trial, Some(&flags));
+            let mut bad = validity::self_intersections(&trial, Some(&flags));
+            bad.retain(|p| before.binary_search(p).is_err());
             if bad.is_empty() {
                 cur = trial;
                 break;
@@ -196,15 +247,38 @@ pub fn inflate(
                 }
             }
             if !shortened {
-                // Only possible when the input already intersected itself: undo the whole step.
+                // Cannot happen (every new pair has a moving vertex); undo the step to be safe.
                 pos.clone_from(&old);
                 break;
             }
         }
-        // Budgets: every mesh vertex's distance may have shrunk by the largest move.
+        // Budgets: a mesh vertex gets closer to the cage only through a moved triangle, which
+        // stayed in the box of its old and new corners during the move.
         let moved = pos.iter().zip(&old).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max);
-        for s in &mut slack {
-            *s -= moved;
+        let boxes: Vec<(DVec3, DVec3)> = cur
+            .triangles
+            .iter()
+            .filter(|t| t.iter().any(|&v| pos[v as usize] != old[v as usize]))
+            .map(|t| {
+                let pts = t.map(|v| pos[v as usize]).into_iter().chain(t.map(|v| old[v as usize]));
+                pts.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+            })
+            .collect();
+        let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+        for (s, &x) in slack.iter_mut().zip(&m.positions) {
+            if *s <= 0.0 || box_distance(x, union) - target >= *s {
+                continue;
+            }
+            let d = boxes.iter().map(|&b| box_distance(x, b)).fold(f64::INFINITY, f64::min);
+            *s = s.min(d - target);
+        }
+        log.push((pushes.len(), moved));
+        if log.len() > opts.patience {
+            let then = log[log.len() - 1 - opts.patience].0 as f64;
+            if pushes.len() as f64 > 0.99 * then {
+                stuck = pushes.iter().map(|p| p.1).collect();
+                break;
+            }
         }
         if moved == 0.0 {
             // Every push was blocked: these violations persist.
@@ -225,7 +299,12 @@ pub fn inflate(
             stuck.push((a + b + c) / 3.0);
         }
     }
-    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled }
+    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log }
+}
+
+/// Distance from p to the box (lo, hi) (0 inside).
+fn box_distance(p: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
+    (lo - p).max(p - hi).max(DVec3::ZERO).length()
 }
 
 /// Unit normal of cage triangle t (zero when degenerate).
@@ -249,22 +328,13 @@ fn barycentric(q: DVec3, a: DVec3, b: DVec3, c: DVec3) -> [f64; 3] {
     [u / s, v / s, w / s]
 }
 
-/// One vector whose projection on every request r is ≥ |r|: direction the normalised mean of
-/// the requests, length max |r|²/(r·dir) (capped at 3·max|r| for requests nearly orthogonal).
+/// One vector for a vertex's requests, the thesis's pre-inflation rule: the normalised mean
+/// direction, by the largest projection of the requests on it. (Asking for a projection ≥ |r| on
+/// every request instead runs away sideways when a thin part pulls a vertex from two sides.)
 fn combine(req: &[DVec3]) -> DVec3 {
-    if req.is_empty() {
-        return DVec3::ZERO;
-    }
     let sum: DVec3 = req.iter().copied().sum();
-    let longest = req.iter().copied().max_by(|a, b| a.length_squared().total_cmp(&b.length_squared())).unwrap_or(DVec3::ZERO);
-    let dir = sum.try_normalize().unwrap_or_else(|| longest.normalize_or_zero());
-    let cap = 3.0 * longest.length();
-    let mut len: f64 = 0.0;
-    for r in req {
-        let p = r.dot(dir);
-        len = len.max(if p > 1e-12 * r.length() { r.length_squared() / p } else { cap });
-    }
-    dir * len.min(cap)
+    let Some(dir) = sum.try_normalize() else { return DVec3::ZERO };
+    dir * req.iter().map(|r| r.dot(dir)).fold(0.0, f64::max)
 }
 
 /// Mirror partners get the average of their steps (one reflected); vertices on the plane lose

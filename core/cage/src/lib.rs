@@ -34,6 +34,7 @@ pub mod hull;
 pub mod inflate;
 pub mod intersect;
 pub mod pca;
+pub mod pipeline;
 pub mod pre_inflate;
 pub mod predicates;
 pub mod proxy;

@@ -86,7 +86,7 @@ fn bumpy_sphere_from_skin_vertices() {
     let mirror = x_mirror(&cage);
     assert!(mirror.error(&cage.positions) < 1e-9, "the test cage is symmetric");
     let t0 = std::time::Instant::now();
-    let r = inflate(&cage, &q, Some(&mirror), &InflateOptions { expected_genus: Some(0), ..Default::default() }, &mut |_| {}, &|| false);
+    let r = inflate(&cage, &q, Some(&mirror), None, &InflateOptions { expected_genus: Some(0), ..Default::default() }, &mut |_| {}, &|| false);
     let secs = t0.elapsed().as_secs_f64();
     let rep = &r.report;
     println!(
@@ -133,7 +133,7 @@ fn torus_keeps_genus() {
     // Coarse quad cage, vertices on the torus (faces cut inside).
     let (cp, cf) = torus(8, 4, 1.0, 0.3, 0.5);
     let cage = Cage::new(cp, cf).unwrap();
-    let r = inflate(&cage, &q, None, &InflateOptions { expected_genus: Some(1), ..Default::default() }, &mut |_| {}, &|| false);
+    let r = inflate(&cage, &q, None, None, &InflateOptions { expected_genus: Some(1), ..Default::default() }, &mut |_| {}, &|| false);
     println!("torus: {} iterations; {}", r.iterations, r.report.summary());
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert_eq!(r.report.genus, Some(1));
@@ -148,7 +148,7 @@ fn shared_cages_become_valid() {
         let cage = Cage::read_path(data(&format!("cages/{name}_cage.obj"))).unwrap();
         let q = MeshQuery::new(&mesh);
         let t0 = std::time::Instant::now();
-        let r = inflate(&cage, &q, None, &InflateOptions::default(), &mut |_| {}, &|| false);
+        let r = inflate(&cage, &q, None, None, &InflateOptions::default(), &mut |_| {}, &|| false);
         println!(
             "{name}: {} iterations, {} blocked, {:.2} s; {}",
             r.iterations,

@@ -1,0 +1,248 @@
+//! *Auto cage* in one call: automatic skeleton → suggested bending nodes → field → base complex →
+//! pre-inflation → inflation → validity, with the fallback ladder of issue 16:
+//! 1. `Direct`: inflation reached VALID;
+//! 2. `BendingAdded(k)`: it did not; a bending node was added on the skeleton next to each
+//!    persistent violation (the thesis's manual remedy, §6.1, made automatic) and the cage
+//!    regenerated, k nodes in all;
+//! 3. `Invalid`: still not VALID after `fallback_rounds`; the report says what and where.
+//!
+//! Large meshes (more faces than `proxy_faces`) go through a quadric-decimated proxy for the
+//! skeleton, field, base complex and pre-inflation; inflation and validity use the full mesh.
+
+use crate::inflate::{inflate, InflateOptions, Inflated};
+use crate::pre_inflate::{pre_inflate, PreInflateOptions};
+use crate::report::now_ms;
+use crate::validity::{Mirror, ValidityReport};
+use crate::{base_complex, proxy, BaseComplex, BaseOptions, Cage, CageError};
+use cagelab_field::{Field, FieldOptions};
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::{DVec3, TriMesh};
+use cagelab_skeleton::bending::{self, BendingNode, SuggestOptions};
+use cagelab_skeleton::{auto, branches, Skeleton};
+
+/// Which rung of the fallback ladder produced the result.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FallbackPath {
+    Direct,
+    BendingAdded(usize),
+    Invalid,
+}
+
+impl FallbackPath {
+    pub fn describe(&self) -> String {
+        match self {
+            FallbackPath::Direct => "direct".into(),
+            FallbackPath::BendingAdded(k) => format!("{k} bending node(s) added"),
+            FallbackPath::Invalid => "invalid".into(),
+        }
+    }
+}
+
+/// Settings of every stage.
+#[derive(Clone, Debug)]
+pub struct AutoOptions {
+    pub skeleton: auto::AutoOptions,
+    pub suggest: SuggestOptions,
+    pub field: FieldOptions,
+    pub base: BaseOptions,
+    pub pre: PreInflateOptions,
+    pub inflate: InflateOptions,
+    /// Meshes with more faces go through a decimated proxy (this many faces). 0: never.
+    pub proxy_faces: usize,
+    /// Rounds of "add bending nodes and regenerate" before giving up.
+    pub fallback_rounds: usize,
+}
+
+impl Default for AutoOptions {
+    fn default() -> Self {
+        AutoOptions {
+            skeleton: auto::AutoOptions::default(),
+            suggest: SuggestOptions::default(),
+            field: FieldOptions::default(),
+            base: BaseOptions::default(),
+            pre: PreInflateOptions::default(),
+            inflate: InflateOptions::default(),
+            proxy_faces: proxy::DEFAULT_PROXY_FACES,
+            fallback_rounds: 2,
+        }
+    }
+}
+
+/// Everything *Auto cage* produced, each stage's result kept so it stays editable.
+#[derive(Clone, Debug)]
+pub struct AutoCage {
+    /// The final cage (VALID unless `path == Invalid`; `report.valid` is the word).
+    pub cage: Cage,
+    pub report: ValidityReport,
+    pub path: FallbackPath,
+    pub skeleton: Skeleton,
+    /// Bending nodes used for the final base complex (suggested + added by the fallback).
+    pub bending: Vec<BendingNode>,
+    pub added_bending: Vec<BendingNode>,
+    pub base: BaseComplex,
+    pub pre_inflated: Cage,
+    pub inflate_iterations: usize,
+    pub blocked_moves: usize,
+    /// Per inflation iteration: (violations, largest move).
+    pub inflate_log: Vec<(usize, f64)>,
+    /// Faces of the proxy the skeleton/field/base complex came from (None: the full mesh).
+    pub proxy_faces: Option<usize>,
+    /// (stage, milliseconds), in order.
+    pub stage_ms: Vec<(String, f64)>,
+}
+
+/// The cage's mirror (plane + vertex pairs, self-pairs on the plane) from the base complex.
+pub fn mirror_of(bc: &BaseComplex) -> Option<Mirror> {
+    let pl = bc.plane?;
+    let pairs: Vec<[u32; 2]> =
+        bc.mirror.iter().enumerate().filter_map(|(i, m)| m.filter(|&j| i as u32 <= j).map(|j| [i as u32, j])).collect();
+    Some(Mirror { normal: pl.normal, offset: pl.offset, pairs })
+}
+
+/// Run the pipeline on `mesh` (V: #V×3, F: #F×3, closed). `progress(stage, fraction of the
+/// whole)`; `cancel()` true aborts between stages (and between inflation iterations) with
+/// `Err(CageError::Options("cancelled"))`, so the caller keeps its previous state.
+pub fn auto_cage(
+    mesh: &TriMesh,
+    opts: &AutoOptions,
+    progress: &mut dyn FnMut(&str, f64),
+    cancel: &dyn Fn() -> bool,
+) -> Result<AutoCage, CageError> {
+    let cancelled = || CageError::Options("cancelled".into());
+    mesh.validate().map_err(|e| CageError::Skeleton(format!("the mesh cannot be used: {e}")))?;
+    let mut stage_ms = Vec::new();
+    let mut clock = now_ms();
+    let mut lap = |name: &str, stage_ms: &mut Vec<(String, f64)>| {
+        let t = now_ms();
+        stage_ms.push((name.to_string(), t - clock));
+        clock = t;
+    };
+    progress("proxy", 0.0);
+    let use_proxy = opts.proxy_faces > 0 && mesh.num_faces() > opts.proxy_faces;
+    let work: TriMesh = if use_proxy { proxy::decimate(mesh, opts.proxy_faces) } else { mesh.clone() };
+    let full_q = MeshQuery::new(mesh);
+    let work_q = if use_proxy { MeshQuery::new(&work) } else { MeshQuery::new(mesh) };
+    lap("proxy", &mut stage_ms);
+    if cancel() {
+        return Err(cancelled());
+    }
+    progress("skeleton", 0.05);
+    let skel = auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
+        .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?;
+    lap("skeleton", &mut stage_ms);
+    progress("bending nodes", 0.3);
+    let mut bn = bending::suggest_inside(&skel, &work_q, &opts.suggest)
+        .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?;
+    lap("bending", &mut stage_ms);
+    if cancel() {
+        return Err(cancelled());
+    }
+    progress("field", 0.35);
+    let field = Field::build(&work, &skel, &opts.field, &mut |_| {})
+        .map_err(|e| CageError::Skeleton(format!("the guiding field failed: {e}")))?;
+    lap("field", &mut stage_ms);
+    let anchors = skeleton_anchors(&skel, &mesh.positions);
+    lap("anchors", &mut stage_ms);
+    let mut added = Vec::new();
+    let mut round = 0;
+    loop {
+        if cancel() {
+            return Err(cancelled());
+        }
+        progress("base complex", 0.55);
+        let bc = base_complex(&work, &skel, &field, &bn, &opts.base, &mut |_, _| {})?;
+        lap("base", &mut stage_ms);
+        progress("pre-inflation", 0.6);
+        let mirror = mirror_of(&bc);
+        let pre = pre_inflate(&bc.cage, &field, mirror.as_ref(), &opts.pre);
+        lap("pre_inflate", &mut stage_ms);
+        if cancel() {
+            return Err(cancelled());
+        }
+        progress("inflation", 0.7);
+        let io = InflateOptions { expected_genus: Some(bc.report.genus), ..opts.inflate.clone() };
+        let r: Inflated = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&anchors), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
+        lap("inflate", &mut stage_ms);
+        if r.cancelled {
+            return Err(cancelled());
+        }
+        let done = r.report.valid || round >= opts.fallback_rounds;
+        let new_nodes = if done { Vec::new() } else { bending_near(&skel, &bn, &r.stuck, &field) };
+        if done || new_nodes.is_empty() {
+            let path = if r.report.valid {
+                if added.is_empty() {
+                    FallbackPath::Direct
+                } else {
+                    FallbackPath::BendingAdded(added.len())
+                }
+            } else {
+                FallbackPath::Invalid
+            };
+            progress("done", 1.0);
+            return Ok(AutoCage {
+                cage: r.cage,
+                report: r.report,
+                path,
+                skeleton: skel,
+                bending: bn,
+                added_bending: added,
+                base: bc,
+                pre_inflated: pre.cage,
+                inflate_iterations: r.iterations,
+                blocked_moves: r.blocked_moves,
+                inflate_log: r.log,
+                proxy_faces: use_proxy.then_some(work.num_faces()),
+                stage_ms,
+            });
+        }
+        round += 1;
+        added.extend(new_nodes.iter().copied());
+        bn.extend(new_nodes);
+    }
+}
+
+/// New bending nodes on the skeleton nearest to the persistent violations (at most 4 per round,
+/// each at least two local radii from the existing ones, so a node is not added twice).
+fn bending_near(skel: &Skeleton, existing: &[BendingNode], stuck: &[DVec3], field: &Field) -> Vec<BendingNode> {
+    let bs = branches::branches(skel);
+    let mut out: Vec<BendingNode> = Vec::new();
+    for &p in stuck {
+        let Some(n) = bending::nearest_on_branch(skel, &bs, p) else { continue };
+        let r = field.max_ball_radius(n.position).max(1e-9 * field.bbox_diagonal());
+        let far = existing.iter().chain(out.iter()).all(|e| (e.position - n.position).length() > 2.0 * r);
+        let t_ok = n.t > 0.05 && n.t < 0.95;
+        if far && t_ok {
+            out.push(n);
+            if out.len() >= 4 {
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// For each point (#P×3), the nearest point on the skeleton's edges (#P×3): the interior point it
+/// belongs to, for [`inflate`]'s ownership rule. O(P·E), fine for a few hundred edges.
+pub fn skeleton_anchors(skel: &Skeleton, points: &[DVec3]) -> Vec<DVec3> {
+    let segs: Vec<(DVec3, DVec3)> = skel.edges.iter().map(|e| (skel.nodes[e[0] as usize], skel.nodes[e[1] as usize])).collect();
+    points
+        .iter()
+        .map(|&p| {
+            let mut best = (f64::INFINITY, p);
+            for &(a, b) in &segs {
+                let ab = b - a;
+                let t = if ab.length_squared() > 0.0 { ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+                let q = a + ab * t;
+                let d = (q - p).length_squared();
+                if d < best.0 {
+                    best = (d, q);
+                }
+            }
+            if segs.is_empty() {
+                skel.nodes.iter().copied().min_by(|a, b| (*a - p).length_squared().total_cmp(&(*b - p).length_squared())).unwrap_or(p)
+            } else {
+                best.1
+            }
+        })
+        .collect()
+}
