@@ -14,7 +14,8 @@ impl Args {
     const VALUED: &'static [&'static str] = &[
         "-o", "--out", "--coords", "--node", "--radius-frac", "--seeds", "--resolution", "--prune", "--smooth",
         "--threshold", "--spacing", "--tol", "--max-unknowns", "--interp", "--format", "--prefix",
-        "--clearance", "--genus", "--report",
+        "--skeleton", "--bending", "--sides", "--symmetry", "--stage", "--report", "--flatness",
+        "--clearance", "--genus", "--proxy-faces", "--jobs",
     ];
 
     pub fn parse(argv: Vec<String>) -> Result<Args, String> {

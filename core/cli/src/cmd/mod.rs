@@ -9,4 +9,6 @@ pub mod trace;
 pub mod section;
 pub mod export_gltf;
 pub mod anim_frames;
+pub mod cage;
+pub mod table;
 pub mod validate;
