@@ -31,6 +31,12 @@ fn main() {
             q
         });
         let (t, r) = best(7, || check(&cage, &q, &ValidityOptions::default()));
+        // Parts: self-intersections (cage BVH), cage/mesh contacts (mesh BVH), winding + distance.
+        let (t_self, _) = best(7, || cagelab_cage::validity::self_intersections(&cage, None));
+        let (t_cross, _) = best(7, || cagelab_cage::validity::mesh_crossings(&cage, &q, None));
+        let cq = MeshQuery::new(&cage.trimesh());
+        let (t_wn, _) = best(7, || cagelab_cage::validity::winding_numbers(&cage, &cq, &mesh.positions));
+        println!("  parts: self {t_self:.1} ms, crossings {t_cross:.1} ms, winding numbers {t_wn:.1} ms");
         println!(
             "{name}: cage {} triangles, mesh {} faces: report {t:.1} ms (mesh BVH {t_bvh:.1} ms, once per mesh); {}",
             cage.num_triangles(),

@@ -12,7 +12,10 @@
 //! Broad phase: the BVHs of `cagelab_mesh::query::MeshQuery` (boxes slightly enlarged so the
 //! floating-point box tests can only keep too many candidates, never lose one).
 
-use crate::intersect::{adjacent_triangles_meet, triangles_meet};
+use crate::intersect::{adjacent_triangles_meet, segment_meets_triangle, triangles_meet};
+use cagelab_mesh::union_find::UnionFind;
+use cagelab_mesh::TriMesh;
+use std::collections::{HashMap, HashSet};
 use crate::Cage;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{topology, DVec3};
@@ -152,14 +155,18 @@ pub fn self_intersections(cage: &Cage, only: Option<&[bool]>) -> Vec<[u32; 2]> {
 /// [`self_intersections`], restricts the cage triangles tested.
 pub fn mesh_crossings(cage: &Cage, mesh: &MeshQuery, only: Option<&[bool]>) -> Vec<[u32; 2]> {
     let m = mesh.mesh();
+    let box_size = 0.02 * m.bbox_diagonal();
     let mut out = Vec::new();
     for i in 0..cage.triangles.len() {
         if !only.is_none_or(|f| f[i]) {
             continue;
         }
         let ti = tri(cage, i);
-        let (lo, hi) = padded_box(&ti);
-        for j in mesh.triangles_intersecting_box(lo, hi) {
+        let mut cand = Vec::new();
+        sub_boxes(ti, box_size, 0, &mut |lo, hi| cand.extend(mesh.triangles_intersecting_box(lo, hi)));
+        cand.sort_unstable();
+        cand.dedup();
+        for j in cand {
             if triangles_meet(ti, m.tri(j as usize)) {
                 out.push([i as u32, j]);
             }
@@ -169,11 +176,66 @@ pub fn mesh_crossings(cage: &Cage, mesh: &MeshQuery, only: Option<&[bool]>) -> V
     out
 }
 
+/// Calls `f(lo, hi)` with padded boxes covering triangle t: the triangle is split 1→4 until a
+/// piece's box is below `size` (at most 4 levels), so a long thin cage triangle does not pull in
+/// every mesh face of its large bounding box. Every point of t lies in some piece's box.
+fn sub_boxes(t: [DVec3; 3], size: f64, depth: usize, f: &mut dyn FnMut(DVec3, DVec3)) {
+    let (lo, hi) = padded_box(&t);
+    if depth >= 4 || (hi - lo).max_element() <= size {
+        return f(lo, hi);
+    }
+    let [a, b, c] = t;
+    let (ab, bc, ca) = ((a + b) * 0.5, (b + c) * 0.5, (c + a) * 0.5);
+    for s in [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]] {
+        sub_boxes(s, size, depth + 1, f);
+    }
+}
+
 /// Winding numbers of `points` with respect to the cage, sign-corrected so inside ≈ +1 for
 /// an inward-oriented cage too. points: #P×3 → #P.
 pub fn winding_numbers(cage: &Cage, cage_q: &MeshQuery, points: &[DVec3]) -> Vec<f64> {
     let sign = if cage.signed_volume() < 0.0 { -1.0 } else { 1.0 };
     cage_q.winding_numbers(points).into_iter().map(|w| sign * w).collect()
+}
+
+/// Inside flags of the mesh vertices for a closed cage: its winding number is constant off the
+/// cage, so mesh vertices joined by a mesh edge that no cage triangle touches (exact test, on the
+/// edges of the mesh triangles in `crossings` only) share it; one exact solid-angle sum per
+/// connected piece decides. #M flags.
+fn inside_by_components(cage: &Cage, cage_q: &MeshQuery, m: &TriMesh, crossings: &[[u32; 2]]) -> Vec<bool> {
+    let nv = m.positions.len();
+    let mut cut: HashSet<(u32, u32)> = HashSet::new();
+    for &[t, f] in crossings {
+        let ct = tri(cage, t as usize);
+        let mf = m.triangles[f as usize];
+        for k in 0..3 {
+            let (u, v) = (mf[k], mf[(k + 1) % 3]);
+            let (pu, pv) = (m.positions[u as usize], m.positions[v as usize]);
+            if segment_meets_triangle(pu, pv, ct[0], ct[1], ct[2]) {
+                cut.insert((u.min(v), u.max(v)));
+            }
+        }
+    }
+    let mut uf = UnionFind::new(nv);
+    for t in &m.triangles {
+        if t.iter().any(|&v| v as usize >= nv) {
+            continue;
+        }
+        for k in 0..3 {
+            let (u, v) = (t[k], t[(k + 1) % 3]);
+            if !cut.contains(&(u.min(v), u.max(v))) {
+                uf.union(u as usize, v as usize);
+            }
+        }
+    }
+    let sign = if cage.signed_volume() < 0.0 { -1.0 } else { 1.0 };
+    let mut verdict: HashMap<usize, bool> = HashMap::new();
+    (0..nv)
+        .map(|i| {
+            let root = uf.find(i);
+            *verdict.entry(root).or_insert_with(|| sign * cage_q.winding_number_exact(m.positions[i]) > 0.5)
+        })
+        .collect()
 }
 
 fn polygons_of(cage: &Cage, tris: impl Iterator<Item = u32>) -> Vec<u32> {
@@ -269,10 +331,14 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
     }
     // 4. Mesh vertices inside, with clearance.
     let cage_q = MeshQuery::new(&tm);
-    let w = winding_numbers(cage, &cage_q, &m.positions);
+    let inside: Vec<bool> = if topo.closed && topo.manifold && topo.oriented {
+        inside_by_components(cage, &cage_q, m, &crossings)
+    } else {
+        winding_numbers(cage, &cage_q, &m.positions).into_iter().map(|w| w > 0.5).collect()
+    };
     let mut min_d = f64::INFINITY;
-    for (i, (&p, &wi)) in m.positions.iter().zip(&w).enumerate() {
-        if !(wi > 0.5) {
+    for (i, (&p, &ins)) in m.positions.iter().zip(&inside).enumerate() {
+        if !ins {
             r.outside.push(i as u32);
         }
         // Bounded queries: only distances below the current minimum are searched for.
@@ -282,7 +348,7 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
         };
         if let Some(d) = d {
             min_d = min_d.min(d);
-            if wi > 0.5 && d < r.clearance {
+            if ins && d < r.clearance {
                 r.too_close.push(i as u32);
             }
         }
