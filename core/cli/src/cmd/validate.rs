@@ -11,7 +11,7 @@ pub fn run(a: Args) -> Result<(), String> {
     let mesh_path = a.pos(0, "MESH")?;
     let cage_path = a.pos(1, "CAGE")?;
     let clearance: f64 = a.num("--clearance", DEFAULT_CLEARANCE)?;
-    if !(clearance >= 0.0) {
+    if clearance.is_nan() || clearance < 0.0 {
         return Err("--clearance must be a number ≥ 0 (a fraction of the mesh's bbox diagonal)".into());
     }
     let expected_genus = match a.flag("--genus") {
