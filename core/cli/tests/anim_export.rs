@@ -1,22 +1,14 @@
 //! `cagelab export-gltf` and `cagelab anim-frames` on a small octahedron in a cube cage.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 fn setup(test: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("cagelab-cli-anim-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(
-        d.join("octa.obj"),
-        "v 0.5 0 0\nv -0.5 0 0\nv 0 0.5 0\nv 0 -0.5 0\nv 0 0 0.5\nv 0 0 -0.5\nf 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n",
-    )
-    .unwrap();
-    let mut cage = String::new();
-    for i in 0..8 {
-        cage += &format!("v {} {} {}\n", (i & 1) * 2 - 1, ((i >> 1) & 1) * 2 - 1, ((i >> 2) & 1) * 2 - 1);
-    }
-    cage += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-    std::fs::write(d.join("cage.obj"), cage).unwrap();
+    common::octahedron_in_cube(&d);
     // Key 0 at rest, key 1 at 0.5 s: the cage scaled by 2 (offset = rest position), key 2 at 1 s: rest.
     let mut anim = String::from("k 0\nk 0.5\nk 1\n");
     for k in 0..3 {

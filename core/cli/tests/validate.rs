@@ -2,6 +2,8 @@
 //! 626 mesh vertices outside (the JSON report says so); bad input exits 1 with one message.
 //! `cagelab table` writes one row per mesh.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -33,17 +35,7 @@ fn beast_cage_is_invalid_with_626_outside() {
 #[test]
 fn a_cube_cage_around_an_octahedron_is_valid() {
     let d = dir("cube");
-    std::fs::write(
-        d.join("octa.obj"),
-        "v 0.5 0 0\nv -0.5 0 0\nv 0 0.5 0\nv 0 -0.5 0\nv 0 0 0.5\nv 0 0 -0.5\nf 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n",
-    )
-    .unwrap();
-    let mut cage = String::new();
-    for i in 0..8 {
-        cage += &format!("v {} {} {}\n", (i & 1) * 2 - 1, ((i >> 1) & 1) * 2 - 1, ((i >> 2) & 1) * 2 - 1);
-    }
-    cage += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
-    std::fs::write(d.join("cage.obj"), cage).unwrap();
+    common::octahedron_in_cube(&d);
     let o = cagelab(&d, &["validate", "octa.obj", "cage.obj", "--genus", "0"]);
     assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stdout).contains("VALID"));
