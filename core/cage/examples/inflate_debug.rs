@@ -1,5 +1,6 @@
 //! One model through the pipeline, every stage's cage written as OBJ (base, pre, final) to the
-//! directory given, with the inflation log. `cargo run -p cagelab-cage --example inflate_debug MODEL DIR`.
+//! directory given, with the inflation log.
+//! `cargo run -p cagelab-cage --example inflate_debug MODEL DIR [PATIENCE]`.
 
 use cagelab_cage::pipeline::{auto_cage, AutoOptions};
 use cagelab_cage::validity::{check, ValidityOptions};
@@ -11,7 +12,12 @@ fn main() {
     let dir = a.get(1).map(|s| s.as_str()).unwrap_or("/tmp");
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes");
     let mesh = cagelab_mesh::io::read_path(format!("{data}/{name}.obj")).unwrap();
-    let r = match auto_cage(&mesh, &AutoOptions::default(), &mut |_, _| {}, &|| false) {
+    // Optional third argument: the inflation's patience (iterations without progress).
+    let mut opts = AutoOptions::default();
+    if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
+        opts.inflate.patience = p;
+    }
+    let r = match auto_cage(&mesh, &opts, &mut |_, _| {}, &|| false) {
         Ok(r) => r,
         Err(e) => return println!("{name}: {e}"),
     };

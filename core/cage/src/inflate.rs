@@ -128,6 +128,7 @@ pub fn inflate(
         let sign = if tm.signed_volume() < 0.0 { -1.0 } else { 1.0 };
         // 1. Violations: (point, closest cage triangle) with the needed push δ.
         let mut pushes: Vec<(u32, DVec3, DVec3)> = Vec::new(); // (cage triangle, point on it, push)
+        let mut hard = 0; // mesh vertices outside or closer than the clearance
         for i in 0..nm {
             if slack[i] > 0.0 {
                 continue;
@@ -141,6 +142,9 @@ pub fn inflate(
             let inside = w > 0.5;
             let d = if inside { cp.distance } else { -cp.distance };
             slack[i] = d - target;
+            if d < clearance {
+                hard += 1;
+            }
             if slack[i] <= 0.0 {
                 // Outside: the triangle the segment anchor → x leaves the cage through (the
                 // part of the cage that owns x) moves toward x, to `target` beyond it; else the
@@ -156,21 +160,39 @@ pub fn inflate(
                         pushes.push((h.face, h.point, dir * ((x - h.point).length() + target)));
                     }
                     None => {
+                        // A quarter margin more, so a vertex just inside `target` gets a real push.
                         let dir = if inside { cp.point - x } else { x - cp.point }.try_normalize().unwrap_or(n);
-                        pushes.push((cp.face, cp.point, dir * (target - d)));
+                        pushes.push((cp.face, cp.point, dir * (target - d + 0.25 * (target - clearance))));
                     }
                 }
             }
         }
-        if pushes.is_empty() {
-            // Vertices are fine: look for cage triangles touching mesh faces.
+        if hard == 0 {
+            // Every mesh vertex is inside with clearance: look for cage triangles touching mesh
+            // faces (a cage vertex or edge poking into the skin between mesh vertices).
             for [t, f] in validity::mesh_crossings(&cur, mesh, None) {
-                let n = sign * tri_normal(&cur, t as usize);
-                let [a, _, _] = validity::tri(&cur, t as usize);
-                let x = m.tri(f as usize).into_iter().max_by(|p, q| n.dot(*p - a).total_cmp(&n.dot(*q - a))).unwrap_or(a);
-                let [a, b, c] = validity::tri(&cur, t as usize);
-                let q = cagelab_mesh::query::closest_point_on_triangle(x, a, b, c);
-                pushes.push((t, q, n * (n.dot(x - a).max(0.0) + target)));
+                let tri = validity::tri(&cur, t as usize);
+                let mt = m.tri(f as usize);
+                // Cage corners under the mesh face (a cage vertex or edge poking into the skin):
+                // out along the face's outward normal, past it by `target`.
+                let nf = (mt[1] - mt[0]).cross(mt[2] - mt[0]).normalize_or_zero();
+                let mut any = false;
+                for c in tri {
+                    let depth = nf.dot(mt[0] - c);
+                    if depth > -target && nf != DVec3::ZERO {
+                        pushes.push((t, c, nf * (depth + target)));
+                        any = true;
+                    }
+                }
+                if !any {
+                    // The mesh pokes through the cage face: the face moves out along its normal
+                    // past the mesh's farthest corner.
+                    let n = sign * tri_normal(&cur, t as usize);
+                    let a = tri[0];
+                    let x = mt.into_iter().max_by(|p, q| n.dot(*p - a).total_cmp(&n.dot(*q - a))).unwrap_or(a);
+                    let q = cagelab_mesh::query::closest_point_on_triangle(x, tri[0], tri[1], tri[2]);
+                    pushes.push((t, q, n * (n.dot(x - a).max(0.0) + target)));
+                }
             }
             if pushes.is_empty() {
                 break;
