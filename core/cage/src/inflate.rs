@@ -23,10 +23,13 @@
 //! distance d stays inside at distance ≥ d − Δ while the cage's vertices move at most Δ in total
 //! (every point of a linear triangle moves at most as far as its farthest corner).
 //!
-//! What can still fail (reported, never silent): two parts of the mesh closer than twice the
-//! target distance that the cage's connectivity has to pass between (tubes collide and the guard
-//! blocks the push); a cage face that must pass through another part of the mesh to reach its
-//! violation. The result's `stuck` lists where.
+//! What can still fail (reported, never silent; seen on the shared meshes):
+//! * two parts whose tubes must pass between close parts of the mesh (legs at the crotch, an arm
+//!   against the body): the pushes of both sides collide, the guard blocks them, violations stay;
+//! * a protrusion a coarse cage part cannot wrap: pushes toward it do not bring it inside, the
+//!   vertex travels until `max_travel` (loose cage there, and still INVALID);
+//! * a base complex that already intersects itself: those pairs stay (new ones are refused).
+//! The result's `stuck` lists where, for the fallback ladder in [`crate::pipeline`].
 
 use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
 use crate::Cage;
