@@ -1,7 +1,8 @@
 //! Base-complex timing per shared mesh, with the skeleton, bending nodes and field precomputed
 //! (issue goal ≤ 50 ms native for 20k–50k faces). Best of `RUNS` runs; also the symmetry
 //! detection alone (part of the base complex in `Auto` mode). Run:
-//! `cargo run --release -p cagelab-cage --example base_bench [model…]`.
+//! `cargo run --release -p cagelab-cage --example base_bench [model…]`; with `SIDES=3,5,8,12` it
+//! only checks that those side counts build (one line per model and n).
 
 use cagelab_cage::{base_complex, symmetry, BaseOptions};
 use cagelab_field::{Field, FieldOptions};
@@ -14,6 +15,10 @@ const MODELS: [&str; 18] = [
     "homer_simple", "horse", "knight", "lion", "ogre", "spot",
 ];
 const RUNS: usize = 5;
+
+fn total(b: &cagelab_cage::BaseComplex) -> f64 {
+    b.report.stage_ms.iter().map(|s| s.1).sum()
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -33,6 +38,16 @@ fn main() {
         let t = Instant::now();
         let field = Field::build(&mesh, &s, &FieldOptions::default(), &mut |_| {}).unwrap();
         let t_field = t.elapsed().as_secs_f64() * 1e3;
+        if let Ok(list) = std::env::var("SIDES") {
+            for sides in list.split(',').filter_map(|x| x.trim().parse::<usize>().ok()) {
+                let opts = BaseOptions { sides, ..Default::default() };
+                match base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {}) {
+                    Ok(bc) => println!("{name:<13} n={sides:<2} {} vertices, {} faces, genus {}", bc.report.vertices, bc.report.faces, bc.report.genus),
+                    Err(e) => println!("{name:<13} n={sides:<2} error: {e}"),
+                }
+            }
+            continue;
+        }
         let best = |f: &mut dyn FnMut()| {
             (0..RUNS)
                 .map(|_| {
@@ -45,13 +60,17 @@ fn main() {
         let t_sym = best(&mut || {
             std::hint::black_box(symmetry::detect(&mesh, field.mesh_query(), 600));
         });
-        let mut last = None;
+        let mut last: Option<Result<cagelab_cage::BaseComplex, cagelab_cage::CageError>> = None;
         let mut t_base = [0.0; 2];
         for (k, sides) in [4, 6].into_iter().enumerate() {
             let opts = BaseOptions { sides, ..Default::default() };
             t_base[k] = best(&mut || {
                 let bc = base_complex(&mesh, &s, &field, &bn, &opts, &mut |_, _| {});
-                if sides == 4 {
+                let better = match (&last, &bc) {
+                    (Some(Ok(a)), Ok(b)) => total(b) < total(a),
+                    _ => true,
+                };
+                if sides == 4 && better {
                     last = Some(bc);
                 }
             });
@@ -69,6 +88,8 @@ fn main() {
                     t_base[1],
                     r.symmetry_error.unwrap_or(f64::NAN)
                 );
+                let st: Vec<String> = r.stage_ms.iter().map(|(s, t)| format!("{s} {t:.1}")).collect();
+                println!("{:<13} stages of the best n=4 run (ms): {}", "", st.join(", "));
             }
             Err(e) => println!("{name:<13} {:>6} error: {e}", mesh.num_faces()),
         }

@@ -4,10 +4,10 @@
 //! # Plane detection
 //! The thesis uses [PLPZ12]; we use the classic extrinsic shortcut: the three planes through the
 //! area-weighted centroid orthogonal to the principal axes of the surface, each refined by a few
-//! ICP steps (reflect samples, take their closest surface points q, re-fit n ∝ Σ ±(p − q) and the
-//! offset from the midpoints (p + q)/2). Its error is the mean distance of the reflected samples
-//! to the surface divided by the bbox diagonal; the best plane is used when its error is under
-//! a threshold (a setting).
+//! ICP steps (reflect samples, take their closest surface points q, re-fit n ∝ Σ ±(p − q) and
+//! the offset from the midpoints (p + q)/2). Its error is the mean distance of the reflected
+//! samples to the surface divided by the bbox diagonal; the best plane is used when its error is
+//! under a threshold (a setting).
 //!
 //! # Symmetrising sections (exactly as §4.1.4)
 //! Each section Q_i is reflected and matched to the closest section Q_j, testing every vertex
@@ -87,12 +87,13 @@ pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected>
     }
     let (_, axes) = crate::pca::symmetric_eigen(m);
     let diag = mesh.bbox_diagonal().max(1e-300);
+    // each principal plane refined by up to 3 ICP passes; the best refined plane wins (refining
+    // only the best unrefined one picks the wrong axis on the ogre)
     let mut best: Option<Detected> = None;
     for n in axes {
         let mut pl = Plane { normal: n, offset: n.dot(c) };
-        // each ICP pass measures the current plane's error and proposes the next plane
         let (mut err, mut next) = icp_step(&pl, &pts, q);
-        for _ in 0..4 {
+        for _ in 0..3 {
             let Some(cand) = next else { break };
             let (e2, n2) = icp_step(&cand, &pts, q);
             if e2 >= err {
