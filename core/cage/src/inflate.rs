@@ -29,6 +29,7 @@
 //! * a protrusion a coarse cage part cannot wrap: pushes toward it do not bring it inside, the
 //!   vertex travels until `max_travel` (loose cage there, and still INVALID);
 //! * a base complex that already intersects itself: those pairs stay (new ones are refused).
+//!
 //! The result's `stuck` lists where, for the fallback ladder in [`crate::pipeline`].
 
 use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
