@@ -4,7 +4,9 @@
 //! * base complex (§4.1.2–§4.1.4): [`control_nodes`] → [`section`] (G_p, PCA, n-gon) →
 //!   [`symmetry`] → [`tube`] + [`branch_joint`] (hull on a sphere, [`hull`], exact
 //!   [`predicates`]) → [`assemble`]; figures in [`report`];
-//! * valid cage (§4.1.5 and beyond): pre-inflation, inflation, validity (next issue).
+//! * valid cage (§4.1.5 and beyond): [`pre_inflate`] (along the field, thesis §4.1.5) →
+//!   [`inflate`] (our guarded push-out) → [`validity`] (exact report, with [`intersect`]);
+//!   [`proxy`] (quadric decimation for large meshes, §4.3.2).
 //!
 //! The cage type is [`cagelab_coords::Cage`] (positions + polygons + their fan triangulation),
 //! the same one the app binds coordinates on, so every stage's output can be drawn, saved and bound.
@@ -34,12 +36,18 @@ pub mod control_nodes;
 pub mod disjoint;
 pub mod error;
 pub mod hull;
+pub mod inflate;
+pub mod intersect;
 pub mod pca;
+pub mod pipeline;
+pub mod pre_inflate;
 pub mod predicates;
+pub mod proxy;
 pub mod report;
 pub mod section;
 pub mod symmetry;
 pub mod tube;
+pub mod validity;
 
 pub use cagelab_coords::Cage;
 pub use control_nodes::{ControlKind, ControlNode};

@@ -27,7 +27,7 @@ fn cage_writes_a_closed_cage_and_a_report() {
     let d = dir("ok");
     let mesh = format!("{DATA}/meshes/homer_simple.obj");
     for sides in ["4", "6"] {
-        let o = cagelab(&d, &["cage", &mesh, "--sides", sides, "-o", "c.obj", "--report", "r.json"]);
+        let o = cagelab(&d, &["cage", &mesh, "--stage", "base", "--sides", sides, "-o", "c.obj", "--report", "r.json"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let cage = cagelab_coords::Cage::read_path(d.join("c.obj")).unwrap();
         cage.check_closed().unwrap();

@@ -68,6 +68,7 @@ impl PointBinding {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cagelab_coords::{green::green, mvc::mvc};
     use glam::DQuat;
 
     /// An octahedron around the origin, scaled by `s`.
@@ -117,6 +118,7 @@ mod tests {
             let w = match kind {
                 CoordsKind::Mvc => mvc(&cage, &pts(), &mut |_| {}).unwrap(),
                 CoordsKind::Green => green(&cage, &pts(), &mut |_| {}).unwrap(),
+                _ => unreachable!("the loop takes MVC and Green"),
             };
             let want = deform::deform_cage(kind, &w, &cage, &posed).unwrap();
             let mut b = PointBinding::default();

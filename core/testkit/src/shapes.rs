@@ -8,6 +8,35 @@ use std::collections::HashMap;
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 /// Closed cylinder along z: radius r, z in [-l/2, l/2], `n` sides, `rings` segments along z,
+/// each cap a fan about its centre. V: n·(rings + 1) + 2, F: 2n·rings + 2n.
+pub fn cylinder(r: f64, l: f64, n: usize, rings: usize) -> TriMesh {
+    let mut v = Vec::new();
+    let mut f = Vec::new();
+    for k in 0..=rings {
+        let z = -l / 2.0 + l * k as f64 / rings as f64;
+        for i in 0..n {
+            let a = TAU * i as f64 / n as f64;
+            v.push(DVec3::new(r * a.cos(), r * a.sin(), z));
+        }
+    }
+    let id = |k: usize, i: usize| (k * n + i % n) as u32;
+    for k in 0..rings {
+        for i in 0..n {
+            f.push([id(k, i), id(k, i + 1), id(k + 1, i + 1)]);
+            f.push([id(k, i), id(k + 1, i + 1), id(k + 1, i)]);
+        }
+    }
+    let c0 = v.len() as u32;
+    v.push(DVec3::new(0.0, 0.0, -l / 2.0));
+    let c1 = v.len() as u32;
+    v.push(DVec3::new(0.0, 0.0, l / 2.0));
+    for i in 0..n {
+        f.push([c0, id(0, i + 1), id(0, i)]);
+        f.push([c1, id(rings, i), id(rings, i + 1)]);
+    }
+    TriMesh::new(v, f)
+}
+
 /// Torus around the z axis with major radius `big`, minor radius `small`; `nu` × `nv` quads.
 /// Returns V: #V×3 (nu·nv), F: #F×3 (2·nu·nv), genus 1.
 pub fn torus(big: f64, small: f64, nu: usize, nv: usize) -> TriMesh {

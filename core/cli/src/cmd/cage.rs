@@ -1,9 +1,13 @@
 //! `cagelab cage MESH [--skeleton FILE.{tgf,skel,cg}] [--bending FILE.txt|auto|none] [--sides N]
-//! [--symmetry auto|off] [--stage base] -o CAGE.{obj,off,ply} [--report REPORT.json]`:
-//! skeleton-driven cage (thesis ch. 4). Without `--skeleton` the automatic skeleton is computed;
-//! `--bending auto` (default) uses the §4.2 suggestion. Stage `base` is the base complex
-//! (§4.1.3–§4.1.4); later stages extend [`run`] (see [`Inputs`] and [`base`]).
-//! The report lists per-stage times (ms), counts and the symmetry plane and error.
+//! [--symmetry auto|off] [--stage base|pre|final] [--proxy-faces N] -o CAGE.{obj,off,ply}
+//! [--report REPORT.json]`: skeleton-driven cage (thesis ch. 4). Without `--skeleton` the
+//! automatic skeleton is computed; `--bending auto` (default) uses the §4.2 suggestion. Stage
+//! `base` is the base complex (§4.1.3–§4.1.4), `pre` adds the pre-inflation (§4.1.5), `final`
+//! (default) the inflation and the exact validity report; for `pre` and `final` the exit status
+//! is 0 only when the cage is VALID. Meshes with more than `--proxy-faces` faces (default 50000,
+//! 0 = never) get their skeleton, field and base complex from a decimated proxy; inflation and
+//! validity use the full mesh. The report lists per-stage times (ms), counts, the symmetry plane
+//! and error, and (pre/final) every validity figure.
 
 use crate::args::Args;
 use crate::cmd::trace::field_options;
@@ -17,7 +21,10 @@ use std::time::Instant;
 
 /// Everything the stages start from, with the time each input took (ms).
 pub struct Inputs {
+    /// The mesh the skeleton, field and base complex use (the proxy when one is used).
     pub mesh: TriMesh,
+    /// The full mesh when `mesh` is a proxy.
+    pub full: Option<TriMesh>,
     pub skeleton: Skeleton,
     pub bending: Vec<BendingNode>,
     pub field: Field,
@@ -34,16 +41,27 @@ pub fn inputs(a: &Args) -> Result<Inputs, String> {
     let t = Instant::now();
     let mesh = cagelab_mesh::io::read_path(mesh_path).map_err(|e| e.to_string())?;
     let mut times = vec![("read".to_string(), ms(t))];
+    let proxy_faces: usize = a.num("--proxy-faces", cagelab_cage::proxy::DEFAULT_PROXY_FACES)?;
+    let (mesh, full) = if proxy_faces > 0 && mesh.num_faces() > proxy_faces {
+        let t = Instant::now();
+        let p = cagelab_cage::proxy::decimate(&mesh, proxy_faces);
+        times.push(("proxy".into(), ms(t)));
+        (p, Some(mesh))
+    } else {
+        (mesh, None)
+    };
     let q = MeshQuery::new(&mesh);
     let t = Instant::now();
     let skeleton = match a.flag("--skeleton") {
         Some(p) => {
             let s = io::read_path(p).map_err(|e| e.to_string())?;
             if s.radii.is_some() {
+                let (lo, hi) = mesh.bbox();
+                cagelab_skeleton::bounds::check_near_box(&s, lo, hi).map_err(|e| e.to_string())?;
                 radius::with_radii(&s, &q)
             } else {
                 // a rig: the same resampling as `cagelab bending`, so its bending files apply
-                radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0)
+                radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0).map_err(|e| e.to_string())?
             }
         }
         None => {
@@ -69,7 +87,7 @@ pub fn inputs(a: &Args) -> Result<Inputs, String> {
         eprintln!("field warning: {w}");
     }
     times.push(("field".into(), ms(t)));
-    Ok(Inputs { mesh, skeleton, bending, field, times })
+    Ok(Inputs { mesh, full, skeleton, bending, field, times })
 }
 
 /// Base-complex options from `--sides`, `--symmetry`, `--seeds`, `--radius-frac`, `--flatness`.
@@ -123,15 +141,16 @@ pub fn report_json(bc: &BaseComplex, times: &[(String, f64)]) -> String {
 
 pub fn run(a: Args) -> Result<(), String> {
     let out = a.out()?;
-    let stage = a.flag("--stage").unwrap_or("base");
-    if stage != "base" {
-        return Err(format!("--stage {stage}: only `base` is available"));
+    let stage = a.flag("--stage").unwrap_or("final");
+    if !["base", "pre", "final"].contains(&stage) {
+        return Err(format!("--stage {stage}: use base, pre or final"));
     }
     let opts = base_options(&a)?;
     let inp = inputs(&a)?;
     let mut times = inp.times.clone();
     let bc = base(&inp, &opts, &mut times)?;
-    write_cage(&bc.cage, out)?;
+    let valid = if stage == "base" { None } else { Some(valid_stages(&inp, &bc, stage, &mut times)?) };
+    write_cage(valid.as_ref().map_or(&bc.cage, |v| &v.0), out)?;
     let r = &bc.report;
     println!(
         "skeleton        {} nodes, {} branches, {} branching nodes, {} cycles",
@@ -179,10 +198,61 @@ pub fn run(a: Args) -> Result<(), String> {
     for w in &r.warnings {
         println!("warning         {w}");
     }
+    if let Some((_, v, extra)) = &valid {
+        crate::cmd::validate::print_report(v);
+        println!("inflation       {}", extra["inflation"]);
+    }
     if let Some(rp) = a.flag("--report") {
-        std::fs::write(rp, report_json(&bc, &times)).map_err(|e| format!("cannot write `{rp}`: {e}"))?;
+        let mut text = report_json(&bc, &times);
+        if let Some((_, v, extra)) = &valid {
+            let mut j: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+            j["validity"] = v.to_json();
+            j["stage"] = stage.into();
+            j["inflation"] = extra["inflation"].clone();
+            j["proxy_faces"] = inp.full.as_ref().map(|_| inp.mesh.num_faces()).into();
+            text = serde_json::to_string_pretty(&j).unwrap_or(text);
+        }
+        std::fs::write(rp, text).map_err(|e| format!("cannot write `{rp}`: {e}"))?;
         println!("wrote           {rp}");
     }
     println!("wrote           {out}");
-    Ok(())
+    match &valid {
+        Some((_, v, _)) if !v.valid => Err(format!("the {stage} cage is INVALID: {}", v.problems.join("; "))),
+        _ => Ok(()),
+    }
+}
+
+/// Pre-inflation, and for `final` the inflation, on the full mesh; the validity report of the
+/// result and what the inflation did (JSON).
+fn valid_stages(
+    inp: &Inputs,
+    bc: &BaseComplex,
+    stage: &str,
+    times: &mut Vec<(String, f64)>,
+) -> Result<(cagelab_cage::Cage, cagelab_cage::validity::ValidityReport, serde_json::Value), String> {
+    use cagelab_cage::{inflate, pipeline, pre_inflate, validity};
+    let full = inp.full.as_ref().unwrap_or(&inp.mesh);
+    let q = MeshQuery::new(full);
+    let mirror = pipeline::mirror_of(bc);
+    let t = Instant::now();
+    let pre = pre_inflate::pre_inflate(&bc.cage, &inp.field, mirror.as_ref(), &Default::default());
+    times.push(("pre_inflate".into(), ms(t)));
+    let vopts = validity::ValidityOptions { expected_genus: Some(bc.report.genus), mirror: mirror.clone(), ..Default::default() };
+    if stage == "pre" {
+        let t = Instant::now();
+        let r = validity::check(&pre.cage, &q, &vopts);
+        times.push(("validity".into(), ms(t)));
+        let extra = serde_json::json!({ "inflation": { "intersection_rounds": pre.rounds, "traced": pre.traced, "reached": pre.reached } });
+        return Ok((pre.cage, r, extra));
+    }
+    let t = Instant::now();
+    let anchors = pipeline::skeleton_anchors(&inp.skeleton, &full.positions);
+    let io = inflate::InflateOptions { expected_genus: Some(bc.report.genus), ..Default::default() };
+    let r = inflate::inflate(&pre.cage, &q, mirror.as_ref(), Some(&anchors), &io, &mut |_| {}, &|| false);
+    times.push(("inflate".into(), ms(t)));
+    let extra = serde_json::json!({ "inflation": {
+        "iterations": r.iterations, "blocked_moves": r.blocked_moves, "stuck": r.stuck.len(),
+        "path": if r.report.valid { "direct" } else { "invalid" },
+    } });
+    Ok((r.cage, r.report, extra))
 }

@@ -10,3 +10,5 @@ pub mod section;
 pub mod export_gltf;
 pub mod anim_frames;
 pub mod cage;
+pub mod table;
+pub mod validate;
