@@ -1,6 +1,6 @@
 //! *Auto cage* on the shared meshes, fully automatic: per model the cage size, VALID, volume
 //! ratio, distances, clearance, symmetry error, fallback path and stage times.
-//! `cargo run --release -p cagelab-cage --example auto_bench [model…]` (any profile works).
+//! `cargo run --release -p cagelab-cage --example cage_auto_bench [model…]` (any profile works).
 
 use cagelab_cage::pipeline::{auto_cage, AutoOptions};
 

@@ -1,4 +1,4 @@
-// node wasm_time.mjs <wasm_time.wasm> <mesh.obj>… — times `base(4)` and `base(6)` per mesh in V8
+// node cage_wasm_time.mjs <cage_wasm_time.wasm> <mesh.obj>… — times `base(4)` and `base(6)` per mesh in V8
 // (skeleton, bending suggestion and field precomputed by `setup()`); best of 5 runs.
 import { readFileSync } from "node:fs";
 import { basename } from "node:path";

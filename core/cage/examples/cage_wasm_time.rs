@@ -1,6 +1,6 @@
 //! Timing the base complex in a browser engine: build with
-//! `cargo build --release -p cagelab-cage --example wasm_time --target wasm32-unknown-unknown`
-//! and run `node core/cage/examples/wasm_time.mjs <wasm> <mesh.obj>…` (V8, as in Chrome).
+//! `cargo build --release -p cagelab-cage --example cage_wasm_time --target wasm32-unknown-unknown`
+//! and run `node core/cage/examples/cage_wasm_time.mjs <wasm> <mesh.obj>…` (V8, as in Chrome).
 //! Exports: `alloc(n) -> ptr`, `load(ptr, n) -> faces` (OBJ bytes), `setup() -> bending nodes`
 //! (automatic skeleton, suggestion, field: not timed), `base(sides) -> cage vertices` (< 0 on
 //! error), `faces() -> faces of the last cage`.
