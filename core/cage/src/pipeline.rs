@@ -56,7 +56,10 @@ pub struct AutoOptions {
 impl Default for AutoOptions {
     fn default() -> Self {
         AutoOptions {
-            skeleton: auto::AutoOptions::default(),
+            // The skeleton's tip walk (issue 12) puts leaf sections at the tips, where inflation
+            // does not cope yet: horse goes VALID (92 vertices) → INVALID (144, 80 self-intersecting
+            // pairs). The cage keeps the leaves where thinning leaves them until it does.
+            skeleton: auto::AutoOptions { reach_tips: false, ..auto::AutoOptions::default() },
             suggest: SuggestOptions::default(),
             field: FieldOptions::default(),
             base: BaseOptions::default(),

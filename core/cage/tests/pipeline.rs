@@ -63,3 +63,4 @@ fn cancel_stops_with_an_error() {
     let e = auto_cage(&mesh, &AutoOptions::default(), &mut |_, _| {}, &|| true).unwrap_err();
     assert!(e.to_string().contains("cancelled"), "{e}");
 }
+

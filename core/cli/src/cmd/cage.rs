@@ -65,7 +65,7 @@ pub fn inputs(a: &Args) -> Result<Inputs, String> {
             }
         }
         None => {
-            auto::skeletonize_with(&mesh, &q, &auto::AutoOptions::default(), &mut |_| {}).map_err(|e| e.to_string())?
+            auto::skeletonize_with(&mesh, &q, &cagelab_cage::pipeline::AutoOptions::default().skeleton, &mut |_| {}).map_err(|e| e.to_string())?
         }
     };
     times.push(("skeleton".into(), ms(t)));
