@@ -47,6 +47,28 @@ export type ParsedCage = CageArrays & {
   outside: number | null;
 };
 
+/** The figures of a validity report the app shows (the JSON of `ValidityReport::to_json`). */
+export type ValidityReport = {
+  valid: boolean;
+  problems: string[];
+  closed: boolean;
+  manifold: boolean;
+  oriented: boolean;
+  genus: number | null;
+  self_intersecting_pairs: number;
+  triangles_crossing_mesh: number[];
+  polygons_crossing_mesh: number[];
+  mesh_crossing_pairs: number;
+  vertices_outside: number;
+  vertices_too_close: number;
+  clearance: number;
+  min_clearance: number | null;
+  volume_ratio: number | null;
+  mean_distance: number;
+  max_distance: number;
+  mesh_diagonal: number;
+};
+
 /** Column-major f32 weights (cols × rows). */
 export type Weights = { weights: Float32Array; rows: number; cols: number };
 /** A range of rows from one bind worker. */
@@ -116,6 +138,11 @@ export type Ops = {
     MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; bending: Float64Array; sides: number; symmetry: string },
     { obj: string; vertices: number; faces: number; sides: number; sections: Float64Array; report: string; fieldMs: number; baseMs: number; warnings: string[] }
   >;
+  /** The validity report (core/cage/src/validity.rs) of a cage around the character, as JSON text. */
+  cageValidity: Op<MeshFile & { cage: CageArrays }, string>;
+  /** Auto cage: skeleton → bending nodes → field → base complex → pre-inflation → inflation →
+   * validity; progress is labelled by stage. `report` is the validity JSON text. */
+  autoCage: Op<MeshFile, { obj: string; vertices: number; faces: number; report: string; path: string; stages: string }>;
   fieldTrace: Op<{ p: number[] }, { path: Float64Array; status: string }>;
   animText: Op<{ times: Float64Array; offsets: Float64Array; cageVertices: number }, string>;
   parseAnim: Op<{ text: string; cageVertices: number }, { times: Float64Array; offsets: Float64Array; notes: string[] }>;
@@ -139,6 +166,8 @@ export const OP_LABELS: Partial<Record<OpName | 'bind', string>> = {
   autoSkeleton: 'Computing skeleton…',
   fieldBuild: 'Computing field…',
   cageBase: 'Generating cage…',
+  cageValidity: 'Checking the cage…',
+  autoCage: 'Auto cage…',
   fieldSlice: 'Slicing…',
   fieldTrace: 'Tracing…',
   parseSkeleton: 'Loading skeleton…',

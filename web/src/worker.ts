@@ -78,6 +78,12 @@ const handlers: Handlers = {
     const m = new Uint8Array(args.meshBytes);
     return out(wasm.cageBase(m, args.meshName, args.nodes, args.edges, args.radii, args.bending, args.sides, args.symmetry, p));
   },
+  cageValidity(args) {
+    return { result: wasm.cageValidity(args.cage, new Uint8Array(args.meshBytes), args.meshName) };
+  },
+  autoCage(args, progress) {
+    return out(wasm.autoCage(new Uint8Array(args.meshBytes), args.meshName, (f: number, stage: string) => progress(f, stage)));
+  },
   fieldSlice(args) {
     return out(wasm.fieldSlice(args.axis, args.t, args.res));
   },

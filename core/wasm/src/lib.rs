@@ -23,4 +23,6 @@ mod cage_arg;
 #[cfg(target_arch = "wasm32")]
 pub mod cage_gen;
 #[cfg(target_arch = "wasm32")]
+pub mod cage_valid;
+#[cfg(target_arch = "wasm32")]
 pub mod anim;

@@ -8,7 +8,7 @@ import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
 import { errorMessage, formatCount } from '../format';
 import { COORDS_NAMES, offsetsOf, poseOf, type Coords } from '../project';
-import { CancelledError, type BoundKind } from '../protocol';
+import { CancelledError, type BoundKind, type ValidityReport } from '../protocol';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -109,6 +109,51 @@ export function mount(app: App): void {
     e.preventDefault();
     const f = e.dataTransfer?.files?.[0];
     if (f) void loadCageFile(f);
+  });
+
+  // The validity report (issue 16) of every rest cage, loaded, generated or rebound: computed in the
+  // worker whenever the cage or the character changes; a stale answer (the cage changed meanwhile)
+  // is dropped.
+  let checked: { cage: unknown; model: unknown } = { cage: null, model: null };
+  let token = 0;
+  const cv = (id: string, text: string) => ($(`cv-${id}`).textContent = text);
+  const showReport = (r: ValidityReport | null, state: string, status: string) => {
+    $('cage-validity').dataset.state = state;
+    cv('status', status);
+    $('cv-status').title = r ? r.problems.join('\n') : '';
+    const num = (x: number | null, d = 3) => (x === null ? '—' : x.toFixed(d));
+    const exp = (x: number | null) => (x === null ? '—' : x.toExponential(2));
+    cv('topology', r ? `${r.closed ? 'closed' : 'open'}, ${r.manifold ? 'manifold' : 'not manifold'}${r.oriented ? '' : ', not oriented'}` : '—');
+    cv('genus', r ? String(r.genus ?? '—') : '—');
+    cv('self', r ? formatCount(r.self_intersecting_pairs) : '—');
+    cv('crossing', r ? formatCount(r.polygons_crossing_mesh.length) : '—');
+    cv('outside', r ? formatCount(r.vertices_outside) : '—');
+    cv('close', r ? formatCount(r.vertices_too_close) : '—');
+    cv('clearance', r ? `min ${exp(r.min_clearance)} (required ${exp(r.clearance)})` : '—');
+    cv('volume', r ? num(r.volume_ratio) : '—');
+    cv('distance', r ? `${num(r.mean_distance, 4)} / ${num(r.max_distance, 4)} of the diagonal` : '—');
+  };
+  store.subscribe(['model', 'cage'], async () => {
+    const { cage, model } = s;
+    if (checked.cage === cage && checked.model === model) return;
+    checked = { cage, model };
+    const my = ++token;
+    if (!cage || !model) {
+      showReport(null, 'none', '—');
+      return;
+    }
+    showReport(null, 'checking', 'checking…');
+    const arrays = { positions: cage.parsed.positions.slice(), sizes: cage.parsed.sizes.slice(), indices: cage.parsed.indices.slice() };
+    try {
+      const text = await app.worker.run('cageValidity', { cage: arrays, meshBytes: model.bytes.slice(0), meshName: model.name });
+      if (my !== token) return;
+      const r = JSON.parse(text) as ValidityReport;
+      showReport(r, r.valid ? 'valid' : 'invalid', r.valid ? 'VALID' : 'INVALID');
+    } catch (e) {
+      if (my !== token) return;
+      checked = { cage: null, model: null };
+      showReport(null, 'none', e instanceof CancelledError ? 'not checked (cancelled)' : `not checked: ${errorMessage(e)}`);
+    }
   });
 
   store.subscribe(['coords'], () => (coords.value = s.coords));

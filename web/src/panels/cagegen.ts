@@ -8,13 +8,48 @@ import type { App } from '../app/context';
 import { loadCageBytes } from '../app/load';
 import { $, progress, showMessage, stem } from '../app/ui';
 import { errorMessage, formatMs } from '../format';
-import { CancelledError } from '../protocol';
+import { CancelledError, type ValidityReport } from '../protocol';
 
 export function mount(app: App): void {
   const { store } = app;
   const s = store.state;
   const btn = $<HTMLButtonElement>('btn-cagegen');
-  store.subscribe(['skeleton', 'model'], () => (btn.disabled = !s.model || !s.skeleton));
+  const auto = $<HTMLButtonElement>('btn-autocage');
+  store.subscribe(['skeleton', 'model'], () => {
+    btn.disabled = !s.model || !s.skeleton;
+    auto.disabled = !s.model;
+  });
+  // Auto cage (issue 16): the whole pipeline from the bare mesh in one worker task, progress
+  // labelled by stage; Cancel (the busy overlay) keeps the previous cage. The result is bound
+  // with Mean Value coordinates; its validity report is shown whatever it says.
+  auto.addEventListener('click', async () => {
+    const { model } = s;
+    if (!model) return;
+    const t0 = performance.now();
+    try {
+      const r = await app.worker.run(
+        'autoCage',
+        { meshBytes: model.bytes.slice(0), meshName: model.name },
+        {
+          onProgress: (f, stage) => {
+            progress(f);
+            if (stage) $('busy-text').textContent = `Auto cage: ${stage}…`;
+          },
+        },
+      );
+      store.set({ coords: 'mvc' });
+      const name = `${stem(model.name)}_auto_cage.obj`;
+      if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer))) return;
+      const rep = JSON.parse(r.report) as ValidityReport;
+      $('cagegen-counts').textContent = `${r.vertices} vertices, ${r.faces} faces`;
+      $('cagegen-auto').textContent = `${rep.valid ? 'VALID' : 'INVALID'} (${r.path})`;
+      $('cagegen-auto').title = rep.problems.join('\n');
+      $('cagegen-time').textContent = `${formatMs(performance.now() - t0)} (${r.stages})`;
+      if (!rep.valid) showMessage(`Auto cage: the cage is INVALID — ${rep.problems.join('; ')}.`, 'warning');
+    } catch (e) {
+      if (!(e instanceof CancelledError)) showMessage(`Auto cage: ${errorMessage(e)} The previous cage is kept.`);
+    }
+  });
   btn.addEventListener('click', async () => {
     const { model, skeleton } = s;
     if (!model) return;

@@ -1,0 +1,49 @@
+// Validity report and Auto cage (issue 16, app part): every cage gets a report in the Cage panel;
+// the beast's own cage is INVALID with 626 mesh vertices outside; Auto cage on a bare sample
+// loads a cage with its report (VALID or INVALID, as it is); Cancel mid-way keeps the previous cage.
+import { expect, test } from '@playwright/test';
+import { openApp, pickSample } from './helpers';
+
+test('the beast sample cage shows INVALID with 626 mesh vertices outside', async ({ page }) => {
+  test.setTimeout(180_000);
+  await openApp(page);
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cage-info')).toContainText('beast_cage', { timeout: 60_000 });
+  await expect(page.locator('#cv-status')).toHaveText(/^(VALID|INVALID)$/, { timeout: 120_000 });
+  await expect(page.locator('#cv-status')).toHaveText('INVALID');
+  await expect(page.locator('#cv-outside')).toHaveText('626');
+  await expect(page.locator('#cage-validity')).toHaveAttribute('data-state', 'invalid');
+  const facts = await page.locator('#cage-validity').innerText();
+  console.log(`[validity] beast cage: ${facts.replace(/\s+/g, ' ')}`);
+});
+
+test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the previous cage', async ({ page }) => {
+  test.setTimeout(300_000);
+  await openApp(page);
+  await pickSample(page, 'dinopet', '4,500');
+  await page.locator('#cagegen-panel summary').click();
+  await expect(page.locator('#btn-autocage')).toBeEnabled();
+  const t0 = Date.now();
+  await page.click('#btn-autocage');
+  await expect(page.locator('#busy-text')).toContainText('Auto cage');
+  await expect(page.locator('#cage-info')).toContainText('auto_cage', { timeout: 240_000 });
+  const secs = (Date.now() - t0) / 1000;
+  await expect(page.locator('#cagegen-auto')).toHaveText(/^(VALID|INVALID) \(/);
+  await expect(page.locator('#cv-status')).toHaveText(/^(VALID|INVALID)$/, { timeout: 60_000 });
+  // The panel's word and the Cage panel's independent report agree.
+  const word = ((await page.locator('#cagegen-auto').textContent()) ?? '').split(' ')[0];
+  await expect(page.locator('#cv-status')).toHaveText(word);
+  const info = (await page.locator('#cage-info').textContent()) ?? '';
+  console.log(`[auto-cage] dinopet: ${info}; ${await page.locator('#cagegen-auto').textContent()}; ` +
+    `${secs.toFixed(1)} s; ${await page.locator('#cagegen-time').textContent()}; ` +
+    `${(await page.locator('#cage-validity').innerText()).replace(/\s+/g, ' ')}`);
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 60_000 });
+
+  // Cancel mid-way: the cage stays the one we have.
+  await page.click('#btn-autocage');
+  await expect(page.locator('#busy-text')).toContainText('Auto cage:', { timeout: 30_000 });
+  await page.click('#btn-cancel');
+  await page.waitForTimeout(1500);
+  await expect(page.locator('#cage-info')).toHaveText(info);
+  await expect(page.locator('#busy')).toBeHidden();
+});
