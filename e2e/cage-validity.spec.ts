@@ -47,3 +47,41 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   await expect(page.locator('#cage-info')).toHaveText(info);
   await expect(page.locator('#busy')).toBeHidden();
 });
+
+const cageVertices = async (page: import('@playwright/test').Page) => {
+  const m = ((await page.locator('#cage-info').textContent()) ?? '').match(/([\d,]+) vertices/);
+  return m ? Number(m[1].replace(/,/g, '')) : 0;
+};
+
+test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {
+  test.setTimeout(300_000);
+  await openApp(page);
+  await pickSample(page, 'dinopet', '4,500');
+  await page.locator('#skeleton-panel summary').click();
+  await page.click('#btn-auto-skeleton');
+  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
+  await page.locator('#cagegen-panel summary').click();
+  await expect(page.locator('#btn-cagegen-suggest')).toBeHidden();
+  await page.click('#btn-skel-clear');
+  await expect(page.locator('#skel-bending')).toHaveText('0');
+  await expect(page.locator('#btn-cagegen-suggest')).toBeVisible();
+  await page.click('#btn-cagegen-suggest');
+  await expect.poll(async () => Number(await page.locator('#skel-bending').textContent())).toBeGreaterThan(0);
+  await expect(page.locator('#btn-cagegen-suggest')).toBeHidden();
+
+  await page.fill('#cagegen-sides', '4');
+  await page.click('#btn-cagegen');
+  await expect(page.locator('#cage-info')).toContainText('base_complex', { timeout: 120_000 });
+  const v4 = await cageVertices(page);
+  await page.fill('#cagegen-sides', '6');
+  await page.click('#btn-cagegen');
+  await expect.poll(() => cageVertices(page), { timeout: 120_000 }).not.toBe(v4);
+  const v6 = await cageVertices(page);
+  expect(v6 * 4).toBe(v4 * 6);
+  // Undo (no pose edit to undo): the n = 4 cage is back, with its own validity report.
+  await page.click('#mode-camera');
+  await page.click('#btn-undo');
+  await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v4);
+  await expect(page.locator('#cv-status')).toHaveText(/^(VALID|INVALID)$/, { timeout: 60_000 });
+  console.log(`[cage-gen undo] ${v6} → undo → ${v4} vertices`);
+});

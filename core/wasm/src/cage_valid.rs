@@ -9,7 +9,22 @@ use cagelab_cage::validity::{check, ValidityOptions};
 use cagelab_mesh::io;
 use cagelab_mesh::query::MeshQuery;
 use js_sys::Object;
+use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
+
+/// Close the running stage of `clock` into `laps` (adding to that stage's total).
+fn lap(laps: &RefCell<Vec<(String, f64)>>, clock: &RefCell<(String, f64)>) {
+    let (stage, t0) = clock.borrow().clone();
+    if stage.is_empty() {
+        return;
+    }
+    let ms = js_sys::Date::now() - t0;
+    let mut l = laps.borrow_mut();
+    match l.iter_mut().find(|(k, _)| *k == stage) {
+        Some(e) => e.1 += ms,
+        None => l.push((stage, ms)),
+    }
+}
 
 /// Validity report of `cage` around the character (`mesh_bytes`, a mesh file named `mesh_name`).
 /// Returns the report's JSON text (`ValidityReport::to_json`: valid, problems, closed, manifold,
@@ -29,22 +44,33 @@ pub fn cage_validity(cage: &CageArrays, mesh_bytes: &[u8], mesh_name: &str) -> R
 #[wasm_bindgen(js_name = autoCage)]
 pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function) -> Result<Object, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
-    let mut last = (String::new(), -1.0);
+    // Per-stage wall times from the stage changes the pipeline reports (its own clock is
+    // native-only): stage → milliseconds, summed over the fallback rounds, in first-seen order.
+    let laps: RefCell<Vec<(String, f64)>> = RefCell::new(Vec::new());
+    let clock = RefCell::new((String::new(), js_sys::Date::now()));
+    let mut last_f = -1.0;
     let mut cb = |stage: &str, f: f64| {
-        if stage != last.0 || f - last.1 >= 0.01 {
-            last = (stage.to_string(), f);
+        let changed = clock.borrow().0 != stage;
+        if changed {
+            lap(&laps, &clock);
+            *clock.borrow_mut() = (stage.to_string(), js_sys::Date::now());
+        }
+        if changed || f - last_f >= 0.01 {
+            last_f = f;
             let _ = progress.call2(&JsValue::NULL, &JsValue::from_f64(f), &JsValue::from_str(stage));
         }
     };
     // Cancel terminates the worker (the caller keeps its cage), so no cancel flag is polled here.
     let r = run_auto(&mesh, &AutoOptions::default(), &mut cb, &|| false).map_err(|e| JsError::new(&e.to_string()))?;
+    lap(&laps, &clock);
+    let stages: Vec<String> =
+        laps.borrow().iter().filter(|(k, _)| k != "done").map(|(k, ms)| format!("{k} {ms:.0} ms")).collect();
     let o = Object::new();
     set(&o, "obj", JsValue::from_str(&r.cage.to_obj()));
     set(&o, "vertices", r.cage.num_vertices() as u32);
     set(&o, "faces", r.cage.polygons.len() as u32);
     set(&o, "report", JsValue::from_str(&r.report.to_json().to_string()));
     set(&o, "path", JsValue::from_str(&r.path.describe()));
-    let stages: Vec<String> = r.stage_ms.iter().map(|(k, ms)| format!("{k} {ms:.0} ms")).collect();
     set(&o, "stages", JsValue::from_str(&stages.join(", ")));
     Ok(o)
 }

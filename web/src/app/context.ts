@@ -32,6 +32,8 @@ export type AnimApi = {
 export type SkeletonApi = {
   /** Start editing a new skeleton (fills `parsed.bendingParams`). */
   load(parsed: import('../protocol').ParsedSkeleton): void;
+  /** Replace the bending nodes by the suggestion; the number suggested, null when it failed. */
+  suggest(): number | null;
   undo(): void;
   redo(): void;
   canUndo(): boolean;

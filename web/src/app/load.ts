@@ -3,6 +3,7 @@
 
 import { errorMessage, fileSizeProblem, formatCount, formatMs } from '../format';
 import type { ModelRef } from '../project';
+import type { CageState } from './store';
 import { CancelledError } from '../protocol';
 import { sha256Hex } from '../storage';
 import { bindCurrent, refreshCompare } from './binding';
@@ -33,6 +34,7 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
   const keep = bytes.slice(0);
   try {
     const mesh = await app.worker.run('parseMesh', { bytes, name }, { transfer: [bytes], onProgress: progress });
+    replaced.length = 0;
     const v = app.viewer;
     v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, frame);
     v?.clearSkeleton();
@@ -72,6 +74,7 @@ export async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
 }
 
 export function clearCage(): void {
+  replaced.length = 0;
   app.viewer?.clearCage();
   app.store.set({ cage: null, weights: {} });
 }
@@ -94,7 +97,12 @@ export async function loadSample(id: string): Promise<void> {
   }
 }
 
-export async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<boolean> {
+/** Cages replaced by a generated one (Generate, Auto cage), newest last: Ctrl+Z (once the pose
+ * has nothing left to undo) brings the previous back. Any other cage load clears it. */
+const replaced: CageState[] = [];
+
+/** Load a cage file. `undoable`: the current cage can be brought back by Undo (a generated cage). */
+export async function loadCageBytes(name: string, bytes: ArrayBuffer, undoable = false): Promise<boolean> {
   const problem = fileSizeProblem(bytes.byteLength);
   if (problem) {
     showMessage(`${name}: ${problem}`);
@@ -104,30 +112,50 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer): Promise<b
     const model = s().model;
     const mesh = model ? { meshBytes: model.bytes.slice(0), meshName: model.name } : {};
     const parsed = await app.worker.run('parseCage', { bytes, name, ...mesh });
-    // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
-    // otherwise the keyed project is kept as it was and the new cage starts a new one.
-    const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
-    app.viewer?.setCage(parsed);
-    app.store.set({ cage: { name, parsed }, weights: {} });
-    hideMessage();
-    hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
-    app.viewport?.request();
-    if (parsed.closedError) {
-      showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
-    } else {
-      if (parsed.outside) {
-        showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
-      }
-      await bindCurrent();
-      await refreshCompare();
-    }
-    if (fork) app.store.set({ forked: fork });
+    const prev = s().cage;
+    await installCage({ name, parsed });
+    if (undoable && prev) replaced.push(prev);
+    else if (!undoable) replaced.length = 0;
     return true;
   } catch (e) {
     if (e instanceof CancelledError) return false;
     showMessage(`${name}: ${errorMessage(e)}${s().cage ? ' The previous cage is kept.' : ''}`);
     return false;
   }
+}
+
+/** Undo the last cage replacement (true: a previous cage is being restored). */
+export function undoCageReplacement(): boolean {
+  const prev = replaced.pop();
+  if (!prev) return false;
+  installCage(prev).then(
+    () => hints.set(`Undo: the previous cage ${prev.name} is back.`),
+    (e) => showMessage(`Undo: the previous cage could not be restored (${errorMessage(e)}).`),
+  );
+  return true;
+}
+
+/** Make `cage` the current rest cage: draw it, bind it (when closed), warn about its problems. */
+async function installCage(cage: CageState): Promise<void> {
+  const { name, parsed } = cage;
+  // Keyframes hold offsets per cage vertex: they survive a cage with the same vertex count;
+  // otherwise the keyed project is kept as it was and the new cage starts a new one.
+  const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
+  app.viewer?.setCage(parsed);
+  app.store.set({ cage: { name, parsed }, weights: {} });
+  hideMessage();
+  hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
+  app.viewport?.request();
+  if (parsed.closedError) {
+    showMessage(`${name}: ${parsed.closedError} Coordinates need a closed, manifold cage; it can still be edited.`, 'warning');
+  } else {
+    if (parsed.outside) {
+      showMessage(`${name}: ${formatCount(parsed.outside)} character vertices lie outside the cage; the deformation there is an extrapolation.`, 'warning');
+    }
+    await bindCurrent();
+    await refreshCompare();
+  }
+  if (fork) app.store.set({ forked: fork });
 }
 
 export async function loadCageFile(file: File): Promise<void> {

@@ -3,6 +3,7 @@
 
 import { ACTIONS, Actions, type ActionHost } from './actions';
 import { linkCameras, mirrorEdits } from './binding';
+import { undoCageReplacement } from './load';
 import { projectChanged } from './persist';
 import { app } from './context';
 import { poseOf } from '../project';
@@ -42,7 +43,8 @@ export const host: ActionHost = {
   undo() {
     if (s().mode === 'skeleton') app.skeleton?.undo();
     else {
-      app.act().undo();
+      // Pose edits first; once none is left, a generated cage gives back the one it replaced.
+      if (!app.act().undo() && undoCageReplacement()) return;
       cageEdited();
     }
   },

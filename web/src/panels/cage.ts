@@ -6,7 +6,7 @@ import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
 import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
-import { errorMessage, formatCount } from '../format';
+import { errorMessage, formatCount, formatMs } from '../format';
 import { COORDS_NAMES, offsetsOf, poseOf, type Coords } from '../project';
 import { CancelledError, type BoundKind, type ValidityReport } from '../protocol';
 
@@ -131,6 +131,7 @@ export function mount(app: App): void {
     cv('close', r ? formatCount(r.vertices_too_close) : '—');
     cv('clearance', r ? `min ${exp(r.min_clearance)} (required ${exp(r.clearance)})` : '—');
     cv('volume', r ? num(r.volume_ratio) : '—');
+    if (!r) cv('time', '—');
     cv('distance', r ? `${num(r.mean_distance, 4)} / ${num(r.max_distance, 4)} of the diagonal` : '—');
   };
   store.subscribe(['model', 'cage'], async () => {
@@ -144,11 +145,13 @@ export function mount(app: App): void {
     }
     showReport(null, 'checking', 'checking…');
     const arrays = { positions: cage.parsed.positions.slice(), sizes: cage.parsed.sizes.slice(), indices: cage.parsed.indices.slice() };
+    const t0 = performance.now();
     try {
       const text = await app.worker.run('cageValidity', { cage: arrays, meshBytes: model.bytes.slice(0), meshName: model.name });
       if (my !== token) return;
       const r = JSON.parse(text) as ValidityReport;
       showReport(r, r.valid ? 'valid' : 'invalid', r.valid ? 'VALID' : 'INVALID');
+      cv('time', formatMs(performance.now() - t0));
     } catch (e) {
       if (my !== token) return;
       checked = { cage: null, model: null };

@@ -2,7 +2,8 @@
 // current skeleton and its bending nodes — sections at the control nodes, tubes, branch joints,
 // symmetry — computed in the worker and loaded as the cage (the usual cage rules apply: a new
 // vertex count forks a keyed project, the cage is bound right away). Cancel (the busy overlay)
-// keeps the previous cage: the cage is only replaced once the result is back.
+// keeps the previous cage: the cage is only replaced once the result is back. A generated cage is
+// one undo step (Undo, once the pose has nothing left to undo, brings back the cage it replaced).
 
 import type { App } from '../app/context';
 import { loadCageBytes } from '../app/load';
@@ -15,9 +16,16 @@ export function mount(app: App): void {
   const s = store.state;
   const btn = $<HTMLButtonElement>('btn-cagegen');
   const auto = $<HTMLButtonElement>('btn-autocage');
+  const suggest = $<HTMLButtonElement>('btn-cagegen-suggest');
   store.subscribe(['skeleton', 'model'], () => {
     btn.disabled = !s.model || !s.skeleton;
     auto.disabled = !s.model;
+    // Without bending nodes only the leaves (and branch middles) get sections: offer the suggestion.
+    suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0 || !app.skeleton;
+  });
+  suggest.addEventListener('click', () => {
+    const k = app.skeleton?.suggest();
+    if (k === 0) showMessage('Cage generation: no bending node was suggested for this skeleton (no bend above the threshold).', 'info');
   });
   // Auto cage (issue 16): the whole pipeline from the bare mesh in one worker task, progress
   // labelled by stage; Cancel (the busy overlay) keeps the previous cage. The result is bound
@@ -39,7 +47,7 @@ export function mount(app: App): void {
       );
       store.set({ coords: 'mvc' });
       const name = `${stem(model.name)}_auto_cage.obj`;
-      if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer))) return;
+      if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer, true))) return;
       const rep = JSON.parse(r.report) as ValidityReport;
       $('cagegen-counts').textContent = `${r.vertices} vertices, ${r.faces} faces`;
       $('cagegen-auto').textContent = `${rep.valid ? 'VALID' : 'INVALID'} (${r.path})`;
@@ -81,7 +89,7 @@ export function mount(app: App): void {
         { onProgress: progress },
       );
       const name = `${stem(model.name)}_base_complex.obj`;
-      if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer))) return;
+      if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer, true))) return;
       const rep = JSON.parse(r.report) as { control_nodes: number; symmetry_used: boolean; symmetry_error: number | null };
       $('cagegen-control').textContent = String(rep.control_nodes);
       $('cagegen-counts').textContent = `${r.vertices} vertices, ${r.faces} faces`;

@@ -66,6 +66,24 @@ export class SkeletonTool {
       : `Skeleton · nodes: click a node or a curve to select · ${both}`;
   }
 
+  /** Replace the bending nodes by the §4.2 suggestion (the panel's smoothing and threshold), one
+   * undo step. Returns the number suggested (null: it failed, the message shown). */
+  suggest(): number | null {
+    const num = (id: string, d: number) => {
+      const x = Number($<HTMLInputElement>(id).value);
+      return Number.isFinite(x) && x >= 0 ? x : d;
+    };
+    try {
+      const k = this.v.skelSuggest(num('skel-smoothing', 1), num('skel-threshold', 0.15));
+      hints.set(`${k} bending nodes suggested (one undo step).`);
+      this.edited();
+      return k;
+    } catch (e) {
+      showMessage(`Suggest bending nodes: ${errorMessage(e)}`);
+      return null;
+    }
+  }
+
   /** A new skeleton was computed or loaded: start editing it. Fills `parsed.bendingParams`. */
   load(parsed: ParsedSkeleton): void {
     try {
@@ -200,19 +218,7 @@ export class SkeletonTool {
 
   private setupPanel(): void {
     $<HTMLSelectElement>('skel-submode').addEventListener('change', (e) => this.setSub((e.target as HTMLSelectElement).value as 'bending' | 'nodes'));
-    $('btn-skel-suggest').addEventListener('click', () => {
-      const num = (id: string, d: number) => {
-        const x = Number($<HTMLInputElement>(id).value);
-        return Number.isFinite(x) && x >= 0 ? x : d;
-      };
-      try {
-        const k = this.v.skelSuggest(num('skel-smoothing', 1), num('skel-threshold', 0.15));
-        hints.set(`${k} bending nodes suggested (one undo step).`);
-        this.edited();
-      } catch (e) {
-        showMessage(`Suggest bending nodes: ${errorMessage(e)}`);
-      }
-    });
+    $('btn-skel-suggest').addEventListener('click', () => this.suggest());
     $('btn-skel-clear').addEventListener('click', () => {
       if (this.v.skelClearBending()) this.edited();
     });
