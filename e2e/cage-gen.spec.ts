@@ -2,22 +2,10 @@
 // cage, with n·(control nodes) vertices; another Sides value changes the count; Cancel keeps the
 // previous cage.
 import { expect, test } from '@playwright/test';
-import { openApp, pickSample } from './helpers';
-
-const cageVertices = async (page: import('@playwright/test').Page) => {
-  const t = (await page.locator('#cage-info').textContent()) ?? '';
-  const m = t.match(/([\d,]+) vertices/);
-  return m ? Number(m[1].replace(/,/g, '')) : 0;
-};
+import { cageVertices, dinopetForCageGen } from './helpers';
 
 test('Generate makes the base complex the cage; Sides changes its vertex count; Cancel keeps it', async ({ page }) => {
-  await openApp(page);
-  await pickSample(page, 'dinopet', '4,500');
-  await page.locator('#skeleton-panel summary').click();
-  await page.click('#btn-auto-skeleton');
-  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
-  await page.locator('#cagegen-panel summary').click();
-  await expect(page.locator('#btn-cagegen')).toBeEnabled();
+  await dinopetForCageGen(page);
 
   await page.fill('#cagegen-sides', '4');
   await page.click('#btn-cagegen');

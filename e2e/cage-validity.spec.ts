@@ -2,7 +2,7 @@
 // the beast's own cage is INVALID with 626 mesh vertices outside; Auto cage on a bare sample
 // loads a cage with its report (VALID or INVALID, as it is); Cancel mid-way keeps the previous cage.
 import { expect, test } from '@playwright/test';
-import { openApp, pickSample } from './helpers';
+import { cageVertices, dinopetForCageGen, openApp, pickSample } from './helpers';
 
 test('the beast sample cage shows INVALID with 626 mesh vertices outside', async ({ page }) => {
   test.setTimeout(180_000);
@@ -48,19 +48,9 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   await expect(page.locator('#busy')).toBeHidden();
 });
 
-const cageVertices = async (page: import('@playwright/test').Page) => {
-  const m = ((await page.locator('#cage-info').textContent()) ?? '').match(/([\d,]+) vertices/);
-  return m ? Number(m[1].replace(/,/g, '')) : 0;
-};
-
 test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {
   test.setTimeout(300_000);
-  await openApp(page);
-  await pickSample(page, 'dinopet', '4,500');
-  await page.locator('#skeleton-panel summary').click();
-  await page.click('#btn-auto-skeleton');
-  await expect(page.locator('#skel-info')).toContainText('automatic', { timeout: 60_000 });
-  await page.locator('#cagegen-panel summary').click();
+  await dinopetForCageGen(page);
   await expect(page.locator('#btn-cagegen-suggest')).toBeHidden();
   await page.click('#btn-skel-clear');
   await expect(page.locator('#skel-bending')).toHaveText('0');

@@ -49,6 +49,19 @@ export async function pickSample(page: Page, id: string, vertices: string): Prom
   await settle(page);
 }
 
+/** The current cage's vertex count, read from the Cage panel (0 without a cage). */
+export async function cageVertices(page: Page): Promise<number> {
+  const m = ((await page.locator('#cage-info').textContent()) ?? '').match(/([\d,]+) vertices/);
+  return m ? Number(m[1].replace(/,/g, '')) : 0;
+}
+
+/** Dinopet with its automatic skeleton and the Cage generation panel open. */
+export async function dinopetForCageGen(page: Page): Promise<void> {
+  await dinopetWithSkeleton(page);
+  await page.locator('#cagegen-panel summary').click();
+  await expect(page.locator('#btn-cagegen')).toBeEnabled();
+}
+
 /** Wait until two animation frames have passed (the view has redrawn). */
 export async function settle(page: Page): Promise<void> {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
