@@ -38,7 +38,9 @@ test('QMVC on the triangle cage poses like MVC; on the quad cage it binds with o
   // Same cage pose, same weights (QMVC = MVC on triangles): the same picture.
   expect(diffFraction(mvc, await canvasImage(page))).toBeLessThan(0.001);
 
-  // The beast's quad cage: QMVC weights, 152 columns, saved as a weight file.
+  // The beast's quad cage: QMVC weights, 152 columns, saved as a weight file. Both cages have 152
+  // vertices, so the new cage's weights are told from the old ones by identity.
+  await page.evaluate(() => ((window as any).__oldQmvc = (window as any).__cagelab.app.store.state.weights.qmvc));
   await page.locator('#cage-input').setInputFiles({
     name: 'beast_cage_poly.obj',
     mimeType: 'text/plain',
@@ -46,12 +48,18 @@ test('QMVC on the triangle cage poses like MVC; on the quad cage it binds with o
   });
   await expect(page.locator('#cage-info')).toContainText('165 faces');
   // The new cage's weights (the panel still says qmvc from the previous cage while binding).
-  await page.waitForFunction(() => (window as any).__cagelab.state.weights.qmvc, null, { timeout: 280_000, polling: 500 });
+  await page.waitForFunction(
+    () => {
+      const q = (window as any).__cagelab.app.store.state.weights.qmvc;
+      return q && q !== (window as any).__oldQmvc;
+    },
+    null,
+    { timeout: 280_000, polling: 500 },
+  );
   console.log(`[coords] quad cage: ${await page.locator('#status-hint').textContent()}`);
   if (await page.locator('#message').isVisible()) await page.click('#message-close');
   const w = await page.evaluate(() => {
-    const s = (window as any).__cagelab.state;
-    const q = s.weights.qmvc;
+    const q = (window as any).__cagelab.app.store.state.weights.qmvc;
     let worst = 0;
     for (let r = 0; r < q.rows; r += 97) {
       let sum = 0;

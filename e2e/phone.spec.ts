@@ -104,7 +104,13 @@ test('a share link on a phone: fits the screen, whole character, touch orbit and
   // The drawer opens over the view, on the screen, and closes.
   await page.locator('#btn-panels').tap();
   await expect(page.locator('#panel')).toBeVisible();
-  await page.waitForTimeout(300);
+  // The drawer slides in (a CSS transition, slow on a loaded machine): wait for it to come to rest.
+  await expect
+    .poll(async () => {
+      const b = (await page.locator('#panel').boundingBox())!;
+      return b.x + b.width;
+    }, { timeout: 10_000 })
+    .toBeLessThanOrEqual(412.5);
   const p = (await page.locator('#panel').boundingBox())!;
   expect(p.x).toBeGreaterThanOrEqual(0);
   expect(p.x + p.width).toBeLessThanOrEqual(412.5);
