@@ -22,6 +22,7 @@ import * as displayPanel from './panels/display';
 import * as exportPanel from './panels/export';
 import * as fieldPanel from './panels/field';
 import * as helpPanel from './panels/help';
+import * as nextStepPanel from './panels/next-step';
 import * as modelPanel from './panels/model';
 import * as projectPanel from './panels/project';
 import * as skeletonPanel from './panels/skeleton';
@@ -57,6 +58,7 @@ async function start(): Promise<void> {
   modelPanel.mount(app);
   projectPanel.mount(app);
   helpPanel.mount(app, actions);
+  nextStepPanel.mount(app);
   actions.listen(window);
   const samples = toolbar.loadSamples(app);
   // Start-up marks (e2e/startup.spec.ts reads them): wasm compiled, GPU adapter + device ready,
