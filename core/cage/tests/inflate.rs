@@ -2,6 +2,8 @@
 //! symmetry, stays tight: on cages whose vertices lie on the skin (faces inside) built here, and on
 //! the shared beast and ogre cages, which leave mesh vertices outside.
 
+mod common;
+
 use cagelab_cage::inflate::{inflate, InflateOptions};
 use cagelab_cage::intersect::adjacent_triangles_meet;
 use cagelab_cage::validity::Mirror;
@@ -28,18 +30,7 @@ fn independent_valid(c: &Cage, m: &TriMesh) -> (usize, usize) {
     let outside = m
         .positions
         .iter()
-        .filter(|&&p| {
-            let w: f64 = t
-                .iter()
-                .map(|tr| {
-                    let (a, b, cc) = (tr[0] - p, tr[1] - p, tr[2] - p);
-                    let (la, lb, lc) = (a.length(), b.length(), cc.length());
-                    2.0 * a.dot(b.cross(cc)).atan2(la * lb * lc + a.dot(b) * lc + a.dot(cc) * lb + b.dot(cc) * la)
-                })
-                .sum::<f64>()
-                / (4.0 * std::f64::consts::PI);
-            (w - 1.0).abs() > 1e-6
-        })
+        .filter(|&&p| (common::winding(&t, p) - 1.0).abs() > 1e-6)
         .count();
     (pairs, outside)
 }

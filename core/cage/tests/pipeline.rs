@@ -3,6 +3,8 @@
 //! matches it, the connectivity is the final base complex's, symmetry is kept, and Cancel stops
 //! with an error (the caller keeps its previous state).
 
+mod common;
+
 use cagelab_cage::intersect::adjacent_triangles_meet;
 use cagelab_cage::pipeline::{auto_cage, AutoOptions, FallbackPath};
 use cagelab_mesh::DVec3;
@@ -28,18 +30,7 @@ fn horse_is_valid_and_every_verdict_is_honest() {
         let outside = mesh
             .positions
             .iter()
-            .filter(|&&p| {
-                let w: f64 = t
-                    .iter()
-                    .map(|tr| {
-                        let (a, b, c) = (tr[0] - p, tr[1] - p, tr[2] - p);
-                        let (la, lb, lc) = (a.length(), b.length(), c.length());
-                        2.0 * a.dot(b.cross(c)).atan2(la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la)
-                    })
-                    .sum::<f64>()
-                    / (4.0 * std::f64::consts::PI);
-                w <= 0.5
-            })
+            .filter(|&&p| common::winding(&t, p) <= 0.5)
             .count();
         assert_eq!(outside, rep.outside.len(), "{name}");
         let pairs = (0..t.len())

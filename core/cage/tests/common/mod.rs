@@ -81,3 +81,16 @@ pub fn assert_section_edges_in_cage(bc: &BaseComplex, what: &str) {
         }
     }
 }
+
+/// Generalized winding number of `tris` (#T triangles, 3 corners each) at `p`: the plain sum of
+/// Van Oosterom–Strackee solid angles / 4π, no BVH, no far-field approximation.
+pub fn winding(tris: &[[DVec3; 3]], p: DVec3) -> f64 {
+    tris.iter()
+        .map(|tr| {
+            let (a, b, c) = (tr[0] - p, tr[1] - p, tr[2] - p);
+            let (la, lb, lc) = (a.length(), b.length(), c.length());
+            2.0 * a.dot(b.cross(c)).atan2(la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la)
+        })
+        .sum::<f64>()
+        / (4.0 * std::f64::consts::PI)
+}
