@@ -17,6 +17,20 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS override the defaults.
+    let env = |k: &str| std::env::var(k).ok();
+    if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
+        opts.base.sides = n;
+    }
+    if env("CAGE_SYM").as_deref() == Some("off") {
+        opts.base.symmetry = cagelab_cage::SymmetryMode::Off;
+    }
+    if let Some(m) = env("CAGE_MARGIN").and_then(|v| v.parse().ok()) {
+        opts.inflate.margin = m;
+    }
+    if let Some(k) = env("CAGE_ROUNDS").and_then(|v| v.parse().ok()) {
+        opts.fallback_rounds = k;
+    }
     let r = match auto_cage(&mesh, &opts, &mut |_, _| {}, &|| false) {
         Ok(r) => r,
         Err(e) => return println!("{name}: {e}"),
@@ -28,6 +42,23 @@ fn main() {
     }
     for (i, (n, mv)) in r.inflate_log.iter().enumerate() {
         println!("  iteration {i}: {n} violations, largest move {:.4} of the diagonal", mv / mesh.bbox_diagonal());
+    }
+    // Where the pushes collide: the blocking pairs, with the sections of their corners.
+    let sec = |t: u32| -> Vec<u32> {
+        let tri = r.cage.triangles[t as usize];
+        tri.iter().map(|&v| r.base.vertex_section.get(v as usize).copied().unwrap_or(u32::MAX)).collect()
+    };
+    let mut bp = r.blocked_pairs.clone();
+    bp.sort();
+    bp.dedup();
+    for [a, b] in bp.iter().take(40) {
+        let (ta, tb) = (r.cage.triangles[*a as usize], r.cage.triangles[*b as usize]);
+        let shared = ta.iter().filter(|v| tb.contains(v)).count();
+        let kinds = |t: u32| sec(t).iter().map(|&s| r.base.control_nodes.get(s as usize).map(|n| format!("{}", n.describe())).unwrap_or("-".into())).collect::<Vec<_>>().join("|");
+        println!("  blocked {a}-{b}: shared {shared}; [{}] vs [{}]", kinds(*a), kinds(*b));
+    }
+    for &i in r.report.outside.iter().take(20) {
+        println!("  outside: mesh vertex {i} at {:.3?}", mesh.positions[i as usize]);
     }
     println!("path {}, {} iterations, {} blocked; stages {:?}", r.path.describe(), r.inflate_iterations, r.blocked_moves, r.stage_ms);
 }

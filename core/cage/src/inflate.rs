@@ -9,15 +9,25 @@
 //!    b); the triangle must move δ = n_t·(x − q) + target along its normal n_t at q, which the
 //!    least-norm split gives to its corners as s_k = δ·b_k / Σb² (a push at a corner moves only
 //!    that corner). A vertex moves along the normalised mean of its requests by their largest
-//!    projection on it (the thesis's pre-inflation rule). With `anchors` (a skeleton point per
-//!    mesh vertex), an outside vertex x pushes the triangle where the segment anchor → x leaves
-//!    the cage, toward x: the cage part that owns x, not a neighbouring limb's closer face.
+//!    projection on it (the thesis's pre-inflation rule). With `ways_in` (per mesh vertex its
+//!    integral line of −∇f into the interior), an outside vertex x pushes the triangle where
+//!    that line first leaves the cage from its inner end, toward x: the cage part the field
+//!    says owns x, not a neighbouring limb's closer face. (The straight segment to the nearest
+//!    skeleton point, used before, picked the horn's tube for a vertex on spot's head between
+//!    horn and ear; with the field's line spot went from INVALID after 92 iterations to VALID
+//!    in 5.)
 //! 3. *Symmetry*: mirrored vertices take the longer of their two steps (mirrored), and the
-//!    positions are re-mirrored exactly.
+//!    positions are re-mirrored exactly; a mirrored pair never crosses the plane (it stops
+//!    2·clearance short of it), else two parts facing each other across it (legs at the
+//!    crotch) swap sides and lock each other.
 //! 4. *Guard*: the triangles around moved vertices are tested exactly against every triangle;
 //!    vertices of intersecting pairs go back halfway (with their mirror partners), up to
 //!    `backtracks` times, then back to where they were — so no step creates a self-intersection
 //!    (pairs the input already had do not block; they stay INVALID unless the pushes undo them).
+//!
+//! Inside/outside during the iterations comes from the closest point's pseudo-normal
+//! ([`crate::side`]), exact for a cage without self-intersections (which the guard keeps), and
+//! about twice as fast as winding numbers near a coarse cage; the final report is exact.
 //!
 //! Only mesh vertices that may have become violations are re-tested: a vertex found inside at
 //! distance d stays inside at distance ≥ d − Δ while the cage's vertices move at most Δ in total
@@ -32,6 +42,7 @@
 //!
 //! The result's `stuck` lists where, for the fallback ladder in [`crate::pipeline`].
 
+use crate::side::Sides;
 use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
 use crate::Cage;
 use cagelab_mesh::query::MeshQuery;
@@ -86,18 +97,22 @@ pub struct Inflated {
     pub cancelled: bool,
     /// Per iteration: (violations pushed, largest vertex move).
     pub log: Vec<(usize, f64)>,
+    /// Cage triangle pairs that blocked a step in the last iteration (where the pushes collide).
+    pub blocked_pairs: Vec<[u32; 2]>,
 }
 
 /// Inflate `cage` around the mesh of `mesh` (see the module doc). `mirror`: vertex pairs kept
-/// mirror images. `anchors`: per mesh vertex (#M×3) an interior point it belongs to (e.g. its
-/// nearest skeleton point); an outside vertex then pushes the cage part between it and its
-/// anchor instead of merely the closest cage triangle (which may belong to a neighbouring limb). `progress(iteration fraction)`; `cancel()` true stops at the next iteration
+/// mirror images. `ways_in`: per mesh vertex (#M polylines) its way into the interior, the
+/// vertex first (e.g. its integral line of −∇f, [`cagelab_field::Field::trace_down`], or the
+/// segment to its nearest skeleton point); an outside vertex then pushes the cage triangle where
+/// that line first leaves the cage from its inner end — the cage part that owns the vertex —
+/// instead of merely the closest cage triangle (which may belong to a neighbouring limb). `progress(iteration fraction)`; `cancel()` true stops at the next iteration
 /// (the result then says `cancelled`, with the last accepted, self-intersection-free cage).
 pub fn inflate(
     cage: &Cage,
     mesh: &MeshQuery,
     mirror: Option<&Mirror>,
-    anchors: Option<&[DVec3]>,
+    ways_in: Option<&[Vec<DVec3>]>,
     opts: &InflateOptions,
     progress: &mut dyn FnMut(f64),
     cancel: &dyn Fn() -> bool,
@@ -119,7 +134,11 @@ pub fn inflate(
     let mut stuck = Vec::new();
     let mut cancelled = false;
     let mut log = Vec::new();
+    let mut blocked_pairs: Vec<[u32; 2]> = Vec::new();
     let mut cur = cage.with_positions(pos.clone()).unwrap_or_else(|_| cage.clone());
+    // Pseudo-normal side tests are exact only without self-intersections; the guard never adds
+    // any, so a clean start stays clean. Otherwise winding numbers throughout.
+    let clean = validity::self_intersections(&cur, None).is_empty();
     while iterations < opts.max_iterations {
         if cancel() {
             cancelled = true;
@@ -130,6 +149,15 @@ pub fn inflate(
         let tm = cur.trimesh();
         let cq = MeshQuery::new(&tm);
         let sign = if tm.signed_volume() < 0.0 { -1.0 } else { 1.0 };
+        let sides = clean.then(|| Sides::new(&tm));
+        // Inside the cage? From the closest point's pseudo-normal when the cage is clean, else
+        // (or when undecided) the winding number.
+        let is_inside = |x: DVec3, cp: &cagelab_mesh::query::ClosestPoint| -> bool {
+            match sides.as_ref().and_then(|s| s.outside(&tm, x, cp)) {
+                Some(out) => out == (sign < 0.0),
+                None => sign * cq.winding_number(x) > 0.5,
+            }
+        };
         // 1. Violations: (point, closest cage triangle) with the needed push δ.
         let mut pushes: Vec<(u32, DVec3, DVec3)> = Vec::new(); // (cage triangle, point on it, push)
         let mut hard = 0; // mesh vertices outside or closer than the clearance
@@ -138,12 +166,11 @@ pub fn inflate(
                 continue;
             }
             let x = m.positions[i];
-            let w = sign * cq.winding_number(x);
             let cp = cq.closest_point(x);
             if cp.face == u32::MAX {
                 continue;
             }
-            let inside = w > 0.5;
+            let inside = is_inside(x, &cp);
             let d = if inside { cp.distance } else { -cp.distance };
             slack[i] = d - target;
             if d < clearance {
@@ -154,10 +181,7 @@ pub fn inflate(
                 // part of the cage that owns x) moves toward x, to `target` beyond it; else the
                 // closest triangle. Inside but too close: the closest one, away from x.
                 let n = sign * tri_normal(&cur, cp.face as usize);
-                let owner = anchors.filter(|_| !inside).and_then(|a| {
-                    let s = a[i];
-                    (sign * cq.winding_number(s) > 0.5).then(|| cq.ray_hit(s, x - s, 1.0)).flatten()
-                });
+                let owner = ways_in.filter(|_| !inside).and_then(|w| exit_along(&cq, &is_inside, &w[i]));
                 match owner {
                     Some(h) => {
                         let dir = (x - h.point).try_normalize().unwrap_or(n);
@@ -245,12 +269,14 @@ pub fn inflate(
         let flags0: Vec<bool> = cur.triangles.iter().map(|t| t.iter().any(|&v| moving[v as usize])).collect();
         let before = validity::self_intersections(&cur, Some(&flags0));
         let mut rounds = 0;
+        blocked_pairs.clear();
         loop {
             for v in 0..nv {
                 pos[v] = old[v] + step[v] * scale[v];
             }
             if let Some(mi) = mirror {
                 symmetrize_positions(&mut pos, mi);
+                keep_sides(&mut pos, &cage.positions, mi, 2.0 * clearance);
             }
             let trial = cur.with_positions(pos.clone()).unwrap_or_else(|_| cur.clone());
             let flags: Vec<bool> = (0..trial.triangles.len())
@@ -263,6 +289,7 @@ pub fn inflate(
                 break;
             }
             rounds += 1;
+            blocked_pairs.extend_from_slice(&bad);
             let hit = vertices_of_pairs(&trial, &bad, mirror);
             let mut shortened = false;
             for v in 0..nv {
@@ -325,7 +352,21 @@ pub fn inflate(
             stuck.push((a + b + c) / 3.0);
         }
     }
-    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log }
+    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log, blocked_pairs }
+}
+
+/// Where the polyline `way` (outer end first) first leaves the cage, walking from its inner end
+/// (which must be inside the cage; None otherwise or when it never leaves).
+fn exit_along(
+    cq: &MeshQuery,
+    is_inside: &dyn Fn(DVec3, &cagelab_mesh::query::ClosestPoint) -> bool,
+    way: &[DVec3],
+) -> Option<cagelab_mesh::query::RayHit> {
+    let inner = *way.last()?;
+    if way.len() < 2 || !is_inside(inner, &cq.closest_point(inner)) {
+        return None;
+    }
+    way.windows(2).rev().find_map(|s| cq.ray_hit(s[1], s[0] - s[1], 1.0))
 }
 
 /// Distance from p to the box (lo, hi) (0 inside).
@@ -399,6 +440,26 @@ pub fn symmetrize_positions(pos: &mut [DVec3], mi: &Mirror) {
             let a = 0.5 * (pos[i] + mi.reflect(pos[j]));
             pos[i] = a;
             pos[j] = mi.reflect(a);
+        }
+    }
+}
+
+/// A mirrored pair never crosses the plane: two parts facing each other across it (legs at
+/// the crotch, arms against the body) would swap sides and collide, each pushed by the other's
+/// mesh. Vertex i of a pair (i ≠ j) stays on the side it started on (`start`), at least
+/// min(`gap`, half its starting distance) from the plane; its partner follows.
+pub(crate) fn keep_sides(pos: &mut [DVec3], start: &[DVec3], mi: &Mirror, gap: f64) {
+    for &[i, j] in &mi.pairs {
+        let (i, j) = (i as usize, j as usize);
+        if i == j || i >= pos.len() || j >= pos.len() || i >= start.len() {
+            continue;
+        }
+        let d0 = mi.normal.dot(start[i]) - mi.offset;
+        let keep = gap.min(0.5 * d0.abs());
+        let d = mi.normal.dot(pos[i]) - mi.offset;
+        if d0 != 0.0 && d * d0.signum() < keep {
+            pos[i] += (d0.signum() * keep - d) * mi.normal;
+            pos[j] = mi.reflect(pos[i]);
         }
     }
 }

@@ -45,6 +45,7 @@ pub mod predicates;
 pub mod proxy;
 pub mod report;
 pub mod section;
+pub mod side;
 pub mod symmetry;
 pub mod tube;
 pub mod validity;

@@ -86,6 +86,8 @@ pub struct AutoCage {
     pub pre_inflated: Cage,
     pub inflate_iterations: usize,
     pub blocked_moves: usize,
+    /// Cage triangle pairs that blocked the last inflation step.
+    pub blocked_pairs: Vec<[u32; 2]>,
     /// Per inflation iteration: (violations, largest move).
     pub inflate_log: Vec<(usize, f64)>,
     /// Faces of the proxy the skeleton/field/base complex came from (None: the full mesh).
@@ -144,8 +146,8 @@ pub fn auto_cage(
     let field = Field::build(&work, &skel, &opts.field, &mut |_| {})
         .map_err(|e| CageError::Skeleton(format!("the guiding field failed: {e}")))?;
     lap("field", &mut stage_ms);
-    let anchors = skeleton_anchors(&skel, &mesh.positions);
-    lap("anchors", &mut stage_ms);
+    let ways_in = ways_in(&skel, &field, &mesh.positions);
+    lap("ways_in", &mut stage_ms);
     let mut added = Vec::new();
     let mut round = 0;
     loop {
@@ -164,13 +166,19 @@ pub fn auto_cage(
         }
         progress("inflation", 0.7);
         let io = InflateOptions { expected_genus: Some(bc.report.genus), ..opts.inflate.clone() };
-        let r: Inflated = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&anchors), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
+        let r: Inflated = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
         lap("inflate", &mut stage_ms);
         if r.cancelled {
             return Err(cancelled());
         }
         let done = r.report.valid || round >= opts.fallback_rounds;
-        let new_nodes = if done { Vec::new() } else { bending_near(&skel, &bn, &r.stuck, &field) };
+        let new_nodes = if done {
+            Vec::new()
+        } else {
+            let mut nodes = split_blocked(&skel, &bc, &r.cage, &r.blocked_pairs, &bn, &field);
+            nodes.extend(bending_near(&skel, &bn, &nodes, &r.stuck, &field));
+            nodes
+        };
         if done || new_nodes.is_empty() {
             let path = if r.report.valid {
                 if added.is_empty() {
@@ -193,6 +201,7 @@ pub fn auto_cage(
                 pre_inflated: pre.cage,
                 inflate_iterations: r.iterations,
                 blocked_moves: r.blocked_moves,
+                blocked_pairs: r.blocked_pairs.clone(),
                 inflate_log: r.log,
                 proxy_faces: use_proxy.then_some(work.num_faces()),
                 stage_ms,
@@ -204,15 +213,55 @@ pub fn auto_cage(
     }
 }
 
+/// Where two tube parts block each other's inflation, each is too coarse to fit the room it
+/// has: split the tube segment each blocking cage triangle belongs to (a bending node halfway
+/// between its two sections, when both lie on one branch). At most 8 per round, each at least
+/// half a local radius from the other nodes.
+fn split_blocked(
+    skel: &Skeleton,
+    bc: &BaseComplex,
+    cage: &Cage,
+    blocked: &[[u32; 2]],
+    existing: &[BendingNode],
+    field: &Field,
+) -> Vec<BendingNode> {
+    let bs = branches::branches(skel);
+    let mut out: Vec<BendingNode> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for &t in blocked.iter().flatten() {
+        let Some(tri) = cage.triangles.get(t as usize) else { continue };
+        let mut secs: Vec<u32> = tri.iter().filter_map(|&v| bc.vertex_section.get(v as usize).copied()).collect();
+        secs.sort_unstable();
+        secs.dedup();
+        let nodes: Vec<_> = secs.iter().filter_map(|&s| bc.control_nodes.get(s as usize)).collect();
+        let [a, b] = nodes[..] else { continue };
+        if a.branch != b.branch || !seen.insert((a.branch, a.t.to_bits(), b.t.to_bits())) {
+            continue;
+        }
+        let Some(br) = bs.get(a.branch as usize) else { continue };
+        let tm = 0.5 * (a.t + b.t);
+        let n = BendingNode { branch: a.branch, t: tm, position: br.point_at(skel, tm) };
+        let r = field.max_ball_radius(n.position).max(1e-9 * field.bbox_diagonal());
+        let far = existing.iter().chain(out.iter()).all(|e| (e.position - n.position).length() > 0.5 * r);
+        if far && tm > 0.02 && tm < 0.98 {
+            out.push(n);
+            if out.len() >= 8 {
+                break;
+            }
+        }
+    }
+    out
+}
+
 /// New bending nodes on the skeleton nearest to the persistent violations (at most 4 per round,
-/// each at least two local radii from the existing ones, so a node is not added twice).
-fn bending_near(skel: &Skeleton, existing: &[BendingNode], stuck: &[DVec3], field: &Field) -> Vec<BendingNode> {
+/// each at least two local radii from the existing ones and `also`, so a node is not added twice).
+fn bending_near(skel: &Skeleton, existing: &[BendingNode], also: &[BendingNode], stuck: &[DVec3], field: &Field) -> Vec<BendingNode> {
     let bs = branches::branches(skel);
     let mut out: Vec<BendingNode> = Vec::new();
     for &p in stuck {
         let Some(n) = bending::nearest_on_branch(skel, &bs, p) else { continue };
         let r = field.max_ball_radius(n.position).max(1e-9 * field.bbox_diagonal());
-        let far = existing.iter().chain(out.iter()).all(|e| (e.position - n.position).length() > 2.0 * r);
+        let far = existing.iter().chain(also).chain(out.iter()).all(|e| (e.position - n.position).length() > 2.0 * r);
         let t_ok = n.t > 0.05 && n.t < 0.95;
         if far && t_ok {
             out.push(n);
@@ -222,6 +271,23 @@ fn bending_near(skel: &Skeleton, existing: &[BendingNode], stuck: &[DVec3], fiel
         }
     }
     out
+}
+
+/// Per point (#P×3, on the skin) its way in for [`inflate`]'s ownership rule: the integral line
+/// of −∇f down to f = 0.1 (the harmonic field decides which limb a skin point belongs to, not
+/// mere distance), continued by the segment to the nearest skeleton point; where the field
+/// gives no line, that segment alone.
+pub fn ways_in(skel: &Skeleton, field: &Field, points: &[DVec3]) -> Vec<Vec<DVec3>> {
+    let down: Vec<Vec<DVec3>> = points.iter().map(|&p| field.trace_down(p, 0.1)).collect();
+    let ends: Vec<DVec3> = down.iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect();
+    let anchors = skeleton_anchors(skel, &ends);
+    down.into_iter()
+        .zip(anchors)
+        .map(|(mut w, a)| {
+            w.push(a);
+            w
+        })
+        .collect()
 }
 
 /// For each point (#P×3), the nearest point on the skeleton's edges (#P×3): the interior point it

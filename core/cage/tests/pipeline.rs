@@ -14,8 +14,11 @@ fn load(name: &str) -> cagelab_mesh::TriMesh {
 }
 
 #[test]
-fn horse_is_valid_and_every_verdict_is_honest() {
-    for name in ["horse", "homer_simple"] {
+fn four_models_are_valid_and_every_verdict_is_honest() {
+    // Fully automatic VALID today (issue 16): horse, spot, cat, dinopet; homer_simple is not
+    // (its legs are 0.018 of the diagonal apart) and checks that an INVALID verdict is honest.
+    let valid = ["horse", "spot", "cat", "dinopet"];
+    for name in valid.into_iter().chain(["homer_simple"]) {
         let mesh = load(name);
         let mut stages = Vec::new();
         let r = auto_cage(&mesh, &AutoOptions::default(), &mut |s, _| stages.push(s.to_string()), &|| false).unwrap();
@@ -41,9 +44,9 @@ fn horse_is_valid_and_every_verdict_is_honest() {
         if let Some(e) = rep.symmetry_error {
             assert!(e < 1e-9, "{name}: symmetry error {e}");
         }
-        if name == "horse" {
-            assert!(rep.valid, "horse: {:?}", rep.problems);
-            assert!(rep.volume_ratio < 3.0, "horse: volume ratio {}", rep.volume_ratio);
+        if valid.contains(&name) {
+            assert!(rep.valid, "{name}: {:?}", rep.problems);
+            assert!(rep.volume_ratio < 3.0, "{name}: volume ratio {}", rep.volume_ratio);
         }
     }
 }

@@ -140,6 +140,48 @@ impl Field {
         Trace { hit: DVec3::splat(f64::NAN), path, status: TraceStatus::Stuck }
     }
 
+    /// Follow −∇f from `p` (typically a skin point) down toward the skeleton, until f ≤ `f_stop`
+    /// or the line stalls (a saddle, a flat spot, the edge of the domain). Returns the polyline
+    /// (#P points, `p` first); a single point when the field gives no direction at `p`.
+    /// Used to tell which part of the character a skin point belongs to (its integral line's
+    /// way in), e.g. by the cage inflation.
+    pub fn trace_down(&self, p: DVec3, f_stop: f64) -> Vec<DVec3> {
+        let cells = self.opts.step_cells.clamp(0.05, 2.0);
+        let mut path = vec![p];
+        let mut x = p;
+        let mut f = self.value(p).min(1.0);
+        if !f.is_finite() {
+            return path;
+        }
+        let max_steps = (4.0 * self.diag / (cells * self.stats().h_fine)).ceil() as usize + 16;
+        let mut step = cells * self.spacing_at(p);
+        for _ in 0..max_steps {
+            if f <= f_stop {
+                break;
+            }
+            let Some(k1) = self.direction(x) else { break };
+            let k2 = self.direction(x - k1 * (0.5 * step)).unwrap_or(k1);
+            let d = k2;
+            let y = x - d * step;
+            let fy = self.value(y);
+            if !fy.is_finite() {
+                break;
+            }
+            if fy >= f {
+                if step > cells * self.spacing_at(x) / 16.0 {
+                    step *= 0.5;
+                    continue;
+                }
+                break;
+            }
+            path.push(y);
+            x = y;
+            f = fy;
+            step = (step * 2.0).min(cells * self.spacing_at(x));
+        }
+        path
+    }
+
     /// Trace many seeds (#P) in order.
     pub fn trace_all(&self, seeds: &[DVec3]) -> Vec<Trace> {
         seeds.iter().map(|&p| self.trace(p)).collect()

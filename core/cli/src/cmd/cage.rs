@@ -246,9 +246,9 @@ fn valid_stages(
         return Ok((pre.cage, r, extra));
     }
     let t = Instant::now();
-    let anchors = pipeline::skeleton_anchors(&inp.skeleton, &full.positions);
+    let ways_in = pipeline::ways_in(&inp.skeleton, &inp.field, &full.positions);
     let io = inflate::InflateOptions { expected_genus: Some(bc.report.genus), ..Default::default() };
-    let r = inflate::inflate(&pre.cage, &q, mirror.as_ref(), Some(&anchors), &io, &mut |_| {}, &|| false);
+    let r = inflate::inflate(&pre.cage, &q, mirror.as_ref(), Some(&ways_in), &io, &mut |_| {}, &|| false);
     times.push(("inflate".into(), ms(t)));
     let extra = serde_json::json!({ "inflation": {
         "iterations": r.iterations, "blocked_moves": r.blocked_moves, "stuck": r.stuck.len(),
