@@ -60,5 +60,5 @@ fn main() {
     for &i in r.report.outside.iter().take(20) {
         println!("  outside: mesh vertex {i} at {:.3?}", mesh.positions[i as usize]);
     }
-    println!("path {}, {} iterations, {} blocked; stages {:?}", r.path.describe(), r.inflate_iterations, r.blocked_moves, r.stage_ms);
+    println!("path {}, {} iterations, {} blocked; stages {:?}", r.path_text(), r.inflate_iterations, r.blocked_moves, r.stage_ms);
 }

@@ -66,6 +66,8 @@ pub struct InflateOptions {
     pub patience: usize,
     /// Genus the result must have (the base complex's), checked in the final report.
     pub expected_genus: Option<i64>,
+    /// Answer a colliding step first by sliding (see [`inflate`]), then by halving.
+    pub slide: bool,
 }
 
 impl Default for InflateOptions {
@@ -79,6 +81,7 @@ impl Default for InflateOptions {
             max_travel: 0.2,
             patience: 25,
             expected_genus: None,
+            slide: true,
         }
     }
 }
@@ -290,6 +293,29 @@ pub fn inflate(
             }
             rounds += 1;
             blocked_pairs.extend_from_slice(&bad);
+            if rounds == 1 && opts.slide {
+                // First answer to a collision: slide. The corners of each colliding triangle
+                // lose the part of their step that goes toward the other triangle's plane (as
+                // it was before the step), so they still cover what they can sideways.
+                for &[a, b] in &bad {
+                    for (t, o) in [(a, b), (b, a)] {
+                        let [p, q, r] = validity::tri(&cur, o as usize);
+                        let n = (q - p).cross(r - p).normalize_or_zero();
+                        for &v in &cur.triangles[t as usize] {
+                            let v = v as usize;
+                            let side = n.dot(old[v] - p).signum();
+                            let along = step[v].dot(n);
+                            if along * side < 0.0 {
+                                step[v] -= along * n;
+                            }
+                        }
+                    }
+                }
+                if let Some(mi) = mirror {
+                    symmetrize_steps(&mut step, mi);
+                }
+                continue;
+            }
             let hit = vertices_of_pairs(&trial, &bad, mirror);
             let mut shortened = false;
             for v in 0..nv {

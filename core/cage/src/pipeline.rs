@@ -51,6 +51,10 @@ pub struct AutoOptions {
     pub proxy_faces: usize,
     /// Rounds of "add bending nodes and regenerate" before giving up.
     pub fallback_rounds: usize,
+    /// Inflation margins (fractions of the diagonal) tried in order on each base complex before
+    /// the next rung: a wider one gives the pushes more room to clear a thin gap (homer_simple
+    /// VALID at 5e-3, not at 2e-3), at the cost of tightness.
+    pub margins: Vec<f64>,
 }
 
 impl Default for AutoOptions {
@@ -67,6 +71,7 @@ impl Default for AutoOptions {
             inflate: InflateOptions::default(),
             proxy_faces: proxy::DEFAULT_PROXY_FACES,
             fallback_rounds: 2,
+            margins: vec![InflateOptions::default().margin, 5e-3],
         }
     }
 }
@@ -79,6 +84,8 @@ pub struct AutoCage {
     pub report: ValidityReport,
     pub path: FallbackPath,
     pub skeleton: Skeleton,
+    /// The inflation margin of the result (one of `AutoOptions::margins`).
+    pub margin: f64,
     /// Bending nodes used for the final base complex (suggested + added by the fallback).
     pub bending: Vec<BendingNode>,
     pub added_bending: Vec<BendingNode>,
@@ -94,6 +101,19 @@ pub struct AutoCage {
     pub proxy_faces: Option<usize>,
     /// (stage, milliseconds), in order.
     pub stage_ms: Vec<(String, f64)>,
+}
+
+impl AutoCage {
+    /// The path taken, with the inflation margin when it was not the first one tried, e.g.
+    /// "direct, margin 5.0e-3 of the diagonal".
+    pub fn path_text(&self) -> String {
+        let d = self.path.describe();
+        if self.margin != InflateOptions::default().margin && self.path != FallbackPath::Invalid {
+            format!("{d}, margin {:.1e} of the diagonal", self.margin)
+        } else {
+            d
+        }
+    }
 }
 
 /// The cage's mirror (plane + vertex pairs, self-pairs on the plane) from the base complex.
@@ -165,18 +185,34 @@ pub fn auto_cage(
             return Err(cancelled());
         }
         progress("inflation", 0.7);
-        let io = InflateOptions { expected_genus: Some(bc.report.genus), ..opts.inflate.clone() };
-        let r: Inflated = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
-        lap("inflate", &mut stage_ms);
-        if r.cancelled {
-            return Err(cancelled());
+        let margins = if opts.margins.is_empty() { vec![opts.inflate.margin] } else { opts.margins.clone() };
+        // The first (tightest) attempt tells the ladder where it got stuck.
+        let mut first: Option<Inflated> = None;
+        let mut r: Option<(Inflated, f64)> = None;
+        for &margin in &margins {
+            let io = InflateOptions { expected_genus: Some(bc.report.genus), margin, ..opts.inflate.clone() };
+            let a = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
+            if a.cancelled {
+                return Err(cancelled());
+            }
+            let valid = a.report.valid;
+            if first.is_none() {
+                first = Some(a.clone());
+            }
+            r = Some((a, margin));
+            if valid {
+                break;
+            }
         }
+        lap("inflate", &mut stage_ms);
+        let (r, margin) = r.expect("at least one margin");
+        let first = first.unwrap_or_else(|| r.clone());
         let done = r.report.valid || round >= opts.fallback_rounds;
         let new_nodes = if done {
             Vec::new()
         } else {
-            let mut nodes = split_blocked(&skel, &bc, &r.cage, &r.blocked_pairs, &bn, &field);
-            nodes.extend(bending_near(&skel, &bn, &nodes, &r.stuck, &field));
+            let mut nodes = split_blocked(&skel, &bc, &first.cage, &first.blocked_pairs, &bn, &field);
+            nodes.extend(bending_near(&skel, &bn, &nodes, &first.stuck, &field));
             nodes
         };
         if done || new_nodes.is_empty() {
@@ -194,6 +230,7 @@ pub fn auto_cage(
                 cage: r.cage,
                 report: r.report,
                 path,
+                margin,
                 skeleton: skel,
                 bending: bn,
                 added_bending: added,

@@ -70,7 +70,7 @@ pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function
     set(&o, "vertices", r.cage.num_vertices() as u32);
     set(&o, "faces", r.cage.polygons.len() as u32);
     set(&o, "report", JsValue::from_str(&r.report.to_json().to_string()));
-    set(&o, "path", JsValue::from_str(&r.path.describe()));
+    set(&o, "path", JsValue::from_str(&r.path_text()));
     set(&o, "stages", JsValue::from_str(&stages.join(", ")));
     Ok(o)
 }

@@ -83,7 +83,7 @@ fn row(name: &str, mesh: &cagelab_mesh::TriMesh, r: &AutoCage, secs: f64) -> Vec
         format!("{:.4}", v.max_distance),
         format!("{:.1e}", v.min_clearance / v.mesh_diagonal),
         v.symmetry_error.map_or("-".into(), |e| format!("{e:.1e}")),
-        r.path.describe(),
+        r.path_text(),
     ]
 }
 
