@@ -51,6 +51,11 @@ pub struct AutoOptions {
     pub proxy_faces: usize,
     /// Rounds of "add bending nodes and regenerate" before giving up.
     pub fallback_rounds: usize,
+    /// A skeleton to start from instead of the automatic one (radii measured; `cagelab cage
+    /// --skeleton`). None: automatic.
+    pub given_skeleton: Option<Skeleton>,
+    /// Bending nodes to start from instead of the suggestion (`--bending FILE|none`). None: suggested.
+    pub given_bending: Option<Vec<BendingNode>>,
 }
 
 impl Default for AutoOptions {
@@ -67,6 +72,8 @@ impl Default for AutoOptions {
             inflate: InflateOptions::default(),
             proxy_faces: proxy::DEFAULT_PROXY_FACES,
             fallback_rounds: 2,
+            given_skeleton: None,
+            given_bending: None,
         }
     }
 }
@@ -130,12 +137,18 @@ pub fn auto_cage(
         return Err(cancelled());
     }
     progress("skeleton", 0.05);
-    let skel = auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
-        .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?;
+    let skel = match &opts.given_skeleton {
+        Some(s) => s.clone(),
+        None => auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
+            .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?,
+    };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);
-    let mut bn = bending::suggest_inside(&skel, &work_q, &opts.suggest)
-        .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?;
+    let mut bn = match &opts.given_bending {
+        Some(b) => b.clone(),
+        None => bending::suggest_inside(&skel, &work_q, &opts.suggest)
+            .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?,
+    };
     lap("bending", &mut stage_ms);
     if cancel() {
         return Err(cancelled());

@@ -62,3 +62,45 @@ fn cage_bad_input_says_what_is_wrong() {
     assert!(err.contains("skeleton") && err.lines().count() == 1, "{err}");
     assert!(!d.join("c.obj").exists());
 }
+
+/// `--stage final` goes down *Auto cage*'s fallback ladder: the report's path, its VALID word, the
+/// exit status and an independent `cagelab validate` of the written cage (same genus required) agree.
+fn final_stage_agrees_with_validate(model: &str) {
+    let d = dir(&format!("final-{model}"));
+    let mesh = format!("{DATA}/meshes/{model}.obj");
+    let o = cagelab(&d, &["cage", &mesh, "-o", "c.obj", "--report", "r.json"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("r.json")).unwrap()).unwrap();
+    let path = r["path"].as_str().unwrap_or_else(|| panic!("no path in the report: {r}"));
+    let valid = r["validity"]["valid"].as_bool().unwrap();
+    let added = r["bending_added"].as_u64().unwrap();
+    assert_eq!(r["stage"], "final");
+    // The path is one rung of the ladder and says the same as the verdict and the added nodes.
+    match path {
+        "direct" => assert!(valid && added == 0, "{path}: valid {valid}, {added} added"),
+        "invalid" => assert!(!valid, "{path} but VALID"),
+        p => assert!(valid && p == format!("{added} bending node(s) added"), "{p}: valid {valid}, {added} added"),
+    }
+    assert!(out.contains(&format!("path            {path}")), "{out}");
+    assert_eq!(o.status.success(), valid, "exit {:?} for valid {valid}", o.status.code());
+    // The cage file on disk, checked by the other command.
+    let genus = r["genus"].as_i64().unwrap().to_string();
+    let v = cagelab(&d, &["validate", &mesh, "c.obj", "--genus", &genus, "--report", "v.json"]);
+    let vr: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("v.json")).unwrap()).unwrap();
+    assert_eq!(v.status.success(), valid, "validate says {:?}, cage says valid {valid}", vr["problems"]);
+    assert_eq!(vr["valid"].as_bool(), Some(valid));
+    for k in ["vertices_outside", "self_intersecting_pairs", "vertices_too_close"] {
+        assert_eq!(vr[k], r["validity"][k], "{k}");
+    }
+    println!("{model}: path {path}, valid {valid}, exit {:?}, {} cage vertices", o.status.code(), vr["cage_vertices"]);
+}
+
+#[test]
+fn final_stage_horse_path_exit_and_validate_agree() {
+    final_stage_agrees_with_validate("horse");
+}
+
+#[test]
+fn final_stage_homer_simple_path_exit_and_validate_agree() {
+    final_stage_agrees_with_validate("homer_simple");
+}
