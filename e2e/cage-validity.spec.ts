@@ -2,7 +2,53 @@
 // the beast's own cage is INVALID with 626 mesh vertices outside; Auto cage on a bare sample
 // loads a cage with its report (VALID or INVALID, as it is); Cancel mid-way keeps the previous cage.
 import { expect, test } from '@playwright/test';
-import { cageVertices, dinopetForCageGen, openApp, pickSample } from './helpers';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { cageVertices, canvasImage, dinopetForCageGen, openApp, pickSample, SHARED, type Image } from './helpers';
+
+type V3 = [number, number, number];
+/** Vertices and polygons of an OBJ file (1-based `f a b c`, `a/b/c` tokens allowed). */
+function readObj(path: string): { v: V3[]; f: number[][] } {
+  const v: V3[] = [];
+  const f: number[][] = [];
+  for (const line of readFileSync(path, 'utf8').split('\n')) {
+    const t = line.trim().split(/\s+/);
+    if (t[0] === 'v') v.push([Number(t[1]), Number(t[2]), Number(t[3])]);
+    if (t[0] === 'f') f.push(t.slice(1).map((x) => Number(x.split('/')[0]) - 1));
+  }
+  return { v, f };
+}
+const sub = (a: V3, b: V3): V3 => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const len = (a: V3) => Math.hypot(a[0], a[1], a[2]);
+/** Winding number of p for the polygons (fan-triangulated): Σ solid angles / 4π (Van Oosterom &
+ * Strackee), written here independently of the app. */
+function winding(cage: { v: V3[]; f: number[][] }, p: V3): number {
+  let w = 0;
+  for (const poly of cage.f)
+    for (let k = 1; k + 1 < poly.length; k++) {
+      const [a, b, c] = [cage.v[poly[0]], cage.v[poly[k]], cage.v[poly[k + 1]]].map((q) => sub(q, p));
+      const [la, lb, lc] = [len(a), len(b), len(c)];
+      const det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+      const dot = (x: V3, y: V3) => x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+      w += 2 * Math.atan2(det, la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb);
+    }
+  return w / (4 * Math.PI);
+}
+/** The camera's target and distance from the viewer's `cagelab-camera 1 tx ty tz d …` text. */
+async function camera(page: import('@playwright/test').Page): Promise<{ target: V3; distance: number }> {
+  const t = (await page.evaluate(() => (window as any).__cagelab.viewer.cameraText())) as string;
+  const n = t.split(/\s+/).slice(2).map(Number);
+  return { target: [n[0], n[1], n[2]], distance: n[3] };
+}
+/** Pixels in the highlight's colours: red faces (sRGB ≈ 239, 40, 40) and magenta / amber dots. */
+function highlightPixels(img: Image): number {
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    const [r, g, b] = [img.data[i], img.data[i + 1], img.data[i + 2]];
+    if (r > 200 && g < 90 && (b < 90 || b > 180)) n++;
+  }
+  return n;
+}
 
 test('the beast sample cage shows INVALID with 626 mesh vertices outside', async ({ page }) => {
   test.setTimeout(180_000);
@@ -15,6 +61,56 @@ test('the beast sample cage shows INVALID with 626 mesh vertices outside', async
   await expect(page.locator('#cage-validity')).toHaveAttribute('data-state', 'invalid');
   const facts = await page.locator('#cage-validity').innerText();
   console.log(`[validity] beast cage: ${facts.replace(/\s+/g, ' ')}`);
+});
+
+test("the beast cage's offenders are drawn (red faces, dots) and a report line frames the first one", async ({ page }) => {
+  test.setTimeout(180_000);
+  await openApp(page);
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cv-status')).toHaveText('INVALID', { timeout: 120_000 });
+  await expect(page.locator('#cv-outside')).toHaveText('626');
+  const box = page.locator('#cage-validity');
+  const count = async (id: string) => Number(((await page.locator(id).textContent()) ?? '').replace(/,/g, ''));
+  const [self, crossing, close] = [await count('#cv-self'), await count('#cv-crossing'), await count('#cv-close')];
+  // What the viewer handed to the renderer: one red face per offending polygon, one dot per
+  // offending mesh vertex (outside + too close).
+  expect(crossing).toBeGreaterThan(0);
+  if (self === 0) await expect(box).toHaveAttribute('data-red-faces', String(crossing));
+  await expect(box).toHaveAttribute('data-dots', String(626 + close));
+  // The highlight is on the screen: its colours appear with it and go without it.
+  const on = highlightPixels(await canvasImage(page));
+  await page.uncheck('#cv-highlight');
+  await expect(box).toHaveAttribute('data-red-faces', '0');
+  await expect(box).toHaveAttribute('data-dots', '0');
+  const off = highlightPixels(await canvasImage(page));
+  expect(on).toBeGreaterThan(off + 50);
+  await page.check('#cv-highlight');
+  await expect(box).toHaveAttribute('data-dots', String(626 + close));
+
+  // Click "Mesh vertices outside": the camera moves onto a mesh vertex that the test finds outside
+  // the cage by its own winding number, closer than before.
+  const mesh = readObj(join(SHARED, 'meshes', 'beast.obj'));
+  const cage = readObj(join(SHARED, 'cages', 'beast_cage_poly.obj')) // the sample's cage, byte for byte;
+  const before = await camera(page);
+  await expect(page.locator('#cv-row-outside')).toHaveClass(/cv-go/);
+  await page.click('#cv-row-outside');
+  const after = await camera(page);
+  const near = mesh.v.map((p, i) => [len(sub(p, after.target)), i]).sort((a, b) => a[0] - b[0])[0];
+  expect(near[0]).toBeLessThan(1e-4);
+  expect(Math.abs(winding(cage, mesh.v[near[1]]))).toBeLessThan(0.5);
+  expect(len(sub(after.target, before.target))).toBeGreaterThan(1e-3);
+  expect(after.distance).toBeLessThan(before.distance / 3);
+  await expect(page.locator('#status-hint')).toContainText(`vertex ${near[1]}`);
+
+  // Click "Faces touching the mesh": the camera centres on one of the cage's faces.
+  await page.click('#cv-row-crossing');
+  const onFace = await camera(page);
+  const centre = (poly: number[]) =>
+    [0, 1, 2].map((k) => (Math.min(...poly.map((i) => cage.v[i][k])) + Math.max(...poly.map((i) => cage.v[i][k]))) / 2) as V3;
+  const nearest = Math.min(...cage.f.map((poly) => len(sub(centre(poly), onFace.target))));
+  expect(nearest).toBeLessThan(1e-4);
+  console.log(`[validity] beast highlight: ${crossing} red faces, ${626 + close} dots, ${on} vs ${off} highlight px; ` +
+    `outside → vertex ${near[1]}, distance ${before.distance.toFixed(3)} → ${after.distance.toFixed(3)}`);
 });
 
 test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the previous cage', async ({ page }) => {

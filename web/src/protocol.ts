@@ -56,6 +56,10 @@ export type ValidityReport = {
   oriented: boolean;
   genus: number | null;
   self_intersecting_pairs: number;
+  /** Offender lists (the mesh-vertex ones capped at `lists_capped_at` entries; the counts are not). */
+  self_intersecting_polygons: number[];
+  outside: number[];
+  too_close: number[];
   triangles_crossing_mesh: number[];
   polygons_crossing_mesh: number[];
   mesh_crossing_pairs: number;

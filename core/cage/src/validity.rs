@@ -23,6 +23,10 @@ use cagelab_mesh::{topology, DVec3};
 /// Default clearance, as a fraction of the mesh's bbox diagonal.
 pub const DEFAULT_CLEARANCE: f64 = 1e-4;
 
+/// The JSON report lists at most this many offenders per list (the first ones, ascending; the
+/// counts are exact): a cage far off a large mesh can leave every vertex outside.
+pub const JSON_LIST_CAP: usize = 10_000;
+
 /// Mirror symmetry of a cage: plane n·x = d (n unit) and the vertex pairs (i, j) that should be
 /// mirror images (i = j for vertices on the plane).
 #[derive(Clone, Debug, PartialEq)]
@@ -376,8 +380,10 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
 }
 
 impl ValidityReport {
-    /// Every figure as JSON (offender lists included), for the CLI report and the app.
+    /// Every figure as JSON (offender lists included, each cut at [`JSON_LIST_CAP`]), for the CLI
+    /// report and the app.
     pub fn to_json(&self) -> serde_json::Value {
+        let cap = |l: &[u32]| l[..l.len().min(JSON_LIST_CAP)].to_vec();
         serde_json::json!({
             "valid": self.valid,
             "problems": self.problems,
@@ -391,17 +397,18 @@ impl ValidityReport {
             "cage_vertices": self.cage_vertices,
             "cage_polygons": self.cage_polygons,
             "cage_triangles": self.cage_triangles,
-            "degenerate_triangles": self.degenerate_triangles,
+            "degenerate_triangles": cap(&self.degenerate_triangles),
             "self_intersecting_pairs": self.self_intersections.len(),
-            "self_intersections": self.self_intersections,
-            "self_intersecting_polygons": self.self_intersecting_polygons,
+            "self_intersections": self.self_intersections[..self.self_intersections.len().min(JSON_LIST_CAP)],
+            "self_intersecting_polygons": cap(&self.self_intersecting_polygons),
             "mesh_crossing_pairs": self.mesh_crossing_pairs,
-            "triangles_crossing_mesh": self.triangles_crossing_mesh,
-            "polygons_crossing_mesh": self.polygons_crossing_mesh,
+            "triangles_crossing_mesh": cap(&self.triangles_crossing_mesh),
+            "polygons_crossing_mesh": cap(&self.polygons_crossing_mesh),
             "vertices_outside": self.outside.len(),
-            "outside": self.outside,
+            "outside": cap(&self.outside),
             "vertices_too_close": self.too_close.len(),
-            "too_close": self.too_close,
+            "too_close": cap(&self.too_close),
+            "lists_capped_at": JSON_LIST_CAP,
             "clearance": self.clearance,
             "min_clearance": finite_or_null(self.min_clearance),
             "volume_ratio": finite_or_null(self.volume_ratio),

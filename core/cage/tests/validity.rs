@@ -205,3 +205,16 @@ fn symmetry_error() {
     let diag = mesh.bbox_diagonal();
     assert!((r.symmetry_error.unwrap() - 0.01 / diag).abs() < 1e-9);
 }
+
+#[test]
+fn json_lists_are_capped_and_counts_are_not() {
+    use cagelab_cage::validity::{ValidityReport, JSON_LIST_CAP};
+    let n = JSON_LIST_CAP + 2345;
+    let r = ValidityReport { outside: (0..n as u32).collect(), too_close: vec![7, 9], ..Default::default() };
+    let j = r.to_json();
+    assert_eq!(j["vertices_outside"], n);
+    let out = j["outside"].as_array().unwrap();
+    assert_eq!(out.len(), JSON_LIST_CAP);
+    assert_eq!((out[0].as_u64(), out[JSON_LIST_CAP - 1].as_u64()), (Some(0), Some(JSON_LIST_CAP as u64 - 1)));
+    assert_eq!(j["too_close"], serde_json::json!([7, 9]));
+}

@@ -98,6 +98,15 @@ impl Camera {
         self.distance = r / half.sin() * 1.05;
     }
 
+    /// Frame the part [lo, hi] of a scene [scene_lo, scene_hi] (e.g. one offending cage face):
+    /// like [`Camera::frame`] for the part (viewing direction kept), but the near / far planes
+    /// still hold the whole scene, so nothing around the part is clipped away.
+    pub fn frame_part(&mut self, lo: Vec3, hi: Vec3, aspect: f32, scene_lo: Vec3, scene_hi: Vec3) {
+        self.frame(lo, hi, aspect);
+        let scene = (scene_hi - scene_lo).length() * 0.5 + ((scene_lo + scene_hi) * 0.5 - self.target).length();
+        self.scene_radius = self.scene_radius.max(scene);
+    }
+
     /// Move back along the view direction (target and angles kept) until the box [lo, hi] fits a
     /// view of `aspect`: e.g. a camera shared from a wide screen, opened on a phone. Never moves
     /// closer. The sphere around the target through the box's far side must fit the narrower of
@@ -200,6 +209,36 @@ mod tests {
 
     fn approx(a: Vec3, b: Vec3, eps: f32) -> bool {
         (a - b).length() <= eps
+    }
+
+    #[test]
+    fn frame_part_centres_the_part_keeps_the_direction_and_clips_nothing_of_the_scene() {
+        let mut c = Camera::default();
+        c.orbit(40.0, -25.0);
+        let (yaw, pitch) = (c.yaw, c.pitch);
+        let (slo, shi) = (Vec3::new(-1.0, -2.0, -1.0), Vec3::new(1.0, 2.0, 1.0));
+        let (lo, hi) = (Vec3::new(0.8, 1.5, 0.2), Vec3::new(0.9, 1.6, 0.3));
+        let (w, h) = (800.0, 600.0);
+        c.frame_part(lo, hi, w / h, slo, shi);
+        assert!(approx(c.target, (lo + hi) * 0.5, 1e-6));
+        assert_eq!((c.yaw, c.pitch), (yaw, pitch));
+        let corners = |a: Vec3, b: Vec3| (0..8).map(move |k| Vec3::new([a.x, b.x][k & 1], [a.y, b.y][(k >> 1) & 1], [a.z, b.z][k >> 2]));
+        for p in corners(lo, hi) {
+            let (x, y, z) = c.project(p, w, h).unwrap();
+            assert!((0.0..=w).contains(&x) && (0.0..=h).contains(&y) && (0.0..1.0).contains(&z), "{p} → {x} {y} {z}");
+        }
+        // The part fills a good share of the view (it is framed, not just centred).
+        let xs: Vec<f32> = corners(lo, hi).map(|p| c.project(p, w, h).unwrap().1).collect();
+        let span = xs.iter().copied().fold(f32::MIN, f32::max) - xs.iter().copied().fold(f32::MAX, f32::min);
+        assert!(span > 0.2 * h, "{span}");
+        // Every scene corner in front of the eye beyond the near plane is before the far plane.
+        let near = (c.distance - 2.0 * c.scene_radius).max(c.distance * 0.002);
+        for p in corners(slo, shi) {
+            if (p - c.eye()).dot(-c.back()) > near {
+                assert!(c.project(p, w, h).unwrap().2 <= 1.0, "{p} clipped by the far plane");
+            }
+        }
+        assert!(c.scene_radius >= (shi - slo).length() * 0.5);
     }
 
     #[test]

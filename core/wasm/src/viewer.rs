@@ -11,6 +11,7 @@ use cagelab_edit::cage_view::{interleave_with_normals, CageView};
 use cagelab_edit::posing::{drag_rotation, drag_translation, SelectOp};
 
 mod skel_bindings;
+mod validity_bindings;
 
 #[wasm_bindgen]
 pub struct Viewer {
@@ -38,6 +39,9 @@ pub struct Viewer {
     slice_tris: Option<(Vec<f32>, Vec<u32>, usize)>,
     /// The skeleton's drawn points bound to the cage, so it is drawn posed with the character.
     skel_pose: cagelab_edit::skeleton_pose::PointBinding,
+    /// The current cage's validity offenders, drawn red (see `validity_bindings`).
+    offenders: cagelab_edit::validity_view::Offenders,
+    show_offenders: bool,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -61,6 +65,8 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         force_cpu: false,
         skel_pose: Default::default(),
         slice_tris: None,
+        offenders: Default::default(),
+        show_offenders: true,
     })
 }
 
@@ -86,6 +92,8 @@ impl Viewer {
         if let Some(c) = self.cage.as_mut() {
             c.bound = None;
         }
+        // The offenders' vertex indices were the old character's.
+        self.clear_offenders();
         if bbox.len() == 6 {
             let b = (Vec3::new(bbox[0], bbox[1], bbox[2]), Vec3::new(bbox[3], bbox[4], bbox[5]));
             self.bbox = Some(b);
@@ -217,6 +225,8 @@ impl Viewer {
     pub fn set_cage(&mut self, cage: &CageArrays) -> Result<(), JsError> {
         let cage = cage.to_cage()?;
         self.cage = Some(CageView::new(cage));
+        // No highlight until the panel gives the new cage's report.
+        self.clear_offenders();
         self.update_cage_overlay();
         Ok(())
     }
@@ -224,6 +234,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = clearCage)]
     pub fn clear_cage(&mut self) {
         self.cage = None;
+        self.clear_offenders();
         self.update_cage_overlay();
         self.show_rest_character();
         self.skel_follow_pose();
@@ -647,6 +658,7 @@ impl Viewer {
                 self.gpu.set_spheres("handles", &[]);
             }
         }
+        self.update_offender_faces();
     }
 
     /// After any pose change: redraw the cage and re-deform the character.

@@ -113,11 +113,61 @@ export function mount(app: App): void {
 
   // The validity report (issue 16) of every rest cage, loaded, generated or rebound: computed in the
   // worker whenever the cage or the character changes; a stale answer (the cage changed meanwhile)
-  // is dropped.
+  // is dropped. Its offenders are handed to the viewer (red cage faces, dots on mesh vertices) and a
+  // click on a line with offenders frames the first one.
   let checked: { cage: unknown; model: unknown } = { cage: null, model: null };
   let token = 0;
+  let report: ValidityReport | null = null;
   const cv = (id: string, text: string) => ($(`cv-${id}`).textContent = text);
+  const highlight = $<HTMLInputElement>('cv-highlight');
+  const showOffenders = () => {
+    const viewer = app.viewer;
+    const box = $('cage-validity');
+    if (viewer) {
+      const r = report;
+      if (r && !r.valid) {
+        const polys = [...new Set([...r.self_intersecting_polygons, ...r.polygons_crossing_mesh])];
+        viewer.setOffenders(Uint32Array.from(polys), Uint32Array.from(r.outside), Uint32Array.from(r.too_close));
+      } else {
+        viewer.clearOffenders();
+      }
+      viewer.setShowOffenders(highlight.checked);
+      // What the renderer was given, for tests and the tooltip.
+      const [faces, dots] = viewer.offenderCounts();
+      box.dataset.redFaces = String(faces);
+      box.dataset.dots = String(dots);
+      app.viewport?.request();
+    }
+  };
+  highlight.addEventListener('change', showOffenders);
+  // Each line with offenders → how to frame its first one.
+  const lines: Record<string, (r: ValidityReport) => { what: string; polygon?: number; vertex?: number } | null> = {
+    self: (r) => (r.self_intersecting_polygons.length ? { what: 'self-intersecting cage face', polygon: r.self_intersecting_polygons[0] } : null),
+    crossing: (r) => (r.polygons_crossing_mesh.length ? { what: 'cage face touching the mesh', polygon: r.polygons_crossing_mesh[0] } : null),
+    outside: (r) => (r.outside.length ? { what: 'mesh vertex outside the cage', vertex: r.outside[0] } : null),
+    close: (r) => (r.too_close.length ? { what: 'mesh vertex too close to the cage', vertex: r.too_close[0] } : null),
+  };
+  const frameFirst = (key: string) => {
+    const viewer = app.viewer;
+    const t = report && lines[key](report);
+    if (!viewer || !t) return;
+    const ok = t.polygon !== undefined ? viewer.frameCagePolygon(t.polygon) : viewer.frameMeshVertex(t.vertex!);
+    if (!ok) return;
+    app.viewport?.request();
+    hints.set(`Framed the first ${t.what}: ${t.polygon !== undefined ? `face ${t.polygon}` : `vertex ${t.vertex}`}. Frame (F) shows the whole character again.`);
+  };
+  for (const key of Object.keys(lines)) {
+    const row = $(`cv-row-${key}`);
+    row.addEventListener('click', () => frameFirst(key));
+    row.addEventListener('keydown', (e) => {
+      if (e.key === 'Enter' || e.key === ' ') {
+        e.preventDefault();
+        frameFirst(key);
+      }
+    });
+  }
   const showReport = (r: ValidityReport | null, state: string, status: string) => {
+    report = r;
     $('cage-validity').dataset.state = state;
     cv('status', status);
     $('cv-status').title = r ? r.problems.join('\n') : '';
@@ -133,6 +183,14 @@ export function mount(app: App): void {
     cv('volume', r ? num(r.volume_ratio) : '—');
     if (!r) cv('time', '—');
     cv('distance', r ? `${num(r.mean_distance, 4)} / ${num(r.max_distance, 4)} of the diagonal` : '—');
+    for (const key of Object.keys(lines)) {
+      const row = $(`cv-row-${key}`);
+      const go = !!(r && lines[key](r));
+      row.classList.toggle('cv-go', go);
+      row.tabIndex = go ? 0 : -1;
+      row.title = go ? 'Click to frame the first one' : '';
+    }
+    showOffenders();
   };
   store.subscribe(['model', 'cage'], async () => {
     const { cage, model } = s;
@@ -143,6 +201,7 @@ export function mount(app: App): void {
       showReport(null, 'none', '—');
       return;
     }
+    // The old cage's offenders are gone until the new report arrives.
     showReport(null, 'checking', 'checking…');
     const arrays = { positions: cage.parsed.positions.slice(), sizes: cage.parsed.sizes.slice(), indices: cage.parsed.indices.slice() };
     const t0 = performance.now();
