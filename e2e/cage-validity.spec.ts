@@ -134,14 +134,21 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
     `${secs.toFixed(1)} s; ${await page.locator('#cagegen-time').textContent()}; ` +
     `${(await page.locator('#cage-validity').innerText()).replace(/\s+/g, ' ')}`);
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 60_000 });
+  // The highlight is the new report's: nothing for a VALID cage, its offenders for an INVALID one.
+  const box = page.locator('#cage-validity');
+  const drawn = Number(await box.getAttribute('data-red-faces')) + Number(await box.getAttribute('data-dots'));
+  if (word === 'VALID') expect(drawn).toBe(0);
+  else expect(drawn).toBeGreaterThan(0);
 
-  // Cancel mid-way: the cage stays the one we have.
+  // Cancel mid-way: the cage stays the one we have, with its report and highlight.
   await page.click('#btn-autocage');
   await expect(page.locator('#busy-text')).toContainText('Auto cage:', { timeout: 30_000 });
   await page.click('#btn-cancel');
   await page.waitForTimeout(1500);
   await expect(page.locator('#cage-info')).toHaveText(info);
   await expect(page.locator('#busy')).toBeHidden();
+  await expect(page.locator('#cv-status')).toHaveText(word);
+  expect(Number(await box.getAttribute('data-red-faces')) + Number(await box.getAttribute('data-dots'))).toBe(drawn);
 });
 
 test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {

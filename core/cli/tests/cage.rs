@@ -104,3 +104,29 @@ fn final_stage_horse_path_exit_and_validate_agree() {
 fn final_stage_homer_simple_path_exit_and_validate_agree() {
     final_stage_agrees_with_validate("homer_simple");
 }
+
+#[test]
+fn final_stage_uses_a_given_skeleton_and_no_bending_nodes() {
+    let d = dir("final-given");
+    let mesh = format!("{DATA}/meshes/cheburashka.obj");
+    let skel = format!("{DATA}/skeletons/cheburashka.tgf");
+    let o = cagelab(&d, &["cage", &mesh, "--skeleton", &skel, "--bending", "none", "-o", "c.obj", "--report", "r.json"]);
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("r.json")).unwrap()).unwrap();
+    // The rig's branching nodes (valence ≥ 3), counted here from the file's edges.
+    let text = std::fs::read_to_string(&skel).unwrap();
+    let mut valence = std::collections::HashMap::new();
+    for l in text.split('#').nth(1).unwrap().lines() {
+        for n in l.split_whitespace() {
+            *valence.entry(n.to_string()).or_insert(0) += 1;
+        }
+    }
+    let branching = valence.values().filter(|&&v| v >= 3).count() as u64;
+    assert_eq!(r["branching_nodes"].as_u64(), Some(branching), "{r}");
+    // No bending node given: the base complex has at most those the ladder added (a node whose
+    // section touches another is dropped).
+    assert!(r["bending_nodes"].as_u64().unwrap() <= r["bending_added"].as_u64().unwrap(), "{r}");
+    let valid = r["validity"]["valid"].as_bool().unwrap();
+    assert_eq!(o.status.success(), valid);
+    assert_eq!(r["path"] == "invalid", !valid);
+    println!("cheburashka with its rig: {branching} branching nodes, path {}, valid {valid}", r["path"]);
+}
