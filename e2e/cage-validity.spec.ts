@@ -86,6 +86,32 @@ test("the beast cage's offenders are drawn (red faces, dots) and a report line f
   expect(on).toBeGreaterThan(off + 50);
   await page.check('#cv-highlight');
   await expect(box).toHaveAttribute('data-dots', String(626 + close));
+  // Hiding the cage hides its problems too.
+  await page.uncheck('#show-cage');
+  await expect(box).toHaveAttribute('data-dots', '0');
+  await page.check('#show-cage');
+  await expect(box).toHaveAttribute('data-dots', String(626 + close));
+
+  // The dots follow the posed character (the skin's coordinates): the whole cage moved right by
+  // 0.3 takes their centroid with it; Reset pose brings it back.
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 60_000 });
+  const magenta = (img: Image) => {
+    let [n, x] = [0, 0];
+    for (let i = 0; i < img.data.length; i += 4)
+      if (img.data[i] > 200 && img.data[i + 1] < 90 && img.data[i + 2] > 180) [n, x] = [n + 1, x + ((i / 4) % img.width)];
+    return { n, x: x / Math.max(n, 1) };
+  };
+  const restDots = magenta(await canvasImage(page));
+  await page.locator('#canvas').focus();
+  await page.keyboard.press('a');
+  await page.fill('#nudge-x', '0.3');
+  await page.click('#btn-nudge');
+  const posedDots = magenta(await canvasImage(page));
+  await page.click('#btn-reset-pose');
+  await page.keyboard.press('a'); // select none again
+  expect(restDots.n).toBeGreaterThan(50);
+  expect(posedDots.x - restDots.x).toBeGreaterThan(20);
+  expect(Math.abs(magenta(await canvasImage(page)).x - restDots.x)).toBeLessThan(2);
 
   // Click "Mesh vertices outside": the camera moves onto a mesh vertex that the test finds outside
   // the cage by its own winding number, closer than before.
@@ -110,6 +136,7 @@ test("the beast cage's offenders are drawn (red faces, dots) and a report line f
   const nearest = Math.min(...cage.f.map((poly) => len(sub(centre(poly), onFace.target))));
   expect(nearest).toBeLessThan(1e-4);
   console.log(`[validity] beast highlight: ${crossing} red faces, ${626 + close} dots, ${on} vs ${off} highlight px; ` +
+    `dots moved ${(posedDots.x - restDots.x).toFixed(1)} px with the pose; ` +
     `outside → vertex ${near[1]}, distance ${before.distance.toFixed(3)} → ${after.distance.toFixed(3)}`);
 });
 

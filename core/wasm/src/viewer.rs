@@ -42,6 +42,9 @@ pub struct Viewer {
     /// The current cage's validity offenders, drawn red (see `validity_bindings`).
     offenders: cagelab_edit::validity_view::Offenders,
     show_offenders: bool,
+    /// The dots' sphere instances at rest, and their coordinates to draw them posed.
+    offender_dots: Vec<f32>,
+    offender_binding: cagelab_edit::skeleton_pose::PointBinding,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -67,6 +70,8 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         slice_tris: None,
         offenders: Default::default(),
         show_offenders: true,
+        offender_dots: Vec::new(),
+        offender_binding: Default::default(),
     })
 }
 
@@ -256,6 +261,7 @@ impl Viewer {
         self.redeform();
         self.update_weight_view();
         self.skel_follow_pose();
+        self.update_offender_pose();
         Ok(())
     }
 
@@ -268,6 +274,7 @@ impl Viewer {
         self.show_rest_character();
         self.update_weight_view();
         self.skel_follow_pose();
+        self.update_offender_pose();
     }
 
     /// The active coordinates: "mvc", "green", "qmvc", "harmonic" or "" (none).
@@ -332,6 +339,7 @@ impl Viewer {
     pub fn set_show_cage(&mut self, on: bool) {
         self.show_cage = on;
         self.update_cage_overlay();
+        self.update_offender_layers();
     }
 
     #[wasm_bindgen(js_name = setLocked)]
@@ -658,7 +666,7 @@ impl Viewer {
                 self.gpu.set_spheres("handles", &[]);
             }
         }
-        self.update_offender_faces();
+        self.update_offender_pose();
     }
 
     /// After any pose change: redraw the cage and re-deform the character.

@@ -120,9 +120,9 @@ export function mount(app: App): void {
   let report: ValidityReport | null = null;
   const cv = (id: string, text: string) => ($(`cv-${id}`).textContent = text);
   const highlight = $<HTMLInputElement>('cv-highlight');
+  const box = $('cage-validity');
   const showOffenders = () => {
     const viewer = app.viewer;
-    const box = $('cage-validity');
     if (viewer) {
       const r = report;
       if (r && !r.valid) {
@@ -132,12 +132,15 @@ export function mount(app: App): void {
         viewer.clearOffenders();
       }
       viewer.setShowOffenders(highlight.checked);
-      // What the renderer was given, for tests and the tooltip.
-      const [faces, dots] = viewer.offenderCounts();
-      box.dataset.redFaces = String(faces);
-      box.dataset.dots = String(dots);
+      countOffenders();
       app.viewport?.request();
     }
+  };
+  // What the renderer was given (for tests): red faces and dots, 0 when hidden.
+  const countOffenders = () => {
+    const [faces, dots] = app.viewer?.offenderCounts() ?? [0, 0];
+    box.dataset.redFaces = String(faces);
+    box.dataset.dots = String(dots);
   };
   highlight.addEventListener('change', showOffenders);
   // Each line with offenders → how to frame its first one.
@@ -232,6 +235,8 @@ export function mount(app: App): void {
     panel.dataset.bound = bound;
     button('btn-save-weights').disabled = !bound;
     button('btn-load-weights').disabled = !c || !s.model || s.coords === 'none';
+    // After every subscriber has run (the Display panel applies "Show cage" in its own).
+    queueMicrotask(countOffenders);
     const r = viewer?.weightRange() ?? [];
     $('legend').hidden = r.length !== 2;
     if (r.length === 2) {

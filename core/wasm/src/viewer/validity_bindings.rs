@@ -36,13 +36,13 @@ impl Viewer {
         self.update_offender_layers();
     }
 
-    /// What the renderer was given: [red cage faces, dots] (0, 0 when hidden).
+    /// What the renderer was given: [red cage faces, dots] (0, 0 when the highlight or the cage is hidden).
     #[wasm_bindgen(js_name = offenderCounts)]
     pub fn offender_counts(&self) -> Vec<u32> {
-        if !self.show_offenders {
+        if !self.show_offenders || !self.show_cage {
             return vec![0, 0];
         }
-        let faces = if self.show_cage && self.cage.is_some() { self.offenders.polygons.len() } else { 0 };
+        let faces = if self.cage.is_some() { self.offenders.polygons.len() } else { 0 };
         vec![faces as u32, self.offenders.dot_count() as u32]
     }
 
@@ -73,10 +73,11 @@ impl Viewer {
         true
     }
 
-    /// Re-make both highlight layers (after the offenders, the character or the switch changed).
+    /// Re-make the highlight (after the offenders, the character or a switch changed): the dots at
+    /// the rest vertices, then both layers as posed.
     pub(super) fn update_offender_layers(&mut self) {
-        self.update_offender_faces();
-        let inst = if self.show_offenders && !self.offenders.is_empty() {
+        // Hidden with the cage too: they are the cage's problems.
+        self.offender_dots = if self.show_offenders && self.show_cage && !self.offenders.is_empty() {
             let pts: Vec<DVec3> =
                 self.rest_vertices.chunks_exact(6).map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
             let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length());
@@ -84,11 +85,12 @@ impl Viewer {
         } else {
             Vec::new()
         };
-        self.gpu.set_spheres("xray-offender-dots", &inst);
+        self.update_offender_pose();
     }
 
-    /// The red faces on the cage as posed (after every pose change; the dots stay).
-    pub(super) fn update_offender_faces(&mut self) {
+    /// The red faces on the cage as posed and the dots on the character as posed (the same
+    /// coordinates as the skin, like the skeleton; at rest when unbound). After every pose change.
+    pub(super) fn update_offender_pose(&mut self) {
         let o = &self.offenders.polygons;
         let faces = match (&self.cage, self.show_offenders && self.show_cage && !o.is_empty()) {
             (Some(c), true) => Some((
@@ -100,5 +102,12 @@ impl Viewer {
         let ((tv, ti), (lv, li)) = faces.unwrap_or_default();
         self.gpu.set_triangles("offender-faces", &tv, &ti);
         self.gpu.set_lines("xray-offender-edges", &lv, &li);
+        let mut inst = self.offender_dots.clone();
+        let posed = self.cage.as_ref().and_then(|c| Some((c, c.bound.as_ref()?.0))).filter(|(c, _)| c.pose.current != c.cage.positions);
+        if let (Some((c, kind)), false) = (posed, inst.is_empty()) {
+            // An open cage has no coordinates: the dots stay at rest, like the character.
+            let _ = self.offender_binding.pose_buffers(kind, &c.cage, &c.pose.current, &mut [(&mut inst, 8)]);
+        }
+        self.gpu.set_spheres("xray-offender-dots", &inst);
     }
 }
