@@ -55,6 +55,11 @@ pub struct AutoOptions {
     /// the next rung: a wider one gives the pushes more room to clear a thin gap (homer_simple
     /// VALID at 5e-3, not at 2e-3), at the cost of tightness.
     pub margins: Vec<f64>,
+    /// A skeleton to start from instead of the automatic one (radii measured; `cagelab cage
+    /// --skeleton`). None: automatic.
+    pub given_skeleton: Option<Skeleton>,
+    /// Bending nodes to start from instead of the suggestion (`--bending FILE|none`). None: suggested.
+    pub given_bending: Option<Vec<BendingNode>>,
 }
 
 impl Default for AutoOptions {
@@ -72,6 +77,8 @@ impl Default for AutoOptions {
             proxy_faces: proxy::DEFAULT_PROXY_FACES,
             fallback_rounds: 2,
             margins: vec![InflateOptions::default().margin, 5e-3],
+            given_skeleton: None,
+            given_bending: None,
         }
     }
 }
@@ -152,12 +159,18 @@ pub fn auto_cage(
         return Err(cancelled());
     }
     progress("skeleton", 0.05);
-    let skel = auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
-        .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?;
+    let skel = match &opts.given_skeleton {
+        Some(s) => s.clone(),
+        None => auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
+            .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?,
+    };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);
-    let mut bn = bending::suggest_inside(&skel, &work_q, &opts.suggest)
-        .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?;
+    let mut bn = match &opts.given_bending {
+        Some(b) => b.clone(),
+        None => bending::suggest_inside(&skel, &work_q, &opts.suggest)
+            .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?,
+    };
     lap("bending", &mut stage_ms);
     if cancel() {
         return Err(cancelled());
