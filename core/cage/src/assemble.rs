@@ -78,6 +78,13 @@ pub fn assemble(
         }
     }
     joints.sort_by_key(|j| j.0);
+    // a section in two joints (the only section of a branch between two branching nodes)
+    let mut uses: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
+    for (_, loops) in &joints {
+        for l in loops {
+            *uses.entry(l[0] / n as u32).or_default() += 1;
+        }
+    }
     let (mut added, mut removed) = (0, 0);
     let mut kept: Vec<Steiner> = Vec::new();
     for (v, loops) in &joints {
@@ -86,7 +93,8 @@ pub fn assemble(
             joint_pos[*v as usize],
             loops.iter().map(|l| sections[(l[0] as usize) / n].center).sum::<DVec3>() / loops.len() as f64,
         ];
-        let j = joint(loops, &mut pos, &centres)
+        let shared: Vec<bool> = loops.iter().map(|l| uses[&(l[0] / n as u32)] > 1).collect();
+        let j = joint(loops, &mut pos, &centres, &shared)
             .map_err(|reason| CageError::Joint { joint: format!("branching node {}", v + 1), reason })?;
         added += j.steiner_added;
         removed += j.steiner_removed;

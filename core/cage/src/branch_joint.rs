@@ -41,17 +41,25 @@ pub struct Joint {
 ///   in order, e.g. the branching node itself: when the centroid lies nearly in the plane of a
 ///   section (a short branch), that section is seen edge-on and overlaps the others.
 ///
+/// * `shared`: per loop, whether its section is also used by another joint (a branch whose only
+///   section joins two branching nodes). Such a loop gets no chord (an edge between two of its
+///   non-consecutive vertices): the other joint may make the same chord, and that edge would then
+///   have four faces. A projection where the section is not convex gives chords; the next
+///   centre or `alpha` is tried instead (the regular-polygon one never has chords).
+///
 /// The joint faces use every section edge reversed (u → v in a loop appears as v → u), so they
 /// fit the tubes. Errors (a plain reason) when the sections overlap seen from the joint centre,
 /// a vertex is hidden inside the others' hull, or a section faces the wrong way.
-pub fn joint(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centres: &[DVec3]) -> Result<Joint, String> {
+pub fn joint(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centres: &[DVec3], shared: &[bool]) -> Result<Joint, String> {
     let n0 = pos.len();
     let mut first_err = None;
     // alpha 0 stands for the regular-polygon projection, the last resort
     for alpha in [1.0, 0.5, 0.25, 0.1, 0.0] {
         for k in 0..=centres.len() {
             pos.truncate(n0);
-            match joint_at(loops, pos, if k == 0 { None } else { Some(centres[k - 1]) }, alpha) {
+            let res = joint_at(loops, pos, if k == 0 { None } else { Some(centres[k - 1]) }, alpha)
+                .and_then(|j| no_chords(&j.faces, loops, shared).map(|_| j));
+            match res {
                 Ok(j) => return Ok(j),
                 Err(e) => {
                     first_err.get_or_insert(e);
@@ -190,6 +198,28 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
         }
     }
     Ok(Joint { faces, steiner_added: added, steiner_removed: removed, steiner_kept: kept })
+}
+
+/// Err when a face edge joins two non-consecutive vertices of a `shared` loop (see [`joint`]).
+fn no_chords(faces: &[[u32; 3]], loops: &[Vec<u32>], shared: &[bool]) -> Result<(), String> {
+    for (lp, _) in loops.iter().zip(shared).filter(|(_, &s)| s) {
+        let at: HashMap<u32, usize> = lp.iter().enumerate().map(|(k, &v)| (v, k)).collect();
+        let m = lp.len();
+        for f in faces {
+            for e in 0..3 {
+                if let (Some(&a), Some(&b)) = (at.get(&f[e]), at.get(&f[(e + 1) % 3])) {
+                    if (a + 1) % m != b && (b + 1) % m != a {
+                        return Err(format!(
+                            "the joint joins section vertices {} and {} across a section shared with another joint",
+                            f[e] + 1,
+                            f[(e + 1) % 3] + 1
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Remove each loop's cap: the hull faces reached from a face holding a loop edge in the loop's

@@ -1,5 +1,5 @@
 //! The 18 shared meshes, fully automatic (automatic skeleton, suggested bending nodes, field),
-//! n = 4 and n = 6: closed, oriented, 2-manifold, genus = mesh genus, vertex count
+//! n = 4, 6, 8 and 12: closed, oriented, 2-manifold, genus = mesh genus, vertex count
 //! n·(|B| + |L| + middles) with no Steiner vertex left, sections pairwise disjoint. Prints per
 //! model the control nodes, vertices, faces, symmetry error and base-complex time.
 mod common;
@@ -7,12 +7,12 @@ mod common;
 use cagelab_cage::{base_complex, BaseOptions};
 use cagelab_mesh::topology;
 
-fn check(name: &str) {
+fn check(name: &str, sides_list: &[usize]) {
     let mesh = common::load(name);
     let genus = topology::analyze(&mesh).genus.unwrap();
     let (skel, bn, field) = common::auto_setup(&mesh);
     let leaves = skel.valences().iter().filter(|&&v| v == 1).count();
-    for sides in [4, 6] {
+    for &sides in sides_list {
         let opts = BaseOptions { sides, ..Default::default() };
         let t0 = std::time::Instant::now();
         let bc = match base_complex(&mesh, &skel, &field, &bn, &opts, &mut |_, _| {}) {
@@ -58,8 +58,21 @@ fn check(name: &str) {
     }
 }
 
+// One module per model: `cat::n4_n6` (the thesis's quads and hexagons), `cat::n8_n12` (the top
+// of the Sides range).
 macro_rules! models {
-    ($($name:ident),*) => { $( #[test] fn $name() { check(stringify!($name)); } )* };
+    ($($name:ident),*) => { $(
+        mod $name {
+            #[test]
+            fn n4_n6() {
+                super::check(stringify!($name), &[4, 6]);
+            }
+            #[test]
+            fn n8_n12() {
+                super::check(stringify!($name), &[8, 12]);
+            }
+        }
+    )* };
 }
 
 models!(
