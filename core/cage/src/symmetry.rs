@@ -5,8 +5,9 @@
 //! The thesis uses [PLPZ12]; we use the classic extrinsic shortcut: the three planes through the
 //! area-weighted centroid orthogonal to the principal axes of the surface, each refined by a few
 //! ICP steps (reflect samples, take their closest surface points q, re-fit n ∝ Σ ±(p − q) and
-//! the offset from the midpoints (p + q)/2). Its error is the mean distance of the reflected
-//! samples to the surface divided by the bbox diagonal; the best plane is used when its error is
+//! the offset from the midpoints (p + q)/2; the search on a third of the samples, see [`detect`]).
+//! Its error is the mean distance of the reflected samples to the surface divided by the bbox
+//! diagonal; the best plane is used when its error is
 //! under a threshold (a setting).
 //!
 //! # Symmetrising sections (exactly as §4.1.4)
@@ -53,7 +54,8 @@ pub struct Detected {
 }
 
 /// Best reflection plane of `mesh` (V: #V×3, F: #F×3; `q` its query) by the module's method.
-/// `samples` surface vertices (evenly strided) are used (e.g. 600). None for an empty mesh.
+/// `samples` surface vertices (evenly strided) are used (e.g. 400; the search uses a third of
+/// them). None for an empty mesh.
 pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected> {
     let nv = mesh.num_vertices();
     if nv == 0 || mesh.num_faces() == 0 {
@@ -88,27 +90,45 @@ pub fn detect(mesh: &TriMesh, q: &MeshQuery, samples: usize) -> Option<Detected>
     }
     let (_, axes) = crate::pca::symmetric_eigen(m);
     let diag = mesh.bbox_diagonal().max(1e-300);
-    // each principal plane refined by up to 3 ICP passes; the best refined plane wins (refining
-    // only the best unrefined one picks the wrong axis on the ogre)
-    let mut best: Option<Detected> = None;
+    // The search runs on a third of the samples: each principal plane refined by up to 3 ICP
+    // passes (refining only the best unrefined one picks the wrong axis on the ogre). The planes
+    // within FINAL× the best search error are then finished on all samples (one more pass, kept
+    // when it lowers the error), and the reported error is the mean over all samples.
+    let coarse: Vec<DVec3> = pts.iter().step_by(3).copied().collect();
+    let mut refined: Vec<(Plane, f64)> = Vec::with_capacity(3);
     for n in axes {
         let mut pl = Plane { normal: n, offset: n.dot(c) };
-        let (mut err, mut next) = icp_step(&pl, &pts, q);
+        let (mut err, mut next) = icp_step(&pl, &coarse, q);
         for _ in 0..3 {
             let Some(cand) = next else { break };
-            let (e2, n2) = icp_step(&cand, &pts, q);
+            let (e2, n2) = icp_step(&cand, &coarse, q);
             if e2 >= err {
                 break;
             }
             (pl, err, next) = (cand, e2, n2);
         }
-        let err = err / diag;
-        if best.is_none_or(|b| err < b.error) {
-            best = Some(Detected { plane: pl, error: err });
+        refined.push((pl, err));
+    }
+    let lo = refined.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let mut best: Option<Detected> = None;
+    for (pl, _) in refined.into_iter().filter(|r| r.1 <= FINAL * lo) {
+        let (err, next) = icp_step(&pl, &pts, q);
+        let mut d = Detected { plane: pl, error: err / diag };
+        if let Some(cand) = next {
+            let (e2, _) = icp_step(&cand, &pts, q);
+            if e2 < err {
+                d = Detected { plane: cand, error: e2 / diag };
+            }
+        }
+        if best.is_none_or(|b| d.error < b.error) {
+            best = Some(d);
         }
     }
     best
 }
+
+/// Planes whose search error is within this factor of the best one are finished (see [`detect`]).
+const FINAL: f64 = 1.5;
 
 /// One ICP pass for a reflection plane: (mean distance of the reflected samples to the surface,
 /// the refined plane — None when it degenerates).
