@@ -115,6 +115,20 @@ export type ExportArgs = MeshFile & {
 
 type Op<A, R> = { args: A; result: R };
 
+/** The Cage generation panel's inputs: the skeleton (#N×3 nodes, #E×2 edges, #N radii or empty),
+ * its bending nodes (#B×2 branch id, t) and the settings (seeds and their circle radius as a
+ * fraction of the max ball; symmetry 'auto' | 'off'). */
+export type CageGenArgs = MeshFile & {
+  nodes: Float64Array;
+  edges: Uint32Array;
+  radii: Float64Array;
+  bending: Float64Array;
+  sides: number;
+  seeds: number;
+  radiusFrac: number;
+  symmetry: string;
+};
+
 /** Every worker operation: its arguments and its result. */
 export type Ops = {
   parseMesh: Op<{ bytes: ArrayBuffer; name: string }, ParsedMesh>;
@@ -135,8 +149,24 @@ export type Ops = {
   fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, { stats: string; warnings: string[] }>;
   fieldSlice: Op<{ axis: number; t: number; res: number }, SliceData>;
   cageBase: Op<
-    MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; bending: Float64Array; sides: number; symmetry: string },
-    { obj: string; vertices: number; faces: number; sides: number; sections: Float64Array; report: string; fieldMs: number; baseMs: number; warnings: string[] }
+    CageGenArgs,
+    {
+      obj: string;
+      vertices: number;
+      faces: number;
+      sides: number;
+      sections: Float64Array;
+      sectionIsBending: Uint32Array;
+      report: string;
+      fieldMs: number;
+      baseMs: number;
+      warnings: string[];
+    }
+  >;
+  /** The sections cageBase would cut (the panel's preview while adjusting), without the cage. */
+  cageSections: Op<
+    CageGenArgs,
+    { sections: Float64Array; sectionIsBending: Uint32Array; sides: number; warnings: string[]; fieldMs: number; ms: number }
   >;
   /** The validity report (core/cage/src/validity.rs) of a cage around the character, as JSON text. */
   cageValidity: Op<MeshFile & { cage: CageArrays }, string>;
@@ -166,6 +196,7 @@ export const OP_LABELS: Partial<Record<OpName | 'bind', string>> = {
   autoSkeleton: 'Computing skeleton…',
   fieldBuild: 'Computing field…',
   cageBase: 'Generating cage…',
+  cageSections: 'Cutting sections…',
   cageValidity: 'Checking the cage…',
   autoCage: 'Auto cage…',
   fieldSlice: 'Slicing…',

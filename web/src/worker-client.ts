@@ -62,6 +62,11 @@ export class WorkerClient<O extends OpMap = Ops> {
     return this.running !== null;
   }
 
+  /** The op of the running task, if any. */
+  get runningOp(): string | undefined {
+    return this.running?.op;
+  }
+
   /** Cancel the running task and everything queued. */
   cancel(): void {
     if (!this.running && this.queue.length === 0) return;

@@ -1,7 +1,7 @@
 // The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
 
 import init, * as wasm from '../pkg/cagelab_web.js';
-import type { ArgsOf, ExportArgs, OpName, Request, ResultOf } from './protocol';
+import type { ArgsOf, CageGenArgs, ExportArgs, OpName, Request, ResultOf } from './protocol';
 import { zipSync } from 'fflate';
 import { decodeShare, ShareLinkError } from './share';
 import { readProjectFile } from './project-file';
@@ -15,6 +15,13 @@ function exportInput(a: ExportArgs): wasm.ExportInput {
 }
 
 type Progress = (f: number, label?: string) => void;
+
+/** The Cage generation ops (one core entry, core/wasm/src/cage_gen.rs), progress labelled by stage. */
+function cageGen(what: 'base' | 'sections', a: CageGenArgs, progress: Progress): object {
+  const p = (f: number, stage: string) => progress(f, stage);
+  const m = new Uint8Array(a.meshBytes);
+  return wasm.cageGen(what, m, a.meshName, a.nodes, a.edges, a.radii, a.bending, a.sides, a.seeds, a.radiusFrac, a.symmetry, p);
+}
 /** One handler per op of the protocol, typed by it. */
 type Handlers = {
   [K in OpName]: (args: ArgsOf<K>, progress: Progress) => { result: ResultOf<K>; transfer?: Transferable[] };
@@ -74,9 +81,10 @@ const handlers: Handlers = {
     return out(wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, p));
   },
   cageBase(args, progress) {
-    const p = (f: number) => progress(f, 'Cage');
-    const m = new Uint8Array(args.meshBytes);
-    return out(wasm.cageBase(m, args.meshName, args.nodes, args.edges, args.radii, args.bending, args.sides, args.symmetry, p));
+    return out(cageGen('base', args, progress));
+  },
+  cageSections(args, progress) {
+    return out(cageGen('sections', args, progress));
   },
   cageValidity(args) {
     return { result: wasm.cageValidity(args.cage, new Uint8Array(args.meshBytes), args.meshName) };

@@ -33,14 +33,17 @@ pub struct Assembled {
 /// * `per`: control nodes per branch (from [`crate::control_nodes::control_nodes`]);
 /// * `cycles`: independent cycles of the skeleton (the expected genus);
 /// * `flatness`: quad / cap planarity tolerance (0 = triangles only).
-/// * `joint_pos`: position of each skeleton node (#N), a fallback centre for its joint.
+/// * `joint_pos`: position of each skeleton node (#N), a fallback centre for its joint;
+/// * `progress(stage, fraction)`: "tubes" (0.8), "branch joints" (0.85), "assemble" (0.95).
 pub fn assemble(
     sections: &[Section],
     per: &[BranchNodes],
     joint_pos: &[DVec3],
     cycles: i64,
     flatness: f64,
+    progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Assembled, CageError> {
+    progress("tubes", 0.8);
     let n = sections.first().map_or(0, |s| s.points.len());
     let mut pos: Vec<DVec3> = sections.iter().flat_map(|s| s.points.iter().copied()).collect();
     let ids = |s: u32| -> Vec<u32> { (0..n as u32).map(|k| s * n as u32 + k).collect() };
@@ -63,6 +66,7 @@ pub fn assemble(
             polys.extend(cap(ids(s), &pos, sections[s as usize].axis, flatness));
         }
     }
+    progress("branch joints", 0.85);
     // Joints, in node order.
     let mut joints: Vec<(u32, Vec<Vec<u32>>)> = Vec::new();
     for bn in per {
@@ -107,6 +111,7 @@ pub fn assemble(
         kept.extend(j.steiner_kept.iter().copied());
         polys.extend(j.faces.iter().map(|f| f.to_vec()));
     }
+    progress("assemble", 0.95);
     // Drop collapsed Steiner positions, keep the kept ones after the section vertices.
     let base = sections.len() * n;
     let mut remap: Vec<u32> = (0..pos.len() as u32).collect();

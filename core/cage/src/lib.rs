@@ -61,6 +61,9 @@ use cagelab_mesh::TriMesh;
 use cagelab_skeleton::bending::BendingNode;
 use cagelab_skeleton::{branches, Skeleton};
 
+/// What [`cut`] gives: control nodes, nodes per branch, sections, symmetry matching.
+type Cut = (Vec<ControlNode>, Vec<control_nodes::BranchNodes>, Vec<Section>, Option<symmetry::Matching>);
+
 /// *Symmetry* setting.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SymmetryMode {
@@ -138,7 +141,9 @@ impl BaseComplex {
 ///   `cagelab_skeleton::branches::branches(skel)`), inside M;
 /// * `field`: the guiding field built for `skel` on `mesh`;
 /// * `bending`: bending nodes (branch id, t) — the user's set or `bending::suggest`'s;
-/// * `progress(stage, fraction)`: called at each stage with the overall fraction done.
+/// * `progress(stage, fraction)`: called at each stage with the overall fraction done; stages
+///   "symmetry plane", "control nodes", "sections", "symmetry", "tubes", "branch joints",
+///   "assemble", "done" (the middle ones again when a bending node is dropped).
 ///
 /// Errors name the node, branch or branching node at fault (see [`CageError`]); the returned
 /// cage is always closed, consistently oriented, 2-manifold and of the skeleton's genus.
@@ -160,21 +165,13 @@ pub fn base_complex(
         rep.stage_ms.push((name.to_string(), t - clock));
         clock = t;
     };
-    let q = field.mesh_query();
     let diag = field.bbox_diagonal();
 
-    progress("control nodes", 0.0);
+    progress("symmetry plane", 0.0);
     let bs = branches::branches(skel);
-    let plane = match opts.symmetry {
-        SymmetryMode::Off => None,
-        SymmetryMode::Plane(p) => Some(p),
-        SymmetryMode::Auto => {
-            let d = symmetry::detect(mesh, q, 400);
-            rep.symmetry_plane = d.map(|d| d.plane);
-            rep.symmetry_error = d.map(|d| d.error);
-            d.filter(|d| d.error <= opts.symmetry_threshold).map(|d| d.plane)
-        }
-    };
+    let (detected, plane) = symmetry_plane(mesh, field, opts);
+    rep.symmetry_plane = detected.map(|d| d.plane);
+    rep.symmetry_error = detected.map(|d| d.error);
     lap(&mut rep, "symmetry_plane");
     // Sections are cut, symmetrised and checked for contact; a bending node whose section touches
     // another one is dropped (warned) and the rest redone (sections come from a cache).
@@ -184,105 +181,9 @@ pub fn base_complex(
     let cycles = skel.edges.len() as i64 - skel.nodes.len() as i64 + ncomp as i64;
     let mut joint_min = 1;
     let (nodes, sections, matching, asm) = loop {
-        let mut skip = vec![false; bending.len()];
-        let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
-        let (nodes, per, sections, matching) = loop {
-            let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
-            let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
-            let radius = |p: glam::DVec3| field.max_ball_radius(p);
-            let (mut nodes, per, warns) =
-                control_nodes::control_nodes(skel, &bs, &list, &radius, opts.min_gap, joint_min)?;
-            for cn in nodes.iter_mut() {
-                if let ControlKind::Bending(i) = cn.kind {
-                    cn.kind = ControlKind::Bending(kept[i as usize] as u32);
-                }
-            }
-            let mut warns = warns;
-            slide_leaves_inside(&mut nodes, skel, &bs, field, &mut warns)?;
-            // leaves whose section touched another one move inward by steps of 10 % of the gap to
-            // their neighbouring control node
-            for bn in &per {
-                let m = bn.nodes.len();
-                let ends: &[(usize, Option<usize>)] =
-                    if m == 1 { &[(0, None)] } else { &[(0, Some(1)), (m - 1, Some(m - 2))] };
-                for &(pos_in, nb) in ends {
-                    let k = bn.nodes[pos_in];
-                    let ControlKind::Leaf(v) = nodes[k as usize].kind else { continue };
-                    let Some(&steps) = leaf_steps.get(&v) else { continue };
-                    let t0 = nodes[k as usize].t;
-                    let other = nb.map_or(if t0 < 0.5 { 1.0 } else { 0.0 }, |j| nodes[bn.nodes[j] as usize].t);
-                    let cn = &mut nodes[k as usize];
-                    cn.t += 0.1 * steps as f64 * (other - cn.t);
-                    let b = &bs[cn.branch as usize];
-                    cn.position = b.point_at(skel, cn.t);
-                    cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
-                }
-            }
-            let mut sections = Vec::with_capacity(nodes.len());
-            for (i, cn) in nodes.iter().enumerate() {
-                progress("sections", 0.05 + 0.6 * i as f64 / nodes.len().max(1) as f64);
-                let key = (cn.branch, cn.t.to_bits());
-                let mut s = match cache.get(&key) {
-                    Some(s) => s.clone(),
-                    None => {
-                        let s = section::section(field, i as u32, cn, &so)?;
-                        cache.insert(key, s.clone());
-                        s
-                    }
-                };
-                s.node = i as u32;
-                sections.push(s);
-            }
-            let matching = plane.map(|pl| symmetry::symmetrize(&mut sections, &pl));
-            let polys: Vec<&[glam::DVec3]> = sections.iter().map(|s| s.points.as_slice()).collect();
-            let touching = disjoint::touching_pairs(&polys);
-            let drop = touching.iter().find_map(|&(i, j)| {
-                [j, i].into_iter().find_map(|k| match nodes[k].kind {
-                    ControlKind::Bending(b) => Some((b as usize, i, j)),
-                    _ => None,
-                })
-            });
-            match drop {
-                Some((b, i, j)) => {
-                    skip[b] = true;
-                    rep.warnings.push(format!(
-                        "the sections at {} and {} intersect; bending node {} dropped",
-                        nodes[i].describe(),
-                        nodes[j].describe(),
-                        b + 1
-                    ));
-                }
-                None => {
-                    let leaf = touching.iter().find_map(|&(i, j)| {
-                        [j, i].into_iter().find_map(|k| match nodes[k].kind {
-                            ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
-                            _ => None,
-                        })
-                    });
-                    if let Some((v, i, j)) = leaf {
-                        *leaf_steps.entry(v).or_insert(0) += 1;
-                        rep.warnings.push(format!(
-                            "the sections at {} and {} intersect; leaf node {}'s section moved inward",
-                            nodes[i].describe(),
-                            nodes[j].describe(),
-                            v + 1
-                        ));
-                        continue;
-                    }
-                    for &(i, j) in &touching {
-                        warns.push(format!(
-                            "the sections at {} and {} intersect",
-                            nodes[i].describe(),
-                            nodes[j].describe()
-                        ));
-                    }
-                    rep.warnings.extend(warns);
-                    break (nodes, per, sections, matching);
-                }
-            }
-        };
-        progress("assembly", 0.8);
-        match assemble::assemble(&sections, &per, &skel.nodes, cycles, opts.flatness) {
+        let (nodes, per, sections, matching) =
+            cut(skel, &bs, field, bending, &so, opts.min_gap, joint_min, plane, &mut cache, &mut rep.warnings, progress)?;
+        match assemble::assemble(&sections, &per, &skel.nodes, cycles, opts.flatness, progress) {
             Ok(asm) => break (nodes, sections, matching, asm),
             Err(CageError::Topology(m)) if joint_min == 1 => {
                 joint_min = 2;
@@ -346,6 +247,173 @@ pub fn base_complex(
         plane,
         report: rep,
     })
+}
+
+/// The plane `opts.symmetry` asks for: (the detected plane in `Auto` mode, the plane used —
+/// the detected one only when its error is ≤ `opts.symmetry_threshold`).
+fn symmetry_plane(mesh: &TriMesh, field: &Field, opts: &BaseOptions) -> (Option<symmetry::Detected>, Option<Plane>) {
+    match opts.symmetry {
+        SymmetryMode::Off => (None, None),
+        SymmetryMode::Plane(p) => (None, Some(p)),
+        SymmetryMode::Auto => {
+            let d = symmetry::detect(mesh, field.mesh_query(), 400);
+            (d, d.filter(|d| d.error <= opts.symmetry_threshold).map(|d| d.plane))
+        }
+    }
+}
+
+/// The sections [`base_complex`] cuts for these settings, without assembling them: what the app
+/// draws while the user adjusts Sides, the seeds or the bending nodes. Same inputs as
+/// [`base_complex`] (`opts.flatness` unused); these are the sections of its first assembly
+/// attempt (if that one fails it retries with two sections on branches between branching nodes).
+pub fn preview_sections(
+    mesh: &TriMesh,
+    skel: &Skeleton,
+    field: &Field,
+    bending: &[BendingNode],
+    opts: &BaseOptions,
+) -> Result<SectionPreview, CageError> {
+    check_options(opts)?;
+    skel.validate().map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?;
+    let (_, plane) = symmetry_plane(mesh, field, opts);
+    let so = section::SectionOptions { sides: opts.sides, seeds: opts.seeds, radius_frac: opts.radius_frac };
+    let mut warnings = Vec::new();
+    let bs = branches::branches(skel);
+    let (control_nodes, _, sections, _) =
+        cut(skel, &bs, field, bending, &so, opts.min_gap, 1, plane, &mut Default::default(), &mut warnings, &mut |_, _| {})?;
+    Ok(SectionPreview { control_nodes, sections, plane, warnings })
+}
+
+/// What [`preview_sections`] gives: #S control nodes and their sections (same order), the
+/// symmetry plane used, the warnings (dropped bending nodes, moved leaves).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SectionPreview {
+    pub control_nodes: Vec<ControlNode>,
+    pub sections: Vec<Section>,
+    pub plane: Option<Plane>,
+    pub warnings: Vec<String>,
+}
+
+/// Control nodes and their sections (symmetrised about `plane` when given), the loop of
+/// [`base_complex`] before assembly: a bending node whose section touches another section is
+/// dropped and a touching leaf section moves inward, each warned into `warnings`, until no pair
+/// touches (or nothing is left to move). `cache`: sections by (branch, t), reused across calls.
+/// Returns (control nodes #S, nodes per branch, sections #S, the symmetry matching).
+#[allow(clippy::too_many_arguments)]
+fn cut(
+    skel: &Skeleton,
+    bs: &[branches::Branch],
+    field: &Field,
+    bending: &[BendingNode],
+    so: &section::SectionOptions,
+    min_gap: f64,
+    joint_min: usize,
+    plane: Option<Plane>,
+    cache: &mut std::collections::HashMap<(u32, u64), Section>,
+    warnings: &mut Vec<String>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Cut, CageError> {
+    let mut skip = vec![false; bending.len()];
+    let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    loop {
+        progress("control nodes", 0.1);
+        let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
+        let list: Vec<BendingNode> = kept.iter().map(|&i| bending[i]).collect();
+        let radius = |p: glam::DVec3| field.max_ball_radius(p);
+        let (mut nodes, per, warns) =
+            control_nodes::control_nodes(skel, bs, &list, &radius, min_gap, joint_min)?;
+        for cn in nodes.iter_mut() {
+            if let ControlKind::Bending(i) = cn.kind {
+                cn.kind = ControlKind::Bending(kept[i as usize] as u32);
+            }
+        }
+        let mut warns = warns;
+        slide_leaves_inside(&mut nodes, skel, bs, field, &mut warns)?;
+        // leaves whose section touched another one move inward by steps of 10 % of the gap to
+        // their neighbouring control node
+        for bn in &per {
+            let m = bn.nodes.len();
+            let ends: &[(usize, Option<usize>)] =
+                if m == 1 { &[(0, None)] } else { &[(0, Some(1)), (m - 1, Some(m - 2))] };
+            for &(pos_in, nb) in ends {
+                let k = bn.nodes[pos_in];
+                let ControlKind::Leaf(v) = nodes[k as usize].kind else { continue };
+                let Some(&steps) = leaf_steps.get(&v) else { continue };
+                let t0 = nodes[k as usize].t;
+                let other = nb.map_or(if t0 < 0.5 { 1.0 } else { 0.0 }, |j| nodes[bn.nodes[j] as usize].t);
+                let cn = &mut nodes[k as usize];
+                cn.t += 0.1 * steps as f64 * (other - cn.t);
+                let b = &bs[cn.branch as usize];
+                cn.position = b.point_at(skel, cn.t);
+                cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
+            }
+        }
+        let mut sections = Vec::with_capacity(nodes.len());
+        for (i, cn) in nodes.iter().enumerate() {
+            progress("sections", 0.15 + 0.55 * i as f64 / nodes.len().max(1) as f64);
+            let key = (cn.branch, cn.t.to_bits());
+            let mut s = match cache.get(&key) {
+                Some(s) => s.clone(),
+                None => {
+                    let s = section::section(field, i as u32, cn, so)?;
+                    cache.insert(key, s.clone());
+                    s
+                }
+            };
+            s.node = i as u32;
+            sections.push(s);
+        }
+        let matching = plane.as_ref().map(|pl| {
+            progress("symmetry", 0.7);
+            symmetry::symmetrize(&mut sections, pl)
+        });
+        let polys: Vec<&[glam::DVec3]> = sections.iter().map(|s| s.points.as_slice()).collect();
+        let touching = disjoint::touching_pairs(&polys);
+        let drop = touching.iter().find_map(|&(i, j)| {
+            [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                ControlKind::Bending(b) => Some((b as usize, i, j)),
+                _ => None,
+            })
+        });
+        match drop {
+            Some((b, i, j)) => {
+                skip[b] = true;
+                warnings.push(format!(
+                    "the sections at {} and {} intersect; bending node {} dropped",
+                    nodes[i].describe(),
+                    nodes[j].describe(),
+                    b + 1
+                ));
+            }
+            None => {
+                let leaf = touching.iter().find_map(|&(i, j)| {
+                    [j, i].into_iter().find_map(|k| match nodes[k].kind {
+                        ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
+                        _ => None,
+                    })
+                });
+                if let Some((v, i, j)) = leaf {
+                    *leaf_steps.entry(v).or_insert(0) += 1;
+                    warnings.push(format!(
+                        "the sections at {} and {} intersect; leaf node {}'s section moved inward",
+                        nodes[i].describe(),
+                        nodes[j].describe(),
+                        v + 1
+                    ));
+                    continue;
+                }
+                for &(i, j) in &touching {
+                    warns.push(format!(
+                        "the sections at {} and {} intersect",
+                        nodes[i].describe(),
+                        nodes[j].describe()
+                    ));
+                }
+                warnings.extend(warns);
+                return Ok((nodes, per, sections, matching));
+            }
+        }
+    }
 }
 
 /// A leaf joint on or outside the skin (common in rigs): its section slides inward along the

@@ -1,11 +1,14 @@
 //! Worker side of the *Cage generation* panel (issue 11): the base complex (thesis §4.1.3–§4.1.4)
-//! for the current skeleton and bending nodes. The guiding field is cached per (mesh, skeleton)
-//! so changing *Sides* or *Symmetry* only re-runs the base complex.
+//! for the current skeleton and bending nodes, and the preview of its sections. The guiding field
+//! is cached per (mesh, skeleton) and the detected symmetry plane per mesh, so changing *Sides*,
+//! the seeds or a bending node only re-cuts the sections.
 
-use crate::worker::{js_progress, set};
-use cagelab_cage::{base_complex, BaseOptions, SymmetryMode};
+use crate::worker::set;
+use cagelab_cage::symmetry::{self, Detected};
+use cagelab_cage::{base_complex, preview_sections, BaseOptions, ControlKind, Section, SymmetryMode};
 use cagelab_field::{Field, FieldOptions};
 use cagelab_mesh::{io, DVec3, TriMesh};
+use cagelab_skeleton::bending::BendingNode;
 use cagelab_skeleton::{branches, Skeleton};
 use js_sys::{Float64Array, Object, Uint32Array};
 use std::cell::RefCell;
@@ -16,15 +19,92 @@ type Key = (String, usize, Vec<u64>, Vec<u32>);
 
 thread_local! {
     static CACHE: RefCell<Option<(Key, TriMesh, Field)>> = const { RefCell::new(None) };
+    /// (mesh name, bytes length) → the detected plane (None: no plane found).
+    static PLANE: RefCell<Option<((String, usize), Option<Detected>)>> = const { RefCell::new(None) };
 }
 
-/// Base complex of the character for the skeleton (`nodes` #N×3, `edges` #E×2, `radii` #N or
-/// empty) and bending nodes (`bending` #B×2: branch id, t). `symmetry`: "auto" | "off".
-/// Returns `{ obj: cage OBJ text (polygons kept), vertices, faces, sections: Float64Array
-/// (#S·n×3 section vertices, section by section), sides, report: JSON text, fieldMs, baseMs }`.
+/// The panel's settings and skeleton, checked.
+struct Inputs {
+    skel: Skeleton,
+    bending: Vec<BendingNode>,
+    opts: BaseOptions,
+    key: Key,
+}
+
+/// Run `f` on the cached mesh and field for `inp` (built first when the key changed, progress
+/// 0..0.8) and the detected symmetry plane (cached per mesh, `Auto` only); `opts` comes with the
+/// plane fixed (`Plane` when its error is under the threshold, else `Off`). Returns f's value and
+/// whether the field was built.
+fn with_field<T>(
+    mesh_bytes: &[u8],
+    mesh_name: &str,
+    inp: &Inputs,
+    progress: &mut dyn FnMut(f64, &str),
+    f: impl FnOnce(&TriMesh, &Field, &BaseOptions, Option<Detected>, bool) -> Result<T, JsError>,
+) -> Result<T, JsError> {
+    let err = |m: String| JsError::new(&m);
+    let cached = CACHE.with(|c| c.borrow().as_ref().is_some_and(|(k, _, _)| *k == inp.key));
+    if !cached {
+        progress(0.0, "field");
+        let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| err(e.to_string()))?;
+        let field = Field::build(&mesh, &inp.skel, &FieldOptions::default(), &mut |f| progress(0.8 * f, "field"))
+            .map_err(|e| err(e.to_string()))?;
+        CACHE.with(|c| *c.borrow_mut() = Some((inp.key.clone(), mesh, field)));
+    }
+    CACHE.with(|c| {
+        let c = c.borrow();
+        let (_, mesh, field) = c.as_ref().ok_or_else(|| err("no field".into()))?;
+        let mut opts = inp.opts;
+        let mut detected = None;
+        if opts.symmetry == SymmetryMode::Auto {
+            let mk = (mesh_name.to_string(), mesh_bytes.len());
+            detected = PLANE.with(|p| p.borrow().as_ref().filter(|(k, _)| *k == mk).map(|(_, d)| *d)).unwrap_or_else(|| {
+                progress(if cached { 0.0 } else { 0.8 }, "symmetry plane");
+                let d = symmetry::detect(mesh, field.mesh_query(), 400);
+                PLANE.with(|p| *p.borrow_mut() = Some((mk, d)));
+                d
+            });
+            opts.symmetry = match detected.filter(|d| d.error <= opts.symmetry_threshold) {
+                Some(d) => SymmetryMode::Plane(d.plane),
+                None => SymmetryMode::Off,
+            };
+        }
+        f(mesh, field, &opts, detected, !cached)
+    })
+}
+
+/// Section vertices, section by section (#S·n×3), and whether each section is at a bending node (#S).
+fn section_arrays(sections: &[Section], kinds: impl Iterator<Item = ControlKind>) -> (Float64Array, Uint32Array) {
+    let sec: Vec<f64> = sections.iter().flat_map(|s| s.points.iter().flat_map(|p| p.to_array())).collect();
+    let bend: Vec<u32> = kinds.map(|k| matches!(k, ControlKind::Bending(_)) as u32).collect();
+    (Float64Array::from(&sec[..]), Uint32Array::from(&bend[..]))
+}
+
+fn stage_progress(progress: &js_sys::Function) -> impl FnMut(f64, &str) + '_ {
+    let mut last = (-1.0, String::new());
+    move |x: f64, stage: &str| {
+        if x - last.0 >= 0.01 || x >= 1.0 || stage != last.1 {
+            last = (x, stage.to_string());
+            let _ = progress.call2(&JsValue::NULL, &JsValue::from_f64(x), &JsValue::from_str(stage));
+        }
+    }
+}
+
+/// The Cage generation panel's two worker ops on one set of inputs: `what` = "base" (the base
+/// complex, Generate) or "sections" (its sections only, the preview). Skeleton `nodes` #N×3,
+/// `edges` #E×2, `radii` #N or empty; bending nodes `bending` #B×2 (branch id, t); `seeds`,
+/// `radiusFrac`: the section seeds and their circle radius (fraction of the max ball);
+/// `symmetry`: "auto" | "off"; `progress(fraction, stage)` with stages "field", "symmetry plane",
+/// "control nodes", "sections", "symmetry", "tubes", "branch joints", "assemble", "done".
+///
+/// "base" returns `{ obj: cage OBJ text (polygons kept), vertices, faces, sections: Float64Array
+/// (#S·n×3 section vertices, section by section), sectionIsBending: Uint32Array (#S), sides,
+/// report: JSON text, fieldMs, baseMs, warnings }`; "sections" returns `{ sections,
+/// sectionIsBending, sides, warnings, fieldMs (0 when the field was cached), ms (the sections) }`.
 #[allow(clippy::too_many_arguments)]
-#[wasm_bindgen(js_name = cageBase)]
-pub fn cage_base(
+#[wasm_bindgen(js_name = cageGen)]
+pub fn cage_gen(
+    what: &str,
     mesh_bytes: &[u8],
     mesh_name: &str,
     nodes: &[f64],
@@ -32,6 +112,8 @@ pub fn cage_base(
     radii: &[f64],
     bending: &[f64],
     sides: usize,
+    seeds: usize,
+    radius_frac: f64,
     symmetry: &str,
     progress: &js_sys::Function,
 ) -> Result<Object, JsError> {
@@ -50,8 +132,7 @@ pub fn cage_base(
     let bs = branches::branches(&skel);
     let mut bn = Vec::with_capacity(bending.len() / 2);
     for (i, c) in bending.chunks_exact(2).enumerate() {
-        let b = c[0] as u32;
-        let node = cagelab_skeleton::bending::at(&skel, &bs, b, c[1])
+        let node = cagelab_skeleton::bending::at(&skel, &bs, c[0] as u32, c[1])
             .map_err(|e| err(format!("bending node {}: {e}", i + 1)))?;
         bn.push(node);
     }
@@ -60,43 +141,65 @@ pub fn cage_base(
         "off" => SymmetryMode::Off,
         s => return Err(err(format!("symmetry must be auto or off, not {s}"))),
     };
-    let opts = BaseOptions { sides, symmetry, ..Default::default() };
+    let opts = BaseOptions { sides, seeds, radius_frac, symmetry, ..Default::default() };
     let key: Key =
         (mesh_name.to_string(), mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
-    let now = js_sys::Date::now;
-    let mut cb = js_progress(progress);
-    let t0 = now();
-    let cached = CACHE.with(|c| c.borrow().as_ref().is_some_and(|(k, _, _)| *k == key));
-    if !cached {
-        let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| err(e.to_string()))?;
-        let field = Field::build(&mesh, &skel, &FieldOptions::default(), &mut |f| cb(0.8 * f))
-            .map_err(|e| err(e.to_string()))?;
-        CACHE.with(|c| *c.borrow_mut() = Some((key, mesh, field)));
+    let inp = Inputs { skel, bending: bn, opts, key };
+    match what {
+        "base" => base(mesh_bytes, mesh_name, &inp, progress),
+        "sections" => sections(mesh_bytes, mesh_name, &inp, progress),
+        w => Err(JsError::new(&format!("unknown cage generation op {w}"))),
     }
-    let t1 = now();
-    CACHE.with(|c| {
-        let c = c.borrow();
-        let (_, mesh, field) = c.as_ref().ok_or_else(|| err("no field".into()))?;
-        let base = if cached { 0.0 } else { 0.8 };
-        let bc = base_complex(mesh, &skel, field, &bn, &opts, &mut |_, f| cb(base + (1.0 - base) * f))
-            .map_err(|e| err(e.to_string()))?;
+}
+
+fn base(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<Object, JsError> {
+    let now = js_sys::Date::now;
+    let mut cb = stage_progress(progress);
+    let t0 = now();
+    with_field(mesh_bytes, mesh_name, inp, &mut cb, |mesh, field, opts, detected, built| {
+        let t1 = now();
+        let base = if built { 0.8 } else { 0.0 };
+        let mut cb = stage_progress(progress);
+        let bc = base_complex(mesh, &inp.skel, field, &inp.bending, opts, &mut |st, f| cb(base + (1.0 - base) * f, st))
+            .map_err(|e| JsError::new(&e.to_string()))?;
         let t2 = now();
         let o = Object::new();
         set(&o, "obj", JsValue::from_str(&bc.cage.to_obj()));
         set(&o, "vertices", bc.cage.num_vertices() as u32);
         set(&o, "faces", bc.cage.polygons.len() as u32);
-        set(&o, "sides", sides as u32);
-        let sec: Vec<f64> = bc.sections.iter().flat_map(|s| s.points.iter().flat_map(|p| p.to_array())).collect();
-        set(&o, "sections", Float64Array::from(&sec[..]));
-        let kinds: Vec<u32> =
-            bc.control_nodes.iter().map(|c| matches!(c.kind, cagelab_cage::ControlKind::Bending(_)) as u32).collect();
-        set(&o, "sectionIsBending", Uint32Array::from(&kinds[..]));
+        set(&o, "sides", opts.sides as u32);
+        let (sec, bend) = section_arrays(&bc.sections, bc.control_nodes.iter().map(|c| c.kind));
+        set(&o, "sections", sec);
+        set(&o, "sectionIsBending", bend);
         let mut rep = bc.report.clone();
+        if let Some(d) = detected {
+            rep.symmetry_plane = Some(d.plane);
+            rep.symmetry_error = Some(d.error);
+        }
         rep.stage_ms = vec![("field".into(), t1 - t0), ("base_complex".into(), t2 - t1)];
         set(&o, "report", JsValue::from_str(&rep.to_json()));
         set(&o, "fieldMs", t1 - t0);
         set(&o, "baseMs", t2 - t1);
         set(&o, "warnings", rep.warnings.iter().map(|w| JsValue::from_str(w)).collect::<js_sys::Array>());
+        Ok(o)
+    })
+}
+
+fn sections(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<Object, JsError> {
+    let now = js_sys::Date::now;
+    let mut cb = stage_progress(progress);
+    let t0 = now();
+    with_field(mesh_bytes, mesh_name, inp, &mut cb, |mesh, field, opts, _, _| {
+        let t1 = now();
+        let pv = preview_sections(mesh, &inp.skel, field, &inp.bending, opts).map_err(|e| JsError::new(&e.to_string()))?;
+        let o = Object::new();
+        let (sec, bend) = section_arrays(&pv.sections, pv.control_nodes.iter().map(|c| c.kind));
+        set(&o, "sections", sec);
+        set(&o, "sectionIsBending", bend);
+        set(&o, "sides", opts.sides as u32);
+        set(&o, "warnings", pv.warnings.iter().map(|w| JsValue::from_str(w)).collect::<js_sys::Array>());
+        set(&o, "fieldMs", t1 - t0);
+        set(&o, "ms", now() - t1);
         Ok(o)
     })
 }

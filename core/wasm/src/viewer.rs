@@ -38,6 +38,8 @@ pub struct Viewer {
     slice_tris: Option<(Vec<f32>, Vec<u32>, usize)>,
     /// The skeleton's drawn points bound to the cage, so it is drawn posed with the character.
     skel_pose: cagelab_edit::skeleton_pose::PointBinding,
+    /// Section polygons drawn by `setSectionPreview` (for tests and the panel).
+    preview_sections: usize,
 }
 
 /// Create a viewer on `canvas` (drawing buffer w×h device pixels).
@@ -61,6 +63,7 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         force_cpu: false,
         skel_pose: Default::default(),
         slice_tris: None,
+        preview_sections: 0,
     })
 }
 
@@ -178,6 +181,42 @@ impl Viewer {
         let pts: Vec<DVec3> = path.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
         let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length()) as f64;
         self.gpu.set_spheres("xray-trace-beads", &cagelab_edit::field_view::trace_beads(&pts, diag * 0.003, 400));
+    }
+
+    /// Show section polygons through the skin (the Cage generation preview): `points` #S·n×3,
+    /// section by section; `is_bending` #S (1: at a bending node, drawn magenta; else cyan).
+    #[wasm_bindgen(js_name = setSectionPreview)]
+    pub fn set_section_preview(&mut self, points: &[f64], sides: usize, is_bending: &[u32]) -> Result<(), JsError> {
+        let s = is_bending.len();
+        if sides < 3 || points.len() != s * sides * 3 {
+            return Err(JsError::new("section arrays do not match"));
+        }
+        let mut v = Vec::with_capacity(points.len() * 2);
+        for (k, p) in points.chunks_exact(3).enumerate() {
+            let c = if is_bending[k / sides] == 1 { [0.95f32, 0.2, 0.85] } else { [0.1, 0.85, 0.95] };
+            v.extend_from_slice(&[p[0] as f32, p[1] as f32, p[2] as f32, c[0], c[1], c[2]]);
+        }
+        let n = sides as u32;
+        let idx: Vec<u32> = (0..s as u32).flat_map(|j| (0..n).flat_map(move |k| [j * n + k, j * n + (k + 1) % n])).collect();
+        self.gpu.set_lines("xray-sections", &v, &idx);
+        let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length());
+        let inst: Vec<f32> = v.chunks_exact(6).flat_map(|q| [q[0], q[1], q[2], diag * 0.002, q[3], q[4], q[5], 0.0]).collect();
+        self.gpu.set_spheres("xray-sections-vertices", &inst);
+        self.preview_sections = s;
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = clearSectionPreview)]
+    pub fn clear_section_preview(&mut self) {
+        self.gpu.set_lines("xray-sections", &[], &[]);
+        self.gpu.set_spheres("xray-sections-vertices", &[]);
+        self.preview_sections = 0;
+    }
+
+    /// Number of section polygons drawn by `setSectionPreview`.
+    #[wasm_bindgen(js_name = sectionPreviewCount)]
+    pub fn section_preview_count(&self) -> usize {
+        self.preview_sections
     }
 
     /// Like `slicePoint`, but only where the slice is drawn (inside the skin): empty elsewhere.

@@ -41,6 +41,10 @@ export type SkeletonApi = {
   deleteSelected(): void;
   setSub(s: 'bending' | 'nodes'): void;
   hint(): string;
+  /** Called on every drag step that changed the skeleton (before the edit is committed on release). */
+  onDrag: (() => void) | null;
+  /** The skeleton as drawn now, mid-drag included: #N×3 nodes, #E×2 edges, #B×2 bending (branch, t). */
+  live(): { nodes: Float64Array; edges: Uint32Array; bending: Float64Array } | null;
 };
 
 const spawnWorker = () => new Worker(new URL('../worker.ts', import.meta.url), { type: 'module' }) as WorkerLike;
@@ -60,15 +64,19 @@ export function createApp() {
     viewport2: null as Viewport | null,
     anim: null as AnimApi | null,
     skeleton: null as SkeletonApi | null,
+    /** The Cage generation panel's section preview (its counters are read by tests). */
+    cagePreview: null as import('../panels/section-preview').SectionPreview | null,
     /** The viewer edits go to: the right one in two-cages mode when it was used last. */
     act(): Viewer {
       const c = app.store.state.compare;
       return c.active === 'right' && c.mode === 'cages' && app.viewer2 ? app.viewer2 : app.viewer!;
     },
   };
+  // The section preview runs in the background (its own status line): no busy overlay for it.
+  const quiet = (op?: string) => op === 'cageSections';
   worker.onBusyChange = pool.onBusyChange = (busy, op) => {
-    $('busy').hidden = !(busy || worker.busy || pool.busy);
-    if (busy) {
+    $('busy').hidden = !((busy && !quiet(op)) || (worker.busy && !quiet(worker.runningOp)) || pool.busy);
+    if (busy && !quiet(op)) {
       $('busy-text').textContent = OP_LABELS[(op ?? '') as keyof typeof OP_LABELS] ?? 'Working…';
       $<HTMLProgressElement>('busy-progress').removeAttribute('value');
     }

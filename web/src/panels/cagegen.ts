@@ -4,12 +4,15 @@
 // vertex count forks a keyed project, the cage is bound right away). Cancel (the busy overlay)
 // keeps the previous cage: the cage is only replaced once the result is back. A generated cage is
 // one undo step (Undo, once the pose has nothing left to undo, brings back the cage it replaced).
+// While the panel is open, the sections of the current settings are drawn (section-preview.ts),
+// also while a bending node is dragged; Generate's progress bar names the stage.
 
 import type { App } from '../app/context';
 import { loadCageBytes } from '../app/load';
 import { $, progress, showMessage, stem } from '../app/ui';
 import { errorMessage, formatMs } from '../format';
-import { CancelledError, type ValidityReport } from '../protocol';
+import { CancelledError, type CageGenArgs, type ValidityReport } from '../protocol';
+import { SectionPreview } from './section-preview';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -23,6 +26,60 @@ export function mount(app: App): void {
     // Without bending nodes only the leaves (and branch middles) get sections: offer the suggestion.
     suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0 || !app.skeleton;
   });
+  // Settings and skeleton as the worker wants them (`live`: the Skeleton tool's mid-drag state).
+  const settings = (): { sides: number; seeds: number; radiusFrac: number; symmetry: string } | string => {
+    const sides = Number($<HTMLInputElement>('cagegen-sides').value);
+    const seeds = Number($<HTMLInputElement>('cagegen-seeds').value);
+    const radiusFrac = Number($<HTMLInputElement>('cagegen-radius').value);
+    if (!Number.isInteger(sides) || sides < 3 || sides > 12) return 'Sides must be a whole number from 3 to 12.';
+    if (!Number.isInteger(seeds) || seeds < sides || seeds > 200) return `Seeds must be a whole number from Sides (${sides}) to 200.`;
+    if (!(radiusFrac > 0 && radiusFrac < 1)) return 'The seed radius must be a fraction between 0 and 1 (thesis: 0.2).';
+    return { sides, seeds, radiusFrac, symmetry: $<HTMLSelectElement>('cagegen-symmetry').value };
+  };
+  const genArgs = (live: boolean): CageGenArgs | string | null => {
+    const { model, skeleton } = s;
+    if (!model || !skeleton) return null;
+    const set = settings();
+    if (typeof set === 'string') return set;
+    const k = skeleton.parsed;
+    const l = live ? app.skeleton?.live() : null;
+    // Mid-drag only the bending nodes are taken live: a moved skeleton node needs a new field
+    // (seconds), which waits for the release.
+    const sameNodes = !!l && l.nodes.length === k.nodes.length && l.nodes.every((x, i) => x === k.nodes[i]) && l.edges.length === k.edges.length;
+    const bending = l && sameNodes ? l.bending : (k.bendingParams ?? new Float64Array());
+    return { meshBytes: model.bytes.slice(0), meshName: model.name, nodes: k.nodes, edges: k.edges, radii: k.radii, bending, ...set };
+  };
+  const panel = $<HTMLDetailsElement>('cagegen-panel');
+  const previewOn = $<HTMLInputElement>('cagegen-preview-on');
+  const preview = new SectionPreview({
+    args: () => {
+      const a = panel.open && previewOn.checked ? genArgs(true) : null;
+      if (typeof a === 'string') {
+        $('cagegen-preview').textContent = a;
+        return null;
+      }
+      return a;
+    },
+    run: (a) => app.worker.run('cageSections', a),
+    draw: (r) => {
+      const v = app.viewer;
+      if (!v) return;
+      if (r) v.setSectionPreview(r.sections, r.sides, r.sectionIsBending);
+      else v.clearSectionPreview();
+      app.viewport?.request();
+    },
+    status: (text, bad) => {
+      $('cagegen-preview').textContent = text;
+      $('cagegen-preview').classList.toggle('bad', !!bad);
+    },
+  });
+  app.cagePreview = preview;
+  const refreshPreview = () => (panel.open && previewOn.checked && s.model && s.skeleton ? preview.schedule() : preview.clear());
+  for (const id of ['cagegen-sides', 'cagegen-seeds', 'cagegen-radius']) $(id).addEventListener('input', refreshPreview);
+  for (const id of ['cagegen-symmetry', 'cagegen-preview-on']) $(id).addEventListener('change', refreshPreview);
+  panel.addEventListener('toggle', refreshPreview);
+  store.subscribe(['skeleton', 'model'], refreshPreview);
+  if (app.skeleton) app.skeleton.onDrag = () => panel.open && previewOn.checked && preview.schedule();
   suggest.addEventListener('click', () => {
     const k = app.skeleton?.suggest();
     if (k === 0) showMessage('Cage generation: no bending node was suggested for this skeleton (no bend above the threshold).', 'info');
@@ -65,29 +122,27 @@ export function mount(app: App): void {
       showMessage('Cage generation needs a skeleton: compute or load one in the Skeleton panel first.', 'info');
       return;
     }
-    const sides = Number($<HTMLInputElement>('cagegen-sides').value);
-    if (!Number.isInteger(sides) || sides < 3 || sides > 12) {
-      showMessage('Sides must be a whole number from 3 to 12.');
+    const args = genArgs(false);
+    if (typeof args === 'string' || !args) {
+      if (args) showMessage(args);
       return;
     }
-    const symmetry = $<HTMLSelectElement>('cagegen-symmetry').value;
-    const k = skeleton.parsed;
+    const { symmetry } = args;
     const t0 = performance.now();
+    // A background preview (no overlay) may be building the field: Generate waits behind it, so
+    // show the overlay (and its Cancel, which drops both) now rather than when Generate starts.
+    if (app.worker.runningOp === 'cageSections') {
+      $('busy').hidden = false;
+      $('busy-text').textContent = 'Generating cage: waiting for the section preview…';
+    }
     try {
-      const r = await app.worker.run(
-        'cageBase',
-        {
-          meshBytes: model.bytes.slice(0),
-          meshName: model.name,
-          nodes: k.nodes,
-          edges: k.edges,
-          radii: k.radii,
-          bending: k.bendingParams ?? new Float64Array(),
-          sides,
-          symmetry,
+      const r = await app.worker.run('cageBase', args, {
+        onProgress: (f, stage) => {
+          progress(f);
+          if (stage) $('busy-text').textContent = `Generating cage: ${stage}…`;
         },
-        { onProgress: progress },
-      );
+      });
+      preview.clear();
       const name = `${stem(model.name)}_base_complex.obj`;
       if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer, true))) return;
       const rep = JSON.parse(r.report) as { control_nodes: number; symmetry_used: boolean; symmetry_error: number | null };

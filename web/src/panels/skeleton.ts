@@ -23,6 +23,7 @@ export class SkeletonTool {
   sub: 'bending' | 'nodes' = 'bending';
   /** Duration of the last pick on pointer down, ms (shown in the panel's title; for figures). */
   lastPickMs = 0;
+  onDrag: (() => void) | null = null;
 
   constructor(
     private v: Viewer,
@@ -32,7 +33,10 @@ export class SkeletonTool {
     vp.tool = {
       down: (x, y, e) => this.down(x, y, e),
       move: (x, y) => {
-        if (this.v.skelDrag(x, y, this.w(), this.h())) this.vp.request();
+        if (this.v.skelDrag(x, y, this.w(), this.h())) {
+          this.vp.request();
+          this.onDrag?.();
+        }
       },
       up: () => this.up(),
       hover: (x, y) => {
@@ -95,6 +99,12 @@ export class SkeletonTool {
       return;
     }
     this.readBack(parsed);
+  }
+
+  live(): { nodes: Float64Array; edges: Uint32Array; bending: Float64Array } | null {
+    if (!this.skeleton()) return null;
+    const v = this.v;
+    return { nodes: new Float64Array(v.skelNodes()), edges: new Uint32Array(v.skelEdges()), bending: new Float64Array(v.skelBendingParams()) };
   }
 
   /** Copy the viewer's edited skeleton into `parsed` (in place). */
