@@ -128,3 +128,25 @@ test('section preview: drawn before Generate, follows Sides, live while a bendin
     expect(stages.some((t) => t.includes(`Generating cage: ${st}…`)), st).toBe(true);
   }
 });
+
+test('skeleton source: the automatic skeleton as computed, beside the current edited one', async ({ page }) => {
+  await dinopetForCageGen(page);
+  await expect(page.locator('#cagegen-preview')).toContainText('sections (4-gons)', { timeout: 120_000 });
+  const count = async () => Number((await page.locator('#cagegen-preview').textContent())!.match(/(\d+) sections/)?.[1] ?? -1);
+  const nAuto = await count();
+  expect(Number(await page.locator('#skel-bending').textContent())).toBeGreaterThan(0);
+  await expect(page.locator('#cagegen-source option[value="automatic"]')).toBeEnabled();
+  await expect(page.locator('#cagegen-source option[value="rig"]')).toBeDisabled();
+  // Edit the current skeleton: no bending nodes left, fewer sections
+  await page.click('#btn-skel-clear');
+  await expect(page.locator('#skel-bending')).toHaveText('0');
+  await expect.poll(count, { timeout: 30_000 }).toBeLessThan(nAuto);
+  const nEdited = await count();
+  // The automatic skeleton as computed still has its bending nodes
+  await page.selectOption('#cagegen-source', 'automatic');
+  await expect.poll(count, { timeout: 30_000 }).toBe(nAuto);
+  await page.click('#btn-cagegen');
+  await expect(page.locator('#cage-info')).toContainText('base_complex', { timeout: 120_000 });
+  await expect(page.locator('#cagegen-control')).toHaveText(String(nAuto));
+  console.log(`[cage-preview] source: automatic ${nAuto} sections, current (bending nodes cleared) ${nEdited}`);
+});

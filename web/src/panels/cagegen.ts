@@ -8,6 +8,7 @@
 // also while a bending node is dragged; Generate's progress bar names the stage.
 
 import type { App } from '../app/context';
+import type { SkeletonState } from '../app/store';
 import { loadCageBytes } from '../app/load';
 import { $, progress, showMessage, stem } from '../app/ui';
 import { errorMessage, formatMs } from '../format';
@@ -26,6 +27,24 @@ export function mount(app: App): void {
     // Without bending nodes only the leaves (and branch middles) get sections: offer the suggestion.
     suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0 || !app.skeleton;
   });
+  // Skeleton source: the current skeleton (edits included), or a copy of the last automatic
+  // skeleton / loaded rig taken when it arrived (a new SkeletonState object; edits keep the object).
+  const source = $<HTMLSelectElement>('cagegen-source');
+  const kept: { automatic: SkeletonState | null; rig: SkeletonState | null } = { automatic: null, rig: null };
+  let seen: SkeletonState | null = null;
+  store.subscribe(['skeleton', 'model'], () => {
+    if (!s.model) kept.automatic = kept.rig = null;
+    const k = s.skeleton;
+    if (k && k !== seen) kept[k.name === 'automatic' ? 'automatic' : 'rig'] = structuredClone(k);
+    seen = k;
+    for (const o of Array.from(source.options)) o.disabled = o.value !== 'current' && !kept[o.value as keyof typeof kept];
+    if (source.selectedOptions[0]?.disabled) source.value = 'current';
+  });
+  /** The skeleton to build on, and whether it is the Skeleton tool's (so mid-drag state applies). */
+  const chosen = (): { k: SkeletonState | null; current: boolean } => {
+    const v = source.value;
+    return v === 'automatic' || v === 'rig' ? { k: kept[v], current: false } : { k: s.skeleton, current: true };
+  };
   // Settings and skeleton as the worker wants them (`live`: the Skeleton tool's mid-drag state).
   const settings = (): { sides: number; seeds: number; radiusFrac: number; symmetry: string } | string => {
     const sides = Number($<HTMLInputElement>('cagegen-sides').value);
@@ -37,12 +56,13 @@ export function mount(app: App): void {
     return { sides, seeds, radiusFrac, symmetry: $<HTMLSelectElement>('cagegen-symmetry').value };
   };
   const genArgs = (live: boolean): CageGenArgs | string | null => {
-    const { model, skeleton } = s;
+    const { model } = s;
+    const { k: skeleton, current } = chosen();
     if (!model || !skeleton) return null;
     const set = settings();
     if (typeof set === 'string') return set;
     const k = skeleton.parsed;
-    const l = live ? app.skeleton?.live() : null;
+    const l = live && current ? app.skeleton?.live() : null;
     // Mid-drag only the bending nodes are taken live: a moved skeleton node needs a new field
     // (seconds), which waits for the release.
     const sameNodes = !!l && l.nodes.length === k.nodes.length && l.nodes.every((x, i) => x === k.nodes[i]) && l.edges.length === k.edges.length;
@@ -76,10 +96,10 @@ export function mount(app: App): void {
   app.cagePreview = preview;
   const refreshPreview = () => (panel.open && previewOn.checked && s.model && s.skeleton ? preview.schedule() : preview.clear());
   for (const id of ['cagegen-sides', 'cagegen-seeds', 'cagegen-radius']) $(id).addEventListener('input', refreshPreview);
-  for (const id of ['cagegen-symmetry', 'cagegen-preview-on']) $(id).addEventListener('change', refreshPreview);
+  for (const id of ['cagegen-symmetry', 'cagegen-preview-on', 'cagegen-source']) $(id).addEventListener('change', refreshPreview);
   panel.addEventListener('toggle', refreshPreview);
   store.subscribe(['skeleton', 'model'], refreshPreview);
-  if (app.skeleton) app.skeleton.onDrag = () => panel.open && previewOn.checked && preview.schedule();
+  if (app.skeleton) app.skeleton.onDrag = () => panel.open && previewOn.checked && chosen().current && preview.schedule();
   suggest.addEventListener('click', () => {
     const k = app.skeleton?.suggest();
     if (k === 0) showMessage('Cage generation: no bending node was suggested for this skeleton (no bend above the threshold).', 'info');
