@@ -94,6 +94,7 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
     });
     let mut steiner: Vec<Steiner> = Vec::new();
     let mut rounds = 0;
+    let mut last_missing = usize::MAX;
     let hull_faces = loop {
         let dir = |i: u32| (pos[i as usize] - c).normalize_or_zero();
         let means: Vec<DVec3> =
@@ -145,7 +146,7 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
                 edges.insert((f[e].min(f[(e + 1) % 3]), f[e].max(f[(e + 1) % 3])));
             }
         }
-        let mut missing = false;
+        let before = steiner.len();
         for lp in loops.iter_mut() {
             let mut k = 0;
             while k < lp.len() {
@@ -155,19 +156,23 @@ fn joint_at(loops: &[Vec<u32>], pos: &mut Vec<DVec3>, centre: Option<DVec3>, alp
                     pos.push(0.5 * (pos[u as usize] + pos[v as usize]));
                     lp.insert(k + 1, m);
                     steiner.push(Steiner { m, u, v });
-                    missing = true;
                     k += 1;
                 }
                 k += 1;
             }
         }
-        if !missing {
+        let missing = steiner.len() - before;
+        if missing == 0 {
             break faces;
         }
         rounds += 1;
-        if rounds > 8 {
-            return Err("section edges still missing from the hull after 8 rounds of Steiner vertices".into());
+        // Steiner rounds that stop shrinking the number of missing edges do not converge (a
+        // 9-branch joint on the elephant went the full 8 rounds, hulls of up to 165 points, at
+        // every centre and shrink before one worked): give up early, the next one is tried.
+        if rounds > 8 || (rounds >= 3 && missing >= last_missing) {
+            return Err(format!("section edges still missing from the hull after {rounds} rounds of Steiner vertices"));
         }
+        last_missing = missing;
     };
     let mut faces = remove_caps(&hull_faces, &loops)?;
     let added = steiner.len();

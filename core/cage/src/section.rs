@@ -73,7 +73,9 @@ pub fn section(field: &Field, id: u32, node: &ControlNode, o: &SectionOptions) -
     loop {
         let Some((seeds, frac)) = tries.next() else { return Err(err(last)) };
         let circle = cross_section::circle(p, node.tangent, frac * r, seeds);
-        let traces = field.trace_all(&circle);
+        // with frac < 1 the seeds lie within the max ball of p, so on p's side of the skin: inside
+        let traces: Vec<_> =
+            circle.iter().map(|&c| if frac < 1.0 { field.trace_inside(c) } else { field.trace(c) }).collect();
         let hits: Vec<DVec3> = traces.iter().filter(|t| t.status == TraceStatus::Reached).map(|t| t.hit).collect();
         let stuck = traces.iter().filter(|t| t.status == TraceStatus::Stuck).count();
         let left = traces.iter().filter(|t| t.status == TraceStatus::LeftVolume).count();

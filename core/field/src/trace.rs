@@ -49,12 +49,23 @@ impl Field {
 
     /// Follow +∇f from `p` to the skin (see [`Trace`]).
     pub fn trace(&self, p: DVec3) -> Trace {
+        self.trace_from(p, true)
+    }
+
+    /// [`Self::trace`] for a seed the caller knows is inside M, e.g. closer to an inside point
+    /// than that point's distance to M (a cross-section seed within the max ball): skips the
+    /// winding-number test, the costliest part of a short trace.
+    pub fn trace_inside(&self, p: DVec3) -> Trace {
+        self.trace_from(p, false)
+    }
+
+    fn trace_from(&self, p: DVec3, check_inside: bool) -> Trace {
         let cells = self.opts.step_cells.clamp(0.05, 2.0);
         let mut path = vec![p];
         let nan = DVec3::splat(f64::NAN);
         let done = |path: Vec<DVec3>, status| Trace { hit: nan, path, status };
         let mut f = self.value(p);
-        if !f.is_finite() || self.query.winding_number(p).abs() <= 0.5 {
+        if !f.is_finite() || (check_inside && self.query.winding_number(p).abs() <= 0.5) {
             return done(path, TraceStatus::LeftVolume);
         }
         let max_steps = (4.0 * self.diag / (cells * self.stats().h_fine)).ceil() as usize + 16;
