@@ -25,12 +25,29 @@ function sampleProject(name: string): Project {
 }
 
 /** Set the fragment (as a clicked link would) and time until the message box says `text`. The
- * time is printed, not asserted (timings are noisy on a shared machine; the issue asks < 1 s). */
+ * time is taken in the page, from the moment the address changes to the moment the message is in
+ * the DOM (not the test's round trips nor its polling). It is printed, not asserted (timings are
+ * noisy on a shared machine; the issue asks < 1 s). */
 async function openLink(page: Page, fragment: string, text: RegExp): Promise<number> {
-  const t0 = Date.now();
-  await page.evaluate((f) => (location.hash = f), fragment);
+  const ms = await page.evaluate(
+    ([f, src, flags]) =>
+      new Promise<number>((resolve) => {
+        const re = new RegExp(src, flags);
+        const box = document.getElementById('message-text')!;
+        const seen = () => re.test(box.textContent ?? '');
+        const t0 = performance.now();
+        const obs = new MutationObserver(() => {
+          if (!seen()) return;
+          obs.disconnect();
+          resolve(performance.now() - t0);
+        });
+        obs.observe(box, { childList: true, characterData: true, subtree: true });
+        location.hash = f;
+      }),
+    [fragment, text.source, text.flags] as const,
+  );
   await expect(page.locator('#message-text')).toHaveText(text, { timeout: 15_000 });
-  return Date.now() - t0;
+  return Math.round(ms);
 }
 
 /** The longest gap between animation frames while `fn` runs in the page (main-thread stalls). */
@@ -72,20 +89,28 @@ test('a deflate-bomb link and a far-node link get a message within 1 s and keep 
   const bomb = bombFragment(512);
   console.log(`[hostile] bomb link: ${bomb.length} characters, inflating to 512 MB`);
   const idle = await longestFrameGap(page, () => page.waitForTimeout(2000));
-  let ms = 0;
-  const gap = await longestFrameGap(page, async () => {
-    ms = await openLink(page, bomb, /cannot be opened.*more than 16 MB.*unchanged/);
-  });
-  console.log(`[hostile] bomb link refused after ${ms} ms; longest main-thread frame gap ${gap.toFixed(0)} ms (${idle.toFixed(0)} ms over 2 s idle)`);
-  await expect(page.locator('#info-vertices')).toHaveText('6,669');
-  await page.click('#message-close');
+  // Five times: best and worst (the first includes the worker's first decode).
+  const times: number[] = [];
+  const gaps: number[] = [];
+  for (let i = 0; i < 5; i++) {
+    let ms = 0;
+    gaps.push(await longestFrameGap(page, async () => {
+      ms = await openLink(page, bomb, /cannot be opened.*more than 16 MB.*unchanged/);
+    }));
+    times.push(ms);
+    await expect(page.locator('#info-vertices')).toHaveText('6,669');
+    await page.click('#message-close');
+  }
+  const fmt = (a: number[]) => `best ${Math.min(...a).toFixed(0)} ms, worst ${Math.max(...a).toFixed(0)} ms (${a.map((x) => x.toFixed(0)).join(', ')})`;
+  console.log(`[hostile] bomb link refused after: ${fmt(times)}; longest main-thread frame gap: ${fmt(gaps)} (${idle.toFixed(0)} ms over 2 s idle)`);
+  await expect(page).not.toHaveURL(/cagelab=/);
 
   // One skeleton node a million units away (the 92-character link of the issue panicked the worker).
   const p = sampleProject('far');
   p.skeleton = { name: 'far.tgf', nodes: [0, 0, 0, 1e6, 0, 0], edges: [0, 1], radii: [], bending: [], bendingParams: [] };
   const far = encodeShare(p);
   console.log(`[hostile] far-node link: ${far.length} characters`);
-  ms = await openLink(page, far, /skeleton does not fit the model.*far outside the character.*current work is kept/);
+  const ms = await openLink(page, far, /skeleton does not fit the model.*far outside the character.*current work is kept/);
   console.log(`[hostile] far-node link refused after ${ms} ms`);
   await expect(page.locator('#message-text')).not.toHaveText(/panic/i);
   await expect(page.locator('#info-vertices')).toHaveText('6,669');

@@ -157,6 +157,9 @@ function fromBase64Url(s: string): Uint8Array {
   if (!/^[A-Za-z0-9_-]*$/.test(s)) throw new ShareLinkError('The link has characters that do not belong to a CageLab link (was it changed?).');
   const pad = s.length % 4 === 2 ? '==' : s.length % 4 === 3 ? '=' : s.length % 4 === 1 ? null : '';
   if (pad === null) throw new ShareLinkError('The link is truncated.');
+  // Native where there is one (one pass, no intermediate strings): the link may be a MB long.
+  const native = (Uint8Array as unknown as { fromBase64?: (s: string, o: object) => Uint8Array }).fromBase64;
+  if (native) return native.call(Uint8Array, s, { alphabet: 'base64url' });
   const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/') + pad);
   const out = new Uint8Array(bin.length);
   for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
@@ -190,6 +193,52 @@ export function inflateCapped(data: Uint8Array, cap = MAX_BODY, stats: { consume
   return concatBytes(chunks, total);
 }
 
+/** inflateCapped on the browser's DecompressionStream ('deflate-raw'), falling back to fflate
+ * where there is none. The input goes in INFLATE_STEP bytes at a time, the next step only once the
+ * stream has taken the last one, and the output is read (and counted) meanwhile, so a bomb stops at
+ * the cap plus at most two steps' output, whatever the stream buffers. `stats.consumed` reports how
+ * many input bytes went in. Throws ShareLinkError. */
+export async function inflateCappedNative(data: Uint8Array, cap = MAX_BODY, stats = { consumed: 0 }): Promise<Uint8Array> {
+  if (typeof DecompressionStream === 'undefined') return inflateCapped(data, cap, stats);
+  const ds = new DecompressionStream('deflate-raw');
+  const writer = ds.writable.getWriter();
+  const reader = ds.readable.getReader();
+  const chunks: Uint8Array[] = [];
+  let total = 0;
+  let read = reader.read();
+  let ended = false;
+  /** Read until `until` settles (or the stream ends); the cap is checked on every chunk. */
+  const drain = async (until: Promise<unknown>) => {
+    const settled = until.then(() => null);
+    while (!ended) {
+      const r = await Promise.race([read, settled]);
+      if (r === null) return;
+      if (r.done) {
+        ended = true;
+        return;
+      }
+      total += r.value.length;
+      if (total > cap) throw new ShareLinkError(`The link unpacks to more than ${cap >> 20} MB; refused.`);
+      chunks.push(r.value);
+      read = reader.read();
+    }
+  };
+  try {
+    for (let o = 0; o < data.length && !ended; o += INFLATE_STEP) {
+      stats.consumed = Math.min(o + INFLATE_STEP, data.length);
+      await drain(writer.write(data.subarray(o, o + INFLATE_STEP) as Uint8Array<ArrayBuffer>));
+    }
+    await drain(writer.close());
+    await drain(new Promise(() => {}));
+  } catch (e) {
+    void read.catch(() => {});
+    void reader.cancel().catch(() => {});
+    if (e instanceof ShareLinkError) throw e;
+    throw new ShareLinkError('The link is damaged or truncated (its data does not unpack).');
+  }
+  return concatBytes(chunks, total);
+}
+
 // ---------- quantisation ----------
 type Grid = { origin: [number, number, number]; q: number };
 
@@ -215,7 +264,9 @@ export function shareQuantum(rest: number[]): number {
 // Appended kinds keep older links' indices.
 const COORDS = ['mvc', 'green', 'none', 'qmvc', 'harmonic'] as const;
 
-/** Encode a project into a URL fragment (without '#'). */
+/** Encode a project into a URL fragment (without '#'). Throws ShareLinkError for a project too big
+ * for a link that can be opened (body over MAX_BODY, fragment over MAX_FRAGMENT): no link the app
+ * makes is longer than MAX_FRAGMENT, so a longer one is refused before any decoding. */
 export function encodeShare(p: Project): string {
   const w = new Writer();
   w.str(p.name.slice(0, 200));
@@ -267,7 +318,12 @@ export function encodeShare(p: Project): string {
   head.byte((crc >>> 16) & 0xff);
   head.byte((crc >>> 24) & 0xff);
   head.bytes(body);
-  return FRAGMENT_PREFIX + toBase64Url(deflateSync(head.out(), { level: 9 }));
+  const tooBig = (kb: number, max: number) =>
+    new ShareLinkError(`This project is too big for a link (${kb} KB; at most ${max} KB): use Download project instead.`);
+  if (head.len > MAX_BODY) throw tooBig(Math.ceil(head.len / 1024), MAX_BODY >> 10);
+  const f = FRAGMENT_PREFIX + toBase64Url(deflateSync(head.out(), { level: 9 }));
+  if (f.length > MAX_FRAGMENT) throw tooBig(Math.ceil(f.length / 1024), MAX_FRAGMENT >> 10);
+  return f;
 }
 
 function writeModel(w: Writer, m: ModelRef | null): void {
@@ -308,16 +364,39 @@ function writeSkeleton(w: Writer, s: SkeletonData | null, g: Grid): void {
 }
 
 // ---------- decode ----------
-/** Decode a fragment (with or without '#'); throws ShareLinkError. The result is a validated
- * project with a fresh id (a shared link never overwrites an existing project). */
-export function decodeShare(fragment: string): Project {
+/** The deflate bytes of a fragment (with or without '#'), after the checks that need no
+ * inflating (prefix, length, alphabet); throws ShareLinkError. */
+function fragmentBytes(fragment: string): Uint8Array {
+  const f = checkFragment(fragment);
+  return fromBase64Url(f.slice(FRAGMENT_PREFIX.length));
+}
+
+/** The checks on a fragment that cost nothing (prefix, length), for the UI thread to make before it
+ * hands a link to the worker: returns the fragment without '#'; throws ShareLinkError. */
+export function checkFragment(fragment: string): string {
   const f = fragment.startsWith('#') ? fragment.slice(1) : fragment;
   if (!f.startsWith(FRAGMENT_PREFIX)) {
     if (f.startsWith('cagelab=')) throw new ShareLinkError('This link was made by a newer CageLab Web version; it cannot be opened here.');
     throw new ShareLinkError('This is not a CageLab share link.');
   }
   if (f.length > MAX_FRAGMENT) throw new ShareLinkError(`The link is too long (${Math.round(f.length / 1024)} KB; at most ${MAX_FRAGMENT >> 10} KB).`);
-  const raw = inflateCapped(fromBase64Url(f.slice(FRAGMENT_PREFIX.length)));
+  return f;
+}
+
+/** Decode a fragment (with or without '#'); throws ShareLinkError. The result is a validated
+ * project with a fresh id (a shared link never overwrites an existing project). */
+export function decodeShare(fragment: string): Project {
+  return readBody(inflateCapped(fragmentBytes(fragment)));
+}
+
+/** decodeShare with the browser's own inflater where it has one (DecompressionStream, native
+ * code: a bomb reaches the cap in a few ms, where fflate takes hundreds); same checks, same errors. */
+export async function decodeShareNative(fragment: string): Promise<Project> {
+  return readBody(await inflateCappedNative(fragmentBytes(fragment)));
+}
+
+/** The project in an inflated link body (magic, version, CRC-32, then the fields). */
+function readBody(raw: Uint8Array): Project {
   if (raw.length < 8 || raw[0] !== 0x43 || raw[1] !== 0x4c || raw[2] !== 0x57) throw new ShareLinkError('This is not a CageLab share link.');
   if (raw[3] !== 1) throw new ShareLinkError(`Unsupported share link version ${raw[3]}.`);
   const crc = (raw[4] | (raw[5] << 8) | (raw[6] << 16) | (raw[7] << 24)) >>> 0;

@@ -3,7 +3,7 @@
 import init, * as wasm from '../pkg/cagelab_web.js';
 import type { ArgsOf, ExportArgs, OpName, Request, ResultOf } from './protocol';
 import { zipSync } from 'fflate';
-import { decodeShare, ShareLinkError } from './share';
+import { decodeShareNative, ShareLinkError } from './share';
 import { readProjectFile } from './project-file';
 
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
@@ -15,10 +15,15 @@ function exportInput(a: ExportArgs): wasm.ExportInput {
 }
 
 type Progress = (f: number, label?: string) => void;
+type Out<K extends OpName> = { result: ResultOf<K>; transfer?: Transferable[] };
 /** One handler per op of the protocol, typed by it. */
 type Handlers = {
-  [K in OpName]: (args: ArgsOf<K>, progress: Progress) => { result: ResultOf<K>; transfer?: Transferable[] };
+  [K in OpName]: (args: ArgsOf<K>, progress: Progress) => Out<K> | Promise<Out<K>>;
 };
+
+/** Ops that need no wasm: they start at once, not after the module has compiled (a share link
+ * opened with the page is refused or read while the core is still loading). */
+const WITHOUT_WASM: ReadonlySet<string> = new Set<OpName>(['decodeShare', 'readProjectFile']);
 
 /** Buffers of the typed arrays in `o` (one level deep), to transfer instead of copy. */
 function buffersOf(o: object): Transferable[] {
@@ -118,9 +123,9 @@ const handlers: Handlers = {
     return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };
   },
   // Untrusted containers are unpacked here, off the UI thread, with their size limits.
-  decodeShare(args) {
+  async decodeShare(args) {
     try {
-      return { result: { project: decodeShare(args.fragment) } };
+      return { result: { project: await decodeShareNative(args.fragment) } };
     } catch (e) {
       if (e instanceof ShareLinkError) return { result: { error: e.message } };
       throw e;
@@ -147,18 +152,19 @@ const ready = init().then(
 ctx.onmessage = async (e: MessageEvent) => {
   const req = e.data as Request;
   try {
-    await ready;
+    if (!WITHOUT_WASM.has(req.op)) await ready;
   } catch {
     return;
   }
   const progress = (fraction: number, label?: string) => ctx.postMessage({ id: req.id, kind: 'progress', fraction, label });
-  const h = Object.hasOwn(handlers, req.op) ? (handlers[req.op] as (a: unknown, p: Progress) => { result: unknown; transfer?: Transferable[] }) : null;
+  type Any = (a: unknown, p: Progress) => { result: unknown; transfer?: Transferable[] } | Promise<{ result: unknown; transfer?: Transferable[] }>;
+  const h = Object.hasOwn(handlers, req.op) ? (handlers[req.op] as Any) : null;
   if (!h) {
     ctx.postMessage({ id: req.id, kind: 'error', error: `unknown operation ${req.op}`, panic: false });
     return;
   }
   try {
-    const { result, transfer } = h(req.args, progress);
+    const { result, transfer } = await h(req.args, progress);
     ctx.postMessage({ id: req.id, kind: 'ok', result }, transfer ?? []);
   } catch (err) {
     let panic: string | undefined;

@@ -3,7 +3,7 @@
 // stream and unknown entries are never inflated; model URLs with credentials are refused.
 import { describe, expect, it, vi } from 'vitest';
 import { Deflate, strToU8, zipSync } from 'fflate';
-import { decodeShare, encodeShare, inflateCapped, FRAGMENT_PREFIX, MAX_BODY, ShareLinkError } from '../src/share';
+import { decodeShare, decodeShareNative, encodeShare, inflateCapped, inflateCappedNative, FRAGMENT_PREFIX, MAX_BODY, ShareLinkError } from '../src/share';
 import { readProjectFile, writeProjectFile, type ReadStats } from '../src/project-file';
 import { checkModelUrl } from '../src/remote-model';
 import { newProject } from '../src/project';
@@ -50,6 +50,42 @@ describe('share link deflate bomb', () => {
     expect(decodeShare(encodeShare(p)).name).toBe('plain');
     const out = inflateCapped(zeros(16).subarray(0), MAX_BODY);
     expect(out.length).toBe(16 << 20);
+  });
+  it('the native inflater (DecompressionStream) stops at the cap too, and unpacks what fflate unpacks', async () => {
+    expect(typeof DecompressionStream).toBe('function');
+    const big = zeros(128); // 8× the cap
+    const stats = { consumed: 0 };
+    const t0 = performance.now();
+    await expect(inflateCappedNative(big, MAX_BODY, stats)).rejects.toThrow(/more than 16 MB/);
+    const ms = performance.now() - t0;
+    // Input is fed a step at a time while the output is counted: not all at once.
+    expect(stats.consumed).toBeGreaterThan(0);
+    expect(stats.consumed).toBeLessThan(big.length / 2);
+    console.log(`native: bomb of ${big.length} bytes → 128 MB refused after ${stats.consumed} input bytes, ${ms.toFixed(0)} ms`);
+    expect((await inflateCappedNative(zeros(16), MAX_BODY)).length).toBe(16 << 20);
+    const frag = FRAGMENT_PREFIX + b64url(bomb);
+    await expect(decodeShareNative(frag)).rejects.toThrow(ShareLinkError);
+    const p = newProject('plain');
+    p.model = { kind: 'sample', id: 'beast', name: 'beast.obj' };
+    p.camera = 'cagelab-camera 1 0 0 0 3 30 10 45 1';
+    p.skeleton = { name: 's', nodes: [0, 0, 0, 1, 2, 3], edges: [0, 1], radii: [], bending: [], bendingParams: [] };
+    const f = encodeShare(p);
+    const a = decodeShare(f);
+    const b = await decodeShareNative(f);
+    expect({ ...b, id: a.id, created: a.created, modified: a.modified }).toEqual(a);
+    // Damaged data: the same kind of refusal from both inflaters.
+    for (const bad of [f.slice(0, f.length - 5), f.slice(0, FRAGMENT_PREFIX.length + 3), f.slice(0, -1) + '*', FRAGMENT_PREFIX + 'A'.repeat(2 << 20)]) {
+      const e1 = (() => {
+        try {
+          decodeShare(bad);
+        } catch (e) {
+          return e;
+        }
+      })();
+      const e2 = await decodeShareNative(bad).catch((e) => e);
+      expect(e1).toBeInstanceOf(ShareLinkError);
+      expect(e2).toBeInstanceOf(ShareLinkError);
+    }
   });
   it('refuses model URLs with credentials, in links and before any fetch', () => {
     const p = newProject('creds');

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { deflateSync } from 'fflate';
-import { decodeShare, encodeShare, shareQuantum, ShareLinkError, FRAGMENT_PREFIX, crc32 } from '../src/share';
+import { decodeShare, encodeShare, shareQuantum, ShareLinkError, FRAGMENT_PREFIX, MAX_FRAGMENT, crc32 } from '../src/share';
 import { newProject, type Project } from '../src/project';
 
 /** Deterministic xorshift so failures reproduce. */
@@ -88,6 +88,18 @@ describe('share links', () => {
       return Math.max(...v) - Math.min(...v);
     });
     expect(shareQuantum(r)).toBeCloseTo(Math.hypot(...ext) / 2 ** 20, 15);
+  });
+
+  it('makes no link longer than the longest it opens (refused with a message instead)', () => {
+    // 100k random positions barely compress: the fragment would pass MAX_FRAGMENT.
+    const big = project(100_000, 0, 0);
+    expect(() => encodeShare(big)).toThrow(ShareLinkError);
+    expect(() => encodeShare(big)).toThrow(/too big for a link.*at most 1024 KB.*Download project/);
+    // Just under it: made, and opened.
+    const ok = project(30_000, 0, 0);
+    const f = encodeShare(ok);
+    expect(f.length).toBeLessThanOrEqual(MAX_FRAGMENT);
+    expect(decodeShare(f).cage!.rest.length).toBe(90_000);
   });
 
   it('a 150-vertex cage with 10 keyframes fits in 16 KB', () => {

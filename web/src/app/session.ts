@@ -5,7 +5,7 @@
 import { errorMessage, fileSizeProblem, formatCount } from '../format';
 import { newProject, validateProject, type ModelRef, type Project, type SkeletonData, type ViewState } from '../project';
 import { CancelledError, type ParsedSkeleton } from '../protocol';
-import { ShareLinkError } from '../share';
+import { checkFragment, ShareLinkError } from '../share';
 import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
 import { sha256Hex } from '../storage';
 import { linkCameras, mirrorEdits } from './binding';
@@ -169,8 +169,9 @@ function dropFragment(): void {
 export async function openShareLink(fragment: string): Promise<boolean> {
   let p: Project;
   try {
-    // Inflated and checked in the worker: a hostile link must not block this thread.
-    const r = await app.worker.run('decodeShare', { fragment });
+    // Inflated and checked in the worker: a hostile link must not block this thread. What needs no
+    // inflating is checked here first (a link longer than any the app makes never reaches the worker).
+    const r = await app.worker.run('decodeShare', { fragment: checkFragment(fragment) });
     if (!r.project) throw new ShareLinkError(r.error ?? 'unreadable');
     p = r.project;
   } catch (e) {

@@ -118,7 +118,13 @@ export function mount(app: App): void {
       showMessage('This browser cannot hash files here (no WebCrypto), so a link to a local file cannot be made.');
       return;
     }
-    const frag = encodeShare(p);
+    let frag: string;
+    try {
+      frag = encodeShare(p);
+    } catch (e) {
+      showMessage(errorMessage(e));
+      return;
+    }
     const url = `${location.origin}${location.pathname}${location.search}#${frag}`;
     sessionStorage.setItem(OWN_LINK_KEY, frag);
     history.replaceState(null, '', `#${frag}`);
