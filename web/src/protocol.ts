@@ -2,6 +2,7 @@
 // arguments and the result of operation K, so `worker.run('parseMesh', …)` is checked at compile
 // time and needs no cast; worker.ts implements exactly these ops.
 
+import type * as core from '../pkg/cagelab_web.js';
 import type { CageArrays } from '../pkg/cagelab_web.js';
 import type { Coords, Interp, Project } from './project';
 import type { ProjectFile } from './project-file';
@@ -13,39 +14,23 @@ export type { CageArrays };
 /** The coordinates that bind a cage (Coords without "none"). */
 export type BoundKind = Exclude<Coords, 'none'>;
 
-export type MeshInfo = {
-  vertices: number;
-  faces: number;
-  edges: number;
-  bboxMin: number[];
-  bboxMax: number[];
-  closed: boolean;
-  manifold: boolean;
-  oriented: boolean;
-  components: number;
-  genus: number | null;
-  warnings: string[];
-};
+/** A result class of the core (core/wasm/src/results.rs, declared in web/pkg) as the plain object
+ * the worker posts (`plain()` in worker.ts): its fields, nested results plain too, Rust's None as
+ * null. A field renamed or retyped in Rust changes these types, so the front end's build breaks. */
+export type Plain<T> = T extends ArrayBufferView | string | number | boolean
+  ? T
+  : T extends undefined
+    ? null
+    : T extends readonly (infer U)[]
+      ? Plain<U>[]
+      : { -readonly [K in keyof T as T[K] extends (...a: never[]) => unknown ? never : K]: Plain<T[K]> };
 
+export type MeshInfo = Plain<core.MeshInfo>;
 /** A parsed character: #V×6 (position, normal) f32 for drawing, #F×3 triangles, #E×2 edges, #V×3
  * f64 positions (for binding), bbox (min xyz, max xyz). */
-export type ParsedMesh = {
-  vertices: Float32Array;
-  triangles: Uint32Array;
-  edges: Uint32Array;
-  positions: Float64Array;
-  bbox: Float32Array;
-  info: MeshInfo;
-};
-
-/** A parsed cage with its facts; `outside` counts character vertices outside it (null: no character). */
-export type ParsedCage = CageArrays & {
-  vertices: number;
-  polygons: number;
-  triangles: number;
-  closedError: string | null;
-  outside: number | null;
-};
+export type ParsedMesh = Plain<core.ParsedMesh>;
+/** A parsed cage (its CageArrays and facts); `outside` counts character vertices outside it (null: no character). */
+export type ParsedCage = Plain<core.ParsedCage>;
 
 /** The figures of a validity report the app shows (the JSON of `ValidityReport::to_json`). */
 export type ValidityReport = {
@@ -72,32 +57,14 @@ export type ValidityReport = {
 /** Column-major f32 weights (cols × rows). */
 export type Weights = { weights: Float32Array; rows: number; cols: number };
 /** A range of rows from one bind worker. */
-export type WeightChunk = Weights & { start: number };
+export type WeightChunk = Plain<core.WeightChunk>;
 
-/** A skeleton as the worker returns it (and as the Skeleton tool keeps it after each edit). The
- * project's stored form is `SkeletonData` in project.ts (plain arrays). */
-export type ParsedSkeleton = {
-  /** #N×3 node positions. */
-  nodes: Float64Array;
-  /** #E×2 node ids. */
-  edges: Uint32Array;
-  /** #N radii (distance to the skin), or empty. */
-  radii: Float64Array;
-  /** #N edge counts (1 = leaf, ≥ 3 = branching). */
-  valences: Uint32Array;
-  leaves: number;
-  branching: number;
-  /** #B×3 bending node positions. */
-  bending: Float64Array;
-  /** #B×2 (branch id, t = arc-length fraction along the branch), same order as `bending`. */
-  bendingParams?: Float64Array;
-  /** Number of nodes outside the character. */
-  outside: number;
-  /** Ids of the nodes outside the character. */
-  outsideNodes?: Uint32Array;
-};
+/** A skeleton as the worker returns it (and as the Skeleton tool keeps it after each edit, with
+ * `bendingParams`: #B×2 (branch id, t = arc-length fraction along the branch), same order as
+ * `bending`). The project's stored form is `SkeletonData` in project.ts (plain arrays). */
+export type ParsedSkeleton = Plain<core.ParsedSkeleton> & { bendingParams?: Float64Array };
 
-export type SliceData = { triVertices: Float32Array; triIndices: Uint32Array; isoVertices: Float32Array; isoIndices: Uint32Array; plane: Float32Array };
+export type SliceData = Plain<core.SliceData>;
 
 /** The character file, for ops that need the whole mesh (the worker keeps no character). */
 export type MeshFile = { meshBytes: ArrayBuffer; meshName: string };
@@ -123,29 +90,26 @@ export type Ops = {
   bindRows: Op<{ cage: CageArrays; kind: BoundKind; start: number; end: number }, WeightChunk>;
   weightsText: Op<Weights, string>;
   parseWeights: Op<{ text: string; rows: number; cols: number; kind: BoundKind }, Float32Array>;
-  benchBind: Op<
-    { meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean },
-    { rows: number; reference: number; mvc: number; entries: number; green?: number }
-  >;
+  benchBind: Op<{ meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean }, Plain<core.BenchBind>>;
   cageText: Op<{ cage: CageArrays; format: string }, string>;
   autoSkeleton: Op<MeshFile & { resolution: number; prune: number }, ParsedSkeleton>;
   parseSkeleton: Op<MeshFile & { bytes: ArrayBuffer; name: string }, ParsedSkeleton>;
   skeletonFromArrays: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array }, ParsedSkeleton>;
   skeletonText: Op<{ nodes: Float64Array; edges: Uint32Array; format: string }, string>;
-  fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, { stats: string; warnings: string[] }>;
+  fieldBuild: Op<MeshFile & { nodes: Float64Array; edges: Uint32Array }, Plain<core.FieldBuilt>>;
   fieldSlice: Op<{ axis: number; t: number; res: number }, SliceData>;
   cageBase: Op<
     MeshFile & { nodes: Float64Array; edges: Uint32Array; radii: Float64Array; bending: Float64Array; sides: number; symmetry: string },
-    { obj: string; vertices: number; faces: number; sides: number; sections: Float64Array; report: string; fieldMs: number; baseMs: number; warnings: string[] }
+    Plain<core.CageBase>
   >;
   /** The validity report (core/cage/src/validity.rs) of a cage around the character, as JSON text. */
   cageValidity: Op<MeshFile & { cage: CageArrays }, string>;
   /** Auto cage: skeleton → bending nodes → field → base complex → pre-inflation → inflation →
    * validity; progress is labelled by stage. `report` is the validity JSON text. */
-  autoCage: Op<MeshFile, { obj: string; vertices: number; faces: number; report: string; path: string; stages: string }>;
-  fieldTrace: Op<{ p: number[] }, { path: Float64Array; status: string }>;
+  autoCage: Op<MeshFile, Plain<core.AutoCage>>;
+  fieldTrace: Op<{ p: number[] }, Plain<core.FieldTrace>>;
   animText: Op<{ times: Float64Array; offsets: Float64Array; cageVertices: number }, string>;
-  parseAnim: Op<{ text: string; cageVertices: number }, { times: Float64Array; offsets: Float64Array; notes: string[] }>;
+  parseAnim: Op<{ text: string; cageVertices: number }, Plain<core.ParsedAnim>>;
   exportGlb: Op<ExportArgs & { interp: Interp; withCage: boolean }, Uint8Array>;
   exportFrames: Op<ExportArgs & { format: string; prefix: string }, { zip: Uint8Array; count: number }>;
   /** A share-link fragment inflated and checked off the UI thread (a bomb stops at the cap). */

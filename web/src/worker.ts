@@ -1,7 +1,7 @@
 // The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
 
 import init, * as wasm from '../pkg/cagelab_web.js';
-import type { ArgsOf, ExportArgs, OpName, Request, ResultOf } from './protocol';
+import type { ArgsOf, ExportArgs, OpName, Plain, Request, ResultOf } from './protocol';
 import { zipSync } from 'fflate';
 import { decodeShareNative, ShareLinkError } from './share';
 import { readProjectFile } from './project-file';
@@ -32,10 +32,28 @@ function buffersOf(o: object): Transferable[] {
     .map((v) => v.buffer as ArrayBuffer);
 }
 
-/** A result object from the core, with its typed arrays transferred. The core builds these objects
- * field by field (core/wasm/src/worker.rs); their shapes are the ones protocol.ts declares. */
-function out<T extends object>(r: object): { result: T; transfer: Transferable[] } {
-  return { result: r as T, transfer: buffersOf(r) };
+/** A result class of the core (core/wasm/src/results.rs) as a plain object to post: every field
+ * read once through its getter (a typed array is a reference, not a copy), nested results too,
+ * `undefined` (Rust's None) as null; the wasm-side value is freed. The type is the class's. */
+function plain<T>(x: T): Plain<T> {
+  const conv = (v: unknown): unknown => {
+    if (v === undefined) return null;
+    if (Array.isArray(v)) return v.map(conv);
+    if (v === null || typeof v !== 'object' || ArrayBuffer.isView(v) || typeof (v as { free?: unknown }).free !== 'function') return v;
+    const o: Record<string, unknown> = {};
+    for (const [k, d] of Object.entries(Object.getOwnPropertyDescriptors(Object.getPrototypeOf(v)))) {
+      if (d.get) o[k] = conv((v as Record<string, unknown>)[k]);
+    }
+    (v as { free(): void }).free();
+    return o;
+  };
+  return conv(x) as Plain<T>;
+}
+
+/** A core result as a plain object, with its typed arrays transferred. */
+function out<T>(r: T): { result: Plain<T>; transfer: Transferable[] } {
+  const result = plain(r);
+  return { result, transfer: buffersOf(result as object) };
 }
 
 const handlers: Handlers = {
@@ -112,12 +130,7 @@ const handlers: Handlers = {
     return { result: b, transfer: [b.buffer as ArrayBuffer] };
   },
   exportFrames(args, progress) {
-    const files: { name: string; bytes: Uint8Array }[] = wasm.exportFrames(
-      exportInput(args),
-      args.format,
-      args.prefix,
-      (f: number) => progress(f, 'Frames'),
-    );
+    const files = plain(wasm.exportFrames(exportInput(args), args.format, args.prefix, (f: number) => progress(f, 'Frames')));
     // Zipped here, off the UI thread (frames of a big character run to tens of MB).
     const zip = zipSync(Object.fromEntries(files.map((f) => [f.name, f.bytes])), { level: 6 });
     return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };

@@ -2,12 +2,13 @@
 //! exports (`cagelab_anim::export`). Glue only: each function converts types and calls the core.
 
 use crate::cage_arg::ExportInputJs;
-use crate::worker::{js_progress, set};
+use crate::results::{FrameFile, ParsedAnim};
+use crate::worker::js_progress;
 use cagelab_anim::animation::unflatten;
 use cagelab_anim::export::{export_frame_files, export_glb_bytes};
 use cagelab_anim::Interpolation;
 use cagelab_anim::{anim_text, interp, Animation};
-use js_sys::{Array, Float64Array, Object, Uint8Array};
+use js_sys::{Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 fn err(e: impl std::fmt::Display) -> JsError {
@@ -22,21 +23,13 @@ pub fn anim_text(times: &[f64], offsets: &[f64], cage_vertices: usize) -> Result
     Ok(anim_text::write(&a))
 }
 
-/// Read a CageLab animation for a cage with `cage_vertices` vertices. Returns `{ times:
-/// Float64Array(K), offsets: Float64Array(K×C×3) }`, sorted by time; throws a line-numbered message.
+/// Read a CageLab animation for a cage with `cage_vertices` vertices, sorted by time; throws a
+/// line-numbered message.
 #[wasm_bindgen(js_name = parseAnim)]
-pub fn parse_anim(text: &str, cage_vertices: usize) -> Result<Object, JsError> {
+pub fn parse_anim(text: &str, cage_vertices: usize) -> Result<ParsedAnim, JsError> {
     let (a, notes) = anim_text::read_with_notes(text, cage_vertices).map_err(err)?;
     let flat: Vec<f64> = a.offsets.iter().flatten().flat_map(|d| d.to_array()).collect();
-    let o = Object::new();
-    set(&o, "times", Float64Array::from(&a.times[..]));
-    set(&o, "offsets", Float64Array::from(&flat[..]));
-    let js_notes = js_sys::Array::new();
-    for n in &notes {
-        js_notes.push(&JsValue::from_str(n));
-    }
-    set(&o, "notes", js_notes);
-    Ok(o)
+    Ok(ParsedAnim { times: Float64Array::from(&a.times[..]), offsets: Float64Array::from(&flat[..]), notes })
 }
 
 /// The cage (C×3) at time t from K absolute poses (K×C×3). `interp`: linear | smooth.
@@ -55,18 +48,11 @@ pub fn export_glb(input: &ExportInputJs, interp: &str, with_cage: bool, progress
     input.with(|i| export_glb_bytes(i, interp, with_cage, &mut cb))?.map_err(|e| JsError::new(&e))
 }
 
-/// One file per keyframe: `[{ name: string, bytes: Uint8Array }]`, character files then cage files.
+/// One file per keyframe, character files then cage files.
 /// `format`: obj | ply; names `<prefix><time>.<ext>` and `<prefix>cage_<time>.<ext>`.
 #[wasm_bindgen(js_name = exportFrames)]
-pub fn export_frames(input: &ExportInputJs, format: &str, prefix: &str, progress: &js_sys::Function) -> Result<Array, JsError> {
+pub fn export_frames(input: &ExportInputJs, format: &str, prefix: &str, progress: &js_sys::Function) -> Result<Vec<FrameFile>, JsError> {
     let mut cb = js_progress(progress);
     let files = input.with(|i| export_frame_files(i, format, prefix, &mut cb))?.map_err(|e| JsError::new(&e))?;
-    let out = Array::new();
-    for (name, bytes) in files {
-        let o = Object::new();
-        set(&o, "name", name);
-        set(&o, "bytes", Uint8Array::from(&bytes[..]));
-        out.push(&o);
-    }
-    Ok(out)
+    Ok(files.into_iter().map(|(name, bytes)| FrameFile { name, bytes: Uint8Array::from(&bytes[..]) }).collect())
 }

@@ -3,12 +3,13 @@
 
 use cagelab_coords::CoordsKind;
 use glam::DVec3;
-use js_sys::{Float32Array, Object};
+use js_sys::Float32Array;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
 use crate::cage_arg::CageArrays;
-use crate::worker::{js_progress, set, to_columns_f32};
+use crate::results::WeightChunk;
+use crate::worker::{js_progress, to_columns_f32};
 
 thread_local! {
     /// The character's vertex positions (#V×3), as last set by `setBindPoints`.
@@ -29,10 +30,10 @@ pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
 }
 
 /// Bind the rows `start..end` of the stored character to the cage (positions #C×3, polygon
-/// `sizes`, flat `indices`); `kind` "mvc" | "green" | "qmvc" | "harmonic". Returns `{ weights: Float32Array
-/// (column-major cols × (end − start)), start, rows: end − start, cols }`.
+/// `sizes`, flat `indices`); `kind` "mvc" | "green" | "qmvc" | "harmonic". The weights are
+/// column-major cols × (end − start).
 #[wasm_bindgen(js_name = bindRows)]
-pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progress: &js_sys::Function) -> Result<Object, JsError> {
+pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progress: &js_sys::Function) -> Result<WeightChunk, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc, green, qmvc or harmonic)"))?;
     let cage = cage.to_cage()?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
@@ -47,10 +48,5 @@ pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progre
     let rows = end - start;
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
     let wt = to_columns_f32(&w, rows, cols);
-    let o = Object::new();
-    set(&o, "weights", Float32Array::from(&wt[..]));
-    set(&o, "start", start as u32);
-    set(&o, "rows", rows as u32);
-    set(&o, "cols", cols as u32);
-    Ok(o)
+    Ok(WeightChunk { weights: Float32Array::from(&wt[..]), start: start as u32, rows: rows as u32, cols: cols as u32 })
 }

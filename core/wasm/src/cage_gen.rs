@@ -2,12 +2,13 @@
 //! for the current skeleton and bending nodes. The guiding field is cached per (mesh, skeleton)
 //! so changing *Sides* or *Symmetry* only re-runs the base complex.
 
-use crate::worker::{js_progress, set};
+use crate::results::CageBase;
+use crate::worker::js_progress;
 use cagelab_cage::{base_complex, BaseOptions, SymmetryMode};
 use cagelab_field::{Field, FieldOptions};
 use cagelab_mesh::{io, DVec3, TriMesh};
 use cagelab_skeleton::{branches, Skeleton};
-use js_sys::{Float64Array, Object, Uint32Array};
+use js_sys::{Float64Array, Uint32Array};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
@@ -20,8 +21,6 @@ thread_local! {
 
 /// Base complex of the character for the skeleton (`nodes` #N×3, `edges` #E×2, `radii` #N or
 /// empty) and bending nodes (`bending` #B×2: branch id, t). `symmetry`: "auto" | "off".
-/// Returns `{ obj: cage OBJ text (polygons kept), vertices, faces, sections: Float64Array
-/// (#S·n×3 section vertices, section by section), sides, report: JSON text, fieldMs, baseMs }`.
 #[allow(clippy::too_many_arguments)]
 #[wasm_bindgen(js_name = cageBase)]
 pub fn cage_base(
@@ -34,7 +33,7 @@ pub fn cage_base(
     sides: usize,
     symmetry: &str,
     progress: &js_sys::Function,
-) -> Result<Object, JsError> {
+) -> Result<CageBase, JsError> {
     let err = |m: String| JsError::new(&m);
     let n = nodes.len() / 3;
     if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n)
@@ -81,22 +80,22 @@ pub fn cage_base(
         let bc = base_complex(mesh, &skel, field, &bn, &opts, &mut |_, f| cb(base + (1.0 - base) * f))
             .map_err(|e| err(e.to_string()))?;
         let t2 = now();
-        let o = Object::new();
-        set(&o, "obj", JsValue::from_str(&bc.cage.to_obj()));
-        set(&o, "vertices", bc.cage.num_vertices() as u32);
-        set(&o, "faces", bc.cage.polygons.len() as u32);
-        set(&o, "sides", sides as u32);
         let sec: Vec<f64> = bc.sections.iter().flat_map(|s| s.points.iter().flat_map(|p| p.to_array())).collect();
-        set(&o, "sections", Float64Array::from(&sec[..]));
         let kinds: Vec<u32> =
             bc.control_nodes.iter().map(|c| matches!(c.kind, cagelab_cage::ControlKind::Bending(_)) as u32).collect();
-        set(&o, "sectionIsBending", Uint32Array::from(&kinds[..]));
         let mut rep = bc.report.clone();
         rep.stage_ms = vec![("field".into(), t1 - t0), ("base_complex".into(), t2 - t1)];
-        set(&o, "report", JsValue::from_str(&rep.to_json()));
-        set(&o, "fieldMs", t1 - t0);
-        set(&o, "baseMs", t2 - t1);
-        set(&o, "warnings", rep.warnings.iter().map(|w| JsValue::from_str(w)).collect::<js_sys::Array>());
-        Ok(o)
+        Ok(CageBase {
+            obj: bc.cage.to_obj(),
+            vertices: bc.cage.num_vertices() as u32,
+            faces: bc.cage.polygons.len() as u32,
+            sides: sides as u32,
+            sections: Float64Array::from(&sec[..]),
+            section_is_bending: Uint32Array::from(&kinds[..]),
+            report: rep.to_json(),
+            field_ms: t1 - t0,
+            base_ms: t2 - t1,
+            warnings: rep.warnings.clone(),
+        })
     })
 }

@@ -3,12 +3,11 @@
 //! `cagelab_cage::pipeline::auto_cage` with progress labelled by stage.
 
 use crate::cage_arg::CageArrays;
-use crate::worker::set;
+use crate::results::AutoCage;
 use cagelab_cage::pipeline::{auto_cage as run_auto, AutoOptions};
 use cagelab_cage::validity::{check, ValidityOptions};
 use cagelab_mesh::io;
 use cagelab_mesh::query::MeshQuery;
-use js_sys::Object;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
@@ -39,10 +38,8 @@ pub fn cage_validity(cage: &CageArrays, mesh_bytes: &[u8], mesh_name: &str) -> R
 
 /// *Auto cage* on the character: automatic skeleton → suggested bending nodes → field → base
 /// complex → pre-inflation → inflation → validity. `progress(fraction, stage name)`.
-/// Returns `{ obj: cage OBJ text, vertices, faces, report: validity JSON text, path: which rung
-/// of the fallback ladder, stages: "skeleton 120 ms, …" }`.
 #[wasm_bindgen(js_name = autoCage)]
-pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function) -> Result<Object, JsError> {
+pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function) -> Result<AutoCage, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     // Per-stage wall times from the stage changes the pipeline reports (its own clock is
     // native-only): stage → milliseconds, summed over the fallback rounds, in first-seen order.
@@ -65,12 +62,12 @@ pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function
     lap(&laps, &clock);
     let stages: Vec<String> =
         laps.borrow().iter().filter(|(k, _)| k != "done").map(|(k, ms)| format!("{k} {ms:.0} ms")).collect();
-    let o = Object::new();
-    set(&o, "obj", JsValue::from_str(&r.cage.to_obj()));
-    set(&o, "vertices", r.cage.num_vertices() as u32);
-    set(&o, "faces", r.cage.polygons.len() as u32);
-    set(&o, "report", JsValue::from_str(&r.report.to_json().to_string()));
-    set(&o, "path", JsValue::from_str(&r.path.describe()));
-    set(&o, "stages", JsValue::from_str(&stages.join(", ")));
-    Ok(o)
+    Ok(AutoCage {
+        obj: r.cage.to_obj(),
+        vertices: r.cage.num_vertices() as u32,
+        faces: r.cage.polygons.len() as u32,
+        report: r.report.to_json().to_string(),
+        path: r.path.describe(),
+        stages: stages.join(", "),
+    })
 }

@@ -21,6 +21,8 @@ pub mod bind_rows;
 #[cfg(target_arch = "wasm32")]
 mod cage_arg;
 #[cfg(target_arch = "wasm32")]
+pub mod results;
+#[cfg(target_arch = "wasm32")]
 pub mod cage_gen;
 #[cfg(target_arch = "wasm32")]
 pub mod cage_valid;

@@ -3,59 +3,48 @@
 
 use cagelab_coords::{enclosure, green, mvc, Cage, CoordsKind};
 use cagelab_mesh::{io, topology, TriMesh};
-use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array};
+use js_sys::{Float32Array, Float64Array, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 use crate::cage_arg::CageArrays;
+use crate::results::{BenchBind, FieldBuilt, FieldTrace, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, SliceData};
 use cagelab_edit::mesh_payload::MeshPayload;
 
-pub(crate) fn set(o: &Object, k: &str, v: impl Into<JsValue>) {
-    let _ = Reflect::set(o, &JsValue::from_str(k), &v.into());
-}
-
 /// Facts about a mesh for the info panel.
-pub fn mesh_info(mesh: &TriMesh) -> Object {
+pub fn mesh_info(mesh: &TriMesh) -> MeshInfo {
     let t = topology::analyze(mesh);
     let (lo, hi) = mesh.bbox();
-    let o = Object::new();
-    set(&o, "vertices", t.vertices as u32);
-    set(&o, "faces", t.faces as u32);
-    set(&o, "edges", t.edges as u32);
-    set(&o, "bboxMin", Array::of3(&lo.x.into(), &lo.y.into(), &lo.z.into()));
-    set(&o, "bboxMax", Array::of3(&hi.x.into(), &hi.y.into(), &hi.z.into()));
-    set(&o, "closed", t.closed);
-    set(&o, "manifold", t.manifold);
-    set(&o, "oriented", t.oriented);
-    set(&o, "components", t.components as u32);
-    set(&o, "genus", t.genus.map(|g| JsValue::from_f64(g as f64)).unwrap_or(JsValue::NULL));
-    let warnings = Array::new();
-    for w in t.warnings() {
-        warnings.push(&JsValue::from_str(&w));
+    MeshInfo {
+        vertices: t.vertices as u32,
+        faces: t.faces as u32,
+        edges: t.edges as u32,
+        bbox_min: lo.to_array().to_vec(),
+        bbox_max: hi.to_array().to_vec(),
+        closed: t.closed,
+        manifold: t.manifold,
+        oriented: t.oriented,
+        components: t.components as u32,
+        genus: t.genus.map(|g| g as u32),
+        warnings: t.warnings(),
     }
-    set(&o, "warnings", warnings);
-    o
 }
 
-/// Parse a mesh file. Returns `{ vertices: Float32Array(#V×6), triangles: Uint32Array(#F×3),
-/// edges: Uint32Array(#E×2), positions: Float64Array(#V×3, for the bind pool), bbox: Float32Array(6), info }`; throws a user-facing message.
+/// Parse a mesh file (a user-facing message when it cannot be read).
 #[wasm_bindgen(js_name = parseMesh)]
-pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<Object, JsError> {
+pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<ParsedMesh, JsError> {
     let mesh = io::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
     let p = MeshPayload::new(&mesh);
     let (lo, hi) = mesh.bbox();
-    let o = Object::new();
-    set(&o, "vertices", Float32Array::from(&p.vertices[..]));
-    set(&o, "triangles", Uint32Array::from(&p.triangles[..]));
-    set(&o, "edges", Uint32Array::from(&p.edges[..]));
     let pos: Vec<f64> = mesh.positions.iter().flat_map(|q| q.to_array()).collect();
-    set(&o, "positions", js_sys::Float64Array::from(&pos[..]));
-    set(
-        &o,
-        "bbox",
-        Float32Array::from(&[lo.x as f32, lo.y as f32, lo.z as f32, hi.x as f32, hi.y as f32, hi.z as f32][..]),
-    );
-    set(&o, "info", mesh_info(&mesh));
-    Ok(o)
+    let bbox = [lo.x as f32, lo.y as f32, lo.z as f32, hi.x as f32, hi.y as f32, hi.z as f32];
+    Ok(ParsedMesh {
+        vertices: Float32Array::from(&p.vertices[..]),
+        triangles: Uint32Array::from(&p.triangles[..]),
+        edges: Uint32Array::from(&p.edges[..]),
+        positions: Float64Array::from(&pos[..]),
+        bbox: Float32Array::from(&bbox[..]),
+        info: mesh_info(&mesh),
+    })
 }
 
 /// Row-major f64 weights (rows × cols) to column-major f32, the layout the viewer deforms with.
@@ -86,31 +75,29 @@ pub(crate) fn js_progress(f: &js_sys::Function) -> impl FnMut(f64) + '_ {
     }
 }
 
-/// Parse a cage file. Returns `{ positions: Float64Array(#C×3), sizes: Uint32Array(#P),
-/// indices: Uint32Array, vertices, polygons, triangles, closedError: string|null,
-/// outside: number|null }`. `outside` counts character vertices outside the cage (generalized
-/// winding number < 0.5) when character bytes are given.
+/// Parse a cage file. `outside` counts character vertices outside the cage (generalized winding
+/// number < 0.5) when character bytes are given.
 #[wasm_bindgen(js_name = parseCage)]
-pub fn parse_cage(bytes: &[u8], name: &str, mesh_bytes: Option<Vec<u8>>, mesh_name: Option<String>) -> Result<Object, JsError> {
+pub fn parse_cage(bytes: &[u8], name: &str, mesh_bytes: Option<Vec<u8>>, mesh_name: Option<String>) -> Result<ParsedCage, JsError> {
     let cage = Cage::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
-    let o = Object::new();
     let (pos, sizes, idx) = cage.to_flat();
-    set(&o, "positions", js_sys::Float64Array::from(&pos[..]));
-    set(&o, "sizes", Uint32Array::from(&sizes[..]));
-    set(&o, "indices", Uint32Array::from(&idx[..]));
-    set(&o, "vertices", cage.num_vertices() as u32);
-    set(&o, "polygons", cage.polygons.len() as u32);
-    set(&o, "triangles", cage.num_triangles() as u32);
-    set(&o, "closedError", cage.check_closed().err().map(|e| JsValue::from_str(&e.to_string())).unwrap_or(JsValue::NULL));
     let outside = match (mesh_bytes, mesh_name) {
         (Some(b), Some(n)) => {
             let mesh = io::read_bytes(&b, &n).map_err(|e| JsError::new(&e.to_string()))?;
-            JsValue::from_f64(enclosure::count_outside(&cage, &mesh.positions, &mut |_| {}) as f64)
+            Some(enclosure::count_outside(&cage, &mesh.positions, &mut |_| {}) as u32)
         }
-        _ => JsValue::NULL,
+        _ => None,
     };
-    set(&o, "outside", outside);
-    Ok(o)
+    Ok(ParsedCage {
+        positions: Float64Array::from(&pos[..]),
+        sizes: Uint32Array::from(&sizes[..]),
+        indices: Uint32Array::from(&idx[..]),
+        vertices: cage.num_vertices() as u32,
+        polygons: cage.polygons.len() as u32,
+        triangles: cage.num_triangles() as u32,
+        closed_error: cage.check_closed().err().map(|e| e.to_string()),
+        outside,
+    })
 }
 
 /// CageLab weight text (one row per character vertex) from column-major f32 weights (cols × rows).
@@ -139,28 +126,27 @@ pub fn parse_weights(text: &str, rows: usize, cols: usize, kind: &str) -> Result
 }
 
 /// Benchmark: bind the character to the cage with the scalar reference MVC (Ju et al. 2005, the
-/// baseline), the optimised MVC and Green, in this worker, one thread. Returns milliseconds
-/// `{ rows, reference, mvc, green }`; `green` only when `with_green`.
+/// baseline), the optimised MVC and Green, in this worker, one thread (milliseconds); Green only
+/// when `with_green`.
 #[wasm_bindgen(js_name = benchBind)]
-pub fn bench_bind(mesh_bytes: &[u8], mesh_name: &str, cage_bytes: &[u8], cage_name: &str, with_green: bool) -> Result<Object, JsError> {
+pub fn bench_bind(mesh_bytes: &[u8], mesh_name: &str, cage_bytes: &[u8], cage_name: &str, with_green: bool) -> Result<BenchBind, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let cage = Cage::read_bytes(cage_bytes, cage_name).map_err(|e| JsError::new(&e.to_string()))?;
     let now = js_sys::Date::now;
-    let o = Object::new();
-    set(&o, "rows", mesh.num_vertices() as u32);
     let t = now();
     let r = mvc::mvc_reference(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
-    set(&o, "reference", now() - t);
+    let reference = now() - t;
     let t = now();
     let m = mvc::mvc(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
-    set(&o, "mvc", now() - t);
-    set(&o, "entries", (r.len() + m.len()) as u32 / 2);
-    if with_green {
+    let mvc = now() - t;
+    let green = if with_green {
         let t = now();
         let _ = green::green(&cage, &mesh.positions, &mut |_| {}).map_err(|e| JsError::new(&e.to_string()))?;
-        set(&o, "green", now() - t);
-    }
-    Ok(o)
+        Some(now() - t)
+    } else {
+        None
+    };
+    Ok(BenchBind { rows: mesh.num_vertices() as u32, reference, mvc, entries: (r.len() + m.len()) as u32 / 2, green })
 }
 
 /// A posed cage as text, keeping its polygons: `format` "obj" | "off" | "ply" (ASCII).
@@ -175,10 +161,8 @@ pub fn cage_text(cage: &CageArrays, format: &str) -> Result<String, JsError> {
     })
 }
 
-/// Skeleton result for the viewer: `{ nodes: Float64Array(#N×3), edges: Uint32Array(#E×2),
-/// radii: Float64Array(#N), valences: Uint32Array(#N), leaves, branching, bending: Float64Array
-/// (#B×3 suggested bending nodes), outside: number, outsideNodes: Uint32Array (ids) }`.
-fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<Object, JsError> {
+/// Skeleton result for the viewer, with radii and suggested bending nodes.
+fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<ParsedSkeleton, JsError> {
     use cagelab_skeleton::{bending, branches, radius};
     // Nodes far outside the character are refused first (every later step scales with the bones).
     let (lo, hi) = q.mesh().bbox();
@@ -189,29 +173,29 @@ fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::Mesh
         None => radius::resample_by_radius(s, q, 0.5, q.mesh().bbox_diagonal() / 400.0).map_err(|e| JsError::new(&e.to_string()))?,
     };
     let s = if s.radii.is_some() { s } else { radius::with_radii(&s, q) };
-    let o = Object::new();
     let nodes: Vec<f64> = s.nodes.iter().flat_map(|p| p.to_array()).collect();
     let edges: Vec<u32> = s.edges.iter().flatten().copied().collect();
-    set(&o, "nodes", js_sys::Float64Array::from(&nodes[..]));
-    set(&o, "edges", Uint32Array::from(&edges[..]));
-    set(&o, "radii", js_sys::Float64Array::from(&s.radii.clone().unwrap_or_default()[..]));
-    set(&o, "valences", Uint32Array::from(&s.valences()[..]));
     let (leaves, branching) = branches::node_kinds(&s);
-    set(&o, "leaves", leaves as u32);
-    set(&o, "branching", branching as u32);
     let outside: Vec<u32> = (0..s.nodes.len() as u32).filter(|&i| !q.is_inside(s.nodes[i as usize])).collect();
-    set(&o, "outside", outside.len() as u32);
-    set(&o, "outsideNodes", Uint32Array::from(&outside[..]));
     let bn = bending::suggest_inside(&s, q, &bending::SuggestOptions::default()).unwrap_or_default();
     let b: Vec<f64> = bn.iter().flat_map(|n| n.position.to_array()).collect();
-    set(&o, "bending", js_sys::Float64Array::from(&b[..]));
-    Ok(o)
+    Ok(ParsedSkeleton {
+        nodes: Float64Array::from(&nodes[..]),
+        edges: Uint32Array::from(&edges[..]),
+        radii: Float64Array::from(&s.radii.clone().unwrap_or_default()[..]),
+        valences: Uint32Array::from(&s.valences()[..]),
+        leaves: leaves as u32,
+        branching: branching as u32,
+        bending: Float64Array::from(&b[..]),
+        outside: outside.len() as u32,
+        outside_nodes: Uint32Array::from(&outside[..]),
+    })
 }
 
 /// Automatic curve skeleton of the character (`resolution` voxels along the longest side,
 /// `prune` spur scale), with radii and suggested bending nodes.
 #[wasm_bindgen(js_name = autoSkeleton)]
-pub fn auto_skeleton(mesh_bytes: &[u8], mesh_name: &str, resolution: usize, prune: f64, progress: &js_sys::Function) -> Result<Object, JsError> {
+pub fn auto_skeleton(mesh_bytes: &[u8], mesh_name: &str, resolution: usize, prune: f64, progress: &js_sys::Function) -> Result<ParsedSkeleton, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let q = cagelab_mesh::query::MeshQuery::new(&mesh);
     let opts = cagelab_skeleton::auto::AutoOptions { resolution, prune, ..Default::default() };
@@ -223,7 +207,7 @@ pub fn auto_skeleton(mesh_bytes: &[u8], mesh_name: &str, resolution: usize, prun
 /// Import a skeleton file (.tgf, .skel, .cg, glTF skin) for the character; rig bones are
 /// resampled by the local radius.
 #[wasm_bindgen(js_name = parseSkeleton)]
-pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &str) -> Result<Object, JsError> {
+pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &str) -> Result<ParsedSkeleton, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let q = cagelab_mesh::query::MeshQuery::new(&mesh);
     let s = cagelab_skeleton::io::read_bytes(bytes, name).map_err(|e| JsError::new(&e.to_string()))?;
@@ -233,7 +217,7 @@ pub fn parse_skeleton(bytes: &[u8], name: &str, mesh_bytes: &[u8], mesh_name: &s
 /// A skeleton restored from a project: nodes (#N×3), edges (#E×2) and radii (#N, or empty to
 /// measure them on the character). Checked like a file (indices in range, finite numbers).
 #[wasm_bindgen(js_name = skeletonFromArrays)]
-pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_bytes: &[u8], mesh_name: &str) -> Result<Object, JsError> {
+pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_bytes: &[u8], mesh_name: &str) -> Result<ParsedSkeleton, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let q = cagelab_mesh::query::MeshQuery::new(&mesh);
     let n = nodes.len() / 3;
@@ -276,9 +260,9 @@ thread_local! {
 }
 
 /// Build the harmonic guiding field of the character for the skeleton (`nodes` #N×3, `edges`
-/// #E×2) and keep it in this worker. Returns `{ unknowns, iterations, spacing, warnings: [..] }`.
+/// #E×2) and keep it in this worker; returns its figures and warnings.
 #[wasm_bindgen(js_name = fieldBuild)]
-pub fn field_build(mesh_bytes: &[u8], mesh_name: &str, nodes: &[f64], edges: &[u32], progress: &js_sys::Function) -> Result<Object, JsError> {
+pub fn field_build(mesh_bytes: &[u8], mesh_name: &str, nodes: &[f64], edges: &[u32], progress: &js_sys::Function) -> Result<FieldBuilt, JsError> {
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let s = cagelab_skeleton::Skeleton::new(
         nodes.chunks_exact(3).map(|c| cagelab_mesh::DVec3::new(c[0], c[1], c[2])).collect(),
@@ -287,47 +271,37 @@ pub fn field_build(mesh_bytes: &[u8], mesh_name: &str, nodes: &[f64], edges: &[u
     let mut cb = js_progress(progress);
     let f = cagelab_field::Field::build(&mesh, &s, &cagelab_field::FieldOptions::default(), &mut cb)
         .map_err(|e| JsError::new(&e.to_string()))?;
-    let o = Object::new();
-    let st = f.stats();
-    set(&o, "stats", JsValue::from_str(&format!("{st:?}")));
-    let warnings = Array::new();
-    for w in f.warnings() {
-        warnings.push(&JsValue::from_str(&w.to_string()));
-    }
-    set(&o, "warnings", warnings);
+    let out = FieldBuilt { stats: format!("{:?}", f.stats()), warnings: f.warnings().iter().map(|w| w.to_string()).collect() };
     let (lo, hi) = mesh.bbox();
     FIELD.with(|c| *c.borrow_mut() = Some((f, lo, hi)));
-    Ok(o)
+    Ok(out)
 }
 
 /// Slice of the stored field orthogonal to `axis` at fraction `t` (see `field_view`).
 #[wasm_bindgen(js_name = fieldSlice)]
-pub fn field_slice(axis: usize, t: f64, res: usize) -> Result<Object, JsError> {
+pub fn field_slice(axis: usize, t: f64, res: usize) -> Result<SliceData, JsError> {
     FIELD.with(|c| {
         let c = c.borrow();
         let (f, lo, hi) = c.as_ref().ok_or_else(|| JsError::new("compute the field first"))?;
         let v = cagelab_edit::field_view::slice_view(f, *lo, *hi, axis, t, res.clamp(16, 1024));
-        let o = Object::new();
-        set(&o, "triVertices", Float32Array::from(&v.tri_vertices[..]));
-        set(&o, "triIndices", Uint32Array::from(&v.tri_indices[..]));
-        set(&o, "isoVertices", Float32Array::from(&v.iso_vertices[..]));
-        set(&o, "isoIndices", Uint32Array::from(&v.iso_indices[..]));
-        set(&o, "plane", Float32Array::from(&v.plane[..]));
-        Ok(o)
+        Ok(SliceData {
+            tri_vertices: Float32Array::from(&v.tri_vertices[..]),
+            tri_indices: Uint32Array::from(&v.tri_indices[..]),
+            iso_vertices: Float32Array::from(&v.iso_vertices[..]),
+            iso_indices: Uint32Array::from(&v.iso_indices[..]),
+            plane: Float32Array::from(&v.plane[..]),
+        })
     })
 }
 
-/// Integral line of the stored field from `p` to the skin: `{ path: Float64Array(#P×3), status }`.
+/// Integral line of the stored field from `p` to the skin.
 #[wasm_bindgen(js_name = fieldTrace)]
-pub fn field_trace(x: f64, y: f64, z: f64) -> Result<Object, JsError> {
+pub fn field_trace(x: f64, y: f64, z: f64) -> Result<FieldTrace, JsError> {
     FIELD.with(|c| {
         let c = c.borrow();
         let (f, _, _) = c.as_ref().ok_or_else(|| JsError::new("compute the field first"))?;
         let tr = f.trace(cagelab_mesh::DVec3::new(x, y, z));
-        let o = Object::new();
         let path: Vec<f64> = tr.path.iter().flat_map(|p| p.to_array()).collect();
-        set(&o, "path", js_sys::Float64Array::from(&path[..]));
-        set(&o, "status", JsValue::from_str(&format!("{:?}", tr.status)));
-        Ok(o)
+        Ok(FieldTrace { path: Float64Array::from(&path[..]), status: format!("{:?}", tr.status) })
     })
 }
