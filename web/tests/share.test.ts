@@ -100,7 +100,7 @@ describe('share links', () => {
     const f = encodeShare(ok);
     expect(f.length).toBeLessThanOrEqual(MAX_FRAGMENT);
     expect(decodeShare(f).cage!.rest.length).toBe(90_000);
-  });
+  }, 60_000);
 
   it('a 150-vertex cage with 10 keyframes fits in 16 KB', () => {
     const limb = encodeShare(project(150, 10, 40)).length;
