@@ -12,12 +12,10 @@ import { canvasImage, diffFraction, dismiss, dropFile, loadBeast, openApp, share
  * the nudge fields (the same path as a user typing exact moves). */
 async function moveHandles(page: Page, count: number, d: [number, number, number]): Promise<void> {
   await page.evaluate((count) => {
-    const v = (window as any).__cagelab.viewer;
-    const p: number[] = Array.from(v.cagePositions());
+    const app = (window as any).__cagelab;
+    const p: number[] = Array.from(app.viewer.cagePositions());
     const order = Array.from({ length: p.length / 3 }, (_, i) => i).sort((a, b) => p[3 * b] - p[3 * a]);
-    const flags = new Uint8Array(p.length / 3);
-    for (const i of order.slice(0, count)) flags[i] = 1;
-    v.setSelection(flags);
+    app.select(order.slice(0, count));
   }, count);
   await page.fill('#nudge-x', String(d[0]));
   await page.fill('#nudge-y', String(d[1]));
@@ -43,7 +41,7 @@ async function threeKeys(page: Page): Promise<{ key2: Awaited<ReturnType<typeof 
   // Nothing selected, so the picture shows the pose only.
   await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    app.viewer.selectAll(false);
+    app.select([]);
     app.viewport.request();
   });
   await page.locator('#canvas').focus();

@@ -124,8 +124,7 @@ test('bench: frame time while dragging a beast handle (MVC and Green)', async ({
     page.evaluate(async () => {
       const app = (window as any).__cagelab;
       const v = app.viewer;
-      v.selectAll(false);
-      v.setSelection(new Uint8Array(v.selection().length).map((_: number, i: number) => (i === 7 ? 1 : 0)));
+      app.select([7]);
       const c = document.getElementById('canvas')!;
       v.beginEdit();
       const frames = 40;

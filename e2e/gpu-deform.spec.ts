@@ -9,7 +9,7 @@ async function drag(page: Page): Promise<void> {
     const app = (window as any).__cagelab;
     const v = app.viewer;
     const c = document.getElementById('canvas')!;
-    v.setSelection(new Uint8Array(v.selection().length).map((_: number, i: number) => (i >= 5 && i <= 9 ? 1 : 0)));
+    app.select([5, 6, 7, 8, 9]);
     v.beginEdit();
     for (let i = 0; i < 8; i++) v.dragTranslate(-6, -9, c.clientHeight, -1);
     v.dragRotate(25, 10, -1);

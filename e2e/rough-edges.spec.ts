@@ -243,18 +243,13 @@ test('8: loading a skeleton or a cage reports itself in the status bar', async (
 test('9: a reload restores the selected handles and the active tool', async ({ page }) => {
   await openApp(page);
   await loadBeast(page);
-  await page.evaluate(() => {
-    const v = (window as any).__cagelab.viewer;
-    const flags = new Uint8Array(v.cagePositions().length / 3);
-    for (const i of [3, 17, 40]) flags[i] = 1;
-    v.setSelection(flags);
-  });
+  await page.evaluate(() => (window as any).__cagelab.select([3, 17, 40]));
   await page.click('#mode-deform');
   await app(page, '__cagelab.saveNow()');
   await page.reload();
   await expect(page.locator('body')).toHaveAttribute('data-restored', 'true', { timeout: 90_000 });
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
-  const sel = await page.evaluate(() => Array.from((window as any).__cagelab.viewer.selection() as Uint8Array).flatMap((f, i) => (f ? [i] : [])));
+  const sel = await page.evaluate(() => (window as any).__cagelab.selected());
   expect(sel).toEqual([3, 17, 40]);
   await expect(page.locator('#mode-deform')).toHaveClass(/\bon\b/);
   await expect(page.locator('#cage-selected')).toHaveText('3');

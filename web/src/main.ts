@@ -8,6 +8,7 @@ import init, { createViewer } from '../pkg/cagelab_web.js';
 import { app } from './app/context';
 import { loadBytes, loadCageBytes } from './app/load';
 import { autosave, saveNow, snapshot } from './app/persist';
+import { selectionHooks } from './app/selection';
 import { openStorage, restoreSession } from './app/session';
 import { actions, attachViewport } from './app/tools';
 import { $, hints, showMessage } from './app/ui';
@@ -130,6 +131,7 @@ Object.assign(window, {
     storage: app.storage,
     loadBytes,
     loadCageBytes,
+    ...selectionHooks,
     snapshot,
     saveNow,
     get viewport() {

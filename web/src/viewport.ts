@@ -60,6 +60,11 @@ export class Viewport {
   selectHidden = false;
   /** Called after any cage edit or selection change (panel refresh). */
   onCageChange: () => void = () => {};
+  /** Handles picked by a click or a band, to add to the selection or remove from it (the app
+   * owns the selection: see app/selection.ts). */
+  onSelect: (indices: ArrayLike<number>, op: 'add' | 'remove') => void = () => {};
+  /** How many handles are selected (for the hints). */
+  selectedCount: () => number = () => 0;
   /** Called after the camera moved (to link split views). */
   onCameraChange: () => void = () => {};
   /** Called for a left click without drag in camera mode (x, y in CSS px of the canvas). */
@@ -161,7 +166,7 @@ export class Viewport {
     this.drag = { button: e.button, x: e.clientX, y: e.clientY, x0: e.clientX, y0: e.clientY, mode, editing: false };
     if (mode === 'deform' && e.button !== 1) {
       // The undo step starts with the first movement, so a plain click records nothing.
-      this.hints.set(this.viewer.selectedCount() > 0 ? (e.button === 0 ? 'Rotating the selection…' : 'Moving the selection…')
+      this.hints.set(this.selectedCount() > 0 ? (e.button === 0 ? 'Rotating the selection…' : 'Moving the selection…')
         : 'Nothing to deform: select handles first.');
     } else if (mode === 'select' || mode === 'deselect') {
       this.hints.set(e.button === 0 ? `Click a handle or drag a band to ${mode}` : 'Panning…');
@@ -256,8 +261,9 @@ export class Viewport {
       const [x1, y1] = this.local(e);
       const w = this.canvas.clientWidth;
       const h = this.canvas.clientHeight;
-      if (Math.abs(x1 - x0) + Math.abs(y1 - y0) < 4) this.viewer.pickHandle(x1, y1, w, h, op);
-      else this.viewer.selectRect(x0, y0, x1, y1, w, h, op, this.selectHidden);
+      const click = Math.abs(x1 - x0) + Math.abs(y1 - y0) < 4;
+      const hit = click ? this.viewer.pickHandle(x1, y1, w, h) : -1;
+      this.onSelect(click ? (hit >= 0 ? [hit] : []) : this.viewer.handlesInRect(x0, y0, x1, y1, w, h, this.selectHidden), op);
       this.onCageChange();
       this.request();
     } else if (d && d.mode === 'camera' && d.button === 0 && Math.abs(e.clientX - d.x0) + Math.abs(e.clientY - d.y0) < 4) {

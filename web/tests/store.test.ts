@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { defaultDisplay, initialState, mergeDisplay, Store } from '../src/app/store';
+import { applySelection, defaultDisplay, initialState, mergeDisplay, selectedCount, selectedIndices, selectionFrom, Store, toggleAll } from '../src/app/store';
 
 describe('Store', () => {
   it('set assigns and tells the listeners of the changed keys only', () => {
@@ -94,5 +94,32 @@ describe('mergeDisplay', () => {
   it('a missing or malformed display gives the base', () => {
     expect(mergeDisplay(defaultDisplay(), null)).toEqual(defaultDisplay());
     expect(mergeDisplay(defaultDisplay(), 'flat')).toEqual(defaultDisplay());
+  });
+});
+
+describe('cage handle selection (the store owns it; views only draw it)', () => {
+  it('picks add and remove handles, ignore bad indices, and count what changed', () => {
+    const a = new Uint8Array(6);
+    const r1 = applySelection(a, [1, 3, 3, 9, -1, 2.5], 'add');
+    expect(Array.from(r1.flags)).toEqual([0, 1, 0, 1, 0, 0]);
+    expect(r1.changed).toBe(2);
+    expect(Array.from(a), 'the old flags are left alone').toEqual([0, 0, 0, 0, 0, 0]);
+    const r2 = applySelection(r1.flags, [3, 4], 'remove');
+    expect(selectedIndices(r2.flags)).toEqual([1]);
+    expect(r2.changed).toBe(1);
+    expect(selectedCount(r2.flags)).toBe(1);
+  });
+  it('A selects all when none is selected, else none; a stored selection is rebuilt for its cage', () => {
+    expect(selectedCount(toggleAll(new Uint8Array(4)))).toBe(4);
+    expect(selectedCount(toggleAll(selectionFrom(4, [2])))).toBe(0);
+    expect(selectedIndices(selectionFrom(5, [4, 0, 7]))).toEqual([0, 4]);
+  });
+  it('is announced to subscribers of selection, starting empty', () => {
+    const st = new Store(initialState());
+    expect(st.state.selection.length).toBe(0);
+    const seen: number[] = [];
+    st.subscribe(['selection'], (s) => seen.push(selectedCount(s.selection)));
+    st.set({ selection: selectionFrom(3, [0, 2]) });
+    expect(seen).toEqual([2]);
   });
 });

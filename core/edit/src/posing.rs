@@ -136,8 +136,20 @@ impl Pose {
         best.map(|b| b.0)
     }
 
-    /// Apply `op` to every handle whose projection lies in the pixel rectangle (x0,y0)–(x1,y1)
-    /// and for which `visible(i)` holds. Returns how many handles changed.
+    /// Handles whose projection lies in the pixel rectangle (x0,y0)–(x1,y1) and for which
+    /// `visible(i)` holds, in index order (the selection is not changed).
+    pub fn in_rect(&self, cam: &Camera, w: f32, h: f32, rect: [f32; 4], visible: impl Fn(usize) -> bool) -> Vec<usize> {
+        let (x0, x1) = (rect[0].min(rect[2]), rect[0].max(rect[2]));
+        let (y0, y1) = (rect[1].min(rect[3]), rect[1].max(rect[3]));
+        (0..self.current.len())
+            .filter(|&i| {
+                cam.project(self.current[i].as_vec3(), w, h)
+                    .is_some_and(|(px, py, _)| px >= x0 && px <= x1 && py >= y0 && py <= y1 && visible(i))
+            })
+            .collect()
+    }
+
+    /// Apply `op` to every handle of [`Pose::in_rect`]. Returns how many handles changed.
     pub fn select_rect(
         &mut self,
         cam: &Camera,
@@ -147,18 +159,12 @@ impl Pose {
         op: SelectOp,
         visible: impl Fn(usize) -> bool,
     ) -> usize {
-        let (x0, x1) = (rect[0].min(rect[2]), rect[0].max(rect[2]));
-        let (y0, y1) = (rect[1].min(rect[3]), rect[1].max(rect[3]));
+        let v = op == SelectOp::Add;
         let mut n = 0;
-        for i in 0..self.current.len() {
-            if let Some((px, py, _)) = cam.project(self.current[i].as_vec3(), w, h) {
-                if px >= x0 && px <= x1 && py >= y0 && py <= y1 && visible(i) {
-                    let v = op == SelectOp::Add;
-                    if self.selected[i] != v {
-                        self.selected[i] = v;
-                        n += 1;
-                    }
-                }
+        for i in self.in_rect(cam, w, h, rect, visible) {
+            if self.selected[i] != v {
+                self.selected[i] = v;
+                n += 1;
             }
         }
         n
@@ -263,7 +269,10 @@ mod tests {
         let (x, y, _) = cam.project(Vec3::new(1.0, 1.0, 0.0), w, h).unwrap();
         assert_eq!(p.pick(&cam, w, h, x + 2.0, y - 1.0, 8.0), Some(2));
         assert_eq!(p.pick(&cam, w, h, x + 50.0, y, 8.0), None);
-        // A band around the right half selects handles 1 and 2.
+        // A band around the right half holds handles 1 and 2 (the selection untouched).
+        assert_eq!(p.in_rect(&cam, w, h, [400.0, 400.0, 200.0, 0.0], |_| true), vec![1, 2]);
+        assert_eq!(p.in_rect(&cam, w, h, [200.0, 0.0, 400.0, 400.0], |i| i != 1), vec![2]);
+        assert!(p.selected_indices().is_empty());
         let n = p.select_rect(&cam, w, h, [200.0, 0.0, 400.0, 400.0], SelectOp::Add, |_| true);
         assert_eq!(n, 2);
         assert_eq!(p.selected_indices(), vec![1, 2]);

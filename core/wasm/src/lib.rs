@@ -13,8 +13,6 @@ mod panic;
 #[cfg(target_arch = "wasm32")]
 pub mod viewer;
 #[cfg(target_arch = "wasm32")]
-mod viewer_gpu;
-#[cfg(target_arch = "wasm32")]
 pub mod worker;
 #[cfg(target_arch = "wasm32")]
 pub mod bind_rows;

@@ -7,6 +7,7 @@ import { COORDS_NAMES } from '../project';
 import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
+import { attachSelection } from './selection';
 import type { WeightCache } from './store';
 import { $, hints, progress, showMessage } from './ui';
 
@@ -83,7 +84,7 @@ export function mirrorEdits(): void {
   const { viewer, viewer2 } = app;
   if (s().compare.mode !== 'coords' || !viewer || !viewer2 || !viewer2.hasCage()) return;
   viewer2.mirrorPose(new Float64Array(viewer.cagePositions()));
-  viewer2.setSelection(new Uint8Array(viewer.selection()));
+  viewer2.setSelection(s().selection);
   app.viewport2?.request();
 }
 
@@ -107,6 +108,7 @@ export async function ensureViewer2(): Promise<Viewer | null> {
   vp.onCameraChange = () => linkCameras(v2);
   vp.onActivate = () => (s().compare.active = 'right');
   vp.onCageChange = () => app.store.set({ edits: s().edits + 1 });
+  attachSelection(vp, 'right');
   app.viewer2 = v2;
   app.viewport2 = vp;
   return v2;

@@ -76,7 +76,7 @@ export async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
 export function clearCage(): void {
   replaced.length = 0;
   app.viewer?.clearCage();
-  app.store.set({ cage: null, weights: {} });
+  app.store.set({ cage: null, weights: {}, selection: new Uint8Array(0) });
 }
 
 export async function loadSample(id: string): Promise<void> {
@@ -142,7 +142,7 @@ async function installCage(cage: CageState): Promise<void> {
   // otherwise the keyed project is kept as it was and the new cage starts a new one.
   const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
   app.viewer?.setCage(parsed);
-  app.store.set({ cage: { name, parsed }, weights: {} });
+  app.store.set({ cage: { name, parsed }, weights: {}, selection: new Uint8Array(parsed.vertices) });
   hideMessage();
   hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
   app.viewport?.request();

@@ -4,7 +4,7 @@
 
 import { newProject, projectForLoad, type Project, type SkeletonData } from '../project';
 import { app } from './context';
-import type { AppState, Fork, Key } from './store';
+import { selectedIndices, type AppState, type Fork, type Key } from './store';
 import { $, showMessage } from './ui';
 
 const s = () => app.store.state;
@@ -43,7 +43,7 @@ export function snapshot(): Project {
     skeleton: skeletonData(),
     view: {
       tool: st.mode,
-      selection: v && c ? Array.from(v.selection()).flatMap((f, i) => (f ? [i] : [])) : [],
+      selection: c ? selectedIndices(st.selection) : [],
       display: { ...st.display },
     },
   };

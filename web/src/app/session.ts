@@ -12,7 +12,8 @@ import { linkCameras, mirrorEdits } from './binding';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
-import { mergeDisplay } from './store';
+import { setSelection } from './selection';
+import { mergeDisplay, selectionFrom } from './store';
 import { host } from './tools';
 import { currentMessage, hideMessage, hints, showMessage } from './ui';
 
@@ -148,11 +149,9 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
 
 /** The selection and the active tool as they were (the Skeleton tool without a skeleton: Camera). */
 function restoreView(view: ViewState | undefined): void {
-  const v = app.viewer;
-  if (v?.hasCage()) {
-    const flags = new Uint8Array(v.selection().length);
-    for (const i of view?.selection ?? []) if (i < flags.length) flags[i] = 1;
-    v.setSelection(flags);
+  const c = s().cage;
+  if (c) {
+    setSelection('left', selectionFrom(c.parsed.vertices, view?.selection ?? []));
     mirrorEdits();
     app.store.set({ edits: s().edits + 1 });
   }

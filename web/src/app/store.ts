@@ -81,6 +81,8 @@ export type CompareState = {
   active: 'left' | 'right';
   /** The coordinates the right view is bound with ('' none). */
   bound2: string;
+  /** The right view's own cage's selected handles (two-cages mode; see AppState.selection). */
+  selection2: Uint8Array;
 };
 
 export type AppState = {
@@ -97,6 +99,10 @@ export type AppState = {
   project: Project;
   display: Display;
   mode: Mode;
+  /** The selected cage handles, #C flags (1 = selected), of the cage (both views in
+   * two-coordinates mode). The app's: the viewers are given it to draw and to pose with, never
+   * asked for it. A new cage starts with none. */
+  selection: Uint8Array;
   /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
   edits: number;
   samples: Sample[];
@@ -127,10 +133,11 @@ export function initialState(): AppState {
     weights: {},
     skeleton: null,
     field: false,
-    compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '' },
+    compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '', selection2: new Uint8Array(0) },
     project: newProject(),
     display: defaultDisplay(),
     mode: 'camera',
+    selection: new Uint8Array(0),
     edits: 0,
     samples: [],
     backend: '',
@@ -140,6 +147,45 @@ export function initialState(): AppState {
     help: false,
     forked: null,
   };
+}
+
+/** `flags` with the handles `indices` selected (op 'add') or not ('remove'), as a new array;
+ * indices out of range are ignored. `changed` counts the flags that changed. */
+export function applySelection(flags: Uint8Array, indices: ArrayLike<number>, op: 'add' | 'remove'): { flags: Uint8Array; changed: number } {
+  const out = flags.slice();
+  const v = op === 'add' ? 1 : 0;
+  let changed = 0;
+  for (let k = 0; k < indices.length; k++) {
+    const i = indices[k];
+    if (Number.isInteger(i) && i >= 0 && i < out.length && out[i] !== v) {
+      out[i] = v;
+      changed++;
+    }
+  }
+  return { flags: out, changed };
+}
+
+/** The A key: everything selected when nothing is, else nothing. */
+export function toggleAll(flags: Uint8Array): Uint8Array {
+  return new Uint8Array(flags.length).fill(selectedCount(flags) === 0 ? 1 : 0);
+}
+
+export function selectedCount(flags: Uint8Array): number {
+  let n = 0;
+  for (const f of flags) n += f ? 1 : 0;
+  return n;
+}
+
+/** Flags for `n` handles with `indices` selected (a stored selection; bad indices dropped). */
+export function selectionFrom(n: number, indices: ArrayLike<number>): Uint8Array {
+  return applySelection(new Uint8Array(n), indices, 'add').flags;
+}
+
+/** The selected handles' indices, in order. */
+export function selectedIndices(flags: Uint8Array): number[] {
+  const out: number[] = [];
+  flags.forEach((f, i) => f && out.push(i));
+  return out;
 }
 
 /** A state object with subscriptions. Changes inside `batch` are announced once, at its end. */

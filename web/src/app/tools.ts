@@ -7,6 +7,7 @@ import { undoCageReplacement } from './load';
 import { projectChanged } from './persist';
 import { app } from './context';
 import { poseOf } from '../project';
+import { attachSelection, mountSelection, selectAllOrNone } from './selection';
 import type { Mode } from './store';
 import { hints } from './ui';
 
@@ -63,8 +64,7 @@ export const host: ActionHost = {
   },
   selectAllOrNone() {
     if (!app.viewer) return;
-    const v = app.act();
-    v.selectAll(v.selectedCount() === 0);
+    selectAllOrNone();
     cageEdited();
   },
   toggleAxis(a: number) {
@@ -102,6 +102,8 @@ export function attachViewport(): void {
     linkCameras(app.viewer);
     projectChanged();
   };
+  attachSelection(vp, 'left');
+  mountSelection();
 }
 
 /** Show the cage at rest + offsets (playback, scrubbing, a clicked key, video frames); no undo step. */

@@ -4,6 +4,7 @@
 import { bindCurrent, refreshCompare, weightShape } from '../app/binding';
 import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
+import { selectedCount } from '../app/store';
 import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
 import { errorMessage, formatCount, formatMs } from '../format';
@@ -165,7 +166,7 @@ export function mount(app: App): void {
     const viewer = app.viewer;
     $('cage-info').textContent = c ? `${c.name}: ${formatCount(c.parsed.vertices)} vertices, ${formatCount(c.parsed.polygons)} faces` : '—';
     $('cage-outside').textContent = c && c.parsed.outside !== null ? `${formatCount(c.parsed.outside)} vertices` : '—';
-    $('cage-selected').textContent = viewer ? String(viewer.selectedCount()) : '0';
+    $('cage-selected').textContent = String(selectedCount(s.selection));
     button('btn-save-cage').disabled = !c;
     button('btn-bind').disabled = !c || !s.model || s.coords === 'none';
     button('btn-rebind').disabled = !c || !s.model;

@@ -41,6 +41,7 @@ export function mount(app: App): void {
       v2.setCage(parsed);
       cmp().cage2 = { name: f.name, parsed };
       cmp().weights2 = {};
+      cmp().selection2 = new Uint8Array(parsed.vertices);
       app.store.touch('compare');
       $('cage2-info').textContent = `Right cage: ${f.name}, ${formatCount(parsed.vertices)} vertices. Each view is posed on its own.`;
       if (parsed.closedError) showMessage(`${f.name}: ${parsed.closedError}`, 'warning');

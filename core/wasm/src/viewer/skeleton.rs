@@ -1,6 +1,7 @@
-//! Viewer bindings of the Skeleton edit tool ([`crate::skeleton_edit`]): the front end forwards
-//! pointer input in the Skeleton tool here, reads the edited skeleton back after each change,
-//! and exports it. Coordinates are CSS px in a w×h view, like the cage tools.
+//! The skeleton in the viewer: drawn through the character (x-ray), and the Skeleton edit tool
+//! ([`cagelab_edit::skeleton_edit`]): the front end forwards pointer input in the Skeleton tool
+//! here, reads the edited skeleton back after each change, and exports it. Coordinates are CSS px
+//! in a w×h view, like the cage tools.
 
 use super::Viewer;
 use cagelab_edit::skeleton_edit::{Character, Item, Screen, SkeletonEdit, SubMode};
@@ -40,6 +41,41 @@ fn screen_of(cam: &Camera, p: Option<DVec3>, w: f32, h: f32) -> Vec<f32> {
 
 #[wasm_bindgen]
 impl Viewer {
+    /// Show a skeleton through the character (x-ray): `nodes` #N×3, `edges` #E×2, `valences`
+    /// #N (leaf = 1 green, branching ≥ 3 yellow), `bending` #B×3 bending nodes (magenta).
+    #[wasm_bindgen(js_name = setSkeleton)]
+    pub fn set_skeleton(&mut self, nodes: &[f64], edges: &[u32], valences: &[u32], bending: &[f64]) -> Result<(), JsError> {
+        let n = nodes.len() / 3;
+        if nodes.len() % 3 != 0 || valences.len() != n || edges.iter().any(|&e| e as usize >= n) || bending.len() % 3 != 0 {
+            return Err(JsError::new("skeleton arrays do not match"));
+        }
+        let line = [0.98f32, 0.55, 0.05];
+        let v: Vec<f32> = nodes.chunks_exact(3).flat_map(|p| [p[0] as f32, p[1] as f32, p[2] as f32, line[0], line[1], line[2]]).collect();
+        self.gpu.set_lines("xray-skeleton", &v, edges);
+        let diag = self.bbox.map_or(1.0, |(lo, hi)| (hi - lo).length());
+        let r = diag * 0.004;
+        let mut inst = Vec::new();
+        for (i, p) in nodes.chunks_exact(3).enumerate() {
+            let c = match valences[i] {
+                1 => [0.05f32, 0.8, 0.1],
+                0 | 2 => continue,
+                _ => [0.95, 0.85, 0.05],
+            };
+            inst.extend_from_slice(&[p[0] as f32, p[1] as f32, p[2] as f32, r, c[0], c[1], c[2], 0.0]);
+        }
+        for p in bending.chunks_exact(3) {
+            inst.extend_from_slice(&[p[0] as f32, p[1] as f32, p[2] as f32, r * 1.4, 0.9, 0.05, 0.8, 0.0]);
+        }
+        self.gpu.set_spheres("xray-skeleton-nodes", &inst);
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = clearSkeleton)]
+    pub fn clear_skeleton(&mut self) {
+        self.skel_ui.edit = None;
+        self.skel_clear_layers();
+    }
+
     /// Start editing a skeleton: `nodes` #N×3, `edges` #E×2, `radii` #N (or empty), `bending`
     /// #B×3 bending node positions (re-addressed as (branch, t) on the nearest branch),
     /// `outside` ids of the nodes outside the character (from the worker). Keeps the character

@@ -9,7 +9,7 @@ use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
 use cagelab_edit::cage_view::GpuPose;
-use crate::viewer::Viewer;
+use super::Viewer;
 
 thread_local! {
     /// Resolvers of `gpuIdle` promises, called when the submitted GPU work is done.
