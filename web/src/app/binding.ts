@@ -33,12 +33,14 @@ export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: Weigh
   }
 }
 
-/** Give `v` the weights `w` of `kind` (a message when it refuses them). */
-function useWeights(v: Viewer, kind: BoundKind, w: Weights, where = ''): void {
+/** Give `v` the weights `w` of `kind` (a message when it refuses them); false when refused. */
+function useWeights(v: Viewer, kind: BoundKind, w: Weights, where = ''): boolean {
   try {
     v.setWeights(kind, w.rows, w.cols, w.weights);
+    return true;
   } catch (e) {
     showMessage(`${where}Could not use the weights: ${errorMessage(e)}`);
+    return false;
   }
 }
 
@@ -48,11 +50,13 @@ export async function bindCurrent(): Promise<void> {
   const { model, cage } = s();
   if (!v || !model || !cage || cage.parsed.closedError) return;
   const kind = s().coords;
-  if (kind === 'none') v.clearWeights();
-  else {
+  if (kind === 'none') {
+    v.clearWeights();
+    app.store.set({ bound: '' });
+  } else {
     const w = await weightsFor(kind, cage.parsed, s().weights);
     if (!w || s().coords !== kind) return; // failed, or switched while computing
-    useWeights(v, kind, w);
+    if (useWeights(v, kind, w)) app.store.set({ bound: kind });
   }
   app.store.touch('weights');
   app.viewport?.request();
@@ -150,8 +154,7 @@ export async function refreshCompare(): Promise<void> {
     if (kind && !p.closedError) w = await weightsFor(kind, p, cmp.weights2);
     if (!kind) viewer2.clearWeights();
   } else viewer2.clearCage();
-  if (kind && w) useWeights(viewer2, kind, w, 'Right view: ');
-  s().compare.bound2 = viewer2.boundKind();
+  s().compare.bound2 = kind && w && useWeights(viewer2, kind, w, 'Right view: ') ? kind : '';
   app.store.touch('compare');
   app.viewport2?.request();
 }

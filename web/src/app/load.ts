@@ -46,6 +46,7 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
       skeleton: null,
       field: false,
       weights: {},
+      bound: '',
     });
     // IndexedDB clones the bytes itself.
     if (hash && app.storage.available) app.storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
@@ -76,7 +77,7 @@ export async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
 export function clearCage(): void {
   replaced.length = 0;
   app.viewer?.clearCage();
-  app.store.set({ cage: null, weights: {}, selection: new Uint8Array(0) });
+  app.store.set({ cage: null, weights: {}, bound: '', selection: new Uint8Array(0) });
 }
 
 export async function loadSample(id: string): Promise<void> {
@@ -142,7 +143,7 @@ async function installCage(cage: CageState): Promise<void> {
   // otherwise the keyed project is kept as it was and the new cage starts a new one.
   const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
   app.viewer?.setCage(parsed);
-  app.store.set({ cage: { name, parsed }, weights: {}, selection: new Uint8Array(parsed.vertices) });
+  app.store.set({ cage: { name, parsed }, weights: {}, bound: '', selection: new Uint8Array(parsed.vertices) });
   hideMessage();
   hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
   app.viewport?.request();

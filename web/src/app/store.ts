@@ -91,6 +91,9 @@ export type AppState = {
   coords: Coords;
   /** Weights bound to the current rest cage. */
   weights: WeightCache;
+  /** The coordinates whose weights the left view was given ('' none): what the character is drawn
+   * deformed with. Set where the viewer is given weights or loses them (new character, cage, Rebind). */
+  bound: BoundKind | '';
   skeleton: SkeletonState | null;
   /** Whether the worker holds a field for the current character and skeleton. */
   field: boolean;
@@ -131,6 +134,7 @@ export function initialState(): AppState {
     cage: null,
     coords: 'mvc',
     weights: {},
+    bound: '',
     skeleton: null,
     field: false,
     compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '', selection2: new Uint8Array(0) },

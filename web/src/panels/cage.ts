@@ -9,7 +9,7 @@ import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
 import { errorMessage, formatCount, formatMs } from '../format';
 import { COORDS_NAMES, offsetsOf, poseOf, type Coords } from '../project';
-import { CancelledError, type BoundKind, type ValidityReport } from '../protocol';
+import { CancelledError, type ValidityReport } from '../protocol';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -18,8 +18,8 @@ export function mount(app: App): void {
   const button = (id: string) => $<HTMLButtonElement>(id);
 
   button('btn-save-weights').addEventListener('click', async () => {
-    const kind = v().boundKind() as BoundKind;
-    const w = s.weights[kind];
+    const kind = s.bound;
+    const w = kind ? s.weights[kind] : undefined;
     if (!w) {
       showMessage('These weights were not computed here; bind them first.');
       return;
@@ -42,7 +42,7 @@ export function mount(app: App): void {
       s.weights[kind] = { weights, ...shape };
       hideMessage();
       hints.set(`Loaded ${COORDS_NAMES[kind]} weights from ${f.name}.`);
-      store.touch('weights');
+      store.set({ bound: kind, weights: s.weights });
       cageEdited();
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`${f.name}: ${errorMessage(e)} The current binding is kept.`);
@@ -84,7 +84,7 @@ export function mount(app: App): void {
     }
     // Keyframes keep their absolute poses: re-express their offsets from the new rest cage.
     for (const k of s.project.anim.keys) k.offsets = offsetsOf(poseOf(k.offsets, oldRest), newRest);
-    store.set({ cage: { ...c, parsed: { ...c.parsed, positions: newRest } }, weights: {}, coords: s.coords === 'none' ? 'mvc' : s.coords });
+    store.set({ cage: { ...c, parsed: { ...c.parsed, positions: newRest } }, weights: {}, bound: '', coords: s.coords === 'none' ? 'mvc' : s.coords });
     store.touch('project');
     void bindCurrent().then(refreshCompare);
   });
@@ -161,7 +161,7 @@ export function mount(app: App): void {
   });
 
   store.subscribe(['coords'], () => (coords.value = s.coords));
-  store.subscribe(['model', 'cage', 'coords', 'weights', 'edits', 'display'], () => {
+  store.subscribe(['model', 'cage', 'coords', 'weights', 'bound', 'selection', 'edits', 'display'], () => {
     const c = s.cage;
     const viewer = app.viewer;
     $('cage-info').textContent = c ? `${c.name}: ${formatCount(c.parsed.vertices)} vertices, ${formatCount(c.parsed.polygons)} faces` : '—';
@@ -170,7 +170,7 @@ export function mount(app: App): void {
     button('btn-save-cage').disabled = !c;
     button('btn-bind').disabled = !c || !s.model || s.coords === 'none';
     button('btn-rebind').disabled = !c || !s.model;
-    const bound = viewer?.boundKind() ?? '';
+    const bound = s.bound;
     panel.dataset.bound = bound;
     button('btn-save-weights').disabled = !bound;
     button('btn-load-weights').disabled = !c || !s.model || s.coords === 'none';

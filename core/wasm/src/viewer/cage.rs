@@ -57,15 +57,6 @@ impl Viewer {
         self.skel_follow_pose();
     }
 
-    /// The active coordinates: "mvc", "green", "qmvc", "harmonic" or "" (none).
-    #[wasm_bindgen(js_name = boundKind)]
-    pub fn bound_kind(&self) -> String {
-        match self.cage.as_ref().and_then(|c| c.bound.as_ref()) {
-            Some((kind, _)) => kind.id().into(),
-            None => String::new(),
-        }
-    }
-
     /// Rest cage positions (#C×3), e.g. to bind in the worker.
     #[wasm_bindgen(js_name = cageRestPositions)]
     pub fn cage_rest_positions(&self) -> Vec<f64> {
