@@ -6,9 +6,8 @@
 import './style.css';
 import init, { createViewer } from '../pkg/cagelab_web.js';
 import { app } from './app/context';
-import { loadBytes, loadCageBytes } from './app/load';
-import { autosave, saveNow, snapshot } from './app/persist';
-import { selectionHooks } from './app/selection';
+import { autosave } from './app/persist';
+import { exposeHooks } from './app/hooks';
 import { openStorage, restoreSession } from './app/session';
 import { actions, attachViewport } from './app/tools';
 import { $, hints, showMessage } from './app/ui';
@@ -120,35 +119,7 @@ async function start(): Promise<void> {
   document.body.dataset.restored = 'true';
 }
 
-// Test and benchmark hooks (read-only views of state plus helpers); harmless for users.
-Object.assign(window, {
-  __cagelab: {
-    app,
-    actions,
-    state: app.store.state,
-    worker: app.worker,
-    pool: app.pool,
-    storage: app.storage,
-    loadBytes,
-    loadCageBytes,
-    ...selectionHooks,
-    snapshot,
-    saveNow,
-    get viewport() {
-      return app.viewport;
-    },
-    get animator() {
-      return app.anim;
-    },
-    get viewer() {
-      return app.viewer;
-    },
-    get viewer2() {
-      return app.viewer2;
-    },
-  },
-});
-
+exposeHooks();
 window.addEventListener('error', (e) => showMessage(`Unexpected error: ${e.message}`));
 window.addEventListener('unhandledrejection', (e) => showMessage(`Unexpected error: ${errorMessage(e.reason)}`));
 void start();

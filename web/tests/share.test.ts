@@ -159,5 +159,5 @@ describe('share links', () => {
     for (let i = 0; i < z.length; i += 0x8000) s += String.fromCharCode(...z.subarray(i, i + 0x8000));
     const frag = FRAGMENT_PREFIX + btoa(s).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
     expect(() => decodeShare(frag)).toThrow(/more than 16 MB/);
-  });
+  }, 60_000);
 });

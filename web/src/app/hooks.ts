@@ -1,0 +1,38 @@
+// Test and benchmark hooks on window.__cagelab (read-only views of state plus helpers); harmless
+// for users. e2e specs and benchmarks drive the app through them.
+
+import { app } from './context';
+import { loadBytes, loadCageBytes } from './load';
+import { saveNow, snapshot } from './persist';
+import { selectionHooks } from './selection';
+import { actions } from './tools';
+
+export function exposeHooks(): void {
+  Object.assign(window, {
+    __cagelab: {
+      app,
+      actions,
+      state: app.store.state,
+      worker: app.worker,
+      pool: app.pool,
+      storage: app.storage,
+      loadBytes,
+      loadCageBytes,
+      ...selectionHooks,
+      snapshot,
+      saveNow,
+      get viewport() {
+        return app.viewport;
+      },
+      get animator() {
+        return app.anim;
+      },
+      get viewer() {
+        return app.viewer;
+      },
+      get viewer2() {
+        return app.viewer2;
+      },
+    },
+  });
+}
