@@ -263,7 +263,7 @@ export class Viewport {
       const h = this.canvas.clientHeight;
       const click = Math.abs(x1 - x0) + Math.abs(y1 - y0) < 4;
       const hit = click ? this.viewer.pickHandle(x1, y1, w, h) : -1;
-      this.onSelect(click ? (hit >= 0 ? [hit] : []) : this.viewer.handlesInRect(x0, y0, x1, y1, w, h, this.selectHidden), op);
+      this.onSelect(click ? (hit >= 0 ? [hit] : []) : this.viewer.handlesInRect(Float32Array.of(x0, y0, x1, y1), w, h, this.selectHidden), op);
       this.onCageChange();
       this.request();
     } else if (d && d.mode === 'camera' && d.button === 0 && Math.abs(e.clientX - d.x0) + Math.abs(e.clientY - d.y0) < 4) {

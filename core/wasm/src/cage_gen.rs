@@ -36,7 +36,7 @@ pub fn cage_base(
 ) -> Result<CageBase, JsError> {
     let err = |m: String| JsError::new(&m);
     let n = nodes.len() / 3;
-    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n)
+    if !nodes.len().is_multiple_of(3) || !edges.len().is_multiple_of(2) || !bending.len().is_multiple_of(2) || (!radii.is_empty() && radii.len() != n)
     {
         return Err(err("skeleton or bending arrays have inconsistent sizes".into()));
     }

@@ -221,7 +221,7 @@ pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_by
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let q = cagelab_mesh::query::MeshQuery::new(&mesh);
     let n = nodes.len() / 3;
-    if nodes.len() % 3 != 0 || n == 0 || edges.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n) {
+    if !nodes.len().is_multiple_of(3) || n == 0 || !edges.len().is_multiple_of(2) || (!radii.is_empty() && radii.len() != n) {
         return Err(JsError::new("skeleton arrays have inconsistent sizes"));
     }
     if nodes.iter().chain(radii).any(|x| !x.is_finite()) {
@@ -243,7 +243,7 @@ pub fn skeleton_from_arrays(nodes: &[f64], edges: &[u32], radii: &[f64], mesh_by
 /// Errors: inconsistent arrays, unknown format.
 #[wasm_bindgen(js_name = skeletonText)]
 pub fn skeleton_text(nodes: &[f64], edges: &[u32], format: &str) -> Result<String, JsError> {
-    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 {
+    if !nodes.len().is_multiple_of(3) || !edges.len().is_multiple_of(2) {
         return Err(JsError::new("skeleton arrays have inconsistent sizes"));
     }
     let s = cagelab_skeleton::Skeleton::new(

@@ -11,7 +11,7 @@ impl Viewer {
     /// plane's positive side so the slice is visible.
     #[wasm_bindgen(js_name = setSlice)]
     pub fn set_slice(&mut self, tri_v: &[f32], tri_i: &[u32], iso_v: &[f32], iso_i: &[u32], plane: &[f32]) -> Result<(), JsError> {
-        if plane.len() != 4 || tri_v.len() % 6 != 0 || iso_v.len() % 6 != 0 {
+        if plane.len() != 4 || !tri_v.len().is_multiple_of(6) || !iso_v.len().is_multiple_of(6) {
             return Err(JsError::new("slice arrays do not match"));
         }
         self.gpu.set_triangles("slice", tri_v, tri_i);

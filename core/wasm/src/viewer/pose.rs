@@ -23,11 +23,11 @@ impl Viewer {
         c.pose.pick(&self.camera, w, h, x, y, 10.0).map_or(-1, |i| i as i32)
     }
 
-    /// Rubber band: the handles inside the rectangle (CSS px in a w×h view), in index order;
-    /// hidden ones (behind the character) only when `include_hidden`.
+    /// Rubber band: the handles inside the rectangle `band` = [x0, y0, x1, y1] (CSS px in a w×h
+    /// view), in index order; hidden ones (behind the character) only when `include_hidden`.
     #[wasm_bindgen(js_name = handlesInRect)]
-    pub fn handles_in_rect(&self, x0: f32, y0: f32, x1: f32, y1: f32, w: f32, h: f32, include_hidden: bool) -> Vec<u32> {
-        let Some(c) = self.cage.as_ref() else { return Vec::new() };
+    pub fn handles_in_rect(&self, band: &[f32], w: f32, h: f32, include_hidden: bool) -> Vec<u32> {
+        let (Some(c), &[x0, y0, x1, y1]) = (self.cage.as_ref(), band) else { return Vec::new() };
         let occluder = (!include_hidden && !self.triangles.is_empty()).then(|| self.current_character_query());
         let eye = self.camera.eye().as_dvec3();
         let inside = c.pose.in_rect(&self.camera, w, h, [x0, y0, x1, y1], |i| match &occluder {

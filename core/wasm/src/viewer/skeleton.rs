@@ -46,7 +46,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = setSkeleton)]
     pub fn set_skeleton(&mut self, nodes: &[f64], edges: &[u32], valences: &[u32], bending: &[f64]) -> Result<(), JsError> {
         let n = nodes.len() / 3;
-        if nodes.len() % 3 != 0 || valences.len() != n || edges.iter().any(|&e| e as usize >= n) || bending.len() % 3 != 0 {
+        if !nodes.len().is_multiple_of(3) || valences.len() != n || edges.iter().any(|&e| e as usize >= n) || !bending.len().is_multiple_of(3) {
             return Err(JsError::new("skeleton arrays do not match"));
         }
         let line = [0.98f32, 0.55, 0.05];
@@ -83,7 +83,7 @@ impl Viewer {
     #[wasm_bindgen(js_name = skelLoad)]
     pub fn skel_load(&mut self, nodes: &[f64], edges: &[u32], radii: &[f64], bending: &[f64], outside: &[u32]) -> Result<(), JsError> {
         let n = nodes.len() / 3;
-        if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 3 != 0 || !(radii.is_empty() || radii.len() == n) {
+        if !nodes.len().is_multiple_of(3) || !edges.len().is_multiple_of(2) || !bending.len().is_multiple_of(3) || !(radii.is_empty() || radii.len() == n) {
             return Err(JsError::new("skeleton arrays do not match"));
         }
         let mut s = Skeleton::new(
