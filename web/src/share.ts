@@ -8,187 +8,16 @@
 // index and number is checked, nothing from it is ever parsed as HTML or code, and a bad link
 // throws a ShareLinkError with a message for the user. Pure: no DOM.
 
-import { deflateSync, Inflate } from 'fflate';
+import { deflateSync } from 'fflate';
 import { validateProject, type Project, type ModelRef, type SkeletonData } from './project';
-import { concatBytes, feedInSteps } from './bytes';
+import { crc32, fromBase64Url, inflateCapped, inflateCappedNative, MAX_BODY, Reader, ShareLinkError, toBase64Url, Writer } from './share-bytes';
+
+export { crc32, inflateCapped, inflateCappedNative, MAX_BODY, ShareLinkError };
 
 export const FRAGMENT_PREFIX = 'cagelab=1.';
 /** Fragments longer than this are refused before decoding. */
 export const MAX_FRAGMENT = 1 << 20;
-/** Decompressed bodies larger than this are refused (zip-bomb guard). */
-export const MAX_BODY = 16 << 20;
 const QUANT_BITS = 20;
-
-export class ShareLinkError extends Error {
-  constructor(message: string) {
-    super(message);
-    this.name = 'ShareLinkError';
-  }
-}
-
-// ---------- bytes ----------
-class Writer {
-  private buf = new Uint8Array(1024);
-  len = 0;
-  private ensure(n: number) {
-    if (this.len + n <= this.buf.length) return;
-    const b = new Uint8Array(Math.max(this.buf.length * 2, this.len + n));
-    b.set(this.buf.subarray(0, this.len));
-    this.buf = b;
-  }
-  byte(b: number) {
-    this.ensure(1);
-    this.buf[this.len++] = b;
-  }
-  uv(v: number) {
-    // Unsigned LEB128 for integers up to 2^53.
-    if (!Number.isInteger(v) || v < 0) throw new Error(`cannot encode ${v}`);
-    while (v >= 0x80) {
-      this.byte((v % 0x80) | 0x80);
-      v = Math.floor(v / 0x80);
-    }
-    this.byte(v);
-  }
-  sv(v: number) {
-    this.uv(v < 0 ? -2 * v - 1 : 2 * v);
-  }
-  f64(v: number) {
-    this.ensure(8);
-    new DataView(this.buf.buffer).setFloat64(this.len, v, true);
-    this.len += 8;
-  }
-  str(s: string) {
-    const b = new TextEncoder().encode(s);
-    this.uv(b.length);
-    this.bytes(b);
-  }
-  bytes(b: Uint8Array) {
-    this.ensure(b.length);
-    this.buf.set(b, this.len);
-    this.len += b.length;
-  }
-  out(): Uint8Array {
-    return this.buf.slice(0, this.len);
-  }
-}
-
-class Reader {
-  pos = 0;
-  constructor(private buf: Uint8Array) {}
-  private need(n: number) {
-    if (this.pos + n > this.buf.length) throw new ShareLinkError('The link is truncated (its data ends too early).');
-  }
-  byte(): number {
-    this.need(1);
-    return this.buf[this.pos++];
-  }
-  uv(max = Number.MAX_SAFE_INTEGER): number {
-    let v = 0;
-    let m = 1;
-    for (let i = 0; i < 8; i++) {
-      const b = this.byte();
-      v += (b & 0x7f) * m;
-      if (b < 0x80) {
-        if (v > max) throw new ShareLinkError(`The link holds a count or value out of range (${v} > ${max}).`);
-        return v;
-      }
-      m *= 0x80;
-    }
-    throw new ShareLinkError('The link holds a malformed number.');
-  }
-  sv(): number {
-    const u = this.uv();
-    return u % 2 ? -(u + 1) / 2 : u / 2;
-  }
-  f64(): number {
-    this.need(8);
-    const v = new DataView(this.buf.buffer, this.buf.byteOffset).getFloat64(this.pos, true);
-    this.pos += 8;
-    if (!Number.isFinite(v)) throw new ShareLinkError('The link holds a number that is not finite.');
-    return v;
-  }
-  str(max: number): string {
-    const n = this.uv(max * 4);
-    this.need(n);
-    const s = new TextDecoder('utf-8', { fatal: false }).decode(this.buf.subarray(this.pos, this.pos + n));
-    this.pos += n;
-    if (s.length > max) throw new ShareLinkError('The link holds a text that is too long.');
-    return s;
-  }
-  bytes(n: number): Uint8Array {
-    this.need(n);
-    const b = this.buf.subarray(this.pos, this.pos + n);
-    this.pos += n;
-    return b;
-  }
-  done(): boolean {
-    return this.pos === this.buf.length;
-  }
-  /** A count (≤ max) of items that each take at least `bytesPerItem` bytes: refused when the rest
-   * of the link cannot hold them, so no count allocates or loops beyond the link's own size. */
-  count(max: number, bytesPerItem: number): number {
-    const n = this.uv(max);
-    if (n * bytesPerItem > this.buf.length - this.pos) throw new ShareLinkError('The link is truncated (it announces more data than it holds).');
-    return n;
-  }
-}
-
-let crcTable: Uint32Array | null = null;
-export function crc32(b: Uint8Array): number {
-  if (!crcTable) {
-    crcTable = new Uint32Array(256);
-    for (let i = 0; i < 256; i++) {
-      let c = i;
-      for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
-      crcTable[i] = c >>> 0;
-    }
-  }
-  let c = 0xffffffff;
-  for (let i = 0; i < b.length; i++) c = crcTable[(c ^ b[i]) & 0xff] ^ (c >>> 8);
-  return (c ^ 0xffffffff) >>> 0;
-}
-
-function toBase64Url(b: Uint8Array): string {
-  let s = '';
-  for (let i = 0; i < b.length; i += 0x8000) s += String.fromCharCode(...b.subarray(i, i + 0x8000));
-  return btoa(s).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
-}
-function fromBase64Url(s: string): Uint8Array {
-  if (!/^[A-Za-z0-9_-]*$/.test(s)) throw new ShareLinkError('The link has characters that do not belong to a CageLab link (was it changed?).');
-  const pad = s.length % 4 === 2 ? '==' : s.length % 4 === 3 ? '=' : s.length % 4 === 1 ? null : '';
-  if (pad === null) throw new ShareLinkError('The link is truncated.');
-  const bin = atob(s.replace(/-/g, '+').replace(/_/g, '/') + pad);
-  const out = new Uint8Array(bin.length);
-  for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
-  return out;
-}
-
-/** Input bytes fed to the inflater per step: deflate expands at most ~1032×, so one step makes
- * at most ~4 MB and the cap is checked before the next one. */
-const INFLATE_STEP = 4096;
-
-/** Inflate `data`, stopping as soon as the output passes `cap` bytes (a deflate bomb is cut off
- * after at most cap + one step's output, never inflated whole). `stats.consumed` reports how many
- * input bytes were fed. Throws ShareLinkError. */
-export function inflateCapped(data: Uint8Array, cap = MAX_BODY, stats: { consumed: number } = { consumed: 0 }): Uint8Array {
-  const chunks: Uint8Array[] = [];
-  let total = 0;
-  let ended = false;
-  const inf = new Inflate((chunk, final) => {
-    total += chunk.length;
-    if (total > cap) throw new ShareLinkError(`The link unpacks to more than ${cap >> 20} MB; refused.`);
-    chunks.push(chunk);
-    if (final) ended = true;
-  });
-  try {
-    feedInSteps(data, INFLATE_STEP, (c, final) => inf.push(c, final), () => ended, (n) => (stats.consumed = n));
-  } catch (e) {
-    if (e instanceof ShareLinkError) throw e;
-    throw new ShareLinkError('The link is damaged or truncated (its data does not unpack).');
-  }
-  if (!ended) throw new ShareLinkError('The link is damaged or truncated (its data does not unpack).');
-  return concatBytes(chunks, total);
-}
 
 // ---------- quantisation ----------
 type Grid = { origin: [number, number, number]; q: number };
@@ -215,7 +44,9 @@ export function shareQuantum(rest: number[]): number {
 // Appended kinds keep older links' indices.
 const COORDS = ['mvc', 'green', 'none', 'qmvc', 'harmonic'] as const;
 
-/** Encode a project into a URL fragment (without '#'). */
+/** Encode a project into a URL fragment (without '#'). Throws ShareLinkError for a project too big
+ * for a link that can be opened (body over MAX_BODY, fragment over MAX_FRAGMENT): no link the app
+ * makes is longer than MAX_FRAGMENT, so a longer one is refused before any decoding. */
 export function encodeShare(p: Project): string {
   const w = new Writer();
   w.str(p.name.slice(0, 200));
@@ -267,7 +98,12 @@ export function encodeShare(p: Project): string {
   head.byte((crc >>> 16) & 0xff);
   head.byte((crc >>> 24) & 0xff);
   head.bytes(body);
-  return FRAGMENT_PREFIX + toBase64Url(deflateSync(head.out(), { level: 9 }));
+  const tooBig = (kb: number, max: number) =>
+    new ShareLinkError(`This project is too big for a link (${kb} KB; at most ${max} KB): use Download project instead.`);
+  if (head.len > MAX_BODY) throw tooBig(Math.ceil(head.len / 1024), MAX_BODY >> 10);
+  const f = FRAGMENT_PREFIX + toBase64Url(deflateSync(head.out(), { level: 9 }));
+  if (f.length > MAX_FRAGMENT) throw tooBig(Math.ceil(f.length / 1024), MAX_FRAGMENT >> 10);
+  return f;
 }
 
 function writeModel(w: Writer, m: ModelRef | null): void {
@@ -308,16 +144,39 @@ function writeSkeleton(w: Writer, s: SkeletonData | null, g: Grid): void {
 }
 
 // ---------- decode ----------
-/** Decode a fragment (with or without '#'); throws ShareLinkError. The result is a validated
- * project with a fresh id (a shared link never overwrites an existing project). */
-export function decodeShare(fragment: string): Project {
+/** The deflate bytes of a fragment (with or without '#'), after the checks that need no
+ * inflating (prefix, length, alphabet); throws ShareLinkError. */
+function fragmentBytes(fragment: string): Uint8Array {
+  const f = checkFragment(fragment);
+  return fromBase64Url(f.slice(FRAGMENT_PREFIX.length));
+}
+
+/** The checks on a fragment that cost nothing (prefix, length), for the UI thread to make before it
+ * hands a link to the worker: returns the fragment without '#'; throws ShareLinkError. */
+export function checkFragment(fragment: string): string {
   const f = fragment.startsWith('#') ? fragment.slice(1) : fragment;
   if (!f.startsWith(FRAGMENT_PREFIX)) {
     if (f.startsWith('cagelab=')) throw new ShareLinkError('This link was made by a newer CageLab Web version; it cannot be opened here.');
     throw new ShareLinkError('This is not a CageLab share link.');
   }
   if (f.length > MAX_FRAGMENT) throw new ShareLinkError(`The link is too long (${Math.round(f.length / 1024)} KB; at most ${MAX_FRAGMENT >> 10} KB).`);
-  const raw = inflateCapped(fromBase64Url(f.slice(FRAGMENT_PREFIX.length)));
+  return f;
+}
+
+/** Decode a fragment (with or without '#'); throws ShareLinkError. The result is a validated
+ * project with a fresh id (a shared link never overwrites an existing project). */
+export function decodeShare(fragment: string): Project {
+  return readBody(inflateCapped(fragmentBytes(fragment)));
+}
+
+/** decodeShare with the browser's own inflater where it has one (DecompressionStream, native
+ * code: a bomb reaches the cap in a few ms, where fflate takes hundreds); same checks, same errors. */
+export async function decodeShareNative(fragment: string): Promise<Project> {
+  return readBody(await inflateCappedNative(fragmentBytes(fragment)));
+}
+
+/** The project in an inflated link body (magic, version, CRC-32, then the fields). */
+function readBody(raw: Uint8Array): Project {
   if (raw.length < 8 || raw[0] !== 0x43 || raw[1] !== 0x4c || raw[2] !== 0x57) throw new ShareLinkError('This is not a CageLab share link.');
   if (raw[3] !== 1) throw new ShareLinkError(`Unsupported share link version ${raw[3]}.`);
   const crc = (raw[4] | (raw[5] << 8) | (raw[6] << 16) | (raw[7] << 24)) >>> 0;

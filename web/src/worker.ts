@@ -1,9 +1,9 @@
 // The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
 
 import init, * as wasm from '../pkg/cagelab_web.js';
-import type { ArgsOf, CageGenArgs, ExportArgs, OpName, Request, ResultOf } from './protocol';
+import type { ArgsOf, CageGenArgs, ExportArgs, OpName, Plain, Request, ResultOf } from './protocol';
 import { zipSync } from 'fflate';
-import { decodeShare, ShareLinkError } from './share';
+import { decodeShareNative, ShareLinkError } from './share';
 import { readProjectFile } from './project-file';
 
 type Ctx = { postMessage(m: unknown, transfer?: Transferable[]): void; onmessage: ((e: MessageEvent) => void) | null };
@@ -15,17 +15,23 @@ function exportInput(a: ExportArgs): wasm.ExportInput {
 }
 
 type Progress = (f: number, label?: string) => void;
+type Out<K extends OpName> = { result: ResultOf<K>; transfer?: Transferable[] };
 
-/** The Cage generation ops (one core entry, core/wasm/src/cage_gen.rs), progress labelled by stage. */
-function cageGen(what: 'base' | 'sections', a: CageGenArgs, progress: Progress): object {
+/** The Cage generation ops (core/wasm/src/cage_gen.rs) on one set of inputs, progress labelled by stage. */
+function cageGen<W extends 'base' | 'sections'>(what: W, a: CageGenArgs, progress: Progress): W extends 'base' ? wasm.CageBase : wasm.CageSections {
   const p = (f: number, stage: string) => progress(f, stage);
   const m = new Uint8Array(a.meshBytes);
-  return wasm.cageGen(what, m, a.meshName, a.nodes, a.edges, a.radii, a.bending, a.sides, a.seeds, a.radiusFrac, a.symmetry, p);
+  const f = what === 'base' ? wasm.cageGen : wasm.cageSections;
+  return f(m, a.meshName, a.nodes, a.edges, a.radii, a.bending, a.sides, a.seeds, a.radiusFrac, a.symmetry, p) as W extends 'base' ? wasm.CageBase : wasm.CageSections;
 }
 /** One handler per op of the protocol, typed by it. */
 type Handlers = {
-  [K in OpName]: (args: ArgsOf<K>, progress: Progress) => { result: ResultOf<K>; transfer?: Transferable[] };
+  [K in OpName]: (args: ArgsOf<K>, progress: Progress) => Out<K> | Promise<Out<K>>;
 };
+
+/** Ops that need no wasm: they start at once, not after the module has compiled (a share link
+ * opened with the page is refused or read while the core is still loading). */
+const WITHOUT_WASM: ReadonlySet<string> = new Set<OpName>(['decodeShare', 'readProjectFile']);
 
 /** Buffers of the typed arrays in `o` (one level deep), to transfer instead of copy. */
 function buffersOf(o: object): Transferable[] {
@@ -34,10 +40,28 @@ function buffersOf(o: object): Transferable[] {
     .map((v) => v.buffer as ArrayBuffer);
 }
 
-/** A result object from the core, with its typed arrays transferred. The core builds these objects
- * field by field (core/wasm/src/worker.rs); their shapes are the ones protocol.ts declares. */
-function out<T extends object>(r: object): { result: T; transfer: Transferable[] } {
-  return { result: r as T, transfer: buffersOf(r) };
+/** A result class of the core (core/wasm/src/results.rs) as a plain object to post: every field
+ * read once through its getter (a typed array is a reference, not a copy), nested results too,
+ * `undefined` (Rust's None) as null; the wasm-side value is freed. The type is the class's. */
+function plain<T>(x: T): Plain<T> {
+  const conv = (v: unknown): unknown => {
+    if (v === undefined) return null;
+    if (Array.isArray(v)) return v.map(conv);
+    if (v === null || typeof v !== 'object' || ArrayBuffer.isView(v) || typeof (v as { free?: unknown }).free !== 'function') return v;
+    const o: Record<string, unknown> = {};
+    for (const [k, d] of Object.entries(Object.getOwnPropertyDescriptors(Object.getPrototypeOf(v)))) {
+      if (d.get) o[k] = conv((v as Record<string, unknown>)[k]);
+    }
+    (v as { free(): void }).free();
+    return o;
+  };
+  return conv(x) as Plain<T>;
+}
+
+/** A core result as a plain object, with its typed arrays transferred. */
+function out<T>(r: T): { result: Plain<T>; transfer: Transferable[] } {
+  const result = plain(r);
+  return { result, transfer: buffersOf(result as object) };
 }
 
 const handlers: Handlers = {
@@ -115,20 +139,15 @@ const handlers: Handlers = {
     return { result: b, transfer: [b.buffer as ArrayBuffer] };
   },
   exportFrames(args, progress) {
-    const files: { name: string; bytes: Uint8Array }[] = wasm.exportFrames(
-      exportInput(args),
-      args.format,
-      args.prefix,
-      (f: number) => progress(f, 'Frames'),
-    );
+    const files = plain(wasm.exportFrames(exportInput(args), args.format, args.prefix, (f: number) => progress(f, 'Frames')));
     // Zipped here, off the UI thread (frames of a big character run to tens of MB).
     const zip = zipSync(Object.fromEntries(files.map((f) => [f.name, f.bytes])), { level: 6 });
     return { result: { zip, count: files.length }, transfer: [zip.buffer as ArrayBuffer] };
   },
   // Untrusted containers are unpacked here, off the UI thread, with their size limits.
-  decodeShare(args) {
+  async decodeShare(args) {
     try {
-      return { result: { project: decodeShare(args.fragment) } };
+      return { result: { project: await decodeShareNative(args.fragment) } };
     } catch (e) {
       if (e instanceof ShareLinkError) return { result: { error: e.message } };
       throw e;
@@ -155,18 +174,19 @@ const ready = init().then(
 ctx.onmessage = async (e: MessageEvent) => {
   const req = e.data as Request;
   try {
-    await ready;
+    if (!WITHOUT_WASM.has(req.op)) await ready;
   } catch {
     return;
   }
   const progress = (fraction: number, label?: string) => ctx.postMessage({ id: req.id, kind: 'progress', fraction, label });
-  const h = Object.hasOwn(handlers, req.op) ? (handlers[req.op] as (a: unknown, p: Progress) => { result: unknown; transfer?: Transferable[] }) : null;
+  type Any = (a: unknown, p: Progress) => { result: unknown; transfer?: Transferable[] } | Promise<{ result: unknown; transfer?: Transferable[] }>;
+  const h = Object.hasOwn(handlers, req.op) ? (handlers[req.op] as Any) : null;
   if (!h) {
     ctx.postMessage({ id: req.id, kind: 'error', error: `unknown operation ${req.op}`, panic: false });
     return;
   }
   try {
-    const { result, transfer } = h(req.args, progress);
+    const { result, transfer } = await h(req.args, progress);
     ctx.postMessage({ id: req.id, kind: 'ok', result }, transfer ?? []);
   } catch (err) {
     let panic: string | undefined;

@@ -3,14 +3,14 @@
 //! is cached per (mesh, skeleton) and the detected symmetry plane per mesh, so changing *Sides*,
 //! the seeds or a bending node only re-cuts the sections.
 
-use crate::worker::set;
+use crate::results::{CageBase, CageSections};
 use cagelab_cage::symmetry::{self, Detected};
 use cagelab_cage::{base_complex, preview_sections, BaseOptions, ControlKind, Section, SymmetryMode};
 use cagelab_field::{Field, FieldOptions};
 use cagelab_mesh::{io, DVec3, TriMesh};
 use cagelab_skeleton::bending::BendingNode;
 use cagelab_skeleton::{branches, Skeleton};
-use js_sys::{Float64Array, Object, Uint32Array};
+use js_sys::{Float64Array, Uint32Array};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
@@ -90,21 +90,17 @@ fn stage_progress(progress: &js_sys::Function) -> impl FnMut(f64, &str) + '_ {
     }
 }
 
-/// The Cage generation panel's two worker ops on one set of inputs: `what` = "base" (the base
-/// complex, Generate) or "sections" (its sections only, the preview). Skeleton `nodes` #N×3,
+/// The Cage generation panel's base complex (Generate); [`cage_sections`] gives the preview's
+/// sections from the same inputs. Skeleton `nodes` #N×3,
 /// `edges` #E×2, `radii` #N or empty; bending nodes `bending` #B×2 (branch id, t); `seeds`,
 /// `radiusFrac`: the section seeds and their circle radius (fraction of the max ball);
 /// `symmetry`: "auto" | "off"; `progress(fraction, stage)` with stages "field", "symmetry plane",
 /// "control nodes", "sections", "symmetry", "tubes", "branch joints", "assemble", "done".
 ///
-/// "base" returns `{ obj: cage OBJ text (polygons kept), vertices, faces, sections: Float64Array
-/// (#S·n×3 section vertices, section by section), sectionIsBending: Uint32Array (#S), sides,
-/// report: JSON text, fieldMs, baseMs, warnings }`; "sections" returns `{ sections,
-/// sectionIsBending, sides, warnings, fieldMs (0 when the field was cached), ms (the sections) }`.
+/// Results: [`CageBase`] and [`CageSections`] (core/wasm/src/results.rs).
 #[allow(clippy::too_many_arguments)]
 #[wasm_bindgen(js_name = cageGen)]
 pub fn cage_gen(
-    what: &str,
     mesh_bytes: &[u8],
     mesh_name: &str,
     nodes: &[f64],
@@ -116,10 +112,47 @@ pub fn cage_gen(
     radius_frac: f64,
     symmetry: &str,
     progress: &js_sys::Function,
-) -> Result<Object, JsError> {
+) -> Result<CageBase, JsError> {
+    let inp = inputs(mesh_bytes, mesh_name, nodes, edges, radii, bending, sides, seeds, radius_frac, symmetry)?;
+    base(mesh_bytes, mesh_name, &inp, progress)
+}
+
+/// The sections `cageGen` would cut with the same inputs (the panel's preview), without the cage.
+#[allow(clippy::too_many_arguments)]
+#[wasm_bindgen(js_name = cageSections)]
+pub fn cage_sections(
+    mesh_bytes: &[u8],
+    mesh_name: &str,
+    nodes: &[f64],
+    edges: &[u32],
+    radii: &[f64],
+    bending: &[f64],
+    sides: usize,
+    seeds: usize,
+    radius_frac: f64,
+    symmetry: &str,
+    progress: &js_sys::Function,
+) -> Result<CageSections, JsError> {
+    let inp = inputs(mesh_bytes, mesh_name, nodes, edges, radii, bending, sides, seeds, radius_frac, symmetry)?;
+    sections(mesh_bytes, mesh_name, &inp, progress)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn inputs(
+    mesh_bytes: &[u8],
+    mesh_name: &str,
+    nodes: &[f64],
+    edges: &[u32],
+    radii: &[f64],
+    bending: &[f64],
+    sides: usize,
+    seeds: usize,
+    radius_frac: f64,
+    symmetry: &str,
+) -> Result<Inputs, JsError> {
     let err = |m: String| JsError::new(&m);
     let n = nodes.len() / 3;
-    if nodes.len() % 3 != 0 || edges.len() % 2 != 0 || bending.len() % 2 != 0 || (!radii.is_empty() && radii.len() != n)
+    if !nodes.len().is_multiple_of(3) || !edges.len().is_multiple_of(2) || !bending.len().is_multiple_of(2) || (!radii.is_empty() && radii.len() != n)
     {
         return Err(err("skeleton or bending arrays have inconsistent sizes".into()));
     }
@@ -144,15 +177,10 @@ pub fn cage_gen(
     let opts = BaseOptions { sides, seeds, radius_frac, symmetry, ..Default::default() };
     let key: Key =
         (mesh_name.to_string(), mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
-    let inp = Inputs { skel, bending: bn, opts, key };
-    match what {
-        "base" => base(mesh_bytes, mesh_name, &inp, progress),
-        "sections" => sections(mesh_bytes, mesh_name, &inp, progress),
-        w => Err(JsError::new(&format!("unknown cage generation op {w}"))),
-    }
+    Ok(Inputs { skel, bending: bn, opts, key })
 }
 
-fn base(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<Object, JsError> {
+fn base(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<CageBase, JsError> {
     let now = js_sys::Date::now;
     let mut cb = stage_progress(progress);
     let t0 = now();
@@ -163,43 +191,43 @@ fn base(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Fun
         let bc = base_complex(mesh, &inp.skel, field, &inp.bending, opts, &mut |st, f| cb(base + (1.0 - base) * f, st))
             .map_err(|e| JsError::new(&e.to_string()))?;
         let t2 = now();
-        let o = Object::new();
-        set(&o, "obj", JsValue::from_str(&bc.cage.to_obj()));
-        set(&o, "vertices", bc.cage.num_vertices() as u32);
-        set(&o, "faces", bc.cage.polygons.len() as u32);
-        set(&o, "sides", opts.sides as u32);
         let (sec, bend) = section_arrays(&bc.sections, bc.control_nodes.iter().map(|c| c.kind));
-        set(&o, "sections", sec);
-        set(&o, "sectionIsBending", bend);
         let mut rep = bc.report.clone();
         if let Some(d) = detected {
             rep.symmetry_plane = Some(d.plane);
             rep.symmetry_error = Some(d.error);
         }
         rep.stage_ms = vec![("field".into(), t1 - t0), ("base_complex".into(), t2 - t1)];
-        set(&o, "report", JsValue::from_str(&rep.to_json()));
-        set(&o, "fieldMs", t1 - t0);
-        set(&o, "baseMs", t2 - t1);
-        set(&o, "warnings", rep.warnings.iter().map(|w| JsValue::from_str(w)).collect::<js_sys::Array>());
-        Ok(o)
+        Ok(CageBase {
+            obj: bc.cage.to_obj(),
+            vertices: bc.cage.num_vertices() as u32,
+            faces: bc.cage.polygons.len() as u32,
+            sides: opts.sides as u32,
+            sections: sec,
+            section_is_bending: bend,
+            report: rep.to_json(),
+            field_ms: t1 - t0,
+            base_ms: t2 - t1,
+            warnings: rep.warnings.clone(),
+        })
     })
 }
 
-fn sections(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<Object, JsError> {
+fn sections(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Function) -> Result<CageSections, JsError> {
     let now = js_sys::Date::now;
     let mut cb = stage_progress(progress);
     let t0 = now();
     with_field(mesh_bytes, mesh_name, inp, &mut cb, |mesh, field, opts, _, _| {
         let t1 = now();
         let pv = preview_sections(mesh, &inp.skel, field, &inp.bending, opts).map_err(|e| JsError::new(&e.to_string()))?;
-        let o = Object::new();
         let (sec, bend) = section_arrays(&pv.sections, pv.control_nodes.iter().map(|c| c.kind));
-        set(&o, "sections", sec);
-        set(&o, "sectionIsBending", bend);
-        set(&o, "sides", opts.sides as u32);
-        set(&o, "warnings", pv.warnings.iter().map(|w| JsValue::from_str(w)).collect::<js_sys::Array>());
-        set(&o, "fieldMs", t1 - t0);
-        set(&o, "ms", now() - t1);
-        Ok(o)
+        Ok(CageSections {
+            sections: sec,
+            section_is_bending: bend,
+            sides: opts.sides as u32,
+            warnings: pv.warnings.clone(),
+            field_ms: t1 - t0,
+            ms: now() - t1,
+        })
     })
 }

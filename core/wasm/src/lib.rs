@@ -13,13 +13,13 @@ mod panic;
 #[cfg(target_arch = "wasm32")]
 pub mod viewer;
 #[cfg(target_arch = "wasm32")]
-mod viewer_gpu;
-#[cfg(target_arch = "wasm32")]
 pub mod worker;
 #[cfg(target_arch = "wasm32")]
 pub mod bind_rows;
 #[cfg(target_arch = "wasm32")]
 mod cage_arg;
+#[cfg(target_arch = "wasm32")]
+pub mod results;
 #[cfg(target_arch = "wasm32")]
 pub mod cage_gen;
 #[cfg(target_arch = "wasm32")]

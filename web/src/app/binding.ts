@@ -7,6 +7,7 @@ import { COORDS_NAMES } from '../project';
 import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
+import { attachSelection } from './selection';
 import type { WeightCache } from './store';
 import { $, hints, progress, showMessage } from './ui';
 
@@ -32,12 +33,14 @@ export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: Weigh
   }
 }
 
-/** Give `v` the weights `w` of `kind` (a message when it refuses them). */
-function useWeights(v: Viewer, kind: BoundKind, w: Weights, where = ''): void {
+/** Give `v` the weights `w` of `kind` (a message when it refuses them); false when refused. */
+function useWeights(v: Viewer, kind: BoundKind, w: Weights, where = ''): boolean {
   try {
     v.setWeights(kind, w.rows, w.cols, w.weights);
+    return true;
   } catch (e) {
     showMessage(`${where}Could not use the weights: ${errorMessage(e)}`);
+    return false;
   }
 }
 
@@ -47,11 +50,13 @@ export async function bindCurrent(): Promise<void> {
   const { model, cage } = s();
   if (!v || !model || !cage || cage.parsed.closedError) return;
   const kind = s().coords;
-  if (kind === 'none') v.clearWeights();
-  else {
+  if (kind === 'none') {
+    v.clearWeights();
+    app.store.set({ bound: '' });
+  } else {
     const w = await weightsFor(kind, cage.parsed, s().weights);
     if (!w || s().coords !== kind) return; // failed, or switched while computing
-    useWeights(v, kind, w);
+    if (useWeights(v, kind, w)) app.store.set({ bound: kind });
   }
   app.store.touch('weights');
   app.viewport?.request();
@@ -83,7 +88,7 @@ export function mirrorEdits(): void {
   const { viewer, viewer2 } = app;
   if (s().compare.mode !== 'coords' || !viewer || !viewer2 || !viewer2.hasCage()) return;
   viewer2.mirrorPose(new Float64Array(viewer.cagePositions()));
-  viewer2.setSelection(new Uint8Array(viewer.selection()));
+  viewer2.setSelection(s().selection);
   app.viewport2?.request();
 }
 
@@ -107,6 +112,7 @@ export async function ensureViewer2(): Promise<Viewer | null> {
   vp.onCameraChange = () => linkCameras(v2);
   vp.onActivate = () => (s().compare.active = 'right');
   vp.onCageChange = () => app.store.set({ edits: s().edits + 1 });
+  attachSelection(vp, 'right');
   app.viewer2 = v2;
   app.viewport2 = vp;
   return v2;
@@ -148,8 +154,7 @@ export async function refreshCompare(): Promise<void> {
     if (kind && !p.closedError) w = await weightsFor(kind, p, cmp.weights2);
     if (!kind) viewer2.clearWeights();
   } else viewer2.clearCage();
-  if (kind && w) useWeights(viewer2, kind, w, 'Right view: ');
-  s().compare.bound2 = viewer2.boundKind();
+  s().compare.bound2 = kind && w && useWeights(viewer2, kind, w, 'Right view: ') ? kind : '';
   app.store.touch('compare');
   app.viewport2?.request();
 }

@@ -5,14 +5,15 @@
 import { errorMessage, fileSizeProblem, formatCount } from '../format';
 import { newProject, validateProject, type ModelRef, type Project, type SkeletonData, type ViewState } from '../project';
 import { CancelledError, type ParsedSkeleton } from '../protocol';
-import { ShareLinkError } from '../share';
+import { checkFragment, ShareLinkError } from '../share';
 import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
 import { sha256Hex } from '../storage';
 import { linkCameras, mirrorEdits } from './binding';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
-import { mergeDisplay } from './store';
+import { setSelection } from './selection';
+import { mergeDisplay, selectionFrom } from './store';
 import { host } from './tools';
 import { currentMessage, hideMessage, hints, showMessage } from './ui';
 
@@ -148,11 +149,9 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
 
 /** The selection and the active tool as they were (the Skeleton tool without a skeleton: Camera). */
 function restoreView(view: ViewState | undefined): void {
-  const v = app.viewer;
-  if (v?.hasCage()) {
-    const flags = new Uint8Array(v.selection().length);
-    for (const i of view?.selection ?? []) if (i < flags.length) flags[i] = 1;
-    v.setSelection(flags);
+  const c = s().cage;
+  if (c) {
+    setSelection('left', selectionFrom(c.parsed.vertices, view?.selection ?? []));
     mirrorEdits();
     app.store.set({ edits: s().edits + 1 });
   }
@@ -169,8 +168,9 @@ function dropFragment(): void {
 export async function openShareLink(fragment: string): Promise<boolean> {
   let p: Project;
   try {
-    // Inflated and checked in the worker: a hostile link must not block this thread.
-    const r = await app.worker.run('decodeShare', { fragment });
+    // Inflated and checked in the worker: a hostile link must not block this thread. What needs no
+    // inflating is checked here first (a link longer than any the app makes never reaches the worker).
+    const r = await app.worker.run('decodeShare', { fragment: checkFragment(fragment) });
     if (!r.project) throw new ShareLinkError(r.error ?? 'unreadable');
     p = r.project;
   } catch (e) {
