@@ -84,10 +84,24 @@ export class BindPool {
   /** Bind `args.kind` coordinates for every row of the character. Rejects with CancelledError
    *  on cancel, WorkerCrashError when a worker crashed (all restarted), Error on bad input. */
   bind(args: BindArgs, opts: BindOptions = {}): Promise<Weights> {
-    const run = this.tail.then(
-      () => this.bindNow(args, opts),
-      () => this.bindNow(args, opts),
-    );
+    return this.queue(() => this.bindNow(args, opts));
+  }
+
+  /** Bind only the rows `rows` (indices into the character, e.g. the ones a GPU bind flagged):
+   *  column-major cols × rows.length, in `rows` order. Same errors as `bind`. */
+  bindPicked(args: BindArgs, rows: Uint32Array, opts: BindOptions = {}): Promise<Weights> {
+    return this.queue(() => {
+      const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
+      const ranges = splitRows(rows.length, Math.min(nw, Math.ceil(rows.length / 64)));
+      return this.runChunks(args, opts, ranges, rows.length, async (c, start, end, onProgress) => {
+        const ch = await c.run('bindPicked', { cage: args.cage, kind: args.kind, rows: rows.slice(start, end) }, { onProgress });
+        return { ...ch, start };
+      });
+    });
+  }
+
+  private queue<T>(f: () => Promise<T>): Promise<T> {
+    const run = this.tail.then(f, f);
     this.tail = run.catch(() => undefined);
     return run;
   }
@@ -114,12 +128,26 @@ export class BindPool {
     this.held[k] = { points, starts };
   }
 
-  private async bindNow(args: BindArgs, opts: BindOptions): Promise<Weights> {
+  private bindNow(args: BindArgs, opts: BindOptions): Promise<Weights> {
     const rows = args.points.length / 3;
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
     // Harmonic coordinates solve on the whole cage whatever the rows: one chunk.
     const ranges = nw === 1 || args.kind === 'harmonic' ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
+    const { cage, kind } = args;
+    return this.runChunks(args, opts, ranges, rows, (c, start, end, onProgress) => c.run('bindRows', { cage, kind, start, end }, { onProgress }));
+  }
+
+  /** Run the chunks `ranges` (of 0..rows) on the pool's workers, each taking the next when done;
+   *  `op` computes one chunk on a client. Returns the assembled cols × rows matrix. */
+  private async runChunks(
+    args: BindArgs,
+    opts: BindOptions,
+    ranges: [number, number][],
+    rows: number,
+    op: (c: WorkerClient, start: number, end: number, onProgress: (f: number) => void) => Promise<WeightChunk>,
+  ): Promise<Weights> {
+    const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const workers = Math.min(nw, ranges.length);
     const done = new Array<number>(ranges.length).fill(0);
     const chunks: WeightChunk[] = [];
@@ -135,39 +163,46 @@ export class BindPool {
         opts.onProgress?.(f);
       }
     };
-    const { cage, kind } = args;
     const loop = async (k: number) => {
       await this.ensurePoints(k, args.points);
       const c = this.client(k);
       while (!stop && next < ranges.length) {
         const i = next++;
         const [start, end] = ranges[i];
-        const r = await c.run('bindRows', { cage, kind, start, end }, {
-          onProgress: (f) => {
-            done[i] = f;
-            report();
-          },
+        const r = await op(c, start, end, (f) => {
+          done[i] = f;
+          report();
         });
         chunks.push(r);
         done[i] = 1;
         report();
       }
     };
+    return this.busyWhile(async () => {
+      try {
+        await Promise.all(Array.from({ length: workers }, (_, k) => loop(k)));
+        const cols = chunks[0]?.cols ?? 0;
+        return { weights: assemble(chunks, rows, cols), rows, cols };
+      } catch (e) {
+        stop = true;
+        // Stop the others (terminate + fresh worker); their rejections are already handled by Promise.all.
+        if (e instanceof WorkerCrashError) {
+          for (const c of this.clients) c.reset();
+          throw new WorkerCrashError(`${e.message} (the bind workers were restarted)`);
+        }
+        this.cancel();
+        throw e;
+      }
+    });
+  }
+
+  /** Count `f` as a bind for the busy indicator while it runs (a GPU bind, which may call back
+   *  into the pool for its flagged rows). */
+  async busyWhile<T>(f: () => Promise<T>): Promise<T> {
     this.running++;
     if (this.running === 1) this.onBusyChange(true, 'bind');
     try {
-      await Promise.all(Array.from({ length: workers }, (_, k) => loop(k)));
-      const cols = chunks[0]?.cols ?? 0;
-      return { weights: assemble(chunks, rows, cols), rows, cols };
-    } catch (e) {
-      stop = true;
-      // Stop the others (terminate + fresh worker); their rejections are already handled by Promise.all.
-      if (e instanceof WorkerCrashError) {
-        for (const c of this.clients) c.reset();
-        throw new WorkerCrashError(`${e.message} (the bind workers were restarted)`);
-      }
-      this.cancel();
-      throw e;
+      return await f();
     } finally {
       this.running--;
       if (this.running === 0) this.onBusyChange(false);

@@ -6,6 +6,7 @@
 import './style.css';
 import init, { createViewer } from '../pkg/cagelab_web.js';
 import { app } from './app/context';
+import { bindSettings, gpuBindRaw } from './app/binding';
 import { loadBytes, loadCageBytes } from './app/load';
 import { autosave, saveNow, snapshot } from './app/persist';
 import { openStorage, restoreSession } from './app/session';
@@ -130,6 +131,8 @@ Object.assign(window, {
     storage: app.storage,
     loadBytes,
     loadCageBytes,
+    bindSettings,
+    gpuBindRaw,
     snapshot,
     saveNow,
     get viewport() {

@@ -5,6 +5,7 @@
 import type { CageArrays } from '../pkg/cagelab_web.js';
 import type { Coords, Interp, Project } from './project';
 import type { ProjectFile } from './project-file';
+import type { GpuTables } from './gpu-bind';
 
 /** A cage as it crosses to the core (declared in Rust: core/wasm/src/cage_arg.rs): rest positions
  * #C×3, polygon sizes #P, flat polygon indices. */
@@ -70,7 +71,19 @@ export type ValidityReport = {
 };
 
 /** Column-major f32 weights (cols × rows). */
-export type Weights = { weights: Float32Array; rows: number; cols: number };
+export type Weights = { weights: Float32Array; rows: number; cols: number; bind?: BindPath };
+/** How a binding was computed: on the GPU (with `cpuRows` flagged rows redone in the worker pool)
+ * or in the pool alone; `ms` wall time, `note` why the GPU was not used. */
+export type BindPath = {
+  path: 'gpu' | 'cpu';
+  ms: number;
+  cpuRows?: number;
+  dispatches?: number;
+  rowsPerDispatch?: number;
+  gpuMs?: number;
+  adapter?: string;
+  note?: string;
+};
 /** A range of rows from one bind worker. */
 export type WeightChunk = Weights & { start: number };
 
@@ -121,6 +134,10 @@ export type Ops = {
   parseCage: Op<{ bytes: ArrayBuffer; name: string; meshBytes?: ArrayBuffer; meshName?: string }, ParsedCage>;
   setBindPoints: Op<{ points: Float64Array }, number>;
   bindRows: Op<{ cage: CageArrays; kind: BoundKind; start: number; end: number }, WeightChunk>;
+  /** Only the listed rows (the ones a GPU bind flagged), column-major cols × rows.length. */
+  bindPicked: Op<{ cage: CageArrays; kind: BoundKind; rows: Uint32Array }, WeightChunk>;
+  /** The cage's tables for the compute-shader bind (gpu-bind.ts). */
+  gpuTables: Op<{ cage: CageArrays }, GpuTables>;
   weightsText: Op<Weights, string>;
   parseWeights: Op<{ text: string; rows: number; cols: number; kind: BoundKind }, Float32Array>;
   benchBind: Op<

@@ -48,6 +48,12 @@ const handlers: Handlers = {
   bindRows(args, progress) {
     return out(wasm.bindRows(args.cage, args.kind, args.start, args.end, (f: number) => progress(f, 'Binding')));
   },
+  bindPicked(args, progress) {
+    return out(wasm.bindPicked(args.cage, args.kind, args.rows, (f: number) => progress(f, 'Binding')));
+  },
+  gpuTables(args) {
+    return out(wasm.gpuTables(args.cage));
+  },
   weightsText(args) {
     return { result: wasm.weightsText(args.weights, args.rows, args.cols) };
   },

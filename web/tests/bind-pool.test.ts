@@ -34,6 +34,12 @@ class FakeWorker implements WorkerLike {
         for (let c = 0; c < COLS; c++) for (let r = 0; r < n; r++) w[c * n + r] = weightOf(c, start + r);
         reply({ id: m.id, kind: 'progress', fraction: 0.5 });
         reply({ id: m.id, kind: 'ok', result: { weights: w, start, rows: n, cols: COLS } });
+      } else if (m.op === 'bindPicked') {
+        const rows: Uint32Array = m.args.rows;
+        const n = rows.length;
+        const w = new Float32Array(COLS * n);
+        for (let c = 0; c < COLS; c++) for (let j = 0; j < n; j++) w[c * n + j] = weightOf(c, rows[j]);
+        reply({ id: m.id, kind: 'ok', result: { weights: w, start: 0, rows: n, cols: COLS } });
       }
     }, 0);
   }
@@ -106,6 +112,17 @@ describe('BindPool', () => {
     const before = workers[1].ops.length;
     check(await pool.bind({ points, ...cage }, { workers: 1 }), 10_000);
     expect(workers[1].ops.length).toBe(before);
+  });
+
+  it('bindPicked returns the listed rows in order, split over the workers', async () => {
+    const { pool, workers } = setup(2);
+    const points = new Float64Array(3 * 10_000);
+    const rows = Uint32Array.from({ length: 300 }, (_, j) => (j * 7919) % 10_000).sort();
+    const w = await pool.bindPicked({ points, ...cage }, rows);
+    expect([w.rows, w.cols]).toEqual([300, COLS]);
+    for (let c = 0; c < COLS; c++) for (let j = 0; j < 300; j++) expect(w.weights[c * 300 + j]).toBe(Math.fround(weightOf(c, rows[j])));
+    expect(workers.map((wk) => wk.ops.filter((o) => o === 'bindPicked').length)).toEqual([1, 1]);
+    expect(pool.busy).toBe(false);
   });
 
   it('cancel rejects the bind, restarts every worker, and the next bind works', async () => {

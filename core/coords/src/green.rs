@@ -71,24 +71,24 @@ pub struct GreenCage {
     /// Unique edges (a < b) and their lengths.
     edges: Vec<[u32; 2]>,
     edge_len: Vec<f64>,
-    faces: Vec<Face>,
+    pub(crate) faces: Vec<Face>,
     diag: f64,
 }
 
 /// One face for the kernel. Edge l runs from corner l to corner l+1; corner k faces edge k+1.
-struct Face {
-    v: [u32; 3],
+pub(crate) struct Face {
+    pub(crate) v: [u32; 3],
     /// Unique-edge index of edge l.
     e: [u32; 3],
-    n: DVec3,
+    pub(crate) n: DVec3,
     /// Twice the area.
-    two_a: f64,
+    pub(crate) two_a: f64,
     /// In-plane outward unit normal of edge l.
-    m: [DVec3; 3],
+    pub(crate) m: [DVec3; 3],
     /// b_k(η) = d_{k+1} · lb_k (distance to the opposite edge over the height).
-    lb: [f64; 3],
+    pub(crate) lb: [f64; 3],
     /// Cosines between edge normals: m0·m1, m1·m2, m2·m0 (∇b_k = −lb_k m_{k+1}, so ∇b_k·m_l = −lb_k m_{k+1}·m_l).
-    c: [f64; 3],
+    pub(crate) c: [f64; 3],
 }
 
 /// Reusable per-point lanes (two points at a time): per vertex a_k and r_k, per edge a_a·a_b and

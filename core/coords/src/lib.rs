@@ -9,6 +9,7 @@
 //! * [`qmvc`] — Mean Value Coordinates for quad + triangle cages (Thiery, Memari, Boubekeur 2018),
 //!   quads as bilinear patches.
 //! * [`harmonic`] — Harmonic Coordinates (Joshi et al. 2007) on the guiding field's embedded-boundary grid.
+//! * [`gpu_tables`] — flat f32 tables of a cage for the WebGPU compute-shader bind (MVC, Green).
 //! * [`deform`] — deformed points from weights and a deformed cage (f64, and a fast f32 path).
 //! * [`weights_file`] — the CageLab text format for weights.
 //! * [`enclosure`] — how many character vertices lie outside the cage.
@@ -23,6 +24,7 @@ pub mod cage;
 pub mod deform;
 pub mod enclosure;
 pub mod error;
+pub mod gpu_tables;
 pub mod green;
 pub mod harmonic;
 mod lanes;

@@ -1,7 +1,7 @@
 //! Worker-pool side of binding: each pool worker keeps the character's positions (sent once per
 //! model) and binds a range of rows on request, so N workers split one bind.
 
-use cagelab_coords::CoordsKind;
+use cagelab_coords::{Cage, CoordsKind};
 use glam::DVec3;
 use js_sys::{Float32Array, Object};
 use std::cell::RefCell;
@@ -33,6 +33,34 @@ pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
 /// (column-major cols × (end − start)), start, rows: end − start, cols }`.
 #[wasm_bindgen(js_name = bindRows)]
 pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progress: &js_sys::Function) -> Result<Object, JsError> {
+    bind_stored(cage, kind, start, progress, |kind, cage, p, cb| {
+        cagelab_coords::bind_rows(kind, cage, p, start..end, cb).map_err(|e| JsError::new(&e.to_string()))
+    })
+}
+
+/// Bind the listed rows (`rows`, indices into the stored character) only: the points a GPU bind
+/// left to the CPU (near the cage, outside it). Returns `{ weights: Float32Array (column-major
+/// cols × #rows, in `rows` order), start: 0, rows: #rows, cols }`.
+#[wasm_bindgen(js_name = bindPicked)]
+pub fn bind_picked(cage: &CageArrays, kind: &str, rows: &[u32], progress: &js_sys::Function) -> Result<Object, JsError> {
+    bind_stored(cage, kind, 0, progress, |kind, cage, p, cb| {
+        let picked = rows
+            .iter()
+            .map(|&r| p.get(r as usize).copied().ok_or_else(|| JsError::new(&format!("row {r} is not a character vertex"))))
+            .collect::<Result<Vec<DVec3>, JsError>>()?;
+        cagelab_coords::bind(kind, cage, &picked, cb).map_err(|e| JsError::new(&e.to_string()))
+    })
+}
+
+/// Parse the kind and cage, run `bind` on the stored points, and wrap its row-major result as a
+/// chunk `{ weights (column-major), start, rows, cols }`.
+fn bind_stored(
+    cage: &CageArrays,
+    kind: &str,
+    start: usize,
+    progress: &js_sys::Function,
+    bind: impl FnOnce(CoordsKind, &Cage, &[DVec3], &mut dyn FnMut(f64)) -> Result<Vec<f64>, JsError>,
+) -> Result<Object, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc, green, qmvc or harmonic)"))?;
     let cage = cage.to_cage()?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
@@ -42,15 +70,31 @@ pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progre
         if p.is_empty() {
             return Err(JsError::new("the bind worker has no character (setBindPoints first)"));
         }
-        cagelab_coords::bind_rows(kind, &cage, &p, start..end, &mut cb).map_err(|e| JsError::new(&e.to_string()))
+        bind(kind, &cage, &p, &mut cb)
     })?;
-    let rows = end - start;
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
+    let rows = w.len() / cols.max(1);
     let wt = to_columns_f32(&w, rows, cols);
     let o = Object::new();
     set(&o, "weights", Float32Array::from(&wt[..]));
     set(&o, "start", start as u32);
     set(&o, "rows", rows as u32);
     set(&o, "cols", cols as u32);
+    Ok(o)
+}
+
+/// The cage's tables for the compute-shader bind (cagelab_coords::gpu_tables): `{ vertices:
+/// Float32Array #C×4, triangles: Uint32Array #F×4, faces: Float32Array #F×24, centre: Float64Array 3,
+/// diag }`. Errors: a cage the CPU would refuse.
+#[wasm_bindgen(js_name = gpuTables)]
+pub fn gpu_tables(cage: &CageArrays) -> Result<Object, JsError> {
+    let cage = cage.to_cage()?;
+    let t = cagelab_coords::gpu_tables::gpu_tables(&cage).map_err(|e| JsError::new(&e.to_string()))?;
+    let o = Object::new();
+    set(&o, "vertices", Float32Array::from(&t.vertices[..]));
+    set(&o, "triangles", js_sys::Uint32Array::from(&t.triangles[..]));
+    set(&o, "faces", Float32Array::from(&t.faces[..]));
+    set(&o, "centre", js_sys::Float64Array::from(&t.centre.to_array()[..]));
+    set(&o, "diag", t.diag);
     Ok(o)
 }

@@ -2,7 +2,8 @@
 // (same cage under other coordinates, or a second cage), with linked cameras.
 
 import { createViewer, type Viewer } from '../../pkg/cagelab_web.js';
-import { errorMessage, formatMs } from '../format';
+import { errorMessage, formatCount, formatMs } from '../format';
+import { GPU_THRESHOLDS, GpuBinder, type GpuBindKind, type GpuBindResult } from '../gpu-bind';
 import { COORDS_NAMES } from '../project';
 import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
@@ -12,7 +13,75 @@ import { $, hints, progress, showMessage } from './ui';
 
 const s = () => app.store.state;
 
-/** Weights of `kind` for the rest cage `cage` (cached in `cache`); null when cancelled or failed. */
+/** Where MVC and Green bind (the Cage panel's Bind on menu): 'gpu' on the GPU whenever WebGPU has an
+ *  adapter, 'cpu' in the worker pool, 'auto' on the GPU unless the adapter is a software one
+ *  (SwiftShader, llvmpipe: slower than the pool, e2e/gpu-bind.spec.ts prints both). */
+export const bindSettings: { gpu: 'auto' | 'gpu' | 'cpu' } = { gpu: 'auto' };
+
+let binder: Promise<GpuBinder | null> | null = null;
+/** Why the GPU path is not available ('' while it may be). */
+let gpuNote = '';
+
+/** The GPU binder, created on first use; null without WebGPU (or when it failed to start). */
+function gpuBinder(): Promise<GpuBinder | null> {
+  binder ??= GpuBinder.create()
+    .then((b) => {
+      if (!b) gpuNote = 'no WebGPU adapter';
+      return b;
+    })
+    .catch((e) => {
+      gpuNote = `WebGPU failed: ${errorMessage(e)}`;
+      return null;
+    });
+  return binder.then((b) => (b?.lost ? ((binder = null), null) : b));
+}
+
+/** Stop a running GPU bind (the Cancel button; the pool is cancelled separately). */
+export function cancelGpuBind(): void {
+  void binder?.then((b) => b?.cancel());
+}
+
+/** The GPU's own result for the current character and cage (flagged rows not redone), or null
+ *  without WebGPU: for tests and benchmarks. */
+export async function gpuBindRaw(kind: GpuBindKind, th = GPU_THRESHOLDS): Promise<GpuBindResult | null> {
+  const { model, cage } = s();
+  const b = await gpuBinder();
+  if (!b || !model || !cage) return null;
+  const tables = await app.worker.run('gpuTables', { cage: cage.parsed });
+  return b.bind(kind, tables, model.points, undefined, th);
+}
+
+/** MVC / Green on the GPU, the rows it flags (near the cage, outside it for Green) redone in the
+ *  worker pool in f64, patched into the GPU's matrix. */
+async function bindOnGpu(b: GpuBinder, kind: GpuBindKind, points: Float64Array, cage: CageArrays): Promise<Weights> {
+  const t0 = performance.now();
+  const tables = await app.worker.run('gpuTables', { cage });
+  const r = await app.pool.busyWhile(() => b.bind(kind, tables, points, (f) => progress(0.8 * f)));
+  const gpuMs = performance.now() - t0;
+  const n = r.redo.length;
+  if (n > 0) {
+    const fix = await app.pool.bindPicked({ points, cage, kind }, r.redo, { onProgress: (f) => progress(0.8 + 0.2 * f) });
+    for (let c = 0; c < r.cols; c++) {
+      const col = r.weights.subarray(c * r.rows, (c + 1) * r.rows);
+      for (let j = 0; j < n; j++) col[r.redo[j]] = fix.weights[c * n + j];
+    }
+  }
+  const ms = performance.now() - t0;
+  const bind = { path: 'gpu' as const, ms, gpuMs, cpuRows: n, dispatches: r.dispatches, rowsPerDispatch: r.rowsPerDispatch, adapter: b.adapter };
+  return { weights: r.weights, rows: r.rows, cols: r.cols, bind };
+}
+
+/** How `w` was bound, in words (the Cage panel's Bind row and the status hint). */
+export function bindPathText(w: Weights | undefined): string {
+  const b = w?.bind;
+  if (!b) return '—';
+  if (b.path === 'gpu')
+    return `GPU (${b.adapter}) in ${formatMs(b.ms)}: ${formatCount(w.rows - (b.cpuRows ?? 0))} rows; ${formatCount(b.cpuRows ?? 0)} near the cage on the CPU pool`;
+  return `CPU pool (${app.pool.size} workers) in ${formatMs(b.ms)}${b.note ? `; ${b.note}` : ''}`;
+}
+
+/** Weights of `kind` for the rest cage `cage` (cached in `cache`); null when cancelled or failed.
+ *  MVC and Green bind on the GPU when WebGPU is present, in the worker pool otherwise. */
 export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: WeightCache): Promise<Weights | null> {
   const hit = cache[kind];
   if (hit) return hit;
@@ -21,9 +90,27 @@ export async function weightsFor(kind: BoundKind, cage: CageArrays, cache: Weigh
   const t0 = performance.now();
   const name = COORDS_NAMES[kind];
   try {
-    const w = await app.pool.bind({ points: model.points, cage, kind }, { onProgress: progress });
+    let w: Weights | null = null;
+    let note = '';
+    if (kind === 'mvc' || kind === 'green') {
+      const b = bindSettings.gpu === 'cpu' ? null : await gpuBinder();
+      note = bindSettings.gpu === 'cpu' ? 'GPU bind turned off' : gpuNote;
+      if (b && bindSettings.gpu === 'auto' && b.software) note = `the WebGPU adapter (${b.adapter}) is a software one, slower than the pool`;
+      else if (b) {
+        try {
+          w = await bindOnGpu(b, kind, model.points, cage);
+        } catch (e) {
+          if (e instanceof CancelledError) throw e;
+          note = `the GPU bind failed (${errorMessage(e)})`;
+        }
+      }
+    }
+    if (!w) {
+      w = await app.pool.bind({ points: model.points, cage, kind }, { onProgress: progress });
+      w.bind = { path: 'cpu', ms: performance.now() - t0, note };
+    }
     cache[kind] = w;
-    hints.set(`${name} coordinates bound in ${formatMs(performance.now() - t0)}.`);
+    hints.set(`${name} coordinates bound: ${bindPathText(w)}.`);
     return w;
   } catch (e) {
     if (e instanceof CancelledError) hints.set('Binding cancelled.');

@@ -1,7 +1,7 @@
 // The Cage panel: load / save the cage, coordinates and binding, weights (show, save, load),
 // lock, nudge, reset pose; the selection count and the weight legend.
 
-import { bindCurrent, refreshCompare, weightShape } from '../app/binding';
+import { bindCurrent, bindPathText, bindSettings, refreshCompare, weightShape } from '../app/binding';
 import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
 import { cageEdited } from '../app/tools';
@@ -65,6 +65,8 @@ export function mount(app: App): void {
     store.set({ coords: coords.value as Coords });
     void bindCurrent().then(() => (s.compare.mode === 'cages' ? refreshCompare() : undefined));
   });
+  const device = $<HTMLSelectElement>('bind-device');
+  device.addEventListener('change', () => (bindSettings.gpu = device.value as typeof bindSettings.gpu));
   button('btn-bind').addEventListener('click', () => {
     if (s.coords !== 'none') delete s.weights[s.coords];
     void bindCurrent();
@@ -171,6 +173,9 @@ export function mount(app: App): void {
     button('btn-rebind').disabled = !c || !s.model;
     const bound = viewer?.boundKind() ?? '';
     panel.dataset.bound = bound;
+    const w = bound ? s.weights[bound as BoundKind] : undefined;
+    panel.dataset.bindPath = w?.bind?.path ?? '';
+    $('cage-bind-path').textContent = bindPathText(w);
     button('btn-save-weights').disabled = !bound;
     button('btn-load-weights').disabled = !c || !s.model || s.coords === 'none';
     const r = viewer?.weightRange() ?? [];

@@ -2,6 +2,7 @@
 // zone and drag-and-drop of a character file, the message box's close button.
 
 import type { App } from '../app/context';
+import { cancelGpuBind } from '../app/binding';
 import { loadSample } from '../app/load';
 import { openFile } from '../app/session';
 import type { AppActions } from '../app/tools';
@@ -23,6 +24,7 @@ export function mount(app: App, actions: AppActions): void {
   $('btn-cancel').addEventListener('click', () => {
     app.worker.cancel();
     app.pool.cancel();
+    cancelGpuBind();
   });
   $('message-close').addEventListener('click', hideMessage);
 

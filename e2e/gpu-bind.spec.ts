@@ -1,0 +1,124 @@
+// The GPU bind (WebGPU compute, f32; flagged near-cage rows redone on the CPU pool) against the CPU
+// pool's f64 bind, entry by entry, for MVC and Green on the shared cages of data/, with Bind on →
+// GPU. On WebGL2 (no WebGPU adapter) the app says it bound in the CPU pool; with Bind on → Auto a
+// software adapter (SwiftShader here) binds in the pool too. Figures are printed, never asserted.
+import { expect, test, type Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { dismiss, openApp, SHARED } from './helpers';
+
+/** Load a character and a cage from data/ through the app's loaders (MVC binds on load). */
+async function loadPair(page: Page, mesh: string, cage: string, vertices: string): Promise<void> {
+  const m = readFileSync(join(SHARED, 'meshes', mesh), 'latin1');
+  const c = readFileSync(join(SHARED, 'cages', cage), 'latin1');
+  await page.evaluate(
+    async ({ mesh, m, cage, c }) => {
+      const app = (window as any).__cagelab;
+      await app.loadBytes(mesh, new TextEncoder().encode(m).buffer);
+      await app.loadCageBytes(cage, new TextEncoder().encode(c).buffer);
+    },
+    { mesh, m, cage, c },
+  );
+  await expect(page.locator('#info-vertices')).toHaveText(vertices);
+}
+
+type Compare = { path: string; max: number; worstRow: number; worstCol: number; rows: number; cols: number; cpuRows: number; ms: number; gpuMs: number; dispatches: number; perDispatch: number; cpuMs: number; sampled: number; sampleMax: number };
+
+/** The bound weights of `kind` (GPU or pool, as the app chose) against a fresh CPU-pool bind:
+ *  max |difference| over every entry, and over 200 sample rows spread over the character. */
+function compare(page: Page, kind: string): Promise<Compare> {
+  return page.evaluate(async (kind) => {
+    const app = (window as any).__cagelab;
+    const s = app.state;
+    const got = s.weights[kind];
+    const t0 = performance.now();
+    const cpu = await app.pool.bind({ points: s.model.points, cage: s.cage.parsed, kind });
+    const cpuMs = performance.now() - t0;
+    const { rows, cols } = cpu;
+    let max = 0;
+    let worst = 0;
+    for (let i = 0; i < cpu.weights.length; i++) {
+      const d = Math.abs(got.weights[i] - cpu.weights[i]);
+      if (!(d <= max)) {
+        max = d;
+        worst = i;
+      }
+    }
+    let sampleMax = 0;
+    let sampled = 0;
+    for (let r = 0; r < rows; r += Math.floor(rows / 200)) {
+      sampled++;
+      for (let c = 0; c < cols; c++) sampleMax = Math.max(sampleMax, Math.abs(got.weights[c * rows + r] - cpu.weights[c * rows + r]));
+    }
+    const b = got.bind ?? {};
+    return {
+      path: b.path ?? '',
+      max,
+      worstRow: worst % rows,
+      worstCol: Math.floor(worst / rows),
+      rows,
+      cols: got.cols,
+      cpuRows: b.cpuRows ?? 0,
+      ms: b.ms ?? 0,
+      gpuMs: b.gpuMs ?? 0,
+      dispatches: b.dispatches ?? 0,
+      perDispatch: b.rowsPerDispatch ?? 0,
+      cpuMs,
+      sampled,
+      sampleMax,
+    };
+  }, kind);
+}
+
+async function bindKind(page: Page, kind: string): Promise<void> {
+  if ((await page.locator('#coords').inputValue()) !== kind) await page.selectOption('#coords', kind);
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', kind, { timeout: 120_000 });
+}
+
+for (const [mesh, cage, vertices] of [
+  ['beast.obj', 'beast_cage.obj', '28,388'],
+  ['ogre.obj', 'ogre_cage.obj', '26,155'],
+] as const) {
+  test(`GPU bind of ${mesh} in ${cage} equals the CPU pool's within 1e-4 (MVC, Green)`, async ({ page }, info) => {
+    test.setTimeout(300_000);
+    await openApp(page);
+    const gpu = info.project.name === 'webgpu';
+    await page.selectOption('#bind-device', 'gpu');
+    await loadPair(page, mesh, cage, vertices);
+    for (const kind of ['mvc', 'green']) {
+      await bindKind(page, kind);
+      await dismiss(page);
+      const panel = page.locator('#cage-panel');
+      await expect(panel).toHaveAttribute('data-bind-path', gpu ? 'gpu' : 'cpu');
+      await expect(page.locator('#cage-bind-path')).toContainText(gpu ? 'GPU (' : 'CPU pool');
+      const r = await compare(page, kind);
+      console.log(
+        `[gpu-bind ${info.project.name}] ${mesh}/${cage} ${kind}: ${r.path} bind ${r.ms.toFixed(0)} ms ` +
+          `(GPU part ${r.gpuMs.toFixed(0)} ms, ${r.dispatches} dispatches × ${r.perDispatch} points × faces of the cage; ` +
+          `${r.cpuRows} of ${r.rows} rows redone on the CPU); CPU pool ${r.cpuMs.toFixed(0)} ms; ` +
+          `max |GPU − CPU| ${r.max.toExponential(2)} (row ${r.worstRow}, column ${r.worstCol} of ${r.cols}), ` +
+          `${r.sampled} sample rows ${r.sampleMax.toExponential(2)}`,
+      );
+      expect(r.path).toBe(gpu ? 'gpu' : 'cpu');
+      expect(r.max).toBeLessThanOrEqual(1e-4);
+      expect(r.sampleMax).toBeLessThanOrEqual(1e-4);
+      if (gpu) {
+        // Most rows come from the GPU; the CPU only redoes the flagged ones.
+        expect(r.cpuRows).toBeLessThan(r.rows * 0.25);
+        expect(r.dispatches).toBeGreaterThan(0);
+      }
+    }
+    // Auto: SwiftShader is a software adapter, so the pool binds (and says why).
+    await page.selectOption('#bind-device', 'auto');
+    await page.evaluate(() => ((window as any).__prevWeights = (window as any).__cagelab.state.weights.green));
+    await page.click('#btn-bind');
+    await page.waitForFunction(() => {
+      const w = (window as any).__cagelab.state.weights.green;
+      return w && w !== (window as any).__prevWeights;
+    }, null, { timeout: 120_000 });
+    await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', 'cpu');
+    const text = (await page.locator('#cage-bind-path').textContent()) ?? '';
+    console.log(`[gpu-bind ${info.project.name}] Auto: ${text}`);
+    if (gpu) expect(text).toMatch(/software/);
+  });
+}
