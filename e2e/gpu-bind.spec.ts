@@ -122,3 +122,66 @@ for (const [mesh, cage, vertices] of [
     if (gpu) expect(text).toMatch(/software/);
   });
 }
+
+/** Points on and near the cage: at every face's centroid, first-edge midpoint and first corner,
+ *  offset along the face normal by 0 and ±1e-2, ±1e-4, ±1e-6 of the cage's diagonal. As an OBJ whose
+ *  faces are consecutive triples (only the vertices matter for binding). */
+function nearCagePoints(cageObj: string): { obj: string; count: number } {
+  const v: number[][] = [];
+  const f: number[][] = [];
+  for (const line of cageObj.split('\n')) {
+    const t = line.trim().split(/\s+/);
+    if (t[0] === 'v') v.push(t.slice(1, 4).map(Number));
+    if (t[0] === 'f') f.push(t.slice(1).map((s) => Number(s.split('/')[0]) - 1));
+  }
+  const lo = [0, 1, 2].map((k) => Math.min(...v.map((p) => p[k])));
+  const hi = [0, 1, 2].map((k) => Math.max(...v.map((p) => p[k])));
+  const diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  const out: number[][] = [];
+  for (const face of f) {
+    const [a, b, c] = [face[0], face[1], face[2]].map((i) => v[i]);
+    const e1 = [0, 1, 2].map((k) => b[k] - a[k]);
+    const e2 = [0, 1, 2].map((k) => c[k] - a[k]);
+    const n = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+    const ln = Math.hypot(n[0], n[1], n[2]);
+    const centroid = [0, 1, 2].map((k) => (a[k] + b[k] + c[k]) / 3);
+    const mid = [0, 1, 2].map((k) => (a[k] + b[k]) / 2);
+    for (const base of [centroid, mid, a])
+      for (const d of [0, 1e-2, -1e-2, 1e-4, -1e-4, 1e-6, -1e-6]) out.push([0, 1, 2].map((k) => base[k] + (n[k] / ln) * d * diag));
+  }
+  while (out.length % 3) out.push(out[0]);
+  const lines = out.map((p) => `v ${p[0]} ${p[1]} ${p[2]}`);
+  for (let i = 0; i < out.length; i += 3) lines.push(`f ${i + 1} ${i + 2} ${i + 3}`);
+  return { obj: lines.join('\n') + '\n', count: out.length };
+}
+
+test('GPU bind of points on and near the cage (faces, edges, vertices) equals the CPU pool within 1e-4', async ({ page }, info) => {
+  test.setTimeout(300_000);
+  await openApp(page);
+  const gpu = info.project.name === 'webgpu';
+  await page.selectOption('#bind-device', 'gpu');
+  const cageObj = readFileSync(join(SHARED, 'cages', 'beast_cage.obj'), 'latin1');
+  const { obj, count } = nearCagePoints(cageObj);
+  await page.evaluate(
+    async ({ obj, cageObj }) => {
+      const app = (window as any).__cagelab;
+      await app.loadBytes('near-cage.obj', new TextEncoder().encode(obj).buffer);
+      await app.loadCageBytes('beast_cage.obj', new TextEncoder().encode(cageObj).buffer);
+    },
+    { obj, cageObj },
+  );
+  await expect(page.locator('#info-vertices')).toHaveText(count.toLocaleString('en-US'));
+  for (const kind of ['mvc', 'green']) {
+    await bindKind(page, kind);
+    await dismiss(page);
+    await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', gpu ? 'gpu' : 'cpu');
+    const r = await compare(page, kind);
+    console.log(
+      `[gpu-bind ${info.project.name}] ${count} points on/near beast_cage ${kind}: ${r.cpuRows} rows redone on the CPU, ` +
+        `max |GPU − CPU| ${r.max.toExponential(2)} (row ${r.worstRow}, column ${r.worstCol})`,
+    );
+    expect(r.max).toBeLessThanOrEqual(1e-4);
+    // The points at 1e-2·diag and farther are mostly the GPU's; those on the cage, the CPU's.
+    if (gpu) expect(r.cpuRows).toBeGreaterThan(count / 7);
+  }
+});

@@ -10,7 +10,7 @@ import { CancelledError, type WeightChunk } from './protocol';
 
 /** A cage's tables for the shader (cagelab_coords::gpu_tables, worker op gpuTables). */
 export type GpuTables = {
-  /** #C×4 positions in the cage's normalised frame. */
+  /** #C×8 positions in the cage's normalised frame, f32 hi and lo parts (each xyz, 0). */
   vertices: Float32Array;
   /** #F×4 outward triangles. */
   triangles: Uint32Array;
@@ -112,21 +112,23 @@ export class GpuBinder {
     this.cancelled = false;
     const dev = this.device;
     const rows = points.length / 3;
-    const nv = t.vertices.length / 4;
+    const nv = t.vertices.length / 8;
     const nf = t.triangles.length / 4;
     const cols = kind === 'green' ? nv + nf : nv;
     const maxRowsByMemory = Math.floor(Math.min(dev.limits.maxStorageBufferBindingSize, dev.limits.maxBufferSize) / (4 * cols));
     let per = Math.max(WORKGROUP, Math.floor(DISPATCH_WORK / Math.max(1, nf) / WORKGROUP) * WORKGROUP);
     per = Math.min(per, Math.max(1, rows), maxRowsByMemory);
     if (per < 1) throw new Error('one row of weights does not fit a GPU buffer');
-    const pts = new Float32Array(rows * 4);
-    const [cx, cy, cz] = t.centre;
+    // Normalised points as f32 hi + lo (the shader's v − x then keeps f32's relative precision of |v − x|).
+    const pts = new Float32Array(rows * 8);
     const s = 1 / t.diag;
-    for (let i = 0; i < rows; i++) {
-      pts[4 * i] = (points[3 * i] - cx) * s;
-      pts[4 * i + 1] = (points[3 * i + 1] - cy) * s;
-      pts[4 * i + 2] = (points[3 * i + 2] - cz) * s;
-    }
+    for (let i = 0; i < rows; i++)
+      for (let k = 0; k < 3; k++) {
+        const x = (points[3 * i + k] - t.centre[k]) * s;
+        const hi = Math.fround(x);
+        pts[8 * i + k] = hi;
+        pts[8 * i + 4 + k] = x - hi;
+      }
     const made: GPUBuffer[] = [];
     const buffer = (size: number, usage: number, data?: ArrayBufferView<ArrayBuffer>) => {
       const b = dev.createBuffer({ size: Math.max(16, Math.ceil(size / 4) * 4), usage });

@@ -3,7 +3,7 @@
 // green.rs). Positions are in the cage's normalised frame (bbox centre at 0, unit diagonal:
 // core/coords/src/gpu_tables.rs), so every difference v − x keeps ~7 digits.
 //
-// A point where f32 cannot be trusted — within eps_v of a cage vertex, a face nearly coplanar with
+// A point where f32 cannot be trusted — within eps_v of a cage vertex (both), a face nearly coplanar with
 // it (MVC: a first-order error estimate of the normalised weights above near_det), within ~1e-3 ℓ of an edge (Green: r_a + r_b − ℓ < near_edge ℓ),
 // outside the cage (Green: Σφ < 0.5, the exterior extension), or a sum that is not finite / not 1 —
 // gets a nonzero flag saying why (1 vertex, 2 face plane, 3 edge, 4 sum, 5 outside) and its row is
@@ -28,6 +28,7 @@ struct Params {
 }
 
 @group(0) @binding(0) var<uniform> P: Params;
+// Points and cage vertices as hi, lo pairs (two vec4 each): x = hi + lo to ~14 digits.
 @group(0) @binding(1) var<storage, read> pts: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> cv: array<vec4<f32>>;
 @group(0) @binding(3) var<storage, read> tri: array<vec4<u32>>;
@@ -61,6 +62,18 @@ fn atan2p(y: f32, x: f32) -> f32 {
   return select(r, PI - r, x < 0.0);
 }
 
+// A point, hi and lo parts.
+struct Point {
+  hi: vec3<f32>,
+  lo: vec3<f32>,
+}
+
+// v_i − x: the hi parts cancel exactly near the cage (Sterbenz), so the difference keeps f32's
+// relative precision.
+fn rel(i: u32, x: Point) -> vec3<f32> {
+  return (cv[2u * i].xyz - x.hi) + (cv[2u * i + 1u].xyz - x.lo);
+}
+
 // Face f's corners relative to x, and their distances.
 struct Corners {
   a0: vec3<f32>,
@@ -69,19 +82,20 @@ struct Corners {
   d: vec3<f32>,
 }
 
-fn corners(t: vec4<u32>, x: vec3<f32>) -> Corners {
-  let a0 = cv[t.x].xyz - x;
-  let a1 = cv[t.y].xyz - x;
-  let a2 = cv[t.z].xyz - x;
+fn corners(t: vec4<u32>, x: Point) -> Corners {
+  let a0 = rel(t.x, x);
+  let a1 = rel(t.y, x);
+  let a2 = rel(t.z, x);
   return Corners(a0, a1, a2, vec3<f32>(length(a0), length(a1), length(a2)));
 }
 
 // Zeroes row r's #C vertex columns; returns its point.
-fn start_row(r: u32) -> vec3<f32> {
+fn start_row(r: u32) -> Point {
   for (var i = 0u; i < P.nv; i++) {
     w[i * P.count + r] = 0.0;
   }
-  return pts[P.offset + r].xyz;
+  let k = 2u * (P.offset + r);
+  return Point(pts[k].xyz, pts[k + 1u].xyz);
 }
 
 @compute @workgroup_size(64)
@@ -223,6 +237,10 @@ fn green(@builtin(global_invocation_id) gid: vec3<u32>) {
     let r0 = k.d.x;
     let r1 = k.d.y;
     let r2 = k.d.z;
+    if (min(r0, min(r1, r2)) < P.eps_v) {
+      code = 1u;
+      break;
+    }
     // Edge l runs from corner l to corner l + 1.
     let e0 = edge_log(a0, a1, r0, r1, m0.w);
     let e1 = edge_log(a1, a2, r1, r2, m1.w);

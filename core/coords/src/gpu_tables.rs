@@ -4,7 +4,9 @@
 //! that similarity, ψ scales with it (the shader multiplies ψ by `diag`).
 //!
 //! Layouts (all row-major, 16-byte rows as WGSL's vec4 wants):
-//! * vertices: #C×4 — normalised position, 0.
+//! * vertices: #C×8 — normalised position as f32 (hi) and the f32 of what that rounding lost (lo), each
+//!   padded with a 0: hi + lo carries ~14 digits, so the shader's v − x stays accurate to f32's
+//!   relative precision of |v − x| even for points 1e-6 from a vertex (not of |x|).
 //! * triangles: #F×4 — the outward triangle (`Cage::outward_triangles`, so in `Cage::triangles`
 //!   order, the ψ column order), 0.
 //! * faces (Green): #F×24 — n.xyz, 2A | m_0.xyz, ℓ_0 | m_1.xyz, ℓ_1 | m_2.xyz, ℓ_2 | lb_0..2, 0 |
@@ -24,7 +26,7 @@ pub struct GpuTables {
     pub centre: DVec3,
     /// Bounding-box diagonal of the cage.
     pub diag: f64,
-    /// #C×4.
+    /// #C×8 (hi xyz 0, lo xyz 0).
     pub vertices: Vec<f32>,
     /// #F×4.
     pub triangles: Vec<u32>,
@@ -42,7 +44,15 @@ pub fn gpu_tables(cage: &Cage) -> Result<GpuTables, CoordsError> {
     let centre = (lo + hi) * 0.5;
     let diag = (hi - lo).length();
     let unit = cage.with_positions(cage.positions.iter().map(|&p| (p - centre) / diag).collect())?;
-    let vertices = unit.positions.iter().flat_map(|p| [p.x as f32, p.y as f32, p.z as f32, 0.0]).collect();
+    let vertices = unit
+        .positions
+        .iter()
+        .flat_map(|p| {
+            let hi = p.as_vec3();
+            let lo = (*p - hi.as_dvec3()).as_vec3();
+            [hi.x, hi.y, hi.z, 0.0, lo.x, lo.y, lo.z, 0.0]
+        })
+        .collect();
     let triangles = unit.outward_triangles().iter().flat_map(|t| [t[0], t[1], t[2], 0]).collect();
     let gc = GreenCage::new(&unit);
     let mut faces = Vec::with_capacity(gc.faces.len() * FACE_FLOATS);

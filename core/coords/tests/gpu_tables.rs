@@ -15,13 +15,18 @@ fn tables_hold_the_normalised_cage_and_its_face_constants() {
         let cage = data(name);
         let t = gpu_tables(&cage).unwrap();
         let (nv, nf) = (cage.num_vertices(), cage.num_triangles());
-        assert_eq!((t.vertices.len(), t.triangles.len(), t.faces.len()), (4 * nv, 4 * nf, FACE_FLOATS * nf), "{name}");
-        let v: Vec<DVec3> = t.vertices.chunks(4).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)).collect();
+        assert_eq!((t.vertices.len(), t.triangles.len(), t.faces.len()), (8 * nv, 4 * nf, FACE_FLOATS * nf), "{name}");
+        // hi + lo: the normalised position to ~1e-14.
+        let v: Vec<DVec3> = t
+            .vertices
+            .chunks(8)
+            .map(|c| DVec3::new(c[0] as f64 + c[4] as f64, c[1] as f64 + c[5] as f64, c[2] as f64 + c[6] as f64))
+            .collect();
         // The frame: centred bounding box of unit diagonal, and back to the cage's units.
         let (lo, hi) = v.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), &p| (a.min(p), b.max(p)));
         assert!(((hi - lo).length() - 1.0).abs() < 1e-6 && (hi + lo).length() < 1e-6, "{name}: {lo:?} {hi:?}");
         for (p, q) in v.iter().zip(&cage.positions) {
-            assert!((*p * t.diag + t.centre - *q).length() < 1e-6 * t.diag, "{name}");
+            assert!((*p * t.diag + t.centre - *q).length() < 1e-13 * t.diag, "{name}");
         }
         let outward = cage.outward_triangles();
         for (f, tri) in t.triangles.chunks(4).enumerate() {
