@@ -73,6 +73,7 @@ pub struct QmvcCage {
     tris: Vec<[u32; 3]>,
     quads: Vec<[u32; 4]>,
     diag: f64,
+    fan: FanTopology,
 }
 
 struct Scratch {
@@ -108,7 +109,7 @@ impl QmvcCage {
                 }
             }
         }
-        QmvcCage { pos: cage.positions.clone(), tris, quads, diag: cage.bbox_diagonal() }
+        QmvcCage { pos: cage.positions.clone(), tris, quads, diag: cage.bbox_diagonal(), fan: FanTopology::new() }
     }
 
     /// One row (#C, overwritten) for the point η.
@@ -199,11 +200,14 @@ impl QmvcCage {
         // Mean vector of the spherical quadrilateral.
         let u = q.map(|i| s.u[i]);
         let mut m = DVec3::ZERO;
-        for k in 0..4 {
-            let c = u[k].cross(u[(k + 1) % 4]);
-            let sn = c.length();
-            if sn > 0.0 {
-                m += c * (0.5 * atan2_pos(sn, u[k].dot(u[(k + 1) % 4])) / sn);
+        for k in [0, 2] {
+            let c = [u[k].cross(u[k + 1]), u[k + 1].cross(u[(k + 2) % 4])];
+            let sn = V::new(c[0].length(), c[1].length());
+            let th = lanes::atan2_pos(sn, V::new(u[k].dot(u[k + 1]), u[k + 1].dot(u[(k + 2) % 4]))).to_array();
+            for (l, &snl) in sn.to_array().iter().enumerate() {
+                if snl > 0.0 {
+                    m += c[l] * (0.5 * th[l] / snl);
+                }
             }
         }
         // Minimum-norm solution of A w = m.
@@ -218,7 +222,7 @@ impl QmvcCage {
         for w in wp.iter_mut() {
             *w /= total2;
         }
-        let integ = patch_integral(&p, q, eta, s);
+        let integ = patch_integral(&self.fan, &p, q, eta, s);
         let lambda = match integ {
             Some(i) => (0..4).map(|k| i[k] * n[k]).sum::<f64>() / n2,
             // η on one of the flat pieces (so within rounding of the patch): the null direction dominates.
@@ -321,7 +325,7 @@ fn nearest_on_patch(q: &[DVec3; 4], eta: DVec3) -> (f64, f64) {
 /// Far from the patch (distance to its centre over its radius ρ ≥ FAR_RATIO) the integrand is smooth and a
 /// 4×4 Gauss rule on the patch is used instead; between NEAR_RATIO and FAR_RATIO the two are blended
 /// (smoothstep in ρ) so λ stays smooth in η.
-fn patch_integral(p: &[DVec3; 4], q: &[usize; 4], eta: DVec3, s: &Scratch) -> Option<[f64; 4]> {
+fn patch_integral(topo: &FanTopology, p: &[DVec3; 4], q: &[usize; 4], eta: DVec3, s: &Scratch) -> Option<[f64; 4]> {
     let centre = (p[0] + p[1] + p[2] + p[3]) * 0.25;
     let radius = p.iter().map(|x| (*x - centre).length()).fold(0.0, f64::max);
     let rho = (eta - centre).length() / radius;
@@ -332,8 +336,7 @@ fn patch_integral(p: &[DVec3; 4], q: &[usize; 4], eta: DVec3, s: &Scratch) -> Op
         return Some(far);
     }
     let (uc, vc) = nearest_on_patch(p, eta);
-    let fine = fan_integral(p, q, eta, s, (uc, vc), EDGE_STEPS, RINGS)?;
-    let coarse = fan_integral(p, q, eta, s, (uc, vc), EDGE_STEPS / 2, RINGS / 2)?;
+    let (fine, coarse) = fan_integrals(topo, p, q, eta, s, (uc, vc))?;
     Some([0, 1, 2, 3].map(|k| (1.0 - blend) * (4.0 * fine[k] - coarse[k]) / 3.0 + blend * far[k]))
 }
 
@@ -341,40 +344,123 @@ fn patch_integral(p: &[DVec3; 4], q: &[usize; 4], eta: DVec3, s: &Scratch) -> Op
 const NEAR_RATIO: f64 = 1.5;
 const FAR_RATIO: f64 = 2.5;
 
-/// ∫ B_k (P−η)·(P_u × P_v) / |P−η|⁴ du dv by the 4×4 Gauss–Legendre rule (for η far from the patch).
+/// ∫ B_k (P−η)·(P_u × P_v) / |P−η|⁴ du dv by the 4×4 Gauss–Legendre rule (for η far from the patch),
+/// two v nodes per lane pair.
 #[allow(clippy::excessive_precision)]
 fn gauss_integral(p: &[DVec3; 4], eta: DVec3) -> [f64; 4] {
     const X: [f64; 4] = [0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263];
     const W: [f64; 4] = [0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269];
-    let mut out = [0.0; 4];
+    let sp = |x: f64| V::splat(x);
+    let one = sp(1.0);
+    let (e10, e23) = (p[1] - p[0], p[2] - p[3]);
+    let mut acc = [sp(0.0); 4];
     for (&u, &wu) in X.iter().zip(&W) {
-        for (&v, &wv) in X.iter().zip(&W) {
-            let d = bilinear_point(p, u, v) - eta;
-            let pu = (p[1] - p[0]) * (1.0 - v) + (p[2] - p[3]) * v;
-            let pv = (p[3] - p[0]) * (1.0 - u) + (p[2] - p[1]) * u;
-            let r2 = d.length_squared();
-            let dens = d.dot(pu.cross(pv)) / (r2 * r2) * wu * wv;
-            let b = bilinear(u, v);
+        // P_v does not depend on v.
+        let pv = (p[3] - p[0]) * (1.0 - u) + (p[2] - p[1]) * u;
+        for k in [0, 2] {
+            let v = V::new(X[k], X[k + 1]);
+            let wv = V::new(W[k], W[k + 1]);
+            let (uu, ou, ov) = (sp(u), sp(1.0 - u), one - v);
+            let b = [ou * ov, uu * ov, uu * v, ou * v];
+            let coord = |f: fn(DVec3) -> f64| {
+                b[0] * sp(f(p[0])) + b[1] * sp(f(p[1])) + b[2] * sp(f(p[2])) + b[3] * sp(f(p[3])) - sp(f(eta))
+            };
+            let (dx, dy, dz) = (coord(|x| x.x), coord(|x| x.y), coord(|x| x.z));
+            let (pux, puy, puz) = (sp(e10.x) * ov + sp(e23.x) * v, sp(e10.y) * ov + sp(e23.y) * v, sp(e10.z) * ov + sp(e23.z) * v);
+            let (pvx, pvy, pvz) = (sp(pv.x), sp(pv.y), sp(pv.z));
+            let (cx, cy, cz) = (puy * pvz - puz * pvy, puz * pvx - pux * pvz, pux * pvy - puy * pvx);
+            let r2 = dx * dx + dy * dy + dz * dz;
+            let dens = (dx * cx + dy * cy + dz * cz) / (r2 * r2) * sp(wu) * wv;
             for k in 0..4 {
-                out[k] += b[k] * dens;
+                acc[k] = acc[k] + b[k] * dens;
             }
         }
     }
-    out
+    acc.map(|a| {
+        let [x, y] = a.to_array();
+        x + y
+    })
 }
 
-/// The fan rule with `steps` points per edge and `rings` rings around (uc, vc).
-fn fan_integral(
+/// The flat triangles of the two fans over one vertex set (the coarse fan's vertices are every other
+/// outer vertex of the fine one), with their unique edges, so each edge's angle and plane normal is
+/// computed once for the (up to) two triangles that share it.
+struct FanTopology {
+    /// Edges (vertex a, vertex b).
+    edges: Vec<[u8; 2]>,
+    /// Fine fan triangles, then coarse ones (see `coarse_from`).
+    tris: Vec<FanTri>,
+    /// Index in `tris` of the first coarse triangle.
+    coarse_from: usize,
+}
+
+/// A fan triangle: corners, and for k = 0..3 the edge opposite corner k with its sign (+1 when stored as
+/// (corner k+1 → corner k+2)).
+#[derive(Clone, Copy)]
+struct FanTri {
+    v: [u8; 3],
+    e: [u8; 3],
+    sign: [f64; 3],
+}
+
+/// Vertex of the fan (ring r ≥ 1, spoke j; ring 0 is the centre) in the fine numbering.
+fn fan_vertex(r: usize, j: usize) -> usize {
+    if r == 0 {
+        0
+    } else {
+        1 + (r - 1) * 4 * EDGE_STEPS + j % (4 * EDGE_STEPS)
+    }
+}
+
+impl FanTopology {
+    fn new() -> Self {
+        let spokes = 4 * EDGE_STEPS;
+        let mut tri_list: Vec<[usize; 3]> = Vec::new();
+        for j in 0..spokes {
+            tri_list.push([0, fan_vertex(1, j), fan_vertex(1, j + 1)]);
+            for r in 1..RINGS {
+                let (a, b, c, d) = (fan_vertex(r, j), fan_vertex(r + 1, j), fan_vertex(r + 1, j + 1), fan_vertex(r, j + 1));
+                tri_list.push([a, b, c]);
+                tri_list.push([a, c, d]);
+            }
+        }
+        let coarse_from = tri_list.len();
+        // The coarse fan: half the spokes, one ring (the fine fan's outer ring, every other vertex).
+        for j in (0..spokes).step_by(2) {
+            tri_list.push([0, fan_vertex(RINGS, j), fan_vertex(RINGS, j + 2)]);
+        }
+        let mut edges: Vec<[u8; 2]> = Vec::new();
+        let mut tris = Vec::with_capacity(tri_list.len());
+        for t in &tri_list {
+            let mut e = [0u8; 3];
+            let mut sign = [1.0; 3];
+            for k in 0..3 {
+                let (a, b) = (t[(k + 1) % 3] as u8, t[(k + 2) % 3] as u8);
+                let found = edges.iter().position(|&[x, y]| (x, y) == (a, b) || (x, y) == (b, a));
+                let id = found.unwrap_or_else(|| {
+                    edges.push([a, b]);
+                    edges.len() - 1
+                });
+                e[k] = id as u8;
+                sign[k] = if edges[id] == [a, b] { 1.0 } else { -1.0 };
+            }
+            tris.push(FanTri { v: t.map(|x| x as u8), e, sign });
+        }
+        assert_eq!(edges.len(), FAN_EDGES);
+        FanTopology { edges, tris, coarse_from }
+    }
+}
+
+/// Both fans' integrals (fine, coarse) around (uc, vc); None when η is on one of their triangles.
+fn fan_integrals(
+    topo: &FanTopology,
     p: &[DVec3; 4],
     q: &[usize; 4],
     eta: DVec3,
     s: &Scratch,
     (uc, vc): (f64, f64),
-    steps: usize,
-    rings: usize,
-) -> Option<[f64; 4]> {
-    let spokes = 4 * steps;
-    // Vertex grid: index 0 = centre, then ring r (1..=rings) spoke j at 1 + (r−1)·spokes + j.
+) -> Option<([f64; 4], [f64; 4])> {
+    let spokes = 4 * EDGE_STEPS;
     let mut vb = [[0.0; 4]; FAN_VERTS];
     let mut vu = [DVec3::ZERO; FAN_VERTS];
     let mut vd = [0.0; FAN_VERTS];
@@ -390,53 +476,83 @@ fn fan_integral(
     put(0, uc, vc);
     const CORNER_UV: [(f64, f64); 4] = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
     for j in 0..spokes {
-        let (e, t) = (j / steps, (j % steps) as f64 / steps as f64);
+        let (e, t) = (j / EDGE_STEPS, (j % EDGE_STEPS) as f64 / EDGE_STEPS as f64);
         let (a, b) = (CORNER_UV[e], CORNER_UV[(e + 1) % 4]);
         let (bu, bv) = (a.0 + (b.0 - a.0) * t, a.1 + (b.1 - a.1) * t);
-        for r in 1..=rings {
-            let f = r as f64 / rings as f64;
-            put(1 + (r - 1) * spokes + j, uc + (bu - uc) * f, vc + (bv - vc) * f);
+        for r in 1..=RINGS {
+            let f = r as f64 / RINGS as f64;
+            put(fan_vertex(r, j), uc + (bu - uc) * f, vc + (bv - vc) * f);
         }
     }
     // Corners exactly at the cage's (same rounding as the rest of the cage).
     for k in 0..4 {
-        let id = 1 + (rings - 1) * spokes + k * steps;
+        let id = fan_vertex(RINGS, k * EDGE_STEPS);
         vp[id] = p[k];
         vu[id] = s.u[q[k]];
         vd[id] = s.d[q[k]];
     }
-    let mut out = [0.0; 4];
-    let mut tri = |a: usize, b: usize, c: usize| -> bool {
+    // Per edge: unit normal of the plane (η, a, b), sin and angle.
+    let mut en = [DVec3::ZERO; FAN_EDGES];
+    let mut esn = [0.0; FAN_EDGES];
+    let mut eth = [0.0; FAN_EDGES];
+    // Two edges per lane pair (FAN_EDGES is even).
+    for (e, pair) in topo.edges.chunks_exact(2).enumerate() {
+        let lane = |f: fn(DVec3) -> f64, k: usize| V::new(f(vu[pair[0][k] as usize]), f(vu[pair[1][k] as usize]));
+        let (ax, ay, az) = (lane(|v| v.x, 0), lane(|v| v.y, 0), lane(|v| v.z, 0));
+        let (bx, by, bz) = (lane(|v| v.x, 1), lane(|v| v.y, 1), lane(|v| v.z, 1));
+        let (cx, cy, cz) = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx);
+        let sn = (cx * cx + cy * cy + cz * cz).sqrt();
+        let th = lanes::atan2_pos(sn, ax * bx + ay * by + az * bz);
+        let (nx, ny, nz) = ((cx / sn).to_array(), (cy / sn).to_array(), (cz / sn).to_array());
+        let (sn, th) = (sn.to_array(), th.to_array());
+        for l in 0..2 {
+            en[2 * e + l] = DVec3::new(nx[l], ny[l], nz[l]);
+            esn[2 * e + l] = sn[l];
+            eth[2 * e + l] = th[l];
+        }
+    }
+    let mut out = [[0.0; 4]; 2];
+    for (ti, t) in topo.tris.iter().enumerate() {
+        let [a, b, c] = t.v.map(|x| x as usize);
         let area2 = (vp[b] - vp[a]).cross(vp[c] - vp[a]).length_squared();
         let size2 = (vp[b] - vp[a]).length_squared().max((vp[c] - vp[a]).length_squared());
         if !(area2 > 1e-24 * size2 * size2) {
-            return true; // Degenerate (the centre on an edge): no solid angle.
+            continue; // Degenerate (the centre on an edge): no solid angle.
         }
-        match tri_weights([vu[a], vu[b], vu[c]], [vd[a], vd[b], vd[c]], [vp[a], vp[b], vp[c]], eta) {
-            Contribution::Weights(w) => {
-                for k in 0..4 {
-                    out[k] += w[0] * vb[a][k] + w[1] * vb[b][k] + w[2] * vb[c][k];
-                }
-                true
+        let [e0, e1, e2] = t.e.map(|x| x as usize);
+        // det[u_a, u_b, u_c] = σ0 sinθ0 (u_a · n_0).
+        let det = t.sign[0] * esn[e0] * vu[a].dot(en[e0]);
+        let w = if det.abs() < NEAR_PLANE_DET {
+            // Nearly coplanar: the careful path (on the triangle, or in its plane outside it).
+            match tri_weights([vu[a], vu[b], vu[c]], [vd[a], vd[b], vd[c]], [vp[a], vp[b], vp[c]], eta) {
+                Contribution::Weights(w) => w,
+                Contribution::OnFace(_) => return None,
+                Contribution::Skip => continue,
             }
-            Contribution::OnFace(_) => false,
-            Contribution::Skip => true,
-        }
-    };
-    for j in 0..spokes {
-        let j1 = (j + 1) % spokes;
-        if !tri(0, 1 + j, 1 + j1) {
-            return None;
-        }
-        for r in 1..rings {
-            let (i0, i1) = (1 + (r - 1) * spokes, 1 + r * spokes);
-            if !tri(i0 + j, i1 + j, i1 + j1) || !tri(i0 + j, i1 + j1, i0 + j1) {
-                return None;
-            }
+        } else {
+            let n = [en[e0] * t.sign[0], en[e1] * t.sign[1], en[e2] * t.sign[2]];
+            let (d01, d12, d20) = (n[0].dot(n[1]), n[1].dot(n[2]), n[2].dot(n[0]));
+            let (t0, t1, t2) = (eth[e0], eth[e1], eth[e2]);
+            let k2 = 0.5 / det;
+            let w = [
+                esn[e0] * (t0 + t1 * d01 + t2 * d20) * k2 / vd[a],
+                esn[e1] * (t1 + t2 * d12 + t0 * d01) * k2 / vd[b],
+                esn[e2] * (t2 + t0 * d20 + t1 * d12) * k2 / vd[c],
+            ];
+            w.map(|x| if x.is_finite() { x } else { 0.0 })
+        };
+        let o = &mut out[usize::from(ti >= topo.coarse_from)];
+        for k in 0..4 {
+            o[k] += w[0] * vb[a][k] + w[1] * vb[b][k] + w[2] * vb[c][k];
         }
     }
-    Some(out)
+    Some((out[0], out[1]))
 }
+
+/// Unique edges of the two fans: S (1 + R + 2 (R − 1)) for the fine one with S spokes and R rings, S
+/// for the coarse one (80 + 16 for 4 steps and 2 rings).
+const FAN_EDGES: usize = 3 * RINGS * 4 * EDGE_STEPS;
+const _: () = assert!(FAN_EDGES.is_multiple_of(2), "the fan's edges go two per lane pair");
 
 /// Unnormalised MVC weights of a triangle (unit directions `u`, distances `d` from η to its corners
 /// `p`, outward order): w = A⁻¹ m in the mean-vector form w_k = sinθ_k (θ_k + θ_j n_j·n_k + θ_l n_l·n_k)
