@@ -116,6 +116,44 @@ test('bench: bind MVC (reference vs optimised, 1 vs N workers) and Green for the
   );
 });
 
+test('bench: GPU bind (WebGPU compute) of the beast, best of 3, beside the worker pool', async ({ page }, info) => {
+  test.skip(info.project.name !== 'webgpu', 'needs a WebGPU adapter');
+  test.setTimeout(300_000);
+  await openApp(page);
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
+  const r = await page.evaluate(async () => {
+    const app = (window as any).__cagelab;
+    const out: Record<string, unknown>[] = [];
+    for (const kind of ['mvc', 'green']) {
+      let gpu = Infinity;
+      let pool = Infinity;
+      let raw: any = null;
+      for (let k = 0; k < 3; k++) {
+        let t0 = performance.now();
+        raw = await app.gpuBindRaw(kind);
+        gpu = Math.min(gpu, performance.now() - t0);
+        t0 = performance.now();
+        await app.pool.bind({ points: app.state.model.points, cage: app.state.cage.parsed, kind });
+        pool = Math.min(pool, performance.now() - t0);
+      }
+      const t0 = performance.now();
+      await app.pool.bindPicked({ points: app.state.model.points, cage: app.state.cage.parsed, kind }, raw.redo);
+      const redoMs = performance.now() - t0;
+      out.push({ kind, gpu, pool, redoMs, redo: raw.redo.length, dispatches: raw.dispatches, per: raw.rowsPerDispatch, cols: raw.cols });
+    }
+    return { out, size: app.pool.size, faces: app.state.cage.parsed.triangles };
+  });
+  for (const k of r.out as any[]) {
+    expect(k.redo).toBeLessThan(28388 * 0.1);
+    console.log(
+      `[bench webgpu] ${k.kind} beast on the WebGPU adapter: GPU part ${k.gpu.toFixed(0)} ms best of 3 (${k.dispatches} dispatches × ` +
+        `${k.per} points × ${r.faces} triangles = ${((k.per * r.faces) / 1e6).toFixed(2)} M point-faces each), ${k.redo} flagged rows redone ` +
+        `in the pool in ${k.redoMs.toFixed(0)} ms; the ${r.size}-worker pool alone ${k.pool.toFixed(0)} ms`,
+    );
+  }
+});
+
 test('bench: frame time while dragging a beast handle (MVC and Green)', async ({ page }, info) => {
   await openApp(page);
   await page.selectOption('#sample-select', 'beast');
