@@ -185,3 +185,25 @@ test('GPU bind of points on and near the cage (faces, edges, vertices) equals th
     if (gpu) expect(r.cpuRows).toBeGreaterThan(count / 7);
   }
 });
+
+test('cancelling a GPU Green bind keeps MVC; binding again works on the GPU', async ({ page }, info) => {
+  test.skip(info.project.name !== 'webgpu', 'needs a WebGPU adapter');
+  test.setTimeout(180_000);
+  await openApp(page);
+  await page.selectOption('#bind-device', 'gpu');
+  await page.selectOption('#sample-select', 'beast');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc', { timeout: 90_000 });
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', 'gpu');
+  await dismiss(page);
+  // Green on SwiftShader takes seconds: cancel it while the GPU works.
+  await page.selectOption('#coords', 'green');
+  await expect(page.locator('#busy')).toBeVisible();
+  await page.click('#btn-cancel');
+  await expect(page.locator('#status-hint')).toHaveText('Binding cancelled.');
+  await expect(page.locator('#busy')).toBeHidden();
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');
+  await page.click('#btn-bind');
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'green', { timeout: 120_000 });
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', 'gpu');
+  await expect(page.locator('#status-hint')).toContainText('Green coordinates bound: GPU');
+});
