@@ -19,7 +19,7 @@ thread_local! {
 /// Returns #V.
 #[wasm_bindgen(js_name = setBindPoints)]
 pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
-    if points.len() % 3 != 0 {
+    if !points.len().is_multiple_of(3) {
         return Err(JsError::new("character positions must come in triples"));
     }
     let p: Vec<DVec3> = points.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
