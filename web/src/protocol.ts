@@ -59,7 +59,19 @@ export type ValidityReport = {
 };
 
 /** Column-major f32 weights (cols × rows). */
-export type Weights = { weights: Float32Array; rows: number; cols: number };
+export type Weights = { weights: Float32Array; rows: number; cols: number; bind?: BindPath };
+/** How a binding was computed: on the GPU (with `cpuRows` flagged rows redone in the worker pool)
+ * or in the pool alone; `ms` wall time, `note` why the GPU was not used. */
+export type BindPath = {
+  path: 'gpu' | 'cpu';
+  ms: number;
+  cpuRows?: number;
+  dispatches?: number;
+  rowsPerDispatch?: number;
+  gpuMs?: number;
+  adapter?: string;
+  note?: string;
+};
 /** A range of rows from one bind worker. */
 export type WeightChunk = Plain<core.WeightChunk>;
 
@@ -106,6 +118,10 @@ export type Ops = {
   parseCage: Op<{ bytes: ArrayBuffer; name: string; meshBytes?: ArrayBuffer; meshName?: string }, ParsedCage>;
   setBindPoints: Op<{ points: Float64Array }, number>;
   bindRows: Op<{ cage: CageArrays; kind: BoundKind; start: number; end: number }, WeightChunk>;
+  /** Only the listed rows (the ones a GPU bind flagged), column-major cols × rows.length. */
+  bindPicked: Op<{ cage: CageArrays; kind: BoundKind; rows: Uint32Array }, WeightChunk>;
+  /** The cage's tables for the compute-shader bind (gpu-bind.ts). */
+  gpuTables: Op<{ cage: CageArrays }, Plain<core.GpuTables>>;
   weightsText: Op<Weights, string>;
   parseWeights: Op<{ text: string; rows: number; cols: number; kind: BoundKind }, Float32Array>;
   benchBind: Op<{ meshBytes: ArrayBuffer; meshName: string; cageBytes: ArrayBuffer; cageName: string; green: boolean }, Plain<core.BenchBind>>;

@@ -98,6 +98,22 @@ pub struct WeightChunk {
     pub cols: u32,
 }
 
+/// A cage's tables for the compute-shader bind (web/src/gpu-bind.wgsl): vertices #C×8 (f32 hi and lo parts),
+/// triangles #F×4, per-face constants #F×24, in the unit-diagonal frame around `centre` (3).
+#[wasm_bindgen(getter_with_clone)]
+pub struct GpuTables {
+    #[wasm_bindgen(readonly)]
+    pub vertices: Float32Array,
+    #[wasm_bindgen(readonly)]
+    pub triangles: js_sys::Uint32Array,
+    #[wasm_bindgen(readonly)]
+    pub faces: Float32Array,
+    #[wasm_bindgen(readonly)]
+    pub centre: js_sys::Float64Array,
+    #[wasm_bindgen(readonly)]
+    pub diag: f64,
+}
+
 /// A skeleton as the viewer and the Skeleton tool take it.
 #[wasm_bindgen(getter_with_clone)]
 pub struct ParsedSkeleton {

@@ -1,6 +1,7 @@
 // Test and benchmark hooks on window.__cagelab (read-only views of state plus helpers); harmless
 // for users. e2e specs and benchmarks drive the app through them.
 
+import { bindSettings, gpuBindRaw } from './binding';
 import { app } from './context';
 import { loadBytes, loadCageBytes } from './load';
 import { saveNow, snapshot } from './persist';
@@ -18,6 +19,8 @@ export function exposeHooks(): void {
       storage: app.storage,
       loadBytes,
       loadCageBytes,
+      bindSettings,
+      gpuBindRaw,
       ...selectionHooks,
       snapshot,
       saveNow,

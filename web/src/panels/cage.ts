@@ -1,7 +1,7 @@
 // The Cage panel: load / save the cage, coordinates and binding, weights (show, save, load),
 // lock, nudge, reset pose; the selection count and the weight legend.
 
-import { bindCurrent, refreshCompare, weightShape } from '../app/binding';
+import { bindCurrent, bindPathText, bindSettings, refreshCompare, weightShape } from '../app/binding';
 import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
 import { selectedCount } from '../app/store';
@@ -9,7 +9,7 @@ import { cageEdited } from '../app/tools';
 import { $, downloadText, filePicker, hideMessage, hints, showMessage, stem } from '../app/ui';
 import { errorMessage, formatCount, formatMs } from '../format';
 import { COORDS_NAMES, offsetsOf, poseOf, type Coords } from '../project';
-import { CancelledError, type ValidityReport } from '../protocol';
+import { CancelledError, type BoundKind, type ValidityReport } from '../protocol';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -66,6 +66,8 @@ export function mount(app: App): void {
     store.set({ coords: coords.value as Coords });
     void bindCurrent().then(() => (s.compare.mode === 'cages' ? refreshCompare() : undefined));
   });
+  const device = $<HTMLSelectElement>('bind-device');
+  device.addEventListener('change', () => (bindSettings.gpu = device.value as typeof bindSettings.gpu));
   button('btn-bind').addEventListener('click', () => {
     if (s.coords !== 'none') delete s.weights[s.coords];
     void bindCurrent();
@@ -234,6 +236,9 @@ export function mount(app: App): void {
     button('btn-rebind').disabled = !c || !s.model;
     const bound = s.bound;
     panel.dataset.bound = bound;
+    const w = bound ? s.weights[bound as BoundKind] : undefined;
+    panel.dataset.bindPath = w?.bind?.path ?? '';
+    $('cage-bind-path').textContent = bindPathText(w);
     button('btn-save-weights').disabled = !bound;
     button('btn-load-weights').disabled = !c || !s.model || s.coords === 'none';
     // After every subscriber has run (the Display panel applies "Show cage" in its own).
