@@ -1,9 +1,11 @@
 //! *Auto cage* in one call: automatic skeleton → suggested bending nodes → field → base complex →
 //! pre-inflation → inflation → validity, with the fallback ladder of issue 16:
-//! 1. `Direct`: inflation reached VALID;
-//! 2. `BendingAdded(k)`: it did not; a bending node was added on the skeleton next to each
-//!    persistent violation (the thesis's manual remedy, §6.1, made automatic) and the cage
-//!    regenerated, k nodes in all;
+//! 1. `Direct`: inflation reached VALID (with the first margin, or a wider one: each base
+//!    complex is inflated with `margins` in turn until one gives VALID);
+//! 2. `BendingAdded(k)`: it did not; bending nodes were added (the thesis's manual remedy,
+//!    §6.1, made automatic) — halfway through each tube segment whose triangles blocked the last
+//!    step, and on the skeleton next to the persistent violations — and the cage regenerated,
+//!    k nodes in all;
 //! 3. `Invalid`: still not VALID after `fallback_rounds`; the report says what and where.
 //!
 //! Large meshes (more faces than `proxy_faces`) go through a quadric-decimated proxy for the

@@ -14,10 +14,11 @@ fn load(name: &str) -> cagelab_mesh::TriMesh {
 }
 
 #[test]
-fn four_models_are_valid_and_every_verdict_is_honest() {
-    // Fully automatic VALID today (issue 16): horse, spot, cat, dinopet; homer_simple is not
-    // (its legs are 0.018 of the diagonal apart) and checks that an INVALID verdict is honest.
-    let valid = ["horse", "spot", "cat", "dinopet"];
+fn six_models_are_valid_and_every_verdict_is_honest() {
+    // Fully automatic VALID today (issue 16): horse, spot, cat, dinopet, lion, animal;
+    // homer_simple is not (its legs are 0.018 of the diagonal apart) and checks that an INVALID
+    // verdict is honest.
+    let valid = ["horse", "spot", "cat", "dinopet", "lion", "animal"];
     for name in valid.into_iter().chain(["homer_simple"]) {
         let mesh = load(name);
         let mut stages = Vec::new();
