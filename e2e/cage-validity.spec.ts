@@ -4,7 +4,7 @@
 import { expect, test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { cageVertices, canvasImage, dinopetForCageGen, openApp, pickSample, SHARED, type Image } from './helpers';
+import { cageVertices, canvasImage, diffFraction, dinopetForCageGen, openApp, pickSample, SHARED, type Image } from './helpers';
 
 type V3 = [number, number, number];
 /** Vertices and polygons of an OBJ file (1-based `f a b c`, `a/b/c` tokens allowed). */
@@ -77,13 +77,16 @@ test("the beast cage's offenders are drawn (red faces, dots) and a report line f
   expect(crossing).toBeGreaterThan(0);
   if (self === 0) await expect(box).toHaveAttribute('data-red-faces', String(crossing));
   await expect(box).toHaveAttribute('data-dots', String(626 + close));
-  // The highlight is on the screen: its colours appear with it and go without it.
-  const on = highlightPixels(await canvasImage(page));
+  // The highlight is on the screen: its colours appear with it and go without it (polled: the
+  // frame that draws it may come a little after the attributes change).
+  const shown = () => canvasImage(page).then(highlightPixels);
+  await expect.poll(shown, { timeout: 15_000 }).toBeGreaterThan(50);
+  const on = await shown();
   await page.uncheck('#cv-highlight');
   await expect(box).toHaveAttribute('data-red-faces', '0');
   await expect(box).toHaveAttribute('data-dots', '0');
-  const off = highlightPixels(await canvasImage(page));
-  expect(on).toBeGreaterThan(off + 50);
+  await expect.poll(shown, { timeout: 15_000 }).toBeLessThan(on - 50);
+  const off = await shown();
   await page.check('#cv-highlight');
   await expect(box).toHaveAttribute('data-dots', String(626 + close));
   // Hiding the cage hides its problems too.
@@ -176,6 +179,40 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   await expect(page.locator('#busy')).toBeHidden();
   await expect(page.locator('#cv-status')).toHaveText(word);
   expect(Number(await box.getAttribute('data-red-faces')) + Number(await box.getAttribute('data-dots'))).toBe(drawn);
+
+  // Dinopet's Auto cage is VALID (core/cage/tests/pipeline.rs asserts it natively) and poses:
+  // a right drag on its rightmost handle in deform mode changes the character.
+  expect(word).toBe('VALID');
+  const canvas = (await page.locator('#canvas').boundingBox())!;
+  const h = await page.evaluate(() => {
+    const v = (window as any).__cagelab.viewer;
+    const c = document.getElementById('canvas') as HTMLCanvasElement;
+    const n = v.cagePositions().length / 3;
+    let best = { i: -1, x: -1, y: 0 };
+    for (let i = 0; i < n; i++) {
+      const p = v.handleScreen(i, c.clientWidth, c.clientHeight);
+      if (p.length === 2 && p[0] > best.x) best = { i, x: p[0], y: p[1] };
+    }
+    return best;
+  });
+  expect(h.i).toBeGreaterThanOrEqual(0);
+  await page.uncheck('#show-cage');
+  const before = await canvasImage(page);
+  await page.check('#show-cage');
+  await page.locator('#canvas').focus();
+  await page.keyboard.press('s');
+  await page.mouse.click(canvas.x + h.x, canvas.y + h.y);
+  await expect(page.locator('#cage-selected')).toHaveText('1');
+  await page.keyboard.press('d');
+  await page.mouse.move(canvas.x + h.x, canvas.y + h.y);
+  await page.mouse.down({ button: 'right' });
+  await page.mouse.move(canvas.x + h.x + 40, canvas.y + h.y - 60, { steps: 6 });
+  await page.mouse.up({ button: 'right' });
+  await page.uncheck('#show-cage');
+  const after = await canvasImage(page);
+  const changed = diffFraction(before, after);
+  console.log(`[auto-cage] dinopet posed on its Auto cage: ${(changed * 100).toFixed(2)} % of the character's pixels changed`);
+  expect(changed).toBeGreaterThan(0.001);
 });
 
 test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {

@@ -142,7 +142,8 @@ export async function bindCurrent(): Promise<void> {
     app.store.set({ bound: '' });
   } else {
     const w = await weightsFor(kind, cage.parsed, s().weights);
-    if (!w || s().coords !== kind) return; // failed, or switched while computing
+    // Failed, or the coordinates or the cage changed while computing (a newer cage binds itself).
+    if (!w || s().coords !== kind || s().cage !== cage) return;
     if (useWeights(v, kind, w)) app.store.set({ bound: kind });
   }
   app.store.touch('weights');

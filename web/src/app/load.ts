@@ -113,10 +113,18 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer, undoable =
     const model = s().model;
     const mesh = model ? { meshBytes: model.bytes.slice(0), meshName: model.name } : {};
     const parsed = await app.worker.run('parseCage', { bytes, name, ...mesh });
+    // Recorded before installing: the new cage is current (and Undo may be pressed) as soon as it
+    // is drawn, while its bind can take seconds.
     const prev = s().cage;
-    await installCage({ name, parsed });
-    if (undoable && prev) replaced.push(prev);
+    const pushed = undoable && !!prev;
+    if (pushed) replaced.push(prev);
     else if (!undoable) replaced.length = 0;
+    try {
+      await installCage({ name, parsed });
+    } catch (e) {
+      if (pushed && replaced[replaced.length - 1] === prev && s().cage === prev) replaced.pop();
+      throw e;
+    }
     return true;
   } catch (e) {
     if (e instanceof CancelledError) return false;
