@@ -17,7 +17,7 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
-    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS override the defaults.
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE override the defaults.
     let env = |k: &str| std::env::var(k).ok();
     if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
         opts.base.sides = n;
@@ -27,6 +27,12 @@ fn main() {
     }
     if let Some(m) = env("CAGE_MARGIN").and_then(|v| v.parse().ok()) {
         opts.inflate.margin = m;
+    }
+    if let Some(h) = env("CAGE_SAMPLES").and_then(|v| v.parse().ok()) {
+        opts.inflate.face_samples = h;
+    }
+    if let Some(k) = env("CAGE_REFINE").and_then(|v| v.parse().ok()) {
+        opts.refine_rounds = k;
     }
     if let Some(k) = env("CAGE_ROUNDS").and_then(|v| v.parse().ok()) {
         opts.fallback_rounds = k;
@@ -60,5 +66,16 @@ fn main() {
     for &i in r.report.outside.iter().take(20) {
         println!("  outside: mesh vertex {i} at {:.3?}", mesh.positions[i as usize]);
     }
+    // Offenders as points (outside mesh vertices, centroids of cage triangles crossing the mesh).
+    let mut pts = String::new();
+    for &i in r.report.outside.iter().chain(&r.report.too_close) {
+        let p = mesh.positions[i as usize];
+        pts += &format!("{} {} {}\n", p.x, p.y, p.z);
+    }
+    for &t in &r.report.triangles_crossing_mesh {
+        let c = r.cage.triangles[t as usize].iter().map(|&v| r.cage.positions[v as usize]).sum::<cagelab_mesh::DVec3>() / 3.0;
+        pts += &format!("{} {} {}\n", c.x, c.y, c.z);
+    }
+    std::fs::write(format!("{dir}/{name}_offenders.txt"), pts).unwrap();
     println!("path {}, {} iterations, {} blocked; stages {:?}", r.path_text(), r.inflate_iterations, r.blocked_moves, r.stage_ms);
 }

@@ -68,6 +68,11 @@ pub struct InflateOptions {
     pub expected_genus: Option<i64>,
     /// Answer a colliding step first by sliding (see [`inflate`]), then by halving.
     pub slide: bool,
+    /// Spacing (fraction of the diagonal) of extra points sampled on mesh faces longer than it
+    /// ([`test_points`]); they are pushed like vertices. On a coarse mesh a cage edge can poke
+    /// through a large face between its vertices (knight's armpits: 0 vertices outside, 22 cage
+    /// triangles crossing); samples turn that into violations the pushes understand. 0: none.
+    pub face_samples: f64,
 }
 
 impl Default for InflateOptions {
@@ -82,6 +87,7 @@ impl Default for InflateOptions {
             patience: 25,
             expected_genus: None,
             slide: true,
+            face_samples: 0.02,
         }
     }
 }
@@ -105,7 +111,8 @@ pub struct Inflated {
 }
 
 /// Inflate `cage` around the mesh of `mesh` (see the module doc). `mirror`: vertex pairs kept
-/// mirror images. `ways_in`: per mesh vertex (#M polylines) its way into the interior, the
+/// mirror images. `ways_in`: per test point (#P polylines, [`test_points`] with the options'
+/// `face_samples`; ignored when the count differs) its way into the interior, the
 /// vertex first (e.g. its integral line of −∇f, [`cagelab_field::Field::trace_down`], or the
 /// segment to its nearest skeleton point); an outside vertex then pushes the cage triangle where
 /// that line first leaves the cage from its inner end — the cage part that owns the vertex —
@@ -129,7 +136,9 @@ pub fn inflate(
         symmetrize_positions(&mut pos, mi);
     }
     let nv = pos.len();
-    let nm = m.positions.len();
+    let points = test_points(m, opts.face_samples);
+    let ways_in = ways_in.filter(|w| w.len() == points.len());
+    let nm = points.len();
     // Budget per mesh vertex: how far the cage may still move before it must be re-tested.
     let mut slack = vec![f64::NEG_INFINITY; nm];
     let mut iterations = 0;
@@ -168,7 +177,7 @@ pub fn inflate(
             if slack[i] > 0.0 {
                 continue;
             }
-            let x = m.positions[i];
+            let x = points[i];
             let cp = cq.closest_point(x);
             if cp.face == u32::MAX {
                 continue;
@@ -344,7 +353,7 @@ pub fn inflate(
             })
             .collect();
         let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
-        for (s, &x) in slack.iter_mut().zip(&m.positions) {
+        for (s, &x) in slack.iter_mut().zip(&points) {
             if *s <= 0.0 || box_distance(x, union) - target >= *s {
                 continue;
             }
@@ -381,6 +390,35 @@ pub fn inflate(
     Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log, blocked_pairs }
 }
 
+/// The points the inflation keeps inside (#P×3): the mesh's vertices (first, in order), then,
+/// on every face whose longest edge exceeds `spacing`·diagonal, the points of a barycentric grid
+/// of that spacing (corners excluded; points on a shared edge come once per face).
+pub fn test_points(m: &cagelab_mesh::TriMesh, spacing: f64) -> Vec<DVec3> {
+    let mut pts = m.positions.clone();
+    let h = spacing * m.bbox_diagonal();
+    if !(h > 0.0) {
+        return pts;
+    }
+    for t in &m.triangles {
+        let [a, b, c] = t.map(|v| m.positions[v as usize]);
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let n = (longest / h).ceil() as usize;
+        if !(2..=64).contains(&n) {
+            continue;
+        }
+        for i in 0..=n {
+            for j in 0..=(n - i) {
+                let k = n - i - j;
+                if i == n || j == n || k == n {
+                    continue;
+                }
+                pts.push((a * i as f64 + b * j as f64 + c * k as f64) / n as f64);
+            }
+        }
+    }
+    pts
+}
+
 /// Where the polyline `way` (outer end first) first leaves the cage, walking from its inner end
 /// (which must be inside the cage; None otherwise or when it never leaves).
 fn exit_along(
@@ -396,7 +434,7 @@ fn exit_along(
 }
 
 /// Distance from p to the box (lo, hi) (0 inside).
-fn box_distance(p: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
+pub(crate) fn box_distance(p: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
     (lo - p).max(p - hi).max(DVec3::ZERO).length()
 }
 

@@ -43,10 +43,12 @@ pub mod pipeline;
 pub mod pre_inflate;
 pub mod predicates;
 pub mod proxy;
+pub mod refine;
 pub mod report;
 pub mod section;
 pub mod side;
 pub mod symmetry;
+pub mod tighten;
 pub mod tube;
 pub mod validity;
 

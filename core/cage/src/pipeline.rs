@@ -14,8 +14,9 @@
 use crate::inflate::{inflate, InflateOptions, Inflated};
 use crate::pre_inflate::{pre_inflate, PreInflateOptions};
 use crate::report::now_ms;
-use crate::validity::{Mirror, ValidityReport};
-use crate::{base_complex, proxy, BaseComplex, BaseOptions, Cage, CageError};
+use crate::tighten::{tighten, TightenOptions};
+use crate::validity::{self, Mirror, ValidityOptions, ValidityReport};
+use crate::{base_complex, proxy, refine, BaseComplex, BaseOptions, Cage, CageError};
 use cagelab_field::{Field, FieldOptions};
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{DVec3, TriMesh};
@@ -27,6 +28,9 @@ use cagelab_skeleton::{auto, branches, Skeleton};
 pub enum FallbackPath {
     Direct,
     BendingAdded(usize),
+    /// VALID after splitting cage edges where the inflation was stuck (bending nodes added before,
+    /// vertices added by the splits).
+    Refined { bending: usize, vertices: usize },
     Invalid,
 }
 
@@ -35,6 +39,10 @@ impl FallbackPath {
         match self {
             FallbackPath::Direct => "direct".into(),
             FallbackPath::BendingAdded(k) => format!("{k} bending node(s) added"),
+            FallbackPath::Refined { bending: 0, vertices } => format!("{vertices} vertices added by local refinement"),
+            FallbackPath::Refined { bending, vertices } => {
+                format!("{bending} bending node(s) and {vertices} vertices (local refinement) added")
+            }
             FallbackPath::Invalid => "invalid".into(),
         }
     }
@@ -53,6 +61,11 @@ pub struct AutoOptions {
     pub proxy_faces: usize,
     /// Rounds of "add bending nodes and regenerate" before giving up.
     pub fallback_rounds: usize,
+    /// Rounds of local refinement (rung 3), and edges split per round (before mirroring).
+    pub refine_rounds: usize,
+    pub refine_edges: usize,
+    /// Tightening of a VALID result ([`crate::tighten`]); None: off.
+    pub tighten: Option<TightenOptions>,
     /// Inflation margins (fractions of the diagonal) tried in order on each base complex before
     /// the next rung: a wider one gives the pushes more room to clear a thin gap (homer_simple
     /// VALID at 5e-3, not at 2e-3), at the cost of tightness.
@@ -78,6 +91,9 @@ impl Default for AutoOptions {
             inflate: InflateOptions::default(),
             proxy_faces: proxy::DEFAULT_PROXY_FACES,
             fallback_rounds: 2,
+            refine_rounds: 4,
+            refine_edges: 16,
+            tighten: Some(TightenOptions::default()),
             margins: vec![InflateOptions::default().margin, 5e-3],
             given_skeleton: None,
             given_bending: None,
@@ -98,6 +114,8 @@ pub struct AutoCage {
     /// Bending nodes used for the final base complex (suggested + added by the fallback).
     pub bending: Vec<BendingNode>,
     pub added_bending: Vec<BendingNode>,
+    /// Cage vertices added by local refinement (the cage has the base complex's plus these).
+    pub refined_vertices: usize,
     pub base: BaseComplex,
     pub pre_inflated: Cage,
     pub inflate_iterations: usize,
@@ -181,7 +199,7 @@ pub fn auto_cage(
     let field = Field::build(&work, &skel, &opts.field, &mut |_| {})
         .map_err(|e| CageError::Skeleton(format!("the guiding field failed: {e}")))?;
     lap("field", &mut stage_ms);
-    let ways_in = ways_in(&skel, &field, &mesh.positions);
+    let ways_in = ways_in(&skel, &field, &crate::inflate::test_points(mesh, opts.inflate.face_samples));
     lap("ways_in", &mut stage_ms);
     let mut added = Vec::new();
     let mut round = 0;
@@ -231,7 +249,63 @@ pub fn auto_cage(
             nodes
         };
         if done || new_nodes.is_empty() {
-            let path = if r.report.valid {
+            let (mut r, mut margin, mut refined_vertices) = (r, margin, 0);
+            let mut refined_mirror: Option<Mirror> = None;
+            if !r.report.valid {
+                // Rung 3: split edges where it is stuck and go on from the least bad result.
+                let score = |a: &Inflated| a.report.outside.len() + a.report.too_close.len() + a.report.triangles_crossing_mesh.len();
+                if score(&first) < score(&r) {
+                    r = first.clone();
+                    margin = margins[0];
+                }
+                let mut mirror = mirror.clone();
+                for _ in 0..opts.refine_rounds {
+                    progress("refinement", 0.9);
+                    let m = mesh.positions.as_slice();
+                    let rep = &r.report;
+                    let pts: Vec<DVec3> = rep.outside.iter().chain(&rep.too_close).map(|&i| m[i as usize]).collect();
+                    let tris: Vec<u32> =
+                        rep.triangles_crossing_mesh.iter().copied().chain(r.blocked_pairs.iter().flatten().copied()).collect();
+                    let edges = refine::stuck_edges(&r.cage, mirror.as_ref(), &tris, &pts, opts.refine_edges);
+                    let rf = refine::split_edges(&r.cage, &edges, mirror.as_ref());
+                    if rf.added == 0 {
+                        break;
+                    }
+                    let io = InflateOptions { expected_genus: Some(bc.report.genus), margin, ..opts.inflate.clone() };
+                    let a = inflate(&rf.cage, &full_q, rf.mirror.as_ref(), Some(&ways_in), &io, &mut |_| {}, cancel);
+                    if a.cancelled {
+                        return Err(cancelled());
+                    }
+                    refined_vertices += rf.added;
+                    mirror = rf.mirror;
+                    refined_mirror = mirror.clone();
+                    r = a;
+                    if r.report.valid {
+                        break;
+                    }
+                }
+                lap("refine", &mut stage_ms);
+            }
+            if let (true, Some(to)) = (r.report.valid, &opts.tighten) {
+                progress("tightening", 0.95);
+                // Back toward the pre-inflated cage; vertices added by refinement toward the skin.
+                let toward: Vec<DVec3> = (0..r.cage.positions.len())
+                    .map(|v| pre.cage.positions.get(v).copied().unwrap_or_else(|| full_q.closest_point(r.cage.positions[v]).point))
+                    .collect();
+                let points = crate::inflate::test_points(mesh, opts.inflate.face_samples);
+                let mirror_now = if refined_vertices > 0 { refined_mirror.as_ref() } else { mirror.as_ref() };
+                let t = tighten(&r.cage, &toward, &full_q, &points, mirror_now, to, cancel);
+                let vo = ValidityOptions { clearance: opts.inflate.clearance, expected_genus: Some(bc.report.genus), mirror: mirror_now.cloned() };
+                let rep = validity::check(&t.cage, &full_q, &vo);
+                if rep.valid {
+                    r.cage = t.cage;
+                    r.report = rep;
+                }
+                lap("tighten", &mut stage_ms);
+            }
+            let path = if r.report.valid && refined_vertices > 0 {
+                FallbackPath::Refined { bending: added.len(), vertices: refined_vertices }
+            } else if r.report.valid {
                 if added.is_empty() {
                     FallbackPath::Direct
                 } else {
@@ -249,6 +323,7 @@ pub fn auto_cage(
                 skeleton: skel,
                 bending: bn,
                 added_bending: added,
+                refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,
                 inflate_iterations: r.iterations,

@@ -37,6 +37,17 @@ pub struct Mirror {
 }
 
 impl Mirror {
+    /// Per vertex (#C = `nv`) its mirror partner (itself on the plane), None when unpaired.
+    pub fn partners(&self, nv: usize) -> Vec<Option<u32>> {
+        let mut partner = vec![None; nv];
+        for &[i, j] in &self.pairs {
+            if (i as usize) < nv && (j as usize) < nv {
+                partner[i as usize] = Some(j);
+                partner[j as usize] = Some(i);
+            }
+        }
+        partner
+    }
     /// Reflection of `p` through the plane.
     pub fn reflect(&self, p: DVec3) -> DVec3 {
         p - 2.0 * (self.normal.dot(p) - self.offset) * self.normal

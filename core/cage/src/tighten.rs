@@ -1,0 +1,169 @@
+//! Tightening, after a VALID inflation: the pushes move whole triangles, so a corner often ends
+//! far outside where only the middle of its face had to go. Each vertex now goes back toward
+//! where the inflation started (the pre-inflated cage) by the largest fraction 2^-k of the way
+//! that keeps the cage VALID: no new self-intersection, no cage triangle touching the mesh,
+//! every test point inside at `clearance + keep` or more. Steps that fail are undone (with
+//! their mirror partners) and retried at half the fraction in the next round, so the cage stays
+//! VALID after every accepted step, as in the inflation's guard.
+//!
+//! Only triangles that moved can change a point's side or distance, and during the move they
+//! stay in the box of their old and new corners: the points far from every such box are not
+//! re-tested.
+
+use crate::inflate::{box_distance, keep_sides, symmetrize_positions};
+use crate::side::Sides;
+use crate::validity::{self, Mirror};
+use crate::Cage;
+use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::DVec3;
+
+/// Settings (fractions of the mesh's bbox diagonal).
+#[derive(Clone, Debug)]
+pub struct TightenOptions {
+    pub clearance: f64,
+    /// Distance kept beyond the clearance (the inflation aimed at clearance + its margin).
+    pub keep: f64,
+    /// Rounds of "go back, undo what fails".
+    pub rounds: usize,
+}
+
+impl Default for TightenOptions {
+    fn default() -> Self {
+        TightenOptions { clearance: validity::DEFAULT_CLEARANCE, keep: 4e-4, rounds: 8 }
+    }
+}
+
+/// Outcome of [`tighten`].
+#[derive(Clone, Debug)]
+pub struct Tightened {
+    pub cage: Cage,
+    /// Accepted vertex steps over all rounds.
+    pub accepted: usize,
+    /// Steps undone because they broke validity.
+    pub undone: usize,
+}
+
+/// Tighten the VALID `cage` (#C vertices) around the mesh of `mesh`: vertex v moves toward
+/// `toward[v]` (#C×3, e.g. the pre-inflated positions) as far as validity allows (module doc).
+/// `points`: the test points that must stay inside (the mesh's vertices first, e.g.
+/// [`crate::inflate::test_points`]). `mirror`: pairs kept mirror images. The input must be free
+/// of self-intersections (inside tests use pseudo-normals); the result is too.
+pub fn tighten(
+    cage: &Cage,
+    toward: &[DVec3],
+    mesh: &MeshQuery,
+    points: &[DVec3],
+    mirror: Option<&Mirror>,
+    opts: &TightenOptions,
+    cancel: &dyn Fn() -> bool,
+) -> Tightened {
+    let nv = cage.positions.len();
+    let diag = mesh.mesh().bbox_diagonal();
+    let need = (opts.clearance + opts.keep) * diag;
+    let mut pos = cage.positions.clone();
+    let mut frac = vec![0.5f64; nv];
+    let (mut accepted, mut undone) = (0, 0);
+    if toward.len() != nv {
+        return Tightened { cage: cage.clone(), accepted, undone };
+    }
+    let partner = mirror.map(|m| m.partners(nv)).unwrap_or_else(|| vec![None; nv]);
+    for _ in 0..opts.rounds {
+        if cancel() {
+            break;
+        }
+        let old = pos.clone();
+        let mut trial: Vec<DVec3> =
+            (0..nv).map(|v| if frac[v] >= 1.0 / 64.0 { old[v] + frac[v] * (toward[v] - old[v]) } else { old[v] }).collect();
+        if let Some(mi) = mirror {
+            symmetrize_positions(&mut trial, mi);
+            keep_sides(&mut trial, &old, mi, 2.0 * opts.clearance * diag);
+        }
+        loop {
+            let moving: Vec<bool> = (0..nv).map(|v| trial[v] != old[v]).collect();
+            if !moving.iter().any(|&m| m) {
+                break;
+            }
+            let tc = cage.with_positions(trial.clone()).unwrap_or_else(|_| cage.clone());
+            let moved_tri: Vec<bool> = tc.triangles.iter().map(|t| t.iter().any(|&v| moving[v as usize])).collect();
+            let mut fail_tris: Vec<u32> = validity::self_intersections(&tc, Some(&moved_tri)).into_iter().flatten().collect();
+            if fail_tris.is_empty() {
+                fail_tris.extend(validity::mesh_crossings(&tc, mesh, Some(&moved_tri)).into_iter().map(|p| p[0]));
+            }
+            let mut fail_points: Vec<DVec3> = Vec::new();
+            if fail_tris.is_empty() {
+                fail_points = points_too_close(&tc, &old, &moved_tri, points, need);
+            }
+            if fail_tris.is_empty() && fail_points.is_empty() {
+                break;
+            }
+            // Undo the moving corners of the failing triangles, and of every moved triangle
+            // whose swept box comes near a failing point.
+            let mut undo = vec![false; nv];
+            for &t in &fail_tris {
+                for &v in &tc.triangles[t as usize] {
+                    undo[v as usize] |= moving[v as usize];
+                }
+            }
+            for x in &fail_points {
+                for (t, tri) in tc.triangles.iter().enumerate() {
+                    if moved_tri[t] && box_distance(*x, swept_box(tri, &old, &trial)) < need {
+                        for &v in tri {
+                            undo[v as usize] |= moving[v as usize];
+                        }
+                    }
+                }
+            }
+            for v in 0..nv {
+                if let Some(p) = partner[v] {
+                    undo[v] |= undo[p as usize];
+                }
+            }
+            for v in 0..nv {
+                if undo[v] && moving[v] {
+                    trial[v] = old[v];
+                    frac[v] *= 0.5;
+                    undone += 1;
+                }
+            }
+        }
+        accepted += (0..nv).filter(|&v| trial[v] != old[v]).count();
+        pos = trial;
+    }
+    let cage = cage.with_positions(pos).unwrap_or_else(|_| cage.clone());
+    Tightened { cage, accepted, undone }
+}
+
+/// Points (of `points`) near the moved triangles that are outside the cage `c` or closer to it
+/// than `need`. `old`: the positions before the move (for the swept boxes).
+fn points_too_close(c: &Cage, old: &[DVec3], moved: &[bool], points: &[DVec3], need: f64) -> Vec<DVec3> {
+    let boxes: Vec<(DVec3, DVec3)> =
+        c.triangles.iter().enumerate().filter(|(t, _)| moved[*t]).map(|(_, tri)| swept_box(tri, old, &c.positions)).collect();
+    let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+    let tm = c.trimesh();
+    let q = MeshQuery::new(&tm);
+    let sides = Sides::new(&tm);
+    let sign_out = tm.signed_volume() < 0.0;
+    let mut out = Vec::new();
+    for &x in points {
+        if box_distance(x, union) >= need || boxes.iter().all(|&b| box_distance(x, b) >= need) {
+            continue;
+        }
+        let cp = q.closest_point(x);
+        let inside = match sides.outside(&tm, x, &cp) {
+            Some(o) => o == sign_out,
+            None => false,
+        };
+        if !inside || cp.distance < need {
+            out.push(x);
+        }
+    }
+    out
+}
+
+/// Box of a triangle's corners before (`old`) and after (`new`) a move.
+fn swept_box(tri: &[u32; 3], old: &[DVec3], new: &[DVec3]) -> (DVec3, DVec3) {
+    tri.iter()
+        .flat_map(|&v| [old[v as usize], new[v as usize]])
+        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
