@@ -6,7 +6,8 @@ mod common;
 
 use cagelab_cage::inflate::{inflate, InflateOptions};
 use cagelab_cage::intersect::adjacent_triangles_meet;
-use cagelab_cage::validity::Mirror;
+use cagelab_cage::tighten::{tighten, TightenOptions};
+use cagelab_cage::validity::{check, Mirror, ValidityOptions};
 use cagelab_cage::Cage;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::{DVec3, TriMesh};
@@ -93,6 +94,19 @@ fn bumpy_sphere_from_skin_vertices() {
     assert_eq!(independent_valid(&r.cage, &mesh), (0, 0));
     assert!(rep.symmetry_error.unwrap() < 1e-9);
     assert!(rep.volume_ratio < 1.5, "tight: {}", rep.volume_ratio);
+
+    // Tightening toward the start keeps it VALID (independently checked), symmetric, and never
+    // looser; it must actually pull some corners back.
+    let points = cagelab_cage::inflate::test_points(&mesh, 0.02);
+    let t = tighten(&r.cage, &cage.positions, &q, &points, Some(&mirror), &TightenOptions::default(), &|| false);
+    let after = check(&t.cage, &q, &ValidityOptions { expected_genus: Some(0), mirror: Some(mirror.clone()), ..Default::default() });
+    println!("tightened: {} steps kept, {} undone; {}", t.accepted, t.undone, after.summary());
+    assert!(after.valid, "{:?}", after.problems);
+    assert_eq!(independent_valid(&t.cage, &mesh), (0, 0));
+    assert!(after.symmetry_error.unwrap() < 1e-9);
+    assert!(t.accepted > 0);
+    assert!(after.volume_ratio < rep.volume_ratio, "{} → {}", rep.volume_ratio, after.volume_ratio);
+    assert_eq!(t.cage.polygons, cage.polygons);
 }
 
 fn torus(nu: usize, nv: usize, rr: f64, r: f64, phase: f64) -> (Vec<DVec3>, Vec<Vec<u32>>) {
