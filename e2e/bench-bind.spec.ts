@@ -1,0 +1,68 @@
+// Browser bind times for the beast (28,388 vertices): MVC and Green on beast_cage.obj (152 vertices,
+// 300 triangles), QMVC on beast_cage_poly.obj (135 quads + 30 triangles), through the app's worker pool
+// with 2 workers (and 1, for the pool's speed-up), best of 3. Prints figures with the machine's load;
+// asserts only that the weights have the right shape and that 1 and 2 workers give the same weights.
+// Builds nothing: it serves the current dist/ (`bash scripts/build-wasm.sh && npx vite build` first).
+//   E2E_PORT=4407 npx playwright test e2e/bench-bind.spec.ts --project=webgl2 --reporter=list
+import { expect, test } from '@playwright/test';
+import { readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
+import { join } from 'node:path';
+import { loadBeast, openApp, SHARED } from './helpers';
+
+const RUNS = 3;
+
+test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs 1, best of 3', async ({ page }, info) => {
+  test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
+  test.setTimeout(900_000);
+  await openApp(page);
+  await loadBeast(page);
+  const poly = [...readFileSync(join(SHARED, 'cages', 'beast_cage_poly.obj'))];
+  const load0 = loadavg();
+  const r = await page.evaluate(
+    async ({ poly, runs }) => {
+      const app = (window as any).__cagelab;
+      const bytes = new Uint8Array(poly).buffer;
+      const quad = await app.worker.run('parseCage', { bytes, name: 'beast_cage_poly.obj' });
+      const cages: Record<string, any> = { mvc: app.state.cage.parsed, green: app.state.cage.parsed, qmvc: quad };
+      const out: Record<string, unknown>[] = [];
+      for (const kind of ['mvc', 'green', 'qmvc']) {
+        const args = { points: app.state.model.points, cage: cages[kind], kind };
+        const best: Record<number, number> = {};
+        const all: Record<number, number[]> = {};
+        const w: Record<number, any> = {};
+        for (const workers of [2, 1]) {
+          best[workers] = Infinity;
+          all[workers] = [];
+          for (let k = 0; k < runs; k++) {
+            const t0 = performance.now();
+            w[workers] = await app.pool.bind(args, { workers });
+            const ms = performance.now() - t0;
+            all[workers].push(Math.round(ms));
+            best[workers] = Math.min(best[workers], ms);
+          }
+        }
+        let same = w[1].weights.length === w[2].weights.length;
+        for (let i = 0; same && i < w[1].weights.length; i += 97) same = w[1].weights[i] === w[2].weights[i];
+        out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all });
+      }
+      return { out, size: app.pool.size, cores: navigator.hardwareConcurrency, isolated: crossOriginIsolated };
+    },
+    { poly, runs: RUNS },
+  );
+  const load1 = loadavg();
+  const cols: Record<string, number> = { mvc: 152, green: 452, qmvc: 152 };
+  console.log(
+    `[bench-bind] beast 28,388 vertices, pool of ${r.size} (hardwareConcurrency ${r.cores}, crossOriginIsolated ` +
+      `${r.isolated}); load average before ${load0.map((x) => x.toFixed(2)).join(' ')}, after ${load1.map((x) => x.toFixed(2)).join(' ')}`,
+  );
+  for (const k of r.out as any[]) {
+    expect(k.rows).toBe(28388);
+    expect(k.cols).toBe(cols[k.kind]);
+    expect(k.same).toBe(true);
+    console.log(
+      `[bench-bind] ${k.kind.padEnd(5)} 2 workers ${k.best[2].toFixed(0).padStart(5)} ms (runs ${k.all[2].join(', ')}), ` +
+        `1 worker ${k.best[1].toFixed(0).padStart(5)} ms (runs ${k.all[1].join(', ')}), pool ${(k.best[1] / k.best[2]).toFixed(2)}x`,
+    );
+  }
+});
