@@ -22,7 +22,7 @@ fn main() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/");
     let quick = std::env::args().any(|a| a == "--quick");
     // `cargo bench --bench bind -- green,qmvc` runs only those sections (mvc-reference, mvc,
-    // green-reference, green, qmvc, harmonic, deform); no list: all.
+    // green-reference, green, qmvc, outside, harmonic, deform); no list: all.
     let filter: Option<Vec<String>> =
         std::env::args().skip(1).find(|a| !a.starts_with("--")).map(|f| f.split(',').map(String::from).collect());
     let run = |name: &str| filter.as_ref().is_none_or(|f| f.iter().any(|x| x == name));
@@ -68,14 +68,25 @@ fn main() {
         let (t_q, _) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
         println!("bind QMVC (beast_cage_poly, {quads} quads + {} triangles): {t_q:8.1} ms", poly.polygons.len() - quads);
     }
+    // Character points outside the cage (harmonic coordinates extrapolate there, or project).
+    if run("outside") {
+        let q = cagelab_mesh::query::MeshQuery::new(&cage.trimesh());
+        let out: Vec<usize> = (0..pts.len()).filter(|&i| q.winding_number(pts[i]).abs() < 0.5).collect();
+        let d: f64 = out.iter().map(|&i| q.distance(pts[i])).fold(0.0, f64::max);
+        println!("outside the cage: {} points, max distance {d:.4}", out.len());
+    }
     if run("harmonic") {
         let t = Instant::now();
         let (_, st) = harmonic::harmonic_with(&cage, pts, &HarmonicOptions::default(), &mut |_| {}).unwrap();
         println!(
-            "bind harmonic (grid {:?}, h {:.4}, {} unknowns, {} CG iterations over {} solves, {} projected points): {:8.1} ms, {:.1} MB",
+            "bind harmonic (grid {:?}, h {:.4}, {} unknowns + {} patches of {} at h ≥ {:.4}, {} CG iterations over {} \
+             solves, {} projected points): {:8.1} ms, {:.1} MB",
             st.grid,
             st.h,
             st.unknowns,
+            st.patches,
+            st.patch_unknowns,
+            st.h_fine,
             st.iterations,
             cage.num_vertices(),
             st.projected,

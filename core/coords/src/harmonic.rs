@@ -15,50 +15,72 @@
 //! thinner than the grid) takes the hat values of its closest cage point and is counted in
 //! [`HarmonicStats::projected`].
 //!
-//! Grid: h = (longest side of the cage box) / `cells`, raised until the unknowns fit `max_unknowns`.
-//! Uniform (the field's fine patches are not used here). Output: #P×#C row-major.
+//! Grid (adaptive like the guiding field's, `cagelab_field::field`): a coarse grid, h = (longest side
+//! of the cage box) / `cells`, raised until its unknowns fit `max_unknowns`; then fine patches where
+//! the cage is thinner than (k − ½) coarse cells across its local radius (k = 4 as the field's
+//! `cells_per_radius`), boxes from the field's `patch_boxes`, spacing = local radius / k (at least
+//! h/16, coarser while all patches' unknowns exceed `patch_unknowns`). A patch's outer node layer
+//! takes the coarse solution (one-way Schwarz, as the field's default); a point takes the patch's
+//! value, blended with the coarse one over the patch's outer coarse cell (smoothstep) so weights stay
+//! continuous. The local radius at a character point: half the chord of the cage from its closest
+//! cage point inward along that face's normal, placed at the chord's midpoint (one sample per
+//! occupied coarse cell). Not the distance to the cage from there, which is small near every edge
+//! of a thick part. Output: #P×#C row-major.
 
 use crate::{Cage, CoordsError};
 use cagelab_field::classify::{self, Cut, INSIDE};
 use cagelab_field::solve::{pcg, System};
 use cagelab_field::Grid;
 use cagelab_mesh::query::MeshQuery;
+use cagelab_mesh::TriMesh;
 use glam::DVec3;
+use std::collections::HashMap;
 
 const NONE: u32 = u32::MAX;
+/// Cells across the local radius the patches aim at (the guiding field's `cells_per_radius`).
+const CELLS_PER_RADIUS: f64 = 4.0;
 
 /// Resolution and solver settings.
 #[derive(Clone, Debug)]
 pub struct HarmonicOptions {
-    /// Grid cells along the longest side of the cage's bounding box.
+    /// Grid cells along the longest side of the cage's bounding box (coarse grid).
     pub cells: usize,
-    /// At most this many unknowns (h is raised to respect it): bounds memory and time.
+    /// At most this many unknowns on the coarse grid (h is raised to respect it): bounds memory and time.
     pub max_unknowns: usize,
     /// CG stops at ‖r‖ ≤ tol‖b‖.
     pub tol: f64,
+    /// Fine patches where the cage is thin (see the module doc).
+    pub refine: bool,
+    /// Unknown budget of all patches together.
+    pub patch_unknowns: usize,
 }
 
 impl Default for HarmonicOptions {
     fn default() -> Self {
-        HarmonicOptions { cells: 96, max_unknowns: 40_000, tol: 1e-10 }
+        HarmonicOptions { cells: 96, max_unknowns: 40_000, tol: 1e-10, refine: true, patch_unknowns: 40_000 }
     }
 }
 
 /// Figures of one bind.
 #[derive(Clone, Debug, Default)]
 pub struct HarmonicStats {
-    /// Nodes per axis and spacing.
+    /// Coarse nodes per axis and spacing.
     pub grid: [usize; 3],
     pub h: f64,
+    /// Unknowns of the coarse grid and of all patches.
     pub unknowns: usize,
-    /// Grid edges cut by the cage.
+    pub patches: usize,
+    pub patch_unknowns: usize,
+    /// Finest patch spacing (h without patches).
+    pub h_fine: f64,
+    /// Grid edges cut by the cage (all levels).
     pub cuts: usize,
-    /// CG iterations over all cage vertices, and the largest final relative residual.
+    /// CG iterations over all cage vertices and levels, and the largest final relative residual.
     pub iterations: usize,
     pub max_residual: f64,
-    /// Points evaluated by the closest-point fallback (cell with < 4 known corners).
+    /// Points evaluated by the closest-point fallback (cell with < 4 known corners on every level).
     pub projected: usize,
-    /// Peak working memory of the solve (system, ghosts, per-point stencils, one solution), bytes.
+    /// Peak working memory of the solve (systems, ghosts, per-point stencils, one solution), bytes.
     pub bytes: usize,
 }
 
@@ -67,12 +89,16 @@ pub fn harmonic(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) ->
     harmonic_with(cage, points, &HarmonicOptions::default(), progress).map(|r| r.0)
 }
 
-/// Where a value used at a point comes from.
+/// Where a value used at a point comes from, on one level.
 #[derive(Clone, Copy)]
 enum Src {
+    /// Unknown, or (index ≥ #U) fixed border node #U + k of a patch.
     Unknown(u32),
     Ghost(u32),
 }
+
+/// A value as weights of one level's node values and ghosts.
+type Stencil = Vec<(Src, f64)>;
 
 /// A cut grid edge from unknown `u`: distance θ (cells) and the hat function at the crossing.
 struct Boundary {
@@ -80,6 +106,229 @@ struct Boundary {
     theta: f64,
     verts: [u32; 3],
     bary: [f64; 3],
+}
+
+/// One assembled grid level: the coarse grid or a patch.
+struct Level {
+    grid: Grid,
+    /// Per node: unknown index, #U + k for fixed border node k (patches), or NONE.
+    slot: Vec<u32>,
+    nu: usize,
+    sys: System,
+    bnd: Vec<Boundary>,
+    /// Ghost index of outside nodes at the end of a cut edge, and the boundary entries defining it.
+    ghost_of: HashMap<u32, u32>,
+    ghost_from: Vec<Vec<u32>>,
+    /// (unknown, border node k): unknown's grid neighbour is fixed border node k.
+    links: Vec<(u32, u32)>,
+    /// Positions of the fixed border nodes (#B).
+    border_pos: Vec<DVec3>,
+    /// Right-hand side entries per cage vertex: (unknown, B_i(x_B) / θ).
+    by_vertex: Vec<Vec<(u32, f64)>>,
+    patch: bool,
+}
+
+/// Classify `grid`'s nodes against the cage: inside flags, the number inside, the cut edges.
+fn classify_grid(mesh: &TriMesh, query: &MeshQuery, grid: &Grid) -> (Vec<u8>, usize, Vec<Cut>) {
+    let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, grid, a)).collect();
+    let mut votes = vec![0u8; grid.len()];
+    for s in &scans {
+        classify::add_votes(s, grid, &mut votes);
+    }
+    let (inside, _) = classify::resolve_votes(&votes, grid, query);
+    let count = inside.iter().filter(|&&b| b).count();
+    let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
+    let mut cuts: Vec<Cut> = Vec::new();
+    for s in &scans {
+        classify::skin_cuts(s, grid, &mut flags, &mut cuts);
+    }
+    cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
+    cuts.dedup_by_key(|c| c.key);
+    (flags, count, cuts)
+}
+
+/// The triangle of the cage closest to `x` and the clamped barycentric coordinates there.
+fn hat(mesh: &TriMesh, query: &MeshQuery, x: DVec3) -> ([u32; 3], [f64; 3]) {
+    let cp = query.closest_point(x);
+    let t = mesh.triangles[cp.face as usize];
+    (t, barycentric(t.map(|i| mesh.positions[i as usize]), cp.point))
+}
+
+impl Level {
+    /// Rows of the embedded-boundary Laplacian on a classified grid. `patch`: the inside nodes of
+    /// the outer layer are fixed border nodes. None when no node is an unknown.
+    fn assemble(mesh: &TriMesh, query: &MeshQuery, grid: Grid, flags: &[u8], cuts: &[Cut], nc: usize, patch: bool) -> Option<Level> {
+        let on_border = |c: [usize; 3]| (0..3).any(|a| c[a] == 0 || c[a] + 1 == grid.n[a]);
+        let mut slot = vec![NONE; grid.len()];
+        let mut node_of = Vec::new();
+        let mut border = Vec::new();
+        for (id, &f) in flags.iter().enumerate() {
+            if f & INSIDE != 0 {
+                if patch && on_border(grid.ijk(id)) {
+                    border.push(id);
+                } else {
+                    slot[id] = node_of.len() as u32;
+                    node_of.push(id as u32);
+                }
+            }
+        }
+        let nu = node_of.len();
+        if nu == 0 {
+            return None;
+        }
+        let mut border_pos = Vec::with_capacity(border.len());
+        for (k, &id) in border.iter().enumerate() {
+            slot[id] = (nu + k) as u32;
+            border_pos.push(grid.pos(grid.ijk(id)));
+        }
+        let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
+        let mut bnd: Vec<Boundary> = Vec::new();
+        let mut ghost_of: HashMap<u32, u32> = HashMap::new();
+        let mut ghost_from: Vec<Vec<u32>> = Vec::new();
+        let mut links = Vec::new();
+        let mut ci = 0usize;
+        for (u, &id) in node_of.iter().enumerate() {
+            let id = id as usize;
+            let c = grid.ijk(id);
+            for dir in 0..6 {
+                let key = id as u64 * 6 + dir as u64;
+                while ci < cuts.len() && cuts[ci].key < key {
+                    ci += 1;
+                }
+                let nbr = grid.neighbour(id, c, dir);
+                let axis = DVec3::AXES[dir / 2] * if dir % 2 == 0 { -1.0 } else { 1.0 };
+                let theta = if ci < cuts.len() && cuts[ci].key == key {
+                    (cuts[ci].theta as f64).max(1e-4)
+                } else {
+                    match nbr {
+                        Some(m) if slot[m] != NONE => {
+                            sys.diag[u] += 1.0;
+                            if (slot[m] as usize) < nu {
+                                sys.nbr[u][dir] = slot[m];
+                            } else {
+                                links.push((u as u32, slot[m] - nu as u32));
+                            }
+                            continue;
+                        }
+                        // Classification and crossings disagree (the node on the cage, or a grazing
+                        // crossing): the boundary where the edge's midpoint projects onto the cage.
+                        _ => {
+                            let cp = query.closest_point(grid.pos(c) + axis * (0.5 * grid.h)).point;
+                            ((cp - grid.pos(c)).dot(axis) / grid.h).clamp(1e-4, 1.0)
+                        }
+                    }
+                };
+                let (verts, bary) = hat(mesh, query, grid.pos(c) + axis * (theta * grid.h));
+                sys.diag[u] += 1.0 / theta;
+                let b = bnd.len() as u32;
+                bnd.push(Boundary { u: u as u32, theta, verts, bary });
+                if let Some(m) = nbr.filter(|&m| slot[m] == NONE) {
+                    let next = ghost_from.len() as u32;
+                    let g = *ghost_of.entry(m as u32).or_insert(next);
+                    if g == next {
+                        ghost_from.push(Vec::new());
+                    }
+                    ghost_from[g as usize].push(b);
+                }
+            }
+        }
+        let mut by_vertex: Vec<Vec<(u32, f64)>> = vec![Vec::new(); nc];
+        for b in &bnd {
+            for k in 0..3 {
+                if b.bary[k] != 0.0 {
+                    by_vertex[b.verts[k] as usize].push((b.u, b.bary[k] / b.theta));
+                }
+            }
+        }
+        Some(Level { grid, slot, nu, sys, bnd, ghost_of, ghost_from, links, border_pos, by_vertex, patch })
+    }
+
+    fn bytes(&self) -> usize {
+        self.sys.bytes()
+            + self.nu * 8 * 4
+            + self.bnd.len() * std::mem::size_of::<Boundary>()
+            + self.grid.len() * 4
+            + self.ghost_from.len() * 40
+            + self.by_vertex.iter().map(|v| v.len() * 16).sum::<usize>()
+    }
+
+    /// Solve for cage vertex `i` with the border values `border` (#B). Returns the node values
+    /// (#U + #B, indexed like `slot`) and the ghost values, with CG iterations and residual.
+    fn solve(&mut self, i: usize, border: &[f64], tol: f64) -> (Vec<f64>, Vec<f64>, usize, f64) {
+        self.sys.rhs.iter_mut().for_each(|r| *r = 0.0);
+        for &(u, v) in &self.by_vertex[i] {
+            self.sys.rhs[u as usize] += v;
+        }
+        for &(u, k) in &self.links {
+            self.sys.rhs[u as usize] += border[k as usize];
+        }
+        let sol = pcg(&self.sys, vec![0.0; self.nu], tol, 10_000, &mut |_| {});
+        let mut x = sol.x;
+        x.extend_from_slice(border);
+        let hat_i = |b: &Boundary| (0..3).filter(|&k| b.verts[k] as usize == i).map(|k| b.bary[k]).sum::<f64>();
+        let ghosts = self
+            .ghost_from
+            .iter()
+            .map(|from| {
+                let (mut num, mut den) = (0.0, 0.0);
+                for &bi in from {
+                    let b = &self.bnd[bi as usize];
+                    num += hat_i(b) - (1.0 - b.theta) * x[b.u as usize];
+                    den += b.theta;
+                }
+                num / den
+            })
+            .collect();
+        (x, ghosts, sol.iterations, sol.residual)
+    }
+
+    /// Does this level answer at p? (coarse: its whole grid; patch: its box shrunk by one cell,
+    /// where no cell corner is outside the patch.)
+    fn covers(&self, p: DVec3) -> bool {
+        let q = (p - self.grid.lo) / self.grid.h;
+        !self.patch || (0..3).all(|a| q[a] >= 1.0 && q[a] <= (self.grid.n[a] - 2) as f64)
+    }
+
+    /// Blend weight of a patch at p: 1 deeper than one coarse cell (`hc`) inside its answering box,
+    /// smoothly to 0 at its edge (the field's rule).
+    fn blend(&self, p: DVec3, hc: f64) -> f64 {
+        let g = &self.grid;
+        let mut d = f64::INFINITY;
+        for a in 0..3 {
+            d = d.min(p[a] - (g.lo[a] + g.h)).min(g.lo[a] + (g.n[a] - 2) as f64 * g.h - p[a]);
+        }
+        let t = (d / hc).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    }
+}
+
+/// The local radius of the cage at character points: one sample per occupied cell of `grid`,
+/// (centre of the part, radius) — see the module doc.
+fn radius_samples(mesh: &TriMesh, query: &MeshQuery, grid: &Grid, points: &[DVec3], outward: f64) -> Vec<(DVec3, f64)> {
+    let diag = mesh.bbox_diagonal();
+    let mut seen = std::collections::HashSet::new();
+    let mut out = Vec::new();
+    for &p in points {
+        let Some((c, _)) = grid.cell(p) else { continue };
+        if !seen.insert(grid.id(c[0], c[1], c[2])) {
+            continue;
+        }
+        let cp = query.closest_point(p);
+        if cp.face == u32::MAX {
+            continue;
+        }
+        let [a, b, cc] = mesh.triangles[cp.face as usize].map(|i| mesh.positions[i as usize]);
+        let n = (b - a).cross(cc - a).normalize_or_zero() * -outward;
+        if n == DVec3::ZERO {
+            continue;
+        }
+        let o = cp.point + n * (1e-9 * diag);
+        if let Some(hit) = query.ray_hit(o, n * (2.0 * diag), 1.0) {
+            // Half the chord: the part's half-thickness across this face.
+            out.push((o + n * (hit.t * diag), hit.t * diag));
+        }
+    }
+    out
 }
 
 /// Harmonic coordinates with explicit options; also returns the bind's figures.
@@ -99,169 +348,169 @@ pub fn harmonic_with(
     let (lo, hi) = mesh.bbox();
     let ext = hi - lo;
     let mut h = ext.max_element() / opts.cells as f64;
-    let vol = cage.signed_volume().abs();
+    let signed = cage.signed_volume();
+    let vol = signed.abs();
     if vol / h.powi(3) > opts.max_unknowns as f64 {
         h = (vol / opts.max_unknowns as f64).cbrt();
     }
+    // Shifted by an irrational fraction of h so axis-aligned cage faces do not pass through nodes.
+    let shift = DVec3::new(0.307, 0.271, 0.223);
     // Classify; coarsen while the inside count exceeds the budget.
     let (grid, flags, cuts) = loop {
-        // Shifted by an irrational fraction of h so axis-aligned cage faces do not pass through nodes.
-        let grid = Grid::covering(lo - DVec3::new(0.307, 0.271, 0.223) * h, hi, h, 1);
-        let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(&mesh, &grid, a)).collect();
-        let mut votes = vec![0u8; grid.len()];
-        for s in &scans {
-            classify::add_votes(s, &grid, &mut votes);
-        }
-        let (inside, _) = classify::resolve_votes(&votes, &grid, &query);
-        let count = inside.iter().filter(|&&b| b).count();
+        let grid = Grid::covering(lo - shift * h, hi, h, 1);
+        let (flags, count, cuts) = classify_grid(&mesh, &query, &grid);
         if count > opts.max_unknowns {
             h *= (count as f64 / opts.max_unknowns as f64).cbrt() * 1.01;
             continue;
         }
-        let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
-        let mut cuts: Vec<Cut> = Vec::new();
-        for s in &scans {
-            classify::skin_cuts(s, &grid, &mut flags, &mut cuts);
-        }
-        cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
-        cuts.dedup_by_key(|c| c.key);
         break (grid, flags, cuts);
     };
+    let coarse = Level::assemble(&mesh, &query, grid, &flags, &cuts, nc, false)
+        .ok_or_else(|| CoordsError::Invalid("the cage is thinner than the harmonic grid everywhere".into()))?;
+    drop((flags, cuts));
     progress(0.02);
-    let mut slot = vec![NONE; grid.len()];
-    let mut node_of = Vec::new();
-    for (id, &f) in flags.iter().enumerate() {
-        if f & INSIDE != 0 {
-            slot[id] = node_of.len() as u32;
-            node_of.push(id as u32);
+    let mut levels = vec![coarse];
+    if opts.refine && opts.patch_unknowns > 0 {
+        let outward = if signed < 0.0 { -1.0 } else { 1.0 };
+        let samples = radius_samples(&mesh, &query, &levels[0].grid, points, outward);
+        let k = CELLS_PER_RADIUS;
+        let boxes = cagelab_field::field::patch_boxes(&samples, h, k - 0.5, 2.0, lo, hi);
+        let mut scale = 1.0f64;
+        // Nodes of all patch grids at most 12× the unknown budget (as the field), then unknowns.
+        let budget = opts.patch_unknowns as f64;
+        let nodes = |s: f64| -> f64 {
+            boxes.iter().map(|b| (b.1 - b.0 + DVec3::splat(2.0 * hf_of(b.2, h, s))).element_product() / hf_of(b.2, h, s).powi(3)).sum()
+        };
+        let n0 = nodes(1.0);
+        if n0 > 12.0 * budget {
+            scale = (n0 / (12.0 * budget)).cbrt() * 1.01;
         }
-    }
-    let nu = node_of.len();
-    if nu == 0 {
-        return Err(CoordsError::Invalid("the cage is thinner than the harmonic grid everywhere".into()));
-    }
-    // Rows; boundary entries with their hat values; ghost nodes (outside ends of cut edges).
-    let hat = |x: DVec3| -> ([u32; 3], [f64; 3]) {
-        let cp = query.closest_point(x);
-        let t = mesh.triangles[cp.face as usize];
-        (t, barycentric(t.map(|i| mesh.positions[i as usize]), cp.point))
-    };
-    let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
-    let mut bnd: Vec<Boundary> = Vec::new();
-    let mut ghost_of: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
-    // Per ghost node: the boundary entries (index into `bnd`) that extrapolate to it.
-    let mut ghost_from: Vec<Vec<u32>> = Vec::new();
-    let mut ci = 0usize;
-    for (u, &id) in node_of.iter().enumerate() {
-        let id = id as usize;
-        let c = grid.ijk(id);
-        for dir in 0..6 {
-            let key = id as u64 * 6 + dir as u64;
-            while ci < cuts.len() && cuts[ci].key < key {
-                ci += 1;
-            }
-            let nbr = grid.neighbour(id, c, dir);
-            let axis = DVec3::AXES[dir / 2] * if dir % 2 == 0 { -1.0 } else { 1.0 };
-            let theta = if ci < cuts.len() && cuts[ci].key == key {
-                (cuts[ci].theta as f64).max(1e-4)
-            } else {
-                match nbr {
-                    Some(m) if slot[m] != NONE => {
-                        sys.diag[u] += 1.0;
-                        sys.nbr[u][dir] = slot[m];
-                        continue;
-                    }
-                    // Classification and crossings disagree (the node on the cage, or a grazing
-                    // crossing): the boundary where the edge's midpoint projects onto the cage.
-                    _ => {
-                        let cp = query.closest_point(grid.pos(c) + axis * (0.5 * grid.h)).point;
-                        ((cp - grid.pos(c)).dot(axis) / grid.h).clamp(1e-4, 1.0)
-                    }
+        loop {
+            let mut patches = Vec::new();
+            let mut unknowns = 0;
+            for b in &boxes {
+                let hf = hf_of(b.2, h, scale);
+                if hf > 0.67 * h {
+                    continue;
                 }
-            };
-            let (verts, bary) = hat(grid.pos(c) + axis * (theta * grid.h));
-            sys.diag[u] += 1.0 / theta;
-            let b = bnd.len() as u32;
-            bnd.push(Boundary { u: u as u32, theta, verts, bary });
-            if let Some(m) = nbr.filter(|&m| slot[m] == NONE) {
-                let next = ghost_from.len() as u32;
-                let g = *ghost_of.entry(m as u32).or_insert(next);
-                if g == next {
-                    ghost_from.push(Vec::new());
+                let g = Grid::covering(b.0 - shift * hf, b.1, hf, 1);
+                let (flags, count, cuts) = classify_grid(&mesh, &query, &g);
+                unknowns += count;
+                if let Some(l) = Level::assemble(&mesh, &query, g, &flags, &cuts, nc, true) {
+                    patches.push(l);
                 }
-                ghost_from[g as usize].push(b);
             }
+            if unknowns as f64 > budget {
+                scale *= (unknowns as f64 / budget).cbrt() * 1.01;
+                continue;
+            }
+            levels.extend(patches);
+            break;
         }
     }
     progress(0.05);
-    // Per point: the weighted sources of its value, or the hat values of its closest cage point.
-    let mut stencils: Vec<Vec<(Src, f64)>> = Vec::with_capacity(points.len());
+    let hc = levels[0].grid.h;
+    // Border nodes of each patch: their stencil on the coarse grid (None: closest-point hats).
+    let border_st: Vec<Vec<Option<Stencil>>> =
+        levels[1..].iter().map(|l| l.border_pos.iter().map(|&x| point_stencil(&levels[0], x)).collect()).collect();
+    let border_hat: Vec<Vec<([u32; 3], [f64; 3])>> =
+        levels[1..].iter().map(|l| l.border_pos.iter().map(|&x| hat(&mesh, &query, x)).collect()).collect();
+    // Per point: (level, source, weight) entries, or the hat values of its closest cage point.
+    let mut stencils: Vec<Vec<(u16, Src, f64)>> = Vec::with_capacity(points.len());
     let mut projected: Vec<Option<([u32; 3], [f64; 3])>> = vec![None; points.len()];
     let mut n_projected = 0;
     for (p, &x) in points.iter().enumerate() {
-        match point_stencil(&grid, &slot, &ghost_of, x) {
-            Some(s) => stencils.push(s),
-            None => {
-                stencils.push(Vec::new());
-                projected[p] = Some(hat(x));
+        let fine = (1..levels.len())
+            .filter(|&l| levels[l].covers(x))
+            .find_map(|l| point_stencil(&levels[l], x).map(|s| (l, s)));
+        let coarse = point_stencil(&levels[0], x);
+        let mut st: Vec<(u16, Src, f64)> = Vec::new();
+        match (fine, coarse) {
+            (Some((l, sf)), sc) => {
+                let w = if sc.is_some() { levels[l].blend(x, hc) } else { 1.0 };
+                st.extend(sf.into_iter().map(|(s, v)| (l as u16, s, w * v)));
+                if w < 1.0 {
+                    st.extend(sc.unwrap().into_iter().map(|(s, v)| (0, s, (1.0 - w) * v)));
+                }
+            }
+            (None, Some(sc)) => st.extend(sc.into_iter().map(|(s, v)| (0, s, v))),
+            (None, None) => {
+                projected[p] = Some(hat(&mesh, &query, x));
                 n_projected += 1;
             }
         }
-    }
-    // Boundary entries per cage vertex: rhs_i[u] += B_i(x_B) / θ.
-    let mut by_vertex: Vec<Vec<(u32, f64)>> = vec![Vec::new(); nc];
-    for b in &bnd {
-        for k in 0..3 {
-            if b.bary[k] != 0.0 {
-                by_vertex[b.verts[k] as usize].push((b.u, b.bary[k] / b.theta));
-            }
-        }
+        stencils.push(st);
     }
     let mut out = vec![0.0; points.len() * nc];
-    let mut stats = HarmonicStats { grid: grid.n, h: grid.h, unknowns: nu, cuts: bnd.len(), projected: n_projected, ..Default::default() };
-    stats.bytes = sys.bytes()
-        + nu * 8 * 4
-        + bnd.len() * std::mem::size_of::<Boundary>()
-        + stencils.iter().map(|s| s.len() * 16 + 24).sum::<usize>()
-        + grid.len() * 5;
-    let mut ghost_val = vec![0.0; ghost_from.len()];
+    let mut stats = HarmonicStats {
+        grid: levels[0].grid.n,
+        h,
+        unknowns: levels[0].nu,
+        patches: levels.len() - 1,
+        patch_unknowns: levels[1..].iter().map(|l| l.nu).sum(),
+        h_fine: levels.iter().map(|l| l.grid.h).fold(h, f64::min),
+        cuts: levels.iter().map(|l| l.bnd.len()).sum(),
+        projected: n_projected,
+        ..Default::default()
+    };
+    stats.bytes = levels.iter().map(|l| l.bytes() + (l.nu + l.border_pos.len() + l.ghost_from.len()) * 8).sum::<usize>()
+        + stencils.iter().map(|s| s.len() * std::mem::size_of::<(u16, Src, f64)>() + 24).sum::<usize>()
+        + border_st.iter().flatten().map(|s| s.as_ref().map_or(0, |s| s.len() * 16) + 24).sum::<usize>();
+    let hat_value = |(verts, bary): &([u32; 3], [f64; 3]), i: usize| -> f64 {
+        (0..3).filter(|&k| verts[k] as usize == i).map(|k| bary[k]).sum()
+    };
+    let value = |vals: &[f64], ghosts: &[f64], st: &[(Src, f64)]| -> f64 {
+        st.iter()
+            .map(|&(s, w)| {
+                w * match s {
+                    Src::Unknown(u) => vals[u as usize],
+                    Src::Ghost(g) => ghosts[g as usize],
+                }
+            })
+            .sum()
+    };
+    let mut sols: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(levels.len());
     for i in 0..nc {
-        sys.rhs.iter_mut().for_each(|r| *r = 0.0);
-        for &(u, v) in &by_vertex[i] {
-            sys.rhs[u as usize] += v;
-        }
-        let sol = pcg(&sys, vec![0.0; nu], opts.tol, 10_000, &mut |_| {});
-        stats.iterations += sol.iterations;
-        stats.max_residual = stats.max_residual.max(sol.residual);
-        let x = sol.x;
-        let hat_i = |b: &Boundary| (0..3).filter(|&k| b.verts[k] as usize == i).map(|k| b.bary[k]).sum::<f64>();
-        for (g, from) in ghost_from.iter().enumerate() {
-            let (mut num, mut den) = (0.0, 0.0);
-            for &bi in from {
-                let b = &bnd[bi as usize];
-                num += hat_i(b) - (1.0 - b.theta) * x[b.u as usize];
-                den += b.theta;
-            }
-            ghost_val[g] = num / den;
+        sols.clear();
+        for l in 0..levels.len() {
+            let border: Vec<f64> = if l == 0 {
+                Vec::new()
+            } else {
+                let (cv, cg) = &sols[0];
+                border_st[l - 1]
+                    .iter()
+                    .zip(&border_hat[l - 1])
+                    .map(|(st, hb)| st.as_ref().map_or_else(|| hat_value(hb, i), |st| value(cv, cg, st)))
+                    .collect()
+            };
+            let (x, g, it, res) = levels[l].solve(i, &border, opts.tol);
+            stats.iterations += it;
+            stats.max_residual = stats.max_residual.max(res);
+            sols.push((x, g));
         }
         for (p, st) in stencils.iter().enumerate() {
-            let v = match projected[p] {
-                Some((verts, bary)) => (0..3).filter(|&k| verts[k] as usize == i).map(|k| bary[k]).sum(),
+            out[p * nc + i] = match &projected[p] {
+                Some(hb) => hat_value(hb, i),
                 None => st
                     .iter()
-                    .map(|&(s, w)| {
+                    .map(|&(l, s, w)| {
+                        let (vals, ghosts) = &sols[l as usize];
                         w * match s {
-                            Src::Unknown(u) => x[u as usize],
-                            Src::Ghost(g) => ghost_val[g as usize],
+                            Src::Unknown(u) => vals[u as usize],
+                            Src::Ghost(g) => ghosts[g as usize],
                         }
                     })
                     .sum(),
             };
-            out[p * nc + i] = v;
         }
         progress(0.05 + 0.95 * (i + 1) as f64 / nc as f64);
     }
     Ok((out, stats))
+}
+
+/// Patch spacing for local radius `r`: r / k, at most h/2, at least h/16, times the budget's `scale`.
+fn hf_of(r: f64, h: f64, scale: f64) -> f64 {
+    (r / CELLS_PER_RADIUS).min(0.5 * h).max(h / 16.0) * scale
 }
 
 /// Barycentric coordinates of `p` (on or near the triangle `t`), clamped to the triangle.
@@ -278,10 +527,11 @@ fn barycentric(t: [DVec3; 3], p: DVec3) -> [f64; 3] {
     [1.0 - v - w, v, w]
 }
 
-/// The value at `x` as weights of unknowns and ghosts: trilinear in its cell, corners without a value
-/// replaced by the least-squares linear fit of the known ones. None when fewer than four corners are
-/// known (or they are coplanar) or `x` is outside the grid.
-fn point_stencil(grid: &Grid, slot: &[u32], ghost_of: &std::collections::HashMap<u32, u32>, x: DVec3) -> Option<Vec<(Src, f64)>> {
+/// The value at `x` on `level` as weights of its nodes and ghosts: trilinear in its cell, corners
+/// without a value replaced by the least-squares linear fit of the known ones. None when fewer than
+/// four corners are known (or they are coplanar) or `x` is outside the grid.
+fn point_stencil(level: &Level, x: DVec3) -> Option<Stencil> {
+    let (grid, slot, ghost_of) = (&level.grid, &level.slot, &level.ghost_of);
     let (c, t) = grid.cell(x)?;
     let mut known: Vec<(Src, DVec3)> = Vec::with_capacity(8);
     let mut corners = [(None, 0.0, DVec3::ZERO); 8];

@@ -27,15 +27,23 @@ fn tube_segments(sk: &Skeleton, rad: &[f64], rho: f64) -> Vec<(DVec3, DVec3, f64
 }
 
 /// Boxes (lo, hi, thinnest local radius) around section samples (p, r) with r < `below`·h,
-/// each p ± (1.5r + 2h) (the part's cross-section plus two coarse cells, so the patch border
-/// lies where the coarse grid resolves the shape), clipped to the mesh bbox; overlapping boxes
-/// are merged, so patches are disjoint.
-fn patch_boxes(samples: &[(DVec3, f64)], h: f64, below: f64, blo: DVec3, bhi: DVec3) -> Vec<(DVec3, DVec3, f64)> {
+/// each p ± (1.5r + m·h) (the part's cross-section plus m = `margin` coarse cells — the field uses
+/// 2 — so the patch border lies where the coarse grid resolves the shape), clipped to the mesh bbox; overlapping boxes
+/// are merged, so patches are disjoint. Also decides the patches of harmonic coordinates
+/// (`cagelab_coords::harmonic`), with the cage's local radius as `samples`.
+pub fn patch_boxes(
+    samples: &[(DVec3, f64)],
+    h: f64,
+    below: f64,
+    margin: f64,
+    blo: DVec3,
+    bhi: DVec3,
+) -> Vec<(DVec3, DVec3, f64)> {
     let mut boxes: Vec<(DVec3, DVec3, f64)> = samples
         .iter()
         .filter(|s| s.1 > 0.0 && s.1 < below * h)
         .map(|&(p, r)| {
-            let e = DVec3::splat(1.5 * r + 2.0 * h);
+            let e = DVec3::splat(1.5 * r + margin * h);
             ((p - e).max(blo - DVec3::splat(h)), (p + e).min(bhi + DVec3::splat(h)), r)
         })
         .collect();
@@ -173,7 +181,7 @@ impl Field {
         // Local section radius along the skeleton: decides the patches and the warning below.
         let sec = embed::section_samples(&emb.skeleton, &query, (0.5 * h).max(diag / 400.0), diag);
         if refine {
-            let boxes = patch_boxes(&sec, h, k - 0.5, blo, bhi);
+            let boxes = patch_boxes(&sec, h, k - 0.5, 2.0, blo, bhi);
             // Fine spacing per box: thinnest local radius / k, at least h/16; then one common
             // factor so the estimated fine unknowns (inside volume of the box / hf³, from the
             // coarse nodes and from the section samples) and grid nodes stay in budget.
