@@ -22,7 +22,7 @@ fn main() {
     let data = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/");
     let quick = std::env::args().any(|a| a == "--quick");
     // `cargo bench --bench bind -- green,qmvc` runs only those sections (mvc-reference, mvc,
-    // green-reference, green, qmvc, outside, harmonic, deform); no list: all.
+    // green-reference, green, qmvc, outside, harmonic, harmonic-uniform, deform); no list: all.
     let filter: Option<Vec<String>> =
         std::env::args().skip(1).find(|a| !a.starts_with("--")).map(|f| f.split(',').map(String::from).collect());
     let run = |name: &str| filter.as_ref().is_none_or(|f| f.iter().any(|x| x == name));
@@ -65,7 +65,16 @@ fn main() {
     if run("qmvc") {
         let poly = Cage::read_path(format!("{data}cages/beast_cage_poly.obj")).unwrap();
         let quads = poly.polygons.iter().filter(|p| p.len() == 4).count();
-        let (t_q, _) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
+        let (t_q, w_q) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
+        // TEMP: compare with saved weights
+        let path = "/tmp/coords_qmvc_w.bin";
+        if let Ok(b) = std::fs::read(path) {
+            let old: Vec<f64> = b.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
+            let d = old.iter().zip(&w_q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            println!("max |old - new| = {d:e}");
+        } else {
+            std::fs::write(path, w_q.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>()).unwrap();
+        }
         println!("bind QMVC (beast_cage_poly, {quads} quads + {} triangles): {t_q:8.1} ms", poly.polygons.len() - quads);
     }
     // Character points outside the cage (harmonic coordinates extrapolate there, or project).
@@ -75,11 +84,17 @@ fn main() {
         let d: f64 = out.iter().map(|&i| q.distance(pts[i])).fold(0.0, f64::max);
         println!("outside the cage: {} points, max distance {d:.4}", out.len());
     }
-    if run("harmonic") {
+    for (name, opts) in [
+        ("harmonic", HarmonicOptions::default()),
+        ("harmonic-uniform", HarmonicOptions { refine: false, ..Default::default() }),
+    ] {
+        if !run(name) {
+            continue;
+        }
         let t = Instant::now();
-        let (_, st) = harmonic::harmonic_with(&cage, pts, &HarmonicOptions::default(), &mut |_| {}).unwrap();
+        let (_, st) = harmonic::harmonic_with(&cage, pts, &opts, &mut |_| {}).unwrap();
         println!(
-            "bind harmonic (grid {:?}, h {:.4}, {} unknowns + {} patches of {} at h ≥ {:.4}, {} CG iterations over {} \
+            "bind {name} (grid {:?}, h {:.4}, {} unknowns + {} patches of {} at h ≥ {:.4}, {} CG iterations over {} \
              solves, {} projected points): {:8.1} ms, {:.1} MB",
             st.grid,
             st.h,

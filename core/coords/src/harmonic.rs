@@ -4,7 +4,8 @@
 //! Discretisation: the guiding field's embedded-boundary Cartesian grid (`cagelab_field`): nodes
 //! classified inside by signed ray crossings, grid edges cut by the cage at their exact crossing θh
 //! entering the row symmetrically (Gibou et al. 2002 — second order, an M-matrix, so 0 ≤ h_i ≤ 1 by
-//! the discrete maximum principle, and exact for linear functions), solved with the field's SSOR-PCG.
+//! the discrete maximum principle, and exact for linear functions), solved with the field's SSOR-PCG
+//! (two cage vertices per pass, `solve_pair`).
 //! One matrix, one right-hand side per cage vertex: the boundary value at a crossing is the hat
 //! function at the crossing's closest cage point.
 //!
@@ -29,7 +30,8 @@
 
 use crate::{Cage, CoordsError};
 use cagelab_field::classify::{self, Cut, INSIDE};
-use cagelab_field::solve::{pcg, System};
+use cagelab_field::solve::System;
+use cagelab_field::solve_pair::pcg_pair;
 use cagelab_field::Grid;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
@@ -252,34 +254,42 @@ impl Level {
             + self.by_vertex.iter().map(|v| v.len() * 16).sum::<usize>()
     }
 
-    /// Solve for cage vertex `i` with the border values `border` (#B). Returns the node values
-    /// (#U + #B, indexed like `slot`) and the ghost values, with CG iterations and residual.
-    fn solve(&mut self, i: usize, border: &[f64], tol: f64) -> (Vec<f64>, Vec<f64>, usize, f64) {
-        self.sys.rhs.iter_mut().for_each(|r| *r = 0.0);
-        for &(u, v) in &self.by_vertex[i] {
-            self.sys.rhs[u as usize] += v;
+    /// Solve for cage vertices `ij` (two at once, the same matrix) with their border values
+    /// (#B each). Per vertex: the node values (#U + #B, indexed like `slot`) and the ghost values;
+    /// with CG iterations and residuals.
+    #[allow(clippy::type_complexity)]
+    fn solve_pair(&self, ij: [usize; 2], border: [&[f64]; 2], tol: f64) -> ([(Vec<f64>, Vec<f64>); 2], usize, f64) {
+        let mut rhs = vec![[0.0; 2]; self.nu];
+        for l in 0..2 {
+            for &(u, v) in &self.by_vertex[ij[l]] {
+                rhs[u as usize][l] += v;
+            }
+            for &(u, k) in &self.links {
+                rhs[u as usize][l] += border[l][k as usize];
+            }
         }
-        for &(u, k) in &self.links {
-            self.sys.rhs[u as usize] += border[k as usize];
-        }
-        let sol = pcg(&self.sys, vec![0.0; self.nu], tol, 10_000, &mut |_| {});
-        let mut x = sol.x;
-        x.extend_from_slice(border);
-        let hat_i = |b: &Boundary| (0..3).filter(|&k| b.verts[k] as usize == i).map(|k| b.bary[k]).sum::<f64>();
-        let ghosts = self
-            .ghost_from
-            .iter()
-            .map(|from| {
-                let (mut num, mut den) = (0.0, 0.0);
-                for &bi in from {
-                    let b = &self.bnd[bi as usize];
-                    num += hat_i(b) - (1.0 - b.theta) * x[b.u as usize];
-                    den += b.theta;
-                }
-                num / den
-            })
-            .collect();
-        (x, ghosts, sol.iterations, sol.residual)
+        let sol = pcg_pair(&self.sys, &rhs, tol, 10_000);
+        let out = [0, 1].map(|l| {
+            let i = ij[l];
+            let mut x: Vec<f64> = sol.x.iter().map(|v| v[l]).collect();
+            x.extend_from_slice(border[l]);
+            let hat_i = |b: &Boundary| (0..3).filter(|&k| b.verts[k] as usize == i).map(|k| b.bary[k]).sum::<f64>();
+            let ghosts = self
+                .ghost_from
+                .iter()
+                .map(|from| {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for &bi in from {
+                        let b = &self.bnd[bi as usize];
+                        num += hat_i(b) - (1.0 - b.theta) * x[b.u as usize];
+                        den += b.theta;
+                    }
+                    num / den
+                })
+                .collect();
+            (x, ghosts)
+        });
+        (out, sol.iterations[0] + sol.iterations[1], sol.residual[0].max(sol.residual[1]))
     }
 
     /// Does this level answer at p? (coarse: its whole grid; patch: its box shrunk by one cell,
@@ -469,41 +479,47 @@ pub fn harmonic_with(
             })
             .sum()
     };
-    let mut sols: Vec<(Vec<f64>, Vec<f64>)> = Vec::with_capacity(levels.len());
-    for i in 0..nc {
+    // Two cage vertices per pass (an odd last one is solved twice; its copy is dropped).
+    let mut sols: Vec<[(Vec<f64>, Vec<f64>); 2]> = Vec::with_capacity(levels.len());
+    for i in (0..nc).step_by(2) {
+        let ij = [i, (i + 1).min(nc - 1)];
         sols.clear();
         for l in 0..levels.len() {
-            let border: Vec<f64> = if l == 0 {
-                Vec::new()
-            } else {
-                let (cv, cg) = &sols[0];
+            let border: [Vec<f64>; 2] = [0, 1].map(|lane| {
+                if l == 0 {
+                    return Vec::new();
+                }
+                let (cv, cg) = &sols[0][lane];
                 border_st[l - 1]
                     .iter()
                     .zip(&border_hat[l - 1])
-                    .map(|(st, hb)| st.as_ref().map_or_else(|| hat_value(hb, i), |st| value(cv, cg, st)))
+                    .map(|(st, hb)| st.as_ref().map_or_else(|| hat_value(hb, ij[lane]), |st| value(cv, cg, st)))
                     .collect()
-            };
-            let (x, g, it, res) = levels[l].solve(i, &border, opts.tol);
+            });
+            let (x, it, res) = levels[l].solve_pair(ij, [&border[0], &border[1]], opts.tol);
             stats.iterations += it;
             stats.max_residual = stats.max_residual.max(res);
-            sols.push((x, g));
+            sols.push(x);
         }
-        for (p, st) in stencils.iter().enumerate() {
-            out[p * nc + i] = match &projected[p] {
-                Some(hb) => hat_value(hb, i),
-                None => st
-                    .iter()
-                    .map(|&(l, s, w)| {
-                        let (vals, ghosts) = &sols[l as usize];
-                        w * match s {
-                            Src::Unknown(u) => vals[u as usize],
-                            Src::Ghost(g) => ghosts[g as usize],
-                        }
-                    })
-                    .sum(),
-            };
+        for lane in 0..(ij[1] - ij[0] + 1) {
+            let i = ij[lane];
+            for (p, st) in stencils.iter().enumerate() {
+                out[p * nc + i] = match &projected[p] {
+                    Some(hb) => hat_value(hb, i),
+                    None => st
+                        .iter()
+                        .map(|&(l, s, w)| {
+                            let (vals, ghosts) = &sols[l as usize][lane];
+                            w * match s {
+                                Src::Unknown(u) => vals[u as usize],
+                                Src::Ghost(g) => ghosts[g as usize],
+                            }
+                        })
+                        .sum(),
+                };
+            }
         }
-        progress(0.05 + 0.95 * (i + 1) as f64 / nc as f64);
+        progress(0.05 + 0.95 * (ij[1] + 1) as f64 / nc as f64);
     }
     Ok((out, stats))
 }

@@ -49,6 +49,7 @@ pub mod options;
 pub mod section_frame;
 pub mod slice;
 pub mod solve;
+pub mod solve_pair;
 pub mod trace;
 pub mod tube;
 
