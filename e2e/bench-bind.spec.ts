@@ -2,16 +2,40 @@
 // 300 triangles), QMVC on beast_cage_poly.obj (135 quads + 30 triangles), through the app's worker pool
 // with 2 workers (and 1, for the pool's speed-up), best of 3. Prints figures with the machine's load;
 // asserts only that the weights have the right shape and that 1 and 2 workers give the same weights.
-// A control line says how much parallelism the page got (the same JS work in 1 and 2 plain workers).
+// A control line says how much parallelism the machine gave (the same JS work in 1 and 2 Node threads).
 // Builds nothing: it serves the current dist/ (`bash scripts/build-wasm.sh && npx vite build` first).
 //   E2E_PORT=4407 npx playwright test e2e/bench-bind.spec.ts --project=webgl2 --reporter=list
 import { expect, test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
+import { Worker } from 'node:worker_threads';
 import { join } from 'node:path';
 import { loadBeast, openApp, SHARED } from './helpers';
 
 const RUNS = 3;
+
+/** Control: the same fixed JS work in 1 and in 2 Node worker threads at once (best of `runs`).
+ *  2 · t1 / t2 is the parallelism the machine gave at that moment (2.0 on two idle cores), to judge the
+ *  pool's speed-up against. (The page's CSP allows no blob: worker, so this runs beside the browser.) */
+async function parallelCapacity(runs: number): Promise<{ one: number; two: number }> {
+  const src = "const { parentPort } = require('node:worker_threads'); let x = 0; " +
+    'for (let i = 0; i < 5e7; i++) x += Math.sqrt(i); parentPort.postMessage(x);';
+  const spin = async (n: number) => {
+    const ws = Array.from({ length: n }, () => new Worker(src, { eval: true }));
+    const t0 = performance.now();
+    await Promise.all(ws.map((w) => new Promise((res) => w.once('message', res))));
+    const ms = performance.now() - t0;
+    await Promise.all(ws.map((w) => w.terminate()));
+    return ms;
+  };
+  let one = Infinity;
+  let two = Infinity;
+  for (let k = 0; k < runs; k++) {
+    one = Math.min(one, await spin(1));
+    two = Math.min(two, await spin(2));
+  }
+  return { one, two };
+}
 
 test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs 1, best of 3', async ({ page }, info) => {
   test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
@@ -47,38 +71,20 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
         for (let i = 0; same && i < w[1].weights.length; i += 97) same = w[1].weights[i] === w[2].weights[i];
         out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all });
       }
-      // Control: the same fixed JS work in 1 and in 2 plain workers at once. 2 / (time of 2 ÷ time of 1)
-      // is the parallel capacity the page got at that moment (2.0 on two idle cores), so a pool
-      // speed-up below it is the pool's own overhead, and one at it is what the machine allowed.
-      const src = 'onmessage = () => { let x = 0; for (let i = 0; i < 3e8; i++) x += Math.sqrt(i); postMessage(x); };';
-      const url = URL.createObjectURL(new Blob([src], { type: 'text/javascript' }));
-      const spin = async (n: number) => {
-        const ws = Array.from({ length: n }, () => new Worker(url));
-        const t0 = performance.now();
-        await Promise.all(ws.map((w) => new Promise((res) => ((w.onmessage = res), w.postMessage(0)))));
-        const ms = performance.now() - t0;
-        ws.forEach((w) => w.terminate());
-        return ms;
-      };
-      let one = Infinity;
-      let two = Infinity;
-      for (let k = 0; k < runs; k++) {
-        one = Math.min(one, await spin(1));
-        two = Math.min(two, await spin(2));
-      }
-      return { out, one, two, size: app.pool.size, cores: navigator.hardwareConcurrency, isolated: crossOriginIsolated };
+      return { out, size: app.pool.size, cores: navigator.hardwareConcurrency, isolated: crossOriginIsolated };
     },
     { poly, runs: RUNS },
   );
   const load1 = loadavg();
+  const cap = await parallelCapacity(RUNS);
   const cols: Record<string, number> = { mvc: 152, green: 452, qmvc: 152 };
   console.log(
     `[bench-bind] beast 28,388 vertices, pool of ${r.size} (hardwareConcurrency ${r.cores}, crossOriginIsolated ` +
       `${r.isolated}); load average before ${load0.map((x) => x.toFixed(2)).join(' ')}, after ${load1.map((x) => x.toFixed(2)).join(' ')}`,
   );
   console.log(
-    `[bench-bind] control: fixed JS work in 1 worker ${r.one.toFixed(0)} ms, in each of 2 workers at once ${r.two.toFixed(0)} ms: ` +
-      `parallel capacity ${((2 * r.one) / r.two).toFixed(2)} of 2`,
+    `[bench-bind] control (Node, after the binds): fixed JS work in 1 thread ${cap.one.toFixed(0)} ms, in each of 2 threads at ` +
+      `once ${cap.two.toFixed(0)} ms: parallel capacity ${((2 * cap.one) / cap.two).toFixed(2)} of 2`,
   );
   for (const k of r.out as any[]) {
     expect(k.rows).toBe(28388);
