@@ -67,9 +67,18 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
             best[workers] = Math.min(best[workers], ms);
           }
         }
+        // Fixed cost of one chunk (cage set-up, result conversion and transfer, messages): a
+        // 64-row bind, best of `runs`; the 2-worker bind runs 8 chunks.
+        let chunk = Infinity;
+        const few = Uint32Array.from({ length: 64 }, (_, i) => i * 443);
+        for (let k = 0; k < runs; k++) {
+          const t0 = performance.now();
+          await app.pool.bindPicked(args, few, { workers: 1 });
+          chunk = Math.min(chunk, performance.now() - t0);
+        }
         let same = w[1].weights.length === w[2].weights.length;
         for (let i = 0; same && i < w[1].weights.length; i += 97) same = w[1].weights[i] === w[2].weights[i];
-        out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all });
+        out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all, chunk });
       }
       return { out, size: app.pool.size, cores: navigator.hardwareConcurrency, isolated: crossOriginIsolated };
     },
@@ -92,7 +101,8 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
     expect(k.same).toBe(true);
     console.log(
       `[bench-bind] ${k.kind.padEnd(5)} 2 workers ${k.best[2].toFixed(0).padStart(5)} ms (runs ${k.all[2].join(', ')}), ` +
-        `1 worker ${k.best[1].toFixed(0).padStart(5)} ms (runs ${k.all[1].join(', ')}), pool ${(k.best[1] / k.best[2]).toFixed(2)}x`,
+        `1 worker ${k.best[1].toFixed(0).padStart(5)} ms (runs ${k.all[1].join(', ')}), pool ${(k.best[1] / k.best[2]).toFixed(2)}x; ` +
+        `a 64-row chunk ${k.chunk.toFixed(1)} ms`,
     );
   }
 });
