@@ -65,16 +65,7 @@ fn main() {
     if run("qmvc") {
         let poly = Cage::read_path(format!("{data}cages/beast_cage_poly.obj")).unwrap();
         let quads = poly.polygons.iter().filter(|p| p.len() == 4).count();
-        let (t_q, w_q) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
-        // TEMP: compare with saved weights
-        let path = "/tmp/coords_qmvc_w.bin";
-        if let Ok(b) = std::fs::read(path) {
-            let old: Vec<f64> = b.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect();
-            let d = old.iter().zip(&w_q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            println!("max |old - new| = {d:e}");
-        } else {
-            std::fs::write(path, w_q.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>()).unwrap();
-        }
+        let (t_q, _) = best(1, || qmvc::qmvc(&poly, pts, &mut |_| {}).unwrap());
         println!("bind QMVC (beast_cage_poly, {quads} quads + {} triangles): {t_q:8.1} ms", poly.polygons.len() - quads);
     }
     // Character points outside the cage (harmonic coordinates extrapolate there, or project).
