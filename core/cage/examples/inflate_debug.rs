@@ -31,6 +31,16 @@ fn main() {
     if let Some(h) = env("CAGE_SAMPLES").and_then(|v| v.parse().ok()) {
         opts.inflate.face_samples = h;
     }
+    if let Some(k) = env("CAGE_KEEP").and_then(|v| v.parse().ok()) {
+        if let Some(t) = opts.tighten.as_mut() {
+            t.keep = k;
+        }
+    }
+    if let Some(k) = env("CAGE_TROUNDS").and_then(|v| v.parse().ok()) {
+        if let Some(t) = opts.tighten.as_mut() {
+            t.rounds = k;
+        }
+    }
     if let Some(k) = env("CAGE_REFINE").and_then(|v| v.parse().ok()) {
         opts.refine_rounds = k;
     }

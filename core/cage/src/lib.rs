@@ -50,6 +50,7 @@ pub mod side;
 pub mod symmetry;
 pub mod tighten;
 pub mod tube;
+pub mod untangle;
 pub mod validity;
 
 pub use cagelab_coords::Cage;

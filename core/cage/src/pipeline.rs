@@ -15,6 +15,7 @@ use crate::inflate::{inflate, InflateOptions, Inflated};
 use crate::pre_inflate::{pre_inflate, PreInflateOptions};
 use crate::report::now_ms;
 use crate::tighten::{tighten, TightenOptions};
+use crate::untangle::untangle;
 use crate::validity::{self, Mirror, ValidityOptions, ValidityReport};
 use crate::{base_complex, proxy, refine, BaseComplex, BaseOptions, Cage, CageError};
 use cagelab_field::{Field, FieldOptions};
@@ -212,8 +213,20 @@ pub fn auto_cage(
         lap("base", &mut stage_ms);
         progress("pre-inflation", 0.6);
         let mirror = mirror_of(&bc);
-        let pre = pre_inflate(&bc.cage, &field, mirror.as_ref(), &opts.pre);
+        let mut pre = pre_inflate(&bc.cage, &field, mirror.as_ref(), &opts.pre);
         lap("pre_inflate", &mut stage_ms);
+        // Crowded sections can leave the cage intersecting itself; the inflation needs a clean start.
+        let anchors: Vec<DVec3> = (0..pre.cage.positions.len())
+            .map(|v| {
+                let s = bc.vertex_section.get(v).and_then(|&s| bc.control_nodes.get(s as usize));
+                s.map(|n| n.position).unwrap_or(pre.cage.positions[v])
+            })
+            .collect();
+        let un = untangle(&pre.cage, &anchors, mirror.as_ref(), 0.7, 40);
+        if un.pairs_before > 0 {
+            pre.cage = un.cage;
+            lap("untangle", &mut stage_ms);
+        }
         if cancel() {
             return Err(cancelled());
         }
@@ -288,10 +301,9 @@ pub fn auto_cage(
             }
             if let (true, Some(to)) = (r.report.valid, &opts.tighten) {
                 progress("tightening", 0.95);
-                // Back toward the pre-inflated cage; vertices added by refinement toward the skin.
-                let toward: Vec<DVec3> = (0..r.cage.positions.len())
-                    .map(|v| pre.cage.positions.get(v).copied().unwrap_or_else(|| full_q.closest_point(r.cage.positions[v]).point))
-                    .collect();
+                // Back toward the skin (each vertex's closest mesh point): toward the pre-inflated
+                // cage instead gave animal 2.049, cat 2.090 (toward the skin 1.950, 2.065).
+                let toward: Vec<DVec3> = r.cage.positions.iter().map(|&p| full_q.closest_point(p).point).collect();
                 let points = crate::inflate::test_points(mesh, opts.inflate.face_samples);
                 let mirror_now = if refined_vertices > 0 { refined_mirror.as_ref() } else { mirror.as_ref() };
                 let t = tighten(&r.cage, &toward, &full_q, &points, mirror_now, to, cancel);

@@ -1,6 +1,6 @@
 //! Tightening, after a VALID inflation: the pushes move whole triangles, so a corner often ends
 //! far outside where only the middle of its face had to go. Each vertex now goes back toward
-//! where the inflation started (the pre-inflated cage) by the largest fraction 2^-k of the way
+//! a point inside (the pipeline gives its closest skin point) by the largest fraction 2^-k of the way
 //! that keeps the cage VALID: no new self-intersection, no cage triangle touching the mesh,
 //! every test point inside at `clearance + keep` or more. Steps that fail are undone (with
 //! their mirror partners) and retried at half the fraction in the next round, so the cage stays
@@ -29,7 +29,7 @@ pub struct TightenOptions {
 
 impl Default for TightenOptions {
     fn default() -> Self {
-        TightenOptions { clearance: validity::DEFAULT_CLEARANCE, keep: 4e-4, rounds: 8 }
+        TightenOptions { clearance: validity::DEFAULT_CLEARANCE, keep: 4e-4, rounds: 12 }
     }
 }
 
@@ -44,7 +44,7 @@ pub struct Tightened {
 }
 
 /// Tighten the VALID `cage` (#C vertices) around the mesh of `mesh`: vertex v moves toward
-/// `toward[v]` (#C×3, e.g. the pre-inflated positions) as far as validity allows (module doc).
+/// `toward[v]` (#C×3, e.g. the closest skin points) as far as validity allows (module doc).
 /// `points`: the test points that must stay inside (the mesh's vertices first, e.g.
 /// [`crate::inflate::test_points`]). `mirror`: pairs kept mirror images. The input must be free
 /// of self-intersections (inside tests use pseudo-normals); the result is too.
