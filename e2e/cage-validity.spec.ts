@@ -36,7 +36,7 @@ function winding(cage: { v: V3[]; f: number[][] }, p: V3): number {
 }
 /** The camera's target and distance from the viewer's `cagelab-camera 1 tx ty tz d …` text. */
 async function camera(page: import('@playwright/test').Page): Promise<{ target: V3; distance: number }> {
-  const t = (await page.evaluate(() => (window as any).__cagelab.viewer.cameraText())) as string;
+  const t = (await page.evaluate(() => (window as any).__cagelab.cameraText())) as string;
   const n = t.split(/\s+/).slice(2).map(Number);
   return { target: [n[0], n[1], n[2]], distance: n[3] };
 }

@@ -44,7 +44,7 @@ test('field slice shows f, follows the slider and a drag in the view, and a clic
 
   // Dragging the slice in the view moves it (the Z axis faces the camera: vertical motion does),
   // and the camera stays where it was.
-  const cam = await page.evaluate(() => (window as any).__cagelab.viewer.cameraText());
+  const cam = await page.evaluate(() => (window as any).__cagelab.cameraText());
   const cx = box.x + box.width / 2;
   const cy = box.y + box.height / 2;
   await page.mouse.move(cx, cy);
@@ -56,6 +56,6 @@ test('field slice shows f, follows the slider and a drag in the view, and a clic
   const pos = Number(await page.inputValue('#slice-pos'));
   console.log(`[field] slice dragged 80 px up: position 0.5 -> ${pos.toFixed(3)}`);
   expect(pos).toBeGreaterThan(0.55);
-  expect(await page.evaluate(() => (window as any).__cagelab.viewer.cameraText())).toBe(cam);
+  expect(await page.evaluate(() => (window as any).__cagelab.cameraText())).toBe(cam);
   expect(diffFraction(traced, await canvasImage(page))).toBeGreaterThan(0.005);
 });

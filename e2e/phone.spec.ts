@@ -32,7 +32,7 @@ async function touch(cdp: CDPSession, type: 'touchStart' | 'touchMove' | 'touchE
 }
 
 /** `cagelab-camera 1 tx ty tz distance yaw pitch fov radius` → numbers. */
-const camera = async (page: Page) => (await page.evaluate(() => (window as any).__cagelab.viewer.cameraText() as string)).split(/\s+/).slice(2).map(Number);
+const camera = async (page: Page) => (await page.evaluate(() => (window as any).__cagelab.cameraText() as string)).split(/\s+/).slice(2).map(Number);
 
 test('a share link on a phone: fits the screen, whole character, touch orbit and pinch, play, panels drawer', async ({ page }) => {
   const link = await desktopLink(page);

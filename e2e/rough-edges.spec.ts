@@ -84,7 +84,7 @@ test('3–4: the slice moves only from a press on it inside the character, stays
   await page.waitForTimeout(500);
   await dismiss(page);
   const box = (await page.locator('#canvas').boundingBox())!;
-  const camera = () => app(page, '__cagelab.viewer.cameraText()');
+  const camera = () => app(page, '__cagelab.cameraText()');
   const pos = async () => Number(await page.inputValue('#slice-pos'));
   const drag = async (x: number, y: number, dx: number, dy: number) => {
     await page.mouse.move(box.x + x, box.y + y);

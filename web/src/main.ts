@@ -5,6 +5,7 @@
 
 import './style.css';
 import init, { createViewer } from '../pkg/cagelab_web.js';
+import { mountCamera } from './app/camera';
 import { app } from './app/context';
 import { autosave } from './app/persist';
 import { exposeHooks } from './app/hooks';
@@ -84,6 +85,7 @@ async function start(): Promise<void> {
     };
     viewport.onError = (e) => showMessage(`Drawing failed: ${errorMessage(e)}`);
     attachViewport();
+    mountCamera();
     displayPanel.mount(app);
     cameraPanel.mount(app, actions);
     cagePanel.mount(app);

@@ -10,6 +10,8 @@ import type { ProjectFile } from './project-file';
 /** A cage as it crosses to the core (declared in Rust: core/wasm/src/cage_arg.rs): rest positions
  * #C×3, polygon sizes #P, flat polygon indices. */
 export type { CageArrays };
+/** The app's camera (core/wasm/src/camera.rs), a plain value. */
+export type { CameraValue, CameraInput } from '../pkg/cagelab_web.js';
 
 /** The coordinates that bind a cage (Coords without "none"). */
 export type BoundKind = Exclude<Coords, 'none'>;

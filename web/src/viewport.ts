@@ -1,7 +1,8 @@
-// Canvas input and the render loop. Input goes to the wasm Viewer (camera math lives in Rust);
-// frames are drawn on demand, at most once per animation frame.
+// Canvas input and the render loop. Camera input goes to the app as moves (`onCameraMove`: the
+// app's camera changes and the Viewer is given it); cage edits go to the wasm Viewer; frames are
+// drawn on demand, at most once per animation frame.
 
-import type { Viewer } from '../pkg/cagelab_web.js';
+import type { CameraInput, Viewer } from '../pkg/cagelab_web.js';
 import type { Mode } from './app/store';
 
 export type Hints = { set(text: string): void; idle(): void };
@@ -27,7 +28,7 @@ export function effectiveMode(mode: Mode, e: { shiftKey: boolean; altKey: boolea
   return mode;
 }
 
-/** Wheel steps for `Viewer.zoomAt` (distance × 0.9^steps) for a pinch whose finger distance went
+/** Wheel steps for a zoom move (distance × 0.9^steps) for a pinch whose finger distance went
  * from `d0` to `d1` px: the picture scales with the fingers (spread = closer). */
 export function pinchSteps(d0: number, d1: number): number {
   return d0 > 0 && d1 > 0 ? Math.log(d1 / d0) / Math.log(1 / 0.9) : 0;
@@ -65,8 +66,10 @@ export class Viewport {
   onSelect: (indices: ArrayLike<number>, op: 'add' | 'remove') => void = () => {};
   /** How many handles are selected (for the hints). */
   selectedCount: () => number = () => 0;
-  /** Called after the camera moved (to link split views). */
-  onCameraChange: () => void = () => {};
+  /** A camera input from this view (`w`×`h` CSS px): the app moves its camera. */
+  onCameraMove: (input: CameraInput, w: number, h: number) => void = () => {};
+  /** Double-click: frame the character. */
+  onFrameRequest: () => void = () => {};
   /** Called for a left click without drag in camera mode (x, y in CSS px of the canvas). */
   onClick: (x: number, y: number) => void = () => {};
   /** Called on pointer down (to know which view is active). */
@@ -89,11 +92,7 @@ export class Viewport {
     canvas.addEventListener('pointerup', (e) => this.onUp(e));
     canvas.addEventListener('pointercancel', (e) => this.onUp(e));
     canvas.addEventListener('wheel', (e) => this.onWheel(e), { passive: false });
-    canvas.addEventListener('dblclick', () => {
-      this.viewer.frame();
-      this.onCameraChange();
-      this.request();
-    });
+    canvas.addEventListener('dblclick', () => this.onFrameRequest());
     canvas.addEventListener('pointerenter', () => this.hints.set(this.idleHint()));
   }
 
@@ -179,11 +178,9 @@ export class Viewport {
       if (this.pinch && this.touches.size >= 2) {
         const p = pinchOf(this.touches);
         const r = this.canvas.getBoundingClientRect();
-        this.viewer.pan(p.x - this.pinch.x, p.y - this.pinch.y, this.canvas.clientHeight);
-        this.viewer.zoomAt(pinchSteps(this.pinch.d, p.d), p.x - r.left, p.y - r.top, r.width, r.height);
+        this.camera({ kind: 'pan', dx: p.x - this.pinch.x, dy: p.y - this.pinch.y });
+        this.camera({ kind: 'zoom', steps: pinchSteps(this.pinch.d, p.d), x: p.x - r.left, y: p.y - r.top });
         this.pinch = p;
-        this.onCameraChange();
-        this.request();
         return;
       }
     }
@@ -218,9 +215,8 @@ export class Viewport {
       this.showBand(d.x0, d.y0, e.clientX, e.clientY);
       return;
     } else {
-      if (d.button === 0 && !e.shiftKey) this.viewer.orbit(dx, dy);
-      else this.viewer.pan(dx, dy, this.canvas.clientHeight);
-      this.onCameraChange();
+      this.camera(d.button === 0 && !e.shiftKey ? { kind: 'orbit', dx, dy } : { kind: 'pan', dx, dy });
+      return;
     }
     this.request();
   }
@@ -289,10 +285,14 @@ export class Viewport {
         this.onCageChange();
       }
     } else {
-      this.viewer.zoomAt(steps, e.clientX - r.left, e.clientY - r.top, r.width, r.height);
-      this.onCameraChange();
+      this.camera({ kind: 'zoom', steps, x: e.clientX - r.left, y: e.clientY - r.top });
+      return;
     }
     this.request();
+  }
+
+  private camera(input: CameraInput): void {
+    this.onCameraMove(input, this.canvas.clientWidth, this.canvas.clientHeight);
   }
 
   /** Ask for a frame. */
@@ -318,14 +318,16 @@ export class Viewport {
   }
 
   /**
-   * Render continuously for `frames` animation frames (orbiting slightly so every frame
-   * differs) and return the mean interval between frames, ms. For benchmarks.
+   * Render continuously for `frames` animation frames (orbiting slightly, through the app, so
+   * every frame differs) and return the mean interval between frames, ms. For benchmarks.
    */
   async measureFrames(frames: number): Promise<{ meanIntervalMs: number; meanCpuMs: number }> {
     let cpu = 0;
     const start = await new Promise<number>((r) => requestAnimationFrame(r));
     for (let i = 0; i < frames; i++) {
-      this.viewer.orbit(1, 0);
+      this.camera({ kind: 'orbit', dx: 1, dy: 0 });
+      // Drawn here, not again by the frame the camera change asked for.
+      this.dirty = false;
       const t0 = performance.now();
       this.viewer.render();
       cpu += performance.now() - t0;

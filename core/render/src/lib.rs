@@ -4,6 +4,7 @@
 
 pub mod adjacency;
 pub mod camera;
+pub mod camera_move;
 pub mod style;
 
 #[cfg(target_arch = "wasm32")]

@@ -26,3 +26,5 @@ pub mod cage_gen;
 pub mod cage_valid;
 #[cfg(target_arch = "wasm32")]
 pub mod anim;
+#[cfg(target_arch = "wasm32")]
+pub mod camera;

@@ -8,6 +8,7 @@ import { COORDS_NAMES } from '../project';
 import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
+import { frameModel, moveCamera, showCamera } from './camera';
 import { attachSelection } from './selection';
 import type { WeightCache } from './store';
 import { $, hints, progress, showMessage } from './ui';
@@ -158,19 +159,6 @@ export function weightShape(kind: BoundKind): { rows: number; cols: number } | n
   return { rows: model.info.vertices, cols: kind === 'green' ? p.vertices + p.triangles : p.vertices };
 }
 
-/** Link the other view's camera to `from`'s (split view). */
-export function linkCameras(from: Viewer | null): void {
-  const { viewer, viewer2 } = app;
-  if (s().compare.mode === 'off' || !viewer || !viewer2 || !from) return;
-  const [to, vp] = from === viewer ? [viewer2, app.viewport2] : [viewer, app.viewport];
-  try {
-    to.setCameraText(from.cameraText());
-  } catch {
-    /* same format on both sides */
-  }
-  vp?.request();
-}
-
 /** In two-coordinates mode the right view shows the left view's pose and selection. */
 export function mirrorEdits(): void {
   const { viewer, viewer2 } = app;
@@ -197,12 +185,15 @@ export async function ensureViewer2(): Promise<Viewer | null> {
   v2.setColor(s().display.color);
   const vp = new Viewport(c, v2, hints);
   vp.mode = s().mode;
-  vp.onCameraChange = () => linkCameras(v2);
+  vp.onCameraMove = moveCamera;
+  vp.onFrameRequest = frameModel;
   vp.onActivate = () => (s().compare.active = 'right');
   vp.onCageChange = () => app.store.set({ edits: s().edits + 1 });
   attachSelection(vp, 'right');
   app.viewer2 = v2;
   app.viewport2 = vp;
+  // Both views draw the app's one camera.
+  showCamera();
   return v2;
 }
 
@@ -221,8 +212,7 @@ export async function refreshCompare(): Promise<void> {
   if (!viewer || !viewer2) return;
   c2.hidden = false;
   const mesh = s().model?.mesh;
-  if (mesh) viewer2.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, false);
-  linkCameras(viewer);
+  if (mesh) viewer2.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox);
   let kind: BoundKind | null = null;
   let w: Weights | null = null;
   const cage = s().cage;

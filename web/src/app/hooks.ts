@@ -2,6 +2,7 @@
 // for users. e2e specs and benchmarks drive the app through them.
 
 import { bindSettings, gpuBindRaw } from './binding';
+import { currentCameraText } from './camera';
 import { app } from './context';
 import { loadBytes, loadCageBytes } from './load';
 import { saveNow, snapshot } from './persist';
@@ -24,6 +25,8 @@ export function exposeHooks(): void {
       ...selectionHooks,
       snapshot,
       saveNow,
+      /** The app's camera as text (what projects and share links store). */
+      cameraText: currentCameraText,
       get viewport() {
         return app.viewport;
       },

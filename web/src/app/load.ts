@@ -7,6 +7,7 @@ import type { CageState } from './store';
 import { CancelledError } from '../protocol';
 import { sha256Hex } from '../storage';
 import { bindCurrent, refreshCompare } from './binding';
+import { frontView } from './camera';
 import { app } from './context';
 import { prepareLoad, storageFailed } from './persist';
 import { hideMessage, hints, progress, showMessage } from './ui';
@@ -36,7 +37,7 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
     const mesh = await app.worker.run('parseMesh', { bytes, name }, { transfer: [bytes], onProgress: progress });
     replaced.length = 0;
     const v = app.viewer;
-    v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox, frame);
+    v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox);
     v?.clearSkeleton();
     v?.clearSlice();
     const loadMs = performance.now() - t0;
@@ -48,6 +49,7 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
       weights: {},
       bound: '',
     });
+    if (frame) frontView();
     // IndexedDB clones the bytes itself.
     if (hash && app.storage.available) app.storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
     hideMessage();

@@ -2,6 +2,7 @@
 // and when the tab is hidden; storage failures said once, in words; keyed projects forked before
 // a new character or cage would overwrite their keys.
 
+import { cameraText } from '../../pkg/cagelab_web.js';
 import { newProject, projectForLoad, type Project, type SkeletonData } from '../project';
 import { app } from './context';
 import { selectedIndices, type AppState, type Fork, type Key } from './store';
@@ -39,7 +40,7 @@ export function snapshot(): Project {
     modelHash: st.model?.hash ?? null,
     cage,
     coords: st.coords,
-    camera: v && st.model ? v.cameraText() : null,
+    camera: st.model ? cameraText(st.camera) : null,
     skeleton: skeletonData(),
     view: {
       tool: st.mode,
@@ -59,7 +60,7 @@ export function projectChanged(): void {
 }
 
 /** The parts of the state a project holds: a change to any of them saves the project. */
-const SAVED: Key[] = ['model', 'cage', 'coords', 'skeleton', 'project', 'display', 'edits', 'mode'];
+const SAVED: Key[] = ['model', 'cage', 'coords', 'skeleton', 'project', 'display', 'edits', 'mode', 'camera'];
 
 /** Save after every change of a saved part of the state. */
 export function autosave(): void {

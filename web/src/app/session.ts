@@ -8,7 +8,8 @@ import { CancelledError, type ParsedSkeleton } from '../protocol';
 import { checkFragment, ShareLinkError } from '../share';
 import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
 import { sha256Hex } from '../storage';
-import { linkCameras, mirrorEdits } from './binding';
+import { mirrorEdits } from './binding';
+import { frameModel, keepInView, setCameraText } from './camera';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
@@ -130,12 +131,11 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
     if (p.skeleton && skeleton && s().model) showSkeleton(p.skeleton.name, skeleton);
     if (p.camera) {
       try {
-        viewer.setCameraText(p.camera);
+        setCameraText(p.camera);
       } catch {
-        viewer.frame();
+        frameModel();
       }
     }
-    linkCameras(viewer);
     restoreView(p.view);
     app.store.touch('project');
     app.viewport?.request();
@@ -183,8 +183,7 @@ export async function openShareLink(fragment: string): Promise<boolean> {
   if (ok || s().pending) dropFragment();
   if (ok && app.viewer) {
     // The sender's camera, on a screen maybe narrower than theirs: the character stays whole.
-    app.viewer.keepInView();
-    app.viewport?.request();
+    keepInView();
   }
   return ok;
 }

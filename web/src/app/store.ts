@@ -4,7 +4,7 @@
 // web/tests/store.test.ts.
 
 import { newProject, type Coords, type ModelRef, type Project } from '../project';
-import type { BoundKind, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
+import type { BoundKind, CameraValue, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
 import type { Sample } from '../samples';
 
 /** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
@@ -57,6 +57,11 @@ export function defaultDisplay(): Display {
   };
 }
 
+/** The camera before any character is framed (core/render's `Camera::default`). */
+export function defaultCameraValue(): CameraValue {
+  return { target: [0, 0, 0], distance: 3, yaw: 0, pitch: 0, fovY: (40 * Math.PI) / 180, sceneRadius: 1 };
+}
+
 /** Display settings from a stored project: known keys with values of the right type only. */
 export function mergeDisplay(base: Display, d: unknown): Display {
   const out: Display = { ...base };
@@ -101,6 +106,11 @@ export type AppState = {
   /** The project's identity and animation; the rest of a Project is the state above. */
   project: Project;
   display: Display;
+  /** The one camera (both views of a split draw it); moved by the core's pure camera moves
+   * (app/camera.ts), given to the viewers, never read back from them. */
+  camera: CameraValue;
+  /** The Camera panel's saved view. */
+  savedCamera: CameraValue | null;
   mode: Mode;
   /** The selected cage handles, #C flags (1 = selected), of the cage (both views in
    * two-coordinates mode). The app's: the viewers are given it to draw and to pose with, never
@@ -140,6 +150,8 @@ export function initialState(): AppState {
     compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '', selection2: new Uint8Array(0) },
     project: newProject(),
     display: defaultDisplay(),
+    camera: defaultCameraValue(),
+    savedCamera: null,
     mode: 'camera',
     selection: new Uint8Array(0),
     edits: 0,

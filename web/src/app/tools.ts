@@ -2,9 +2,9 @@
 // app's one action registry.
 
 import { ACTIONS, Actions, type ActionHost } from './actions';
-import { linkCameras, mirrorEdits } from './binding';
+import { mirrorEdits } from './binding';
+import { frameModel, frontView, moveCamera } from './camera';
 import { undoCageReplacement } from './load';
-import { projectChanged } from './persist';
 import { app } from './context';
 import { poseOf } from '../project';
 import { attachSelection, mountSelection, selectAllOrNone } from './selection';
@@ -32,14 +32,10 @@ export const host: ActionHost = {
     hints.set(vp.idleHint());
   },
   frame() {
-    app.viewer?.frame();
-    app.viewport?.request();
-    linkCameras(app.viewer);
+    frameModel();
   },
   resetView() {
-    app.viewer?.resetView();
-    app.viewport?.request();
-    linkCameras(app.viewer);
+    frontView();
   },
   undo() {
     if (s().mode === 'skeleton') app.skeleton?.undo();
@@ -98,10 +94,8 @@ export function attachViewport(): void {
     cageEdited();
   };
   vp.onActivate = () => (s().compare.active = 'left');
-  vp.onCameraChange = () => {
-    linkCameras(app.viewer);
-    projectChanged();
-  };
+  vp.onCameraMove = moveCamera;
+  vp.onFrameRequest = frameModel;
   attachSelection(vp, 'left');
   mountSelection();
 }

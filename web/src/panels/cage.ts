@@ -2,6 +2,7 @@
 // lock, nudge, reset pose; the selection count and the weight legend.
 
 import { bindCurrent, bindPathText, bindSettings, refreshCompare, weightShape } from '../app/binding';
+import { framePart } from '../app/camera';
 import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
 import { selectedCount } from '../app/store';
@@ -157,9 +158,7 @@ export function mount(app: App): void {
     const viewer = app.viewer;
     const t = report && lines[key](report);
     if (!viewer || !t) return;
-    const ok = t.polygon !== undefined ? viewer.frameCagePolygon(t.polygon) : viewer.frameMeshVertex(t.vertex!);
-    if (!ok) return;
-    app.viewport?.request();
+    if (!framePart(t.polygon !== undefined ? viewer.cagePolygonFocus(t.polygon) : viewer.meshVertexFocus(t.vertex!))) return;
     hints.set(`Framed the first ${t.what}: ${t.polygon !== undefined ? `face ${t.polygon}` : `vertex ${t.vertex}`}. Frame (F) shows the whole character again.`);
   };
   for (const key of Object.keys(lines)) {

@@ -1,29 +1,27 @@
-// The Camera panel: frame, save / restore a view, copy / apply the camera as text.
+// The Camera panel: frame, save / restore a view, copy / apply the camera as text. The camera and
+// the saved view are app state (store.camera, store.savedCamera).
 
-import { linkCameras } from '../app/binding';
 import type { App } from '../app/context';
+import { currentCameraText, setCameraText } from '../app/camera';
 import type { AppActions } from '../app/tools';
 import { $, hideMessage, hints, showMessage } from '../app/ui';
 import { errorMessage } from '../format';
 
 export function mount(app: App, actions: AppActions): void {
-  const v = () => app.viewer!;
-  const redraw = () => {
-    app.viewport?.request();
-    linkCameras(app.viewer);
-  };
   const camText = $<HTMLTextAreaElement>('cam-text');
+  const restore = $<HTMLButtonElement>('cam-restore');
+  app.store.subscribe(['savedCamera'], (st) => (restore.disabled = !st.savedCamera));
   $('cam-frame').addEventListener('click', () => actions.run('frame'));
   $('cam-save').addEventListener('click', () => {
-    v().saveCamera();
-    $<HTMLButtonElement>('cam-restore').disabled = false;
+    app.store.set({ savedCamera: app.store.state.camera });
     hints.set('View saved.');
   });
-  $('cam-restore').addEventListener('click', () => {
-    if (v().restoreCamera()) redraw();
+  restore.addEventListener('click', () => {
+    const saved = app.store.state.savedCamera;
+    if (saved) app.store.set({ camera: saved });
   });
   $('cam-copy').addEventListener('click', async () => {
-    camText.value = v().cameraText();
+    camText.value = currentCameraText();
     try {
       await navigator.clipboard.writeText(camText.value);
       hints.set('Camera copied to the clipboard.');
@@ -43,9 +41,8 @@ export function mount(app: App, actions: AppActions): void {
       }
     }
     try {
-      v().setCameraText(text);
+      setCameraText(text);
       hideMessage();
-      redraw();
     } catch (e) {
       showMessage(`Camera: ${errorMessage(e)}`);
     }

@@ -1,6 +1,7 @@
 // The Compare panel: split view with the same cage under two coordinates, or a second cage.
 
-import { ensureViewer2, linkCameras, refreshCompare } from '../app/binding';
+import { ensureViewer2, refreshCompare } from '../app/binding';
+import { frameModel } from '../app/camera';
 import type { App } from '../app/context';
 import type { CompareMode } from '../app/store';
 import { $, filePicker, showMessage } from '../app/ui';
@@ -20,9 +21,7 @@ export function mount(app: App): void {
       // The views changed width: re-frame once the canvases have their new size.
       requestAnimationFrame(() =>
         requestAnimationFrame(() => {
-          app.viewer?.frame();
-          linkCameras(app.viewer);
-          app.viewport?.request();
+          frameModel();
         }),
       );
     });

@@ -25,7 +25,6 @@ pub struct Viewer {
     camera: Camera,
     style: Style,
     bbox: Option<(Vec3, Vec3)>,
-    saved: Option<Camera>,
     /// The character as given (#V×6 rest vertices, #F×3 triangles), to re-shade deformed poses.
     rest_vertices: Vec<f32>,
     pub(crate) triangles: Vec<u32>,
@@ -64,7 +63,6 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         camera: Camera::default(),
         style: Style::default(),
         bbox: None,
-        saved: None,
         rest_vertices: Vec::new(),
         triangles: Vec::new(),
         cage: None,
@@ -96,9 +94,9 @@ impl Viewer {
     }
 
     /// Show a mesh: `vertices` #V×6 (position, normal), `triangles` #F×3, `edges` #E×2,
-    /// `bbox` [minx, miny, minz, maxx, maxy, maxz]. `frame`: re-centre the camera on it.
+    /// `bbox` [minx, miny, minz, maxx, maxy, maxz]. The camera is the app's (see `setCamera`).
     #[wasm_bindgen(js_name = setMesh)]
-    pub fn set_mesh(&mut self, vertices: &[f32], triangles: &[u32], edges: &[u32], bbox: &[f32], frame: bool) {
+    pub fn set_mesh(&mut self, vertices: &[f32], triangles: &[u32], edges: &[u32], bbox: &[f32]) {
         self.gpu.set_mesh(vertices, triangles, edges);
         self.rest_vertices = vertices.to_vec();
         self.triangles = triangles.to_vec();
@@ -109,11 +107,7 @@ impl Viewer {
         // The offenders' vertex indices were the old character's.
         self.clear_offenders();
         if bbox.len() == 6 {
-            let b = (Vec3::new(bbox[0], bbox[1], bbox[2]), Vec3::new(bbox[3], bbox[4], bbox[5]));
-            self.bbox = Some(b);
-            if frame {
-                self.camera.reset_view(b.0, b.1, self.aspect());
-            }
+            self.bbox = Some((Vec3::new(bbox[0], bbox[1], bbox[2]), Vec3::new(bbox[3], bbox[4], bbox[5])));
         }
     }
 
@@ -160,11 +154,6 @@ impl Viewer {
 }
 
 impl Viewer {
-    pub(super) fn aspect(&self) -> f32 {
-        let (w, h) = self.gpu.size();
-        w as f32 / h.max(1) as f32
-    }
-
     pub(super) fn show_rest_character(&mut self) {
         if !self.rest_vertices.is_empty() {
             self.gpu.update_vertices(&self.rest_vertices);

@@ -1,6 +1,6 @@
 //! Viewer bindings of the validity highlight ([`cagelab_edit::validity_view`]): the Cage panel
 //! hands over the offenders of the current cage's report; the viewer draws them (red faces on the
-//! cage as posed, dots on the character's rest vertices) and frames one on request. A new cage or
+//! cage as posed, dots on the character's rest vertices) and gives the box around one to frame. A new cage or
 //! character clears them until the panel gives the new report's.
 
 use super::Viewer;
@@ -46,31 +46,31 @@ impl Viewer {
         vec![faces as u32, self.offenders.dot_count() as u32]
     }
 
-    /// Frame cage polygon `i` as posed (viewing direction kept). False when there is no such polygon.
-    #[wasm_bindgen(js_name = frameCagePolygon)]
-    pub fn frame_cage_polygon(&mut self, i: usize) -> bool {
-        let Some(c) = self.cage.as_ref() else { return false };
-        let Some(poly) = c.cage.polygons.get(i) else { return false };
-        let pts: Vec<DVec3> = poly.iter().map(|&k| c.pose.current[k as usize]).collect();
-        self.frame_points(pts)
+    /// The box to frame cage polygon `i` as posed and its surroundings: [lo xyz, hi xyz], empty
+    /// when there is no such polygon. The app frames it (its camera: a `framePart` move).
+    #[wasm_bindgen(js_name = cagePolygonFocus)]
+    pub fn cage_polygon_focus(&self, i: usize) -> Vec<f32> {
+        let Some(c) = self.cage.as_ref() else { return Vec::new() };
+        let Some(poly) = c.cage.polygons.get(i) else { return Vec::new() };
+        self.focus_of(poly.iter().map(|&k| c.pose.current[k as usize]).collect())
     }
 
-    /// Frame vertex `i` of the character (rest position) and its surroundings. False when none.
-    #[wasm_bindgen(js_name = frameMeshVertex)]
-    pub fn frame_mesh_vertex(&mut self, i: usize) -> bool {
-        let Some(v) = self.rest_vertices.get(6 * i..6 * i + 3) else { return false };
-        self.frame_points(vec![DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)])
+    /// The box to frame vertex `i` of the character (rest position), like `cagePolygonFocus`.
+    #[wasm_bindgen(js_name = meshVertexFocus)]
+    pub fn mesh_vertex_focus(&self, i: usize) -> Vec<f32> {
+        let Some(v) = self.rest_vertices.get(6 * i..6 * i + 3) else { return Vec::new() };
+        self.focus_of(vec![DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)])
     }
 }
 
 impl Viewer {
-    fn frame_points(&mut self, pts: Vec<DVec3>) -> bool {
+    fn focus_of(&self, pts: Vec<DVec3>) -> Vec<f32> {
         let (slo, shi) = self.bbox.unwrap_or((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)));
         let diag = (shi - slo).length() as f64;
-        let Some((lo, hi)) = focus_box(pts, FOCUS_FRAC * diag) else { return false };
-        let a = self.aspect();
-        self.camera.frame_part(lo.as_vec3(), hi.as_vec3(), a, slo, shi);
-        true
+        match focus_box(pts, FOCUS_FRAC * diag) {
+            Some((lo, hi)) => [lo.to_array(), hi.to_array()].concat().into_iter().map(|x| x as f32).collect(),
+            None => Vec::new(),
+        }
     }
 
     /// Re-make the highlight (after the offenders, the character or a switch changed): the dots at
