@@ -100,19 +100,8 @@ export type ExportArgs = MeshFile & {
 
 type Op<A, R> = { args: A; result: R };
 
-/** The Cage generation panel's inputs: the skeleton (#N×3 nodes, #E×2 edges, #N radii or empty),
- * its bending nodes (#B×2 branch id, t) and the settings (seeds and their circle radius as a
- * fraction of the max ball; symmetry 'auto' | 'off'). */
-export type CageGenArgs = MeshFile & {
-  nodes: Float64Array;
-  edges: Uint32Array;
-  radii: Float64Array;
-  bending: Float64Array;
-  sides: number;
-  seeds: number;
-  radiusFrac: number;
-  symmetry: string;
-};
+/** The Cage generation panel's inputs (declared in Rust: core/wasm/src/cage_gen.rs). */
+export type CageGenArgs = core.CageGenArgs;
 
 /** Every worker operation: its arguments and its result. */
 export type Ops = {

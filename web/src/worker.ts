@@ -20,9 +20,8 @@ type Out<K extends OpName> = { result: ResultOf<K>; transfer?: Transferable[] };
 /** The Cage generation ops (core/wasm/src/cage_gen.rs) on one set of inputs, progress labelled by stage. */
 function cageGen<W extends 'base' | 'sections'>(what: W, a: CageGenArgs, progress: Progress): W extends 'base' ? wasm.CageBase : wasm.CageSections {
   const p = (f: number, stage: string) => progress(f, stage);
-  const m = new Uint8Array(a.meshBytes);
   const f = what === 'base' ? wasm.cageGen : wasm.cageSections;
-  return f(m, a.meshName, a.nodes, a.edges, a.radii, a.bending, a.sides, a.seeds, a.radiusFrac, a.symmetry, p) as W extends 'base' ? wasm.CageBase : wasm.CageSections;
+  return f(a, p) as W extends 'base' ? wasm.CageBase : wasm.CageSections;
 }
 /** One handler per op of the protocol, typed by it. */
 type Handlers = {

@@ -11,6 +11,8 @@ use cagelab_mesh::{io, DVec3, TriMesh};
 use cagelab_skeleton::bending::BendingNode;
 use cagelab_skeleton::{branches, Skeleton};
 use js_sys::{Float64Array, Uint32Array};
+use serde::Deserialize;
+use tsify_next::Tsify;
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
@@ -90,67 +92,59 @@ fn stage_progress(progress: &js_sys::Function) -> impl FnMut(f64, &str) + '_ {
     }
 }
 
-/// The Cage generation panel's base complex (Generate); [`cage_sections`] gives the preview's
-/// sections from the same inputs. Skeleton `nodes` #N×3,
-/// `edges` #E×2, `radii` #N or empty; bending nodes `bending` #B×2 (branch id, t); `seeds`,
-/// `radiusFrac`: the section seeds and their circle radius (fraction of the max ball);
-/// `symmetry`: "auto" | "off"; `progress(fraction, stage)` with stages "field", "symmetry plane",
-/// "control nodes", "sections", "symmetry", "tubes", "branch joints", "assemble", "done".
+/// The Cage generation panel's inputs, one JS object (the worker's `CageGenArgs`): the character
+/// file, the skeleton (`nodes` #N×3, `edges` #E×2, `radii` #N or empty), its bending nodes
+/// (`bending` #B×2: branch id, t) and the settings (`seeds` and their circle radius `radiusFrac`
+/// as a fraction of the max ball; `symmetry`).
+#[derive(Tsify, Deserialize)]
+#[tsify(from_wasm_abi)]
+#[serde(rename_all = "camelCase")]
+pub struct CageGenArgs {
+    #[tsify(type = "ArrayBuffer")]
+    #[serde(with = "serde_bytes")]
+    pub mesh_bytes: Vec<u8>,
+    pub mesh_name: String,
+    #[tsify(type = "Float64Array")]
+    pub nodes: Vec<f64>,
+    #[tsify(type = "Uint32Array")]
+    pub edges: Vec<u32>,
+    #[tsify(type = "Float64Array")]
+    pub radii: Vec<f64>,
+    #[tsify(type = "Float64Array")]
+    pub bending: Vec<f64>,
+    pub sides: usize,
+    pub seeds: usize,
+    pub radius_frac: f64,
+    pub symmetry: Symmetry,
+}
+
+/// Symmetry of the generated cage: detect a plane (`auto`) or none (`off`).
+#[derive(Tsify, Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+pub enum Symmetry {
+    Auto,
+    Off,
+}
+
+/// The base complex (Generate); [`cage_sections`] gives the preview's sections from the same
+/// inputs. `progress(fraction, stage)` with stages "field", "symmetry plane", "control nodes",
+/// "sections", "symmetry", "tubes", "branch joints", "assemble", "done".
 ///
 /// Results: [`CageBase`] and [`CageSections`] (core/wasm/src/results.rs).
-#[allow(clippy::too_many_arguments)]
 #[wasm_bindgen(js_name = cageGen)]
-pub fn cage_gen(
-    mesh_bytes: &[u8],
-    mesh_name: &str,
-    nodes: &[f64],
-    edges: &[u32],
-    radii: &[f64],
-    bending: &[f64],
-    sides: usize,
-    seeds: usize,
-    radius_frac: f64,
-    symmetry: &str,
-    progress: &js_sys::Function,
-) -> Result<CageBase, JsError> {
-    let inp = inputs(mesh_bytes, mesh_name, nodes, edges, radii, bending, sides, seeds, radius_frac, symmetry)?;
-    base(mesh_bytes, mesh_name, &inp, progress)
+pub fn cage_gen(args: CageGenArgs, progress: &js_sys::Function) -> Result<CageBase, JsError> {
+    base(&args.mesh_bytes, &args.mesh_name, &inputs(&args)?, progress)
 }
 
 /// The sections `cageGen` would cut with the same inputs (the panel's preview), without the cage.
-#[allow(clippy::too_many_arguments)]
 #[wasm_bindgen(js_name = cageSections)]
-pub fn cage_sections(
-    mesh_bytes: &[u8],
-    mesh_name: &str,
-    nodes: &[f64],
-    edges: &[u32],
-    radii: &[f64],
-    bending: &[f64],
-    sides: usize,
-    seeds: usize,
-    radius_frac: f64,
-    symmetry: &str,
-    progress: &js_sys::Function,
-) -> Result<CageSections, JsError> {
-    let inp = inputs(mesh_bytes, mesh_name, nodes, edges, radii, bending, sides, seeds, radius_frac, symmetry)?;
-    sections(mesh_bytes, mesh_name, &inp, progress)
+pub fn cage_sections(args: CageGenArgs, progress: &js_sys::Function) -> Result<CageSections, JsError> {
+    sections(&args.mesh_bytes, &args.mesh_name, &inputs(&args)?, progress)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn inputs(
-    mesh_bytes: &[u8],
-    mesh_name: &str,
-    nodes: &[f64],
-    edges: &[u32],
-    radii: &[f64],
-    bending: &[f64],
-    sides: usize,
-    seeds: usize,
-    radius_frac: f64,
-    symmetry: &str,
-) -> Result<Inputs, JsError> {
+fn inputs(a: &CageGenArgs) -> Result<Inputs, JsError> {
     let err = |m: String| JsError::new(&m);
+    let (nodes, edges, radii, bending) = (&a.nodes, &a.edges, &a.radii, &a.bending);
     let n = nodes.len() / 3;
     if !nodes.len().is_multiple_of(3) || !edges.len().is_multiple_of(2) || !bending.len().is_multiple_of(2) || (!radii.is_empty() && radii.len() != n)
     {
@@ -169,14 +163,13 @@ fn inputs(
             .map_err(|e| err(format!("bending node {}: {e}", i + 1)))?;
         bn.push(node);
     }
-    let symmetry = match symmetry {
-        "auto" => SymmetryMode::Auto,
-        "off" => SymmetryMode::Off,
-        s => return Err(err(format!("symmetry must be auto or off, not {s}"))),
+    let symmetry = match a.symmetry {
+        Symmetry::Auto => SymmetryMode::Auto,
+        Symmetry::Off => SymmetryMode::Off,
     };
-    let opts = BaseOptions { sides, seeds, radius_frac, symmetry, ..Default::default() };
+    let opts = BaseOptions { sides: a.sides, seeds: a.seeds, radius_frac: a.radius_frac, symmetry, ..Default::default() };
     let key: Key =
-        (mesh_name.to_string(), mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
+        (a.mesh_name.clone(), a.mesh_bytes.len(), nodes.iter().map(|x| x.to_bits()).collect(), edges.to_vec());
     Ok(Inputs { skel, bending: bn, opts, key })
 }
 

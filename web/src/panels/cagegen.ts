@@ -46,14 +46,15 @@ export function mount(app: App): void {
     return v === 'automatic' || v === 'rig' ? { k: kept[v], current: false } : { k: s.skeleton, current: true };
   };
   // Settings and skeleton as the worker wants them (`live`: the Skeleton tool's mid-drag state).
-  const settings = (): { sides: number; seeds: number; radiusFrac: number; symmetry: string } | string => {
+  const settings = (): Pick<CageGenArgs, 'sides' | 'seeds' | 'radiusFrac' | 'symmetry'> | string => {
     const sides = Number($<HTMLInputElement>('cagegen-sides').value);
     const seeds = Number($<HTMLInputElement>('cagegen-seeds').value);
     const radiusFrac = Number($<HTMLInputElement>('cagegen-radius').value);
     if (!Number.isInteger(sides) || sides < 3 || sides > 12) return 'Sides must be a whole number from 3 to 12.';
     if (!Number.isInteger(seeds) || seeds < sides || seeds > 200) return `Seeds must be a whole number from Sides (${sides}) to 200.`;
     if (!(radiusFrac > 0 && radiusFrac < 1)) return 'The seed radius must be a fraction between 0 and 1 (thesis: 0.2).';
-    return { sides, seeds, radiusFrac, symmetry: $<HTMLSelectElement>('cagegen-symmetry').value };
+    const symmetry = $<HTMLSelectElement>('cagegen-symmetry').value === 'off' ? 'off' : 'auto';
+    return { sides, seeds, radiusFrac, symmetry };
   };
   const genArgs = (live: boolean): CageGenArgs | string | null => {
     const { model } = s;
