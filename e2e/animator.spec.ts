@@ -13,7 +13,7 @@ import { canvasImage, diffFraction, dismiss, dropFile, loadBeast, openApp, share
 async function moveHandles(page: Page, count: number, d: [number, number, number]): Promise<void> {
   await page.evaluate((count) => {
     const app = (window as any).__cagelab;
-    const p: number[] = Array.from(app.viewer.cagePositions());
+    const p: number[] = Array.from(app.pose());
     const order = Array.from({ length: p.length / 3 }, (_, i) => i).sort((a, b) => p[3 * b] - p[3 * a]);
     app.select(order.slice(0, count));
   }, count);

@@ -164,18 +164,18 @@ test('bench: frame time while dragging a beast handle (MVC and Green)', async ({
       const v = app.viewer;
       app.select([7]);
       const c = document.getElementById('canvas')!;
-      v.beginEdit();
+      app.beginEdit();
       const frames = 40;
       let cpu = 0;
       const t0 = await new Promise<number>((r) => requestAnimationFrame(r));
       for (let i = 0; i < frames; i++) {
         const t = performance.now();
-        v.dragTranslate(i % 2 ? 3 : -3, 2, c.clientHeight, -1);
+        app.editPose({ kind: 'translate', dx: i % 2 ? 3 : -3, dy: 2, h: c.clientHeight, axis: -1 });
         v.render();
         cpu += performance.now() - t;
         await new Promise<number>((r) => requestAnimationFrame(r));
       }
-      v.undo();
+      app.undoPose();
       return { interval: (performance.now() - t0) / frames, cpu: cpu / frames };
     });
   const mvc = await run();
@@ -223,7 +223,6 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
   const r = await page.evaluate(async () => {
     const app = (window as any).__cagelab;
     const v = app.viewer;
-    const canvas = document.getElementById('canvas')!;
     // A 317×317 sphere grid (100,489 vertices, 199,712 triangles) and a 200-vertex cage around it.
     const n = 317;
     const rows = n * n;
@@ -241,7 +240,7 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
         const a = j * n + i;
         tris.push(a, a + 1, a + n + 1, a, a + n + 1, a + n);
       }
-    v.setMesh(vert, new Uint32Array(tris), new Uint32Array(0), new Float32Array([-1, -1, -1, 1, 1, 1]), true);
+    v.setMesh(vert, new Uint32Array(tris), new Uint32Array(0), new Float32Array([-1, -1, -1, 1, 1, 1]));
     const around = 20;
     const rings = 10;
     const cols = around * rings;
@@ -263,17 +262,19 @@ test('bench: deformation of 100k vertices × 200 handles per frame, GPU compute 
     const limits = v.gpuStorageLimits();
     const frames = async (count: number, all: boolean) => {
       v.setSelection(new Uint8Array(cols).map((_: number, i: number) => (all || i === 7 ? 1 : 0)));
-      v.beginEdit();
+      // The viewer draws the pose it is given: a drag step moves the selected handles a little.
+      const pose = Float64Array.from(cage);
       let cpu = 0;
       const t0 = await new Promise<number>((r) => requestAnimationFrame(r));
       for (let i = 0; i < count; i++) {
         const t = performance.now();
-        v.dragTranslate(i % 2 ? 3 : -3, 2, canvas.clientHeight, -1);
+        for (let k = 0; k < cols; k++) if (all || k === 7) pose[3 * k] += i % 2 ? 0.01 : -0.01;
+        v.setPose(pose, false);
         v.render();
         cpu += performance.now() - t;
         await new Promise<number>((r) => requestAnimationFrame(r));
       }
-      v.undo();
+      v.setPose(Float64Array.from(cage), true);
       return { interval: (performance.now() - t0) / count, cpu: cpu / count };
     };
     const out: Record<string, unknown> = { rows, cols, limits, path: v.deformPath() };

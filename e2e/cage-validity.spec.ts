@@ -187,7 +187,7 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   const h = await page.evaluate(() => {
     const v = (window as any).__cagelab.viewer;
     const c = document.getElementById('canvas') as HTMLCanvasElement;
-    const n = v.cagePositions().length / 3;
+    const n = (window as any).__cagelab.pose().length / 3;
     let best = { i: -1, x: -1, y: 0 };
     for (let i = 0; i < n; i++) {
       const p = v.handleScreen(i, c.clientWidth, c.clientHeight);

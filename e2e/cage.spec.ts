@@ -34,7 +34,7 @@ async function rightmostHandle(page: Page): Promise<{ i: number; x: number; y: n
     const app = (window as any).__cagelab;
     const v = app.viewer;
     const c = document.getElementById('canvas')!;
-    const n = v.cagePositions().length / 3;
+    const n = (window as any).__cagelab.pose().length / 3;
     let best = { i: -1, x: -1, y: 0 };
     for (let i = 0; i < n; i++) {
       const p = v.handleScreen(i, c.clientWidth, c.clientHeight);
@@ -210,7 +210,7 @@ test('split view: two coordinates side by side, linked cameras, edits applied to
   expect(diffFraction(right0, right2)).toBeGreaterThan(0.01);
   const pose = await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+    return [Array.from(app.pose()), Array.from(app.pose('right'))];
   });
   expect(pose[1]).toEqual(pose[0]);
 });
@@ -222,7 +222,7 @@ test('the posed cage saves as OBJ / OFF / PLY and loads back with the same pose'
   await page.keyboard.press('a');
   await page.locator('#nudge-x').fill('0.05');
   await page.click('#btn-nudge');
-  const posed = await page.evaluate(() => Array.from((window as any).__cagelab.viewer.cagePositions() as Float64Array));
+  const posed = await page.evaluate(() => Array.from((window as any).__cagelab.pose() as Float64Array));
   for (const format of ['obj', 'off', 'ply']) {
     await page.selectOption('#cage-format', format);
     const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#btn-save-cage')]);
@@ -254,7 +254,7 @@ test('split view with two cages: each view is posed on its own', async ({ page }
   if (await page.locator('#message').isVisible()) await page.click('#message-close');
   const before = await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+    return [Array.from(app.pose()), Array.from(app.pose('right'))];
   });
   // The two views show different cages.
   expect(before[1]).not.toEqual(before[0]);
@@ -265,7 +265,7 @@ test('split view with two cages: each view is posed on its own', async ({ page }
   await page.click('#btn-nudge');
   const after = await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    return [Array.from(app.viewer.cagePositions()), Array.from(app.viewer2.cagePositions())];
+    return [Array.from(app.pose()), Array.from(app.pose('right'))];
   });
   expect(after[0]).toEqual(before[0]);
   const moved = (after[1] as number[]).map((x, i) => x - (before[1] as number[])[i]);

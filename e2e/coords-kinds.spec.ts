@@ -17,10 +17,10 @@ async function loadBeast(page: Page): Promise<void> {
 async function pose(page: Page): Promise<void> {
   await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    const p = new Float64Array(app.viewer.cagePositions());
+    const p = Float64Array.from(app.pose());
     p[0] += 0.05;
     p[1] += 0.02;
-    app.viewer.mirrorPose(p);
+    app.setPose(p);
     app.viewport.request();
   });
   await settle(page);

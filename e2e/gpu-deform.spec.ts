@@ -7,12 +7,11 @@ import { canvasImage, diffFraction, openApp } from './helpers';
 async function drag(page: Page): Promise<void> {
   await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    const v = app.viewer;
     const c = document.getElementById('canvas')!;
     app.select([5, 6, 7, 8, 9]);
-    v.beginEdit();
-    for (let i = 0; i < 8; i++) v.dragTranslate(-6, -9, c.clientHeight, -1);
-    v.dragRotate(25, 10, -1);
+    app.beginEdit();
+    for (let i = 0; i < 8; i++) app.editPose({ kind: 'translate', dx: -6, dy: -9, h: c.clientHeight, axis: -1 });
+    app.editPose({ kind: 'rotate', dx: 25, dy: 10, axis: -1 });
     app.viewport.request();
   });
 }
@@ -54,7 +53,7 @@ test('GPU deformation draws what the CPU path draws (MVC and Green)', async ({ p
     if (kind === 'green') {
       await page.evaluate(() => {
         const app = (window as any).__cagelab;
-        app.viewer.undo();
+        app.undoPose();
         app.viewport.request();
       });
       const back = await canvasImage(page);

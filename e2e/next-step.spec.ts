@@ -14,9 +14,9 @@ test('the first-visit hint follows drop → cage → bind → pose, and × hides
   await expect(hint).toContainText('pose', { timeout: 30_000 });
   await page.evaluate(() => {
     const app = (window as any).__cagelab;
-    const p = new Float64Array(app.viewer.cagePositions());
+    const p = Float64Array.from(app.pose());
     p[0] += 0.05;
-    app.viewer.mirrorPose(p);
+    app.setPose(p);
     app.app.store.touch('edits');
   });
   await expect(hint).toContainText('press I', { timeout: 30_000 });

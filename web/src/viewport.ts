@@ -1,8 +1,8 @@
-// Canvas input and the render loop. Camera input goes to the app as moves (`onCameraMove`: the
-// app's camera changes and the Viewer is given it); cage edits go to the wasm Viewer; frames are
-// drawn on demand, at most once per animation frame.
+// Canvas input and the render loop. Camera input and cage edits go to the app as inputs
+// (`onCameraMove`, `onPoseEdit`: the app's camera or pose changes and the Viewer is given it);
+// frames are drawn on demand, at most once per animation frame.
 
-import type { CameraInput, Viewer } from '../pkg/cagelab_web.js';
+import type { CameraInput, PoseInput, Viewer } from '../pkg/cagelab_web.js';
 import type { Mode } from './app/store';
 
 export type Hints = { set(text: string): void; idle(): void };
@@ -68,6 +68,10 @@ export class Viewport {
   selectedCount: () => number = () => 0;
   /** A camera input from this view (`w`×`h` CSS px): the app moves its camera. */
   onCameraMove: (input: CameraInput, w: number, h: number) => void = () => {};
+  /** A deform drag / wheel burst starts: true when the app takes it (one undo step). */
+  onPoseBegin: () => boolean = () => false;
+  /** One deform step: the app edits its pose. */
+  onPoseEdit: (input: PoseInput) => void = () => {};
   /** Double-click: frame the character. */
   onFrameRequest: () => void = () => {};
   /** Called for a left click without drag in camera mode (x, y in CSS px of the canvas). */
@@ -205,11 +209,11 @@ export class Viewport {
     if (d.mode === 'deform' && d.button !== 1) {
       if (!d.editing) {
         if (dx === 0 && dy === 0) return;
-        d.editing = this.viewer.beginEdit();
+        d.editing = this.onPoseBegin();
         if (!d.editing) return;
       }
-      if (d.button === 0) this.viewer.dragRotate(dx, dy, this.axis);
-      else this.viewer.dragTranslate(dx, dy, this.canvas.clientHeight, this.axis);
+      const axis = this.axis;
+      this.onPoseEdit(d.button === 0 ? { kind: 'rotate', dx, dy, axis } : { kind: 'translate', dx, dy, h: this.canvas.clientHeight, axis });
       this.onCageChange();
     } else if ((d.mode === 'select' || d.mode === 'deselect') && d.button === 0) {
       this.showBand(d.x0, d.y0, e.clientX, e.clientY);
@@ -280,8 +284,8 @@ export class Viewport {
       const now = performance.now();
       const fresh = now - this.lastWheelEdit > 400;
       this.lastWheelEdit = now;
-      if (!fresh || this.viewer.beginEdit()) {
-        this.viewer.scaleSelection(steps);
+      if (!fresh || this.onPoseBegin()) {
+        this.onPoseEdit({ kind: 'scale', steps });
         this.onCageChange();
       }
     } else {

@@ -213,6 +213,7 @@ pub fn interleave_with_normals(pos: &[f32], triangles: &[u32]) -> Vec<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::posing::PoseEdit;
     use cagelab_coords::mvc;
 
     /// Row-major f64 (rows × cols) to column-major f32, as the worker sends weights.
@@ -253,8 +254,7 @@ mod tests {
         assert!(v.bind(CoordsKind::Mvc, pts.len(), cols, wt.clone(), 99).is_err());
         v.bind(CoordsKind::Mvc, pts.len(), cols, wt, pts.len()).unwrap();
         v.pose.selected.iter_mut().for_each(|s| *s = true);
-        v.pose.begin_edit();
-        v.pose.translate(DVec3::new(1.0, 2.0, 3.0));
+        v.pose.edit(PoseEdit::Translate(DVec3::new(1.0, 2.0, 3.0)));
         let out = v.deformed().unwrap().unwrap();
         for (i, p) in pts.iter().enumerate() {
             let q = DVec3::new(out[i * 3] as f64, out[i * 3 + 1] as f64, out[i * 3 + 2] as f64);
@@ -272,8 +272,7 @@ mod tests {
         v.bind(CoordsKind::Mvc, pts.len(), cols, wt, pts.len()).unwrap();
         v.pose.selected[3] = true;
         for step in 0..100 {
-            v.pose.begin_edit();
-            v.pose.translate(DVec3::new(0.01, -0.02, 0.015 * (step % 3) as f64));
+            v.pose.edit(PoseEdit::Translate(DVec3::new(0.01, -0.02, 0.015 * (step % 3) as f64)));
             let inc = v.deformed_incremental().unwrap().unwrap().to_vec();
             let full = v.deformed().unwrap().unwrap();
             let err = inc.iter().zip(&full).map(|(a, b)| (a - b).abs()).fold(0f32, f32::max);
@@ -293,8 +292,7 @@ mod tests {
         v.pose.selected[2] = true;
         let mut fulls = 0;
         for step in 0..(MAX_DELTAS + 5) {
-            v.pose.begin_edit();
-            v.pose.translate(DVec3::new(0.01, 0.02 * (step % 2) as f64, -0.01));
+            v.pose.edit(PoseEdit::Translate(DVec3::new(0.01, 0.02 * (step % 2) as f64, -0.01)));
             match v.gpu_pose().unwrap().unwrap() {
                 GpuPose::Delta(ch) => {
                     assert_eq!(ch.len(), 1, "one handle moved");

@@ -1,13 +1,49 @@
-//! Posing a cage (thesis §5.3): selection of handles, rigid-ish edits of the selection
-//! (translate, rotate about the selection's barycentre, scale about it), lock, undo / redo,
-//! reset to rest. Plain data and math, tested natively; the viewer calls it on input.
+//! Posing a cage (thesis §5.3): edits of the selected handles (translate, rotate about the
+//! selection's barycentre, scale about it) as pure functions of a pose, and picking handles on
+//! screen. Plain data and math, tested natively. The pose and its undo history are the app's
+//! (web/src/app/pose.ts): it asks [`edited`] for the next pose and gives it to the viewer.
 
 use cagelab_render::Camera;
 use glam::{DQuat, DVec3, Vec3};
 
-use crate::history::History;
+/// One edit of the selected handles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PoseEdit {
+    /// Move by this vector.
+    Translate(DVec3),
+    /// Rotate by `angle` radians about `axis` through the selection's barycentre.
+    Rotate { axis: DVec3, angle: f64 },
+    /// Scale about the selection's barycentre (factor > 0).
+    Scale(f64),
+}
 
-/// The cage's pose and the handle selection.
+/// Barycentre of the handles flagged in `selected` (#C) of `pose` (#C×3); None when none is.
+pub fn barycentre(pose: &[DVec3], selected: &[bool]) -> Option<DVec3> {
+    let (sum, n) = pose.iter().zip(selected).filter(|(_, s)| **s).fold((DVec3::ZERO, 0usize), |(a, n), (p, _)| (a + *p, n + 1));
+    (n > 0).then(|| sum / n as f64)
+}
+
+/// The pose (#C×3) after `edit` of the handles flagged in `selected` (#C); the others keep their
+/// positions. A degenerate edit (no selection, zero axis, non-positive or non-finite factor)
+/// returns the pose unchanged.
+pub fn edited(pose: &[DVec3], selected: &[bool], edit: PoseEdit) -> Vec<DVec3> {
+    let f: Box<dyn Fn(DVec3) -> DVec3> = match (edit, barycentre(pose, selected)) {
+        (_, None) => return pose.to_vec(),
+        (PoseEdit::Translate(d), _) => Box::new(move |p| p + d),
+        (PoseEdit::Rotate { axis, angle }, Some(c)) => match axis.try_normalize() {
+            Some(ax) => {
+                let q = DQuat::from_axis_angle(ax, angle);
+                Box::new(move |p| c + q * (p - c))
+            }
+            None => return pose.to_vec(),
+        },
+        (PoseEdit::Scale(k), Some(c)) if k.is_finite() && k > 0.0 => Box::new(move |p| c + (p - c) * k),
+        (PoseEdit::Scale(_), _) => return pose.to_vec(),
+    };
+    pose.iter().zip(selected.iter().chain(std::iter::repeat(&false))).map(|(p, s)| if *s { f(*p) } else { *p }).collect()
+}
+
+/// The cage's pose as drawn and the handle selection (both given by the app).
 ///
 /// * `rest`: #C×3 rest positions (what coordinates were bound to).
 /// * `current`: #C×3 posed positions.
@@ -17,8 +53,6 @@ pub struct Pose {
     pub rest: Vec<DVec3>,
     pub current: Vec<DVec3>,
     pub selected: Vec<bool>,
-    pub locked: bool,
-    history: History<Vec<DVec3>>,
 }
 
 /// How a rubber band or click changes the selection.
@@ -31,7 +65,7 @@ pub enum SelectOp {
 impl Pose {
     pub fn new(rest: Vec<DVec3>) -> Pose {
         let n = rest.len();
-        Pose { current: rest.clone(), rest, selected: vec![false; n], ..Default::default() }
+        Pose { current: rest.clone(), rest, selected: vec![false; n] }
     }
 
     pub fn selected_indices(&self) -> Vec<usize> {
@@ -40,86 +74,17 @@ impl Pose {
 
     /// Barycentre of the selected handles (None when nothing is selected).
     pub fn barycentre(&self) -> Option<DVec3> {
-        let s = self.selected_indices();
-        (!s.is_empty()).then(|| s.iter().map(|&i| self.current[i]).sum::<DVec3>() / s.len() as f64)
+        barycentre(&self.current, &self.selected)
     }
 
-    /// Start an edit: remember the pose for undo. Call once per drag / nudge, not per event.
-    /// Returns false (and records nothing) when the cage is locked or nothing is selected.
-    pub fn begin_edit(&mut self) -> bool {
-        if self.locked || !self.selected.iter().any(|s| *s) {
-            return false;
-        }
-        self.history.push(self.current.clone());
-        true
-    }
-
-    fn apply(&mut self, f: impl Fn(DVec3) -> DVec3) {
-        if self.locked {
-            return;
-        }
-        for i in 0..self.current.len() {
-            if self.selected[i] {
-                self.current[i] = f(self.current[i]);
-            }
-        }
-    }
-
-    /// Move the selection by `d`.
-    pub fn translate(&mut self, d: DVec3) {
-        self.apply(|p| p + d);
-    }
-
-    /// Rotate the selection by `angle` radians about `axis` through its barycentre.
-    pub fn rotate(&mut self, axis: DVec3, angle: f64) {
-        let (Some(c), Some(axis)) = (self.barycentre(), axis.try_normalize()) else { return };
-        let q = DQuat::from_axis_angle(axis, angle);
-        self.apply(|p| c + q * (p - c));
-    }
-
-    /// Scale the selection by `s` about its barycentre.
-    pub fn scale(&mut self, s: f64) {
-        let Some(c) = self.barycentre() else { return };
-        if !(s.is_finite() && s > 0.0) {
-            return;
-        }
-        self.apply(|p| c + (p - c) * s);
-    }
-
-    pub fn undo(&mut self) -> bool {
-        self.step(true)
-    }
-
-    pub fn redo(&mut self) -> bool {
-        self.step(false)
-    }
-
-    /// Undo (or redo): swap the current pose with the stored one; false when there is none.
-    fn step(&mut self, undo: bool) -> bool {
-        let cur = std::mem::take(&mut self.current);
-        let r = if undo { self.history.undo(cur) } else { self.history.redo(cur) };
-        let done = r.is_ok();
-        self.current = r.unwrap_or_else(|p| p);
-        done
-    }
-
-    /// Back to the rest pose (undoable).
-    pub fn reset(&mut self) {
-        if self.current != self.rest {
-            self.history.push(std::mem::replace(&mut self.current, self.rest.clone()));
-        }
+    /// Apply `edit` to the selection ([`edited`]).
+    pub fn edit(&mut self, edit: PoseEdit) {
+        self.current = edited(&self.current, &self.selected, edit);
     }
 
     /// Make the current pose the new rest pose (for "Rebind" after editing with no coordinates).
     pub fn rebase(&mut self) {
         self.rest = self.current.clone();
-    }
-
-    pub fn can_undo(&self) -> bool {
-        self.history.can_undo()
-    }
-    pub fn can_redo(&self) -> bool {
-        self.history.can_redo()
     }
 
     /// The handle nearest to pixel (x, y) within `radius_px`, in a w×h view.
@@ -219,45 +184,32 @@ mod tests {
         let mut p = square();
         p.selected = vec![true, true, true, false];
         let c = p.barycentre().unwrap();
-        assert!(p.begin_edit());
-        p.rotate(DVec3::Z, 0.7);
+        p.edit(PoseEdit::Rotate { axis: DVec3::Z, angle: 0.7 });
         assert!((p.barycentre().unwrap() - c).length() < 1e-12);
         assert!(((p.current[0] - p.current[1]).length() - 1.0).abs() < 1e-12);
         assert_eq!(p.current[3], DVec3::Y, "unselected handle untouched");
     }
 
     #[test]
-    fn scale_and_translate_then_undo_redo_reset() {
-        let mut p = square();
-        p.selected[2] = true;
-        p.selected[1] = true;
-        assert!(p.begin_edit());
-        p.scale(2.0);
-        assert!(((p.current[1] - p.current[2]).length() - 2.0).abs() < 1e-12);
-        let scaled = p.current.clone();
-        assert!(p.begin_edit());
-        p.translate(DVec3::Z);
-        assert!(p.undo());
-        assert_eq!(p.current, scaled);
-        assert!(p.undo());
-        assert_eq!(p.current, p.rest);
-        assert!(!p.undo());
-        assert!(p.redo());
-        assert_eq!(p.current, scaled);
-        p.reset();
-        assert_eq!(p.current, p.rest);
-        assert!(p.undo());
-        assert_eq!(p.current, scaled);
-    }
-
-    #[test]
-    fn lock_prevents_edits() {
-        let mut p = square();
-        p.selected[0] = true;
-        p.locked = true;
-        assert!(!p.begin_edit());
-        p.translate(DVec3::X);
-        assert_eq!(p.current, p.rest);
+    fn edits_move_only_the_selection_and_leave_their_input_alone() {
+        let rest = square().current;
+        let sel = [false, true, true, false];
+        let scaled = edited(&rest, &sel, PoseEdit::Scale(2.0));
+        assert!(((scaled[1] - scaled[2]).length() - 2.0).abs() < 1e-12);
+        assert_eq!(barycentre(&scaled, &sel), barycentre(&rest, &sel), "scaled about the barycentre");
+        let moved = edited(&scaled, &sel, PoseEdit::Translate(DVec3::Z));
+        for i in 0..4 {
+            let want = if sel[i] { scaled[i] + DVec3::Z } else { rest[i] };
+            assert_eq!(moved[i], want);
+        }
+        assert_eq!(rest, square().current);
+        // Degenerate edits change nothing.
+        assert_eq!(edited(&rest, &[false; 4], PoseEdit::Translate(DVec3::X)), rest);
+        assert_eq!(edited(&rest, &sel, PoseEdit::Scale(0.0)), rest);
+        assert_eq!(edited(&rest, &sel, PoseEdit::Scale(f64::NAN)), rest);
+        assert_eq!(edited(&rest, &sel, PoseEdit::Rotate { axis: DVec3::ZERO, angle: 1.0 }), rest);
+        // A short selection counts as unselected past its end.
+        assert_eq!(edited(&rest, &[true], PoseEdit::Translate(DVec3::X))[1], rest[1]);
     }
 
     #[test]

@@ -28,3 +28,5 @@ pub mod cage_valid;
 pub mod anim;
 #[cfg(target_arch = "wasm32")]
 pub mod camera;
+#[cfg(target_arch = "wasm32")]
+pub mod pose_edit;

@@ -9,6 +9,7 @@ import { CancelledError, type BoundKind, type CageArrays, type Weights } from '.
 import { Viewport } from '../viewport';
 import { app } from './context';
 import { frameModel, moveCamera, showCamera } from './camera';
+import { beginEdit, editPose } from './pose';
 import { attachSelection } from './selection';
 import type { WeightCache } from './store';
 import { $, hints, progress, showMessage } from './ui';
@@ -163,7 +164,7 @@ export function weightShape(kind: BoundKind): { rows: number; cols: number } | n
 export function mirrorEdits(): void {
   const { viewer, viewer2 } = app;
   if (s().compare.mode !== 'coords' || !viewer || !viewer2 || !viewer2.hasCage()) return;
-  viewer2.mirrorPose(new Float64Array(viewer.cagePositions()));
+  viewer2.setPose(s().pose, true);
   viewer2.setSelection(s().selection);
   app.viewport2?.request();
 }
@@ -187,6 +188,8 @@ export async function ensureViewer2(): Promise<Viewer | null> {
   vp.mode = s().mode;
   vp.onCameraMove = moveCamera;
   vp.onFrameRequest = frameModel;
+  vp.onPoseBegin = () => beginEdit('right');
+  vp.onPoseEdit = (input) => editPose('right', input);
   vp.onActivate = () => (s().compare.active = 'right');
   vp.onCageChange = () => app.store.set({ edits: s().edits + 1 });
   attachSelection(vp, 'right');
@@ -227,6 +230,7 @@ export async function refreshCompare(): Promise<void> {
   } else if (cmp.cage2) {
     const p = cmp.cage2.parsed;
     if (!viewer2.hasCage()) viewer2.setCage(p);
+    viewer2.setPose(s().pose2, true);
     const coords = s().coords;
     kind = coords === 'none' ? null : coords;
     if (kind && !p.closedError) w = await weightsFor(kind, p, cmp.weights2);

@@ -6,6 +6,7 @@ import { currentCameraText } from './camera';
 import { app } from './context';
 import { loadBytes, loadCageBytes } from './load';
 import { saveNow, snapshot } from './persist';
+import { poseHooks } from './pose';
 import { selectionHooks } from './selection';
 import { actions } from './tools';
 
@@ -23,6 +24,7 @@ export function exposeHooks(): void {
       bindSettings,
       gpuBindRaw,
       ...selectionHooks,
+      ...poseHooks,
       snapshot,
       saveNow,
       /** The app's camera as text (what projects and share links store). */

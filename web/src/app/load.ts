@@ -10,6 +10,7 @@ import { bindCurrent, refreshCompare } from './binding';
 import { frontView } from './camera';
 import { app } from './context';
 import { prepareLoad, storageFailed } from './persist';
+import { restPose } from './pose';
 import { hideMessage, hints, progress, showMessage } from './ui';
 
 const s = () => app.store.state;
@@ -80,6 +81,7 @@ export function clearCage(): void {
   replaced.length = 0;
   app.viewer?.clearCage();
   app.store.set({ cage: null, weights: {}, bound: '', selection: new Uint8Array(0) });
+  restPose('left', null);
 }
 
 export async function loadSample(id: string): Promise<void> {
@@ -154,6 +156,7 @@ async function installCage(cage: CageState): Promise<void> {
   const fork = s().cage?.parsed.vertices !== parsed.vertices ? await prepareLoad('cage', name) : null;
   app.viewer?.setCage(parsed);
   app.store.set({ cage: { name, parsed }, weights: {}, bound: '', selection: new Uint8Array(parsed.vertices) });
+  restPose('left', parsed.positions);
   hideMessage();
   hints.set(`Loaded the cage ${name}: ${formatCount(parsed.vertices)} vertices, ${formatCount(parsed.polygons)} faces.`);
   app.viewport?.request();

@@ -31,7 +31,7 @@ export function snapshot(): Project {
   const c = st.cage;
   const cage =
     c && v
-      ? { name: c.name, rest: Array.from(c.parsed.positions), sizes: Array.from(c.parsed.sizes), indices: Array.from(c.parsed.indices), pose: Array.from(v.cagePositions()) }
+      ? { name: c.name, rest: Array.from(c.parsed.positions), sizes: Array.from(c.parsed.sizes), indices: Array.from(c.parsed.indices), pose: Array.from(st.pose) }
       : null;
   return {
     ...st.project,

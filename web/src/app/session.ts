@@ -13,6 +13,7 @@ import { frameModel, keepInView, setCameraText } from './camera';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
+import { setPose } from './pose';
 import { setSelection } from './selection';
 import { mergeDisplay, selectionFrom } from './store';
 import { host } from './tools';
@@ -123,7 +124,7 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
       const cage = { positions: Float64Array.from(c.rest), sizes: Uint32Array.from(c.sizes), indices: Uint32Array.from(c.indices) };
       const text = await app.worker.run('cageText', { cage, format: 'obj' });
       if (await loadCageBytes(c.name, new TextEncoder().encode(text).buffer as ArrayBuffer)) {
-        viewer.mirrorPose(Float64Array.from(c.pose));
+        setPose('left', Float64Array.from(c.pose));
         mirrorEdits();
         app.store.set({ edits: s().edits + 1 });
       }

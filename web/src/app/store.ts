@@ -116,6 +116,15 @@ export type AppState = {
    * two-coordinates mode). The app's: the viewers are given it to draw and to pose with, never
    * asked for it. A new cage starts with none. */
   selection: Uint8Array;
+  /** The cage as posed, #C×3 (the left view's; both views' in two-coordinates mode). The app's:
+   * edits ask the core for the next pose (app/pose.ts), the viewers are given it to draw. */
+  pose: Float64Array;
+  /** The right view's own cage as posed (two-cages mode). */
+  pose2: Float64Array;
+  /** Lock cage: no pose edit starts. */
+  locked: boolean;
+  /** The app's undo history of pose edits (Ctrl+Z / Ctrl+Shift+Z). */
+  history: History<PoseStep>;
   /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
   edits: number;
   samples: Sample[];
@@ -154,6 +163,10 @@ export function initialState(): AppState {
     savedCamera: null,
     mode: 'camera',
     selection: new Uint8Array(0),
+    pose: new Float64Array(0),
+    pose2: new Float64Array(0),
+    locked: false,
+    history: new History<PoseStep>(200),
     edits: 0,
     samples: [],
     backend: '',
@@ -163,6 +176,53 @@ export function initialState(): AppState {
     help: false,
     forked: null,
   };
+}
+
+/** A pose before an edit, and whose it is (`pose`: the cage; `pose2`: the right view's own cage). */
+export type PoseStep = { key: 'pose' | 'pose2'; pose: Float64Array };
+
+/** Snapshot undo / redo (like core/edit's History): the state before each edit is pushed; undo
+ * gives it back and keeps the current one for redo. At most `limit` undo steps. */
+export class History<T> {
+  private undos: T[] = [];
+  private redos: T[] = [];
+  constructor(readonly limit: number) {}
+
+  /** Record the state before an edit; clears redo. */
+  push(before: T): void {
+    this.undos.push(before);
+    this.redos = [];
+    if (this.undos.length > this.limit) this.undos.shift();
+  }
+
+  /** The state to go back to, or null; `current(prev)` is the state now, of the same kind as `prev`. */
+  undo(current: (prev: T) => T): T | null {
+    const prev = this.undos.pop();
+    if (prev === undefined) return null;
+    this.redos.push(current(prev));
+    return prev;
+  }
+
+  redo(current: (next: T) => T): T | null {
+    const next = this.redos.pop();
+    if (next === undefined) return null;
+    this.undos.push(current(next));
+    return next;
+  }
+
+  /** Forget the steps for which `gone` holds (e.g. the poses of a cage that was replaced). */
+  drop(gone: (step: T) => boolean): void {
+    this.undos = this.undos.filter((x) => !gone(x));
+    this.redos = this.redos.filter((x) => !gone(x));
+  }
+
+  get canUndo(): boolean {
+    return this.undos.length > 0;
+  }
+
+  get canRedo(): boolean {
+    return this.redos.length > 0;
+  }
 }
 
 /** `flags` with the handles `indices` selected (op 'add') or not ('remove'), as a new array;

@@ -4,6 +4,7 @@
 import { ACTIONS, Actions, type ActionHost } from './actions';
 import { mirrorEdits } from './binding';
 import { frameModel, frontView, moveCamera } from './camera';
+import { beginEdit, editPose, mountPose, redoPose, setPose, undoPose } from './pose';
 import { undoCageReplacement } from './load';
 import { app } from './context';
 import { poseOf } from '../project';
@@ -41,14 +42,14 @@ export const host: ActionHost = {
     if (s().mode === 'skeleton') app.skeleton?.undo();
     else {
       // Pose edits first; once none is left, a generated cage gives back the one it replaced.
-      if (!app.act().undo() && undoCageReplacement()) return;
+      if (!undoPose() && undoCageReplacement()) return;
       cageEdited();
     }
   },
   redo() {
     if (s().mode === 'skeleton') app.skeleton?.redo();
     else {
-      app.act().redo();
+      redoPose();
       cageEdited();
     }
   },
@@ -96,17 +97,17 @@ export function attachViewport(): void {
   vp.onActivate = () => (s().compare.active = 'left');
   vp.onCameraMove = moveCamera;
   vp.onFrameRequest = frameModel;
+  vp.onPoseBegin = () => beginEdit('left');
+  vp.onPoseEdit = (input) => editPose('left', input);
   attachSelection(vp, 'left');
   mountSelection();
+  mountPose();
 }
 
 /** Show the cage at rest + offsets (playback, scrubbing, a clicked key, video frames); no undo step. */
 export function showOffsets(off: Float64Array): void {
-  const v = app.viewer;
   const rest = app.store.state.cage?.parsed.positions;
-  if (!v || !rest) return;
-  if (rest.length !== off.length) return;
-  v.mirrorPose(poseOf(off, rest));
+  if (!rest || rest.length !== off.length) return;
+  setPose('left', poseOf(off, rest));
   mirrorEdits();
-  app.viewport?.request();
 }

@@ -307,11 +307,10 @@ export class Animator {
 export function mount(app: App): void {
   const { store } = app;
   const s = store.state;
-  const v = () => app.viewer!;
   let own = false;
   const animator = new Animator({
     anim: () => s.project.anim,
-    currentOffsets: () => (s.cage ? offsetsOf(v().cagePositions(), s.cage.parsed.positions) : null),
+    currentOffsets: () => (s.cage ? offsetsOf(s.pose, s.cage.parsed.positions) : null),
     showOffsets,
     changed: () => {
       own = true;

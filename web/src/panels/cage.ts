@@ -3,6 +3,8 @@
 
 import { bindCurrent, bindPathText, bindSettings, refreshCompare, weightShape } from '../app/binding';
 import { framePart } from '../app/camera';
+import { nudge, resetPose } from '../app/pose';
+import { activeSide } from '../app/selection';
 import type { App } from '../app/context';
 import { loadCageFile } from '../app/load';
 import { selectedCount } from '../app/store';
@@ -54,7 +56,7 @@ export function mount(app: App): void {
     const c = s.cage;
     if (!c) return;
     const format = $<HTMLSelectElement>('cage-format').value;
-    const cage = { positions: new Float64Array(v().cagePositions()), sizes: c.parsed.sizes, indices: c.parsed.indices };
+    const cage = { positions: s.pose, sizes: c.parsed.sizes, indices: c.parsed.indices };
     try {
       const text = await app.worker.run('cageText', { cage, format });
       downloadText(text, `${stem(c.name)}_posed.${format}`);
@@ -78,7 +80,7 @@ export function mount(app: App): void {
     if (!c) return;
     const oldRest = c.parsed.positions;
     // The posed cage becomes the rest cage.
-    const newRest = new Float64Array(v().cagePositions());
+    const newRest = s.pose.slice();
     try {
       v().rebaseCage();
     } catch (e) {
@@ -92,18 +94,18 @@ export function mount(app: App): void {
     void bindCurrent().then(refreshCompare);
   });
   const lock = $<HTMLInputElement>('lock-cage');
-  lock.addEventListener('change', () => v().setLocked(lock.checked));
+  lock.addEventListener('change', () => store.set({ locked: lock.checked }));
   const hidden = $<HTMLInputElement>('select-hidden');
   hidden.addEventListener('change', () => {
     if (app.viewport) app.viewport.selectHidden = hidden.checked;
   });
   button('btn-nudge').addEventListener('click', () => {
     const n = (id: string) => Number($<HTMLInputElement>(id).value) || 0;
-    if (!app.act().nudge(n('nudge-x'), n('nudge-y'), n('nudge-z'))) hints.set('Select handles first (or unlock the cage).');
+    if (!nudge(activeSide(), n('nudge-x'), n('nudge-y'), n('nudge-z'))) hints.set('Select handles first (or unlock the cage).');
     cageEdited();
   });
   button('btn-reset-pose').addEventListener('click', () => {
-    app.act().resetPose();
+    resetPose(activeSide());
     cageEdited();
   });
   // Dropping a file onto the Cage panel loads it as a cage.

@@ -2,6 +2,7 @@
 
 import { ensureViewer2, refreshCompare } from '../app/binding';
 import { frameModel } from '../app/camera';
+import { restPose } from '../app/pose';
 import type { App } from '../app/context';
 import type { CompareMode } from '../app/store';
 import { $, filePicker, showMessage } from '../app/ui';
@@ -42,6 +43,7 @@ export function mount(app: App): void {
       cmp().weights2 = {};
       cmp().selection2 = new Uint8Array(parsed.vertices);
       app.store.touch('compare');
+      restPose('right', parsed.positions);
       $('cage2-info').textContent = `Right cage: ${f.name}, ${formatCount(parsed.vertices)} vertices. Each view is posed on its own.`;
       if (parsed.closedError) showMessage(`${f.name}: ${parsed.closedError}`, 'warning');
       await refreshCompare();

@@ -30,9 +30,8 @@ export function mount(app: App): void {
   let done = remembered();
   const posed = (): boolean => {
     const rest = app.store.state.cage?.parsed.positions;
-    const v = app.viewer;
-    if (!rest || !v) return false;
-    const p = v.cagePositions();
+    const p = app.store.state.pose;
+    if (!rest || p.length !== rest.length) return false;
     for (let i = 0; i < rest.length; i++) if (p[i] !== rest[i]) return true;
     return false;
   };
@@ -57,6 +56,6 @@ export function mount(app: App): void {
     remember();
     update();
   });
-  app.store.subscribe(['model', 'cage', 'coords', 'weights', 'edits', 'project'], update);
+  app.store.subscribe(['model', 'cage', 'coords', 'weights', 'edits', 'pose', 'project'], update);
   update();
 }

@@ -68,12 +68,6 @@ impl Viewer {
         self.cage.as_ref().map(|c| c.cage.positions.iter().flat_map(|p| p.to_array()).collect()).unwrap_or_default()
     }
 
-    /// Posed cage positions (#C×3).
-    #[wasm_bindgen(js_name = cagePositions)]
-    pub fn cage_positions(&self) -> Vec<f64> {
-        self.cage.as_ref().map(|c| c.pose.current.iter().flat_map(|p| p.to_array()).collect()).unwrap_or_default()
-    }
-
     /// Make the posed cage the rest cage (Rebind after editing with no coordinates).
     #[wasm_bindgen(js_name = rebaseCage)]
     pub fn rebase_cage(&mut self) -> Result<(), JsError> {

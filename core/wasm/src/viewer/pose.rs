@@ -1,20 +1,13 @@
-//! Posing the viewer's cage: picking handles (the selection is the app's: the front end decides
-//! and sets it, the viewer draws it and moves what is selected), drags, nudges, undo / redo.
+//! The viewer's cage as posed: picking handles, and drawing the pose and selection the app gives
+//! it (both are app state: web/src/app/pose.ts edits the pose with `poseEdit` and keeps its undo
+//! history; the viewer is never asked for them).
 
 use super::Viewer;
-use cagelab_edit::posing::{drag_rotation, drag_translation};
 use glam::DVec3;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
 impl Viewer {
-    #[wasm_bindgen(js_name = setLocked)]
-    pub fn set_locked(&mut self, on: bool) {
-        if let Some(c) = self.cage.as_mut() {
-            c.pose.locked = on;
-        }
-    }
-
     /// The handle under (x, y) CSS px in a w×h view (the nearest in front), or -1. The front end
     /// changes its selection and gives it back with `setSelection`.
     #[wasm_bindgen(js_name = pickHandle)]
@@ -48,16 +41,24 @@ impl Viewer {
         }
     }
 
-    /// Mirror another view's pose: set the posed cage positions (#C×3) without an undo step.
-    /// Ignored when the vertex count differs.
-    #[wasm_bindgen(js_name = mirrorPose)]
-    pub fn mirror_pose(&mut self, positions: &[f64]) {
+    /// Draw the cage posed at `positions` (#C×3, the app's pose) and deform the character with
+    /// it. `exact`: a jump (undo, redo, reset, a key shown), so the character is recomputed in
+    /// full, bit for bit as for that pose before; otherwise (a drag step) only the columns of
+    /// the handles that moved are updated. Ignored when the vertex count differs.
+    #[wasm_bindgen(js_name = setPose)]
+    pub fn set_pose(&mut self, positions: &[f64], exact: bool) {
         let Some(c) = self.cage.as_mut() else { return };
         if positions.len() != c.pose.current.len() * 3 {
             return;
         }
-        c.pose.current = positions.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
-        c.invalidate();
+        let p: Vec<DVec3> = positions.chunks_exact(3).map(|p| DVec3::new(p[0], p[1], p[2])).collect();
+        if !exact && p == c.pose.current {
+            return;
+        }
+        c.pose.current = p;
+        if exact {
+            c.invalidate();
+        }
         self.after_edit();
     }
 
@@ -71,82 +72,6 @@ impl Viewer {
             }
         }
         self.update_cage_overlay();
-    }
-
-    /// Start a drag / wheel / nudge edit (one undo step). False when locked or nothing selected.
-    #[wasm_bindgen(js_name = beginEdit)]
-    pub fn begin_edit(&mut self) -> bool {
-        self.cage.as_mut().is_some_and(|c| c.pose.begin_edit())
-    }
-
-    /// Right drag in deform mode: translate the selection. `axis`: -1 free, 0/1/2 = camera x/y/z.
-    #[wasm_bindgen(js_name = dragTranslate)]
-    pub fn drag_translate(&mut self, dx: f32, dy: f32, h: f32, axis: i32) {
-        let Some(c) = self.cage.as_mut() else { return };
-        let Some(at) = c.pose.barycentre() else { return };
-        let d = drag_translation(&self.camera, h, at, dx, dy, (axis >= 0).then_some(axis as usize));
-        c.pose.translate(d);
-        self.after_edit();
-    }
-
-    /// Left drag in deform mode: rotate the selection about its barycentre.
-    #[wasm_bindgen(js_name = dragRotate)]
-    pub fn drag_rotate(&mut self, dx: f32, dy: f32, axis: i32) {
-        let Some(c) = self.cage.as_mut() else { return };
-        let (ax, angle) = drag_rotation(&self.camera, dx, dy, (axis >= 0).then_some(axis as usize));
-        c.pose.rotate(ax, angle);
-        self.after_edit();
-    }
-
-    /// Wheel in deform mode: scale the selection about its centroid by 1.05^steps.
-    #[wasm_bindgen(js_name = scaleSelection)]
-    pub fn scale_selection(&mut self, steps: f32) {
-        let Some(c) = self.cage.as_mut() else { return };
-        c.pose.scale(1.05f64.powf(steps as f64));
-        self.after_edit();
-    }
-
-    /// Exact move of the selection by (dx, dy, dz) in world units (one undo step).
-    pub fn nudge(&mut self, dx: f64, dy: f64, dz: f64) -> bool {
-        if !self.begin_edit() {
-            return false;
-        }
-        if let Some(c) = self.cage.as_mut() {
-            c.pose.translate(DVec3::new(dx, dy, dz));
-        }
-        self.after_edit();
-        true
-    }
-
-    pub fn undo(&mut self) -> bool {
-        let done = self.cage.as_mut().is_some_and(|c| {
-            c.invalidate();
-            c.pose.undo()
-        });
-        if done {
-            self.after_edit();
-        }
-        done
-    }
-
-    pub fn redo(&mut self) -> bool {
-        let done = self.cage.as_mut().is_some_and(|c| {
-            c.invalidate();
-            c.pose.redo()
-        });
-        if done {
-            self.after_edit();
-        }
-        done
-    }
-
-    #[wasm_bindgen(js_name = resetPose)]
-    pub fn reset_pose(&mut self) {
-        if let Some(c) = self.cage.as_mut() {
-            c.invalidate();
-            c.pose.reset();
-        }
-        self.after_edit();
     }
 }
 
