@@ -54,7 +54,7 @@ function afterFirstPaint(ms = 600): Promise<void> {
 }
 
 async function start(): Promise<void> {
-  setupNarrow();
+  setupNarrow(app.store);
   toolbar.mount(app, actions);
   modelPanel.mount(app);
   projectPanel.mount(app);

@@ -2,23 +2,24 @@
 // and closes the panel drawer, and a Play button on the view mirrors the Animator's, so a share-link
 // recipient can play the animation without opening the drawer.
 
+import type { Store } from './app/store';
+
 const $ = (id: string) => document.getElementById(id) as HTMLElement;
 
-export function setupNarrow(): void {
+/** The drawer is store.drawer (Esc closes it: the 'drawer-close' action). */
+export function setupNarrow(store: Store): void {
   const app = $('app');
   const toggle = $('btn-panels');
-  const setOpen = (open: boolean) => {
+  const show = (open: boolean) => {
     app.dataset.drawer = open ? 'open' : 'closed';
     toggle.setAttribute('aria-expanded', String(open));
     toggle.textContent = open ? 'Close panels' : 'Panels';
   };
-  setOpen(false);
-  toggle.addEventListener('click', () => setOpen(app.dataset.drawer !== 'open'));
+  show(store.state.drawer);
+  store.subscribe(['drawer'], (s) => show(s.drawer));
+  toggle.addEventListener('click', () => store.set({ drawer: !store.state.drawer }));
   // A touch on the view closes the drawer (it covers most of a phone's screen).
-  $('viewport').addEventListener('pointerdown', () => setOpen(false));
-  document.addEventListener('keydown', (e) => {
-    if (e.key === 'Escape' && app.dataset.drawer === 'open') setOpen(false);
-  });
+  $('viewport').addEventListener('pointerdown', () => store.state.drawer && store.set({ drawer: false }));
 
   const play = $('btn-play') as HTMLButtonElement;
   const fab = $('fab-play') as HTMLButtonElement;

@@ -121,6 +121,17 @@ describe('Actions keymap', () => {
     expect(calls).toEqual(['play', 'help:true', 'help:false', 'mode:camera']);
   });
 
+  it('Esc closes the panels drawer (narrow screens) before it changes the tool: one listener for both', () => {
+    const { host, calls, store } = fakeHost();
+    const a = new Actions(host, ACTIONS);
+    store.set({ drawer: true, mode: 'deform' });
+    expect(a.handleKey(key('Escape'))).toBe(true);
+    expect(store.state.drawer).toBe(false);
+    expect(calls).toEqual([]);
+    a.handleKey(key('Escape'));
+    expect(calls).toEqual(['mode:camera']);
+  });
+
   it('run performs by id only when enabled', () => {
     const { host, calls } = fakeHost();
     const a = new Actions(host, ACTIONS);

@@ -61,6 +61,14 @@ const mode = (id: string, label: string, m: Mode, key: string, tool: Tool = 'Eve
 export const ACTIONS: Action<ActionHost>[] = [
   { id: 'help', label: 'Show this help', tool: 'Help', keys: [{ key: '?' }], perform: (h) => h.setHelp(!h.helpOpen()) },
   { id: 'help-close', label: 'Close the help', tool: 'Help', keys: [{ key: 'escape' }], enabled: (h) => h.helpOpen(), perform: (h) => h.setHelp(false) },
+  {
+    id: 'drawer-close',
+    label: 'Close the panels drawer (narrow screens)',
+    tool: 'Every tool',
+    keys: [{ key: 'escape' }],
+    enabled: (h) => h.store.state.drawer,
+    perform: (h) => h.store.set({ drawer: false }),
+  },
   // The Skeleton tool's keys come first: in that tool X deletes instead of constraining to x.
   {
     id: 'skeleton-delete',

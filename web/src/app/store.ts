@@ -137,6 +137,8 @@ export type AppState = {
   savedAt: number;
   /** The keyboard-and-mouse help overlay is open. */
   help: boolean;
+  /** The panels drawer is open (narrow screens; see narrow.ts). */
+  drawer: boolean;
   /** The project a load last set aside when it started a new one (the Project panel offers it). */
   forked: Fork | null;
 };
@@ -174,6 +176,7 @@ export function initialState(): AppState {
     restoring: false,
     savedAt: 0,
     help: false,
+    drawer: false,
     forked: null,
   };
 }
