@@ -30,8 +30,11 @@ export class WorkerClient<O extends OpMap = Ops> {
   private nextId = 1;
   private queue: Pending[] = [];
   private running: Pending | null = null;
-  /** Called whenever a task starts or ends (for busy indicators). */
-  onBusyChange: (busy: boolean, op?: string) => void = () => {};
+  /**
+   * Called whenever a task starts or ends (for busy indicators), and when one is queued behind a
+   * running task (`queued`; `op` is the queued one).
+   */
+  onBusyChange: (busy: boolean, op?: string, queued?: boolean) => void = () => {};
   /** Number of worker (re)starts, for diagnostics and tests. */
   starts = 0;
 
@@ -53,8 +56,10 @@ export class WorkerClient<O extends OpMap = Ops> {
   /** Run `op` in the worker. */
   run<K extends keyof O & string>(op: K, args: O[K]['args'], opts: TaskOptions = {}): Promise<O[K]['result']> {
     return new Promise((resolve, reject) => {
-      this.queue.push({ id: this.nextId++, op, args, opts, resolve: resolve as (v: unknown) => void, reject });
+      const p: Pending = { id: this.nextId++, op, args, opts, resolve: resolve as (v: unknown) => void, reject };
+      this.queue.push(p);
       this.pump();
+      if (this.running !== p) this.onBusyChange(true, op, true);
     });
   }
 
@@ -65,6 +70,11 @@ export class WorkerClient<O extends OpMap = Ops> {
   /** The op of the running task, if any. */
   get runningOp(): string | undefined {
     return this.running?.op;
+  }
+
+  /** The ops of the running task, then of the queued ones, in order. */
+  get ops(): string[] {
+    return [...(this.running ? [this.running.op] : []), ...this.queue.map((p) => p.op)];
   }
 
   /** Cancel the running task and everything queued. */

@@ -1,36 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { WorkerClient, type WorkerLike } from '../src/worker-client';
 import { CancelledError, WorkerCrashError } from '../src/protocol';
-
-/** A fake worker: records posts; the test answers through `reply`. */
-class FakeWorker implements WorkerLike {
-  onmessage: ((e: MessageEvent) => void) | null = null;
-  onerror: ((e: ErrorEvent) => void) | null = null;
-  posted: any[] = [];
-  terminated = false;
-  postMessage(m: unknown): void {
-    this.posted.push(m);
-  }
-  terminate(): void {
-    this.terminated = true;
-  }
-  reply(m: unknown): void {
-    this.onmessage?.({ data: m } as MessageEvent);
-  }
-}
-
-/** Any op name, any arguments: the client does not look inside them. */
-type TestOps = Record<string, { args: unknown; result: unknown }>;
-
-function setup() {
-  const workers: FakeWorker[] = [];
-  const c = new WorkerClient<TestOps>(() => {
-    const w = new FakeWorker();
-    workers.push(w);
-    return w;
-  });
-  return { c, workers };
-}
+import { fakeClient as setup } from './fake-worker';
 
 describe('WorkerClient', () => {
   it('runs tasks one at a time, in order, with progress', async () => {

@@ -4,10 +4,10 @@
 
 import type { Viewer } from '../../pkg/cagelab_web.js';
 import { BindPool, poolSize } from '../bind-pool';
-import { OP_LABELS } from '../protocol';
 import { Storage } from '../storage';
 import type { Viewport } from '../viewport';
 import { WorkerClient, type WorkerLike } from '../worker-client';
+import { busyLabel, busyShown, isBackground } from './busy';
 import { initialState, Store } from './store';
 import { $ } from './ui';
 
@@ -72,14 +72,14 @@ export function createApp() {
       return c.active === 'right' && c.mode === 'cages' && app.viewer2 ? app.viewer2 : app.viewer!;
     },
   };
-  // The section preview runs in the background (its own status line): no busy overlay for it.
-  const quiet = (op?: string) => op === 'cageSections';
-  worker.onBusyChange = pool.onBusyChange = (busy, op) => {
-    $('busy').hidden = !((busy && !quiet(op)) || (worker.busy && !quiet(worker.runningOp)) || pool.busy);
-    if (busy && !quiet(op)) {
-      $('busy-text').textContent = OP_LABELS[(op ?? '') as keyof typeof OP_LABELS] ?? 'Working…';
-      $<HTMLProgressElement>('busy-progress').removeAttribute('value');
-    }
+  // `queued`: the task waits behind the running one; it labels the overlay only when it is the
+  // first task waited for (behind background ones), else the running task keeps its label.
+  worker.onBusyChange = pool.onBusyChange = (busy: boolean, op?: string, queued?: boolean) => {
+    $('busy').hidden = !busyShown(worker.ops, pool.busy);
+    const label = busy ? busyLabel(op, queued ? worker.runningOp : undefined) : null;
+    if (label === null || (queued && worker.ops.find((o) => !isBackground(o)) !== op)) return;
+    $('busy-text').textContent = label;
+    $<HTMLProgressElement>('busy-progress').removeAttribute('value');
   };
   return app;
 }

@@ -150,12 +150,6 @@ export function mount(app: App): void {
     }
     const { symmetry } = args;
     const t0 = performance.now();
-    // A background preview (no overlay) may be building the field: Generate waits behind it, so
-    // show the overlay (and its Cancel, which drops both) now rather than when Generate starts.
-    if (app.worker.runningOp === 'cageSections') {
-      $('busy').hidden = false;
-      $('busy-text').textContent = 'Generating cage: waiting for the section preview…';
-    }
     try {
       const r = await app.worker.run('cageBase', args, {
         onProgress: (f, stage) => {
