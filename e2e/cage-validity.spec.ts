@@ -215,7 +215,7 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   expect(changed).toBeGreaterThan(0.001);
 });
 
-test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {
+test('Cage generation offers Suggest without bending nodes; a generated cage is one undo / redo step', async ({ page }) => {
   test.setTimeout(300_000);
   await dinopetForCageGen(page);
   await expect(page.locator('#btn-cagegen-suggest')).toBeHidden();
@@ -240,5 +240,10 @@ test('Cage generation offers Suggest without bending nodes; a generated cage is 
   await page.click('#btn-undo');
   await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v4);
   await expect(page.locator('#cv-status')).toHaveText(/^(VALID|INVALID)$/, { timeout: 60_000 });
-  console.log(`[cage-gen undo] ${v6} → undo → ${v4} vertices`);
+  // Redo (the app's one history kept the generated cage for it): the n = 6 cage again; Undo: n = 4.
+  await page.click('#btn-redo');
+  await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v6);
+  await page.click('#btn-undo');
+  await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v4);
+  console.log(`[cage-gen undo] ${v6} → undo → ${v4} → redo → ${v6} → undo → ${v4} vertices`);
 });

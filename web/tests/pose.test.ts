@@ -4,7 +4,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { cameraMove, defaultCamera, initSync, poseEdit } from '../pkg/cagelab_web.js';
-import { History, initialState, Store, type PoseStep } from '../src/app/store';
+import { History, initialState, stepNow, Store, type PoseStep } from '../src/app/store';
 
 beforeAll(() => {
   initSync({ module: readFileSync(join(__dirname, '..', 'pkg', 'cagelab_web_bg.wasm')) });
@@ -57,8 +57,9 @@ describe('pose edits', () => {
     expect(at(moved, 2)).toEqual([1.5, 1, 0.25]);
     expect(at(moved, 0)).toEqual([0, 0, 0]);
     expect(Array.from(before)).toEqual(Array.from(square()));
-    const prev = store.state.history.undo((p) => ({ key: p.key, pose: store.state.pose }));
-    expect(prev?.pose).toBe(before);
+    const prev = store.state.history.undo((p) => stepNow(store.state, p));
+    expect(prev).toEqual({ key: 'pose', pose: before });
+    expect(prev?.key === 'pose' && prev.pose).toBe(before);
   });
 
   it('a right drag moves the selection along the camera right axis; scale keeps its barycentre', () => {

@@ -9,6 +9,7 @@ import { saveNow, snapshot } from './persist';
 import { poseHooks } from './pose';
 import { selectionHooks } from './selection';
 import { actions } from './tools';
+import { undoHooks } from './undo';
 
 export function exposeHooks(): void {
   Object.assign(window, {
@@ -25,6 +26,7 @@ export function exposeHooks(): void {
       gpuBindRaw,
       ...selectionHooks,
       ...poseHooks,
+      ...undoHooks,
       snapshot,
       saveNow,
       /** The app's camera as text (what projects and share links store). */

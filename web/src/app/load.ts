@@ -3,7 +3,7 @@
 
 import { errorMessage, fileSizeProblem, formatCount, formatMs } from '../format';
 import type { ModelRef } from '../project';
-import type { CageState } from './store';
+import type { CageState, CageStep } from './store';
 import { CancelledError } from '../protocol';
 import { sha256Hex } from '../storage';
 import { bindCurrent, refreshCompare } from './binding';
@@ -36,7 +36,7 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
   const keep = bytes.slice(0);
   try {
     const mesh = await app.worker.run('parseMesh', { bytes, name }, { transfer: [bytes], onProgress: progress });
-    replaced.length = 0;
+    forgetCages();
     const v = app.viewer;
     v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox);
     v?.clearSkeleton();
@@ -78,7 +78,7 @@ export async function fetchSampleFile(file: string): Promise<ArrayBuffer> {
 }
 
 export function clearCage(): void {
-  replaced.length = 0;
+  forgetCages();
   app.viewer?.clearCage();
   app.store.set({ cage: null, weights: {}, bound: '', selection: new Uint8Array(0) });
   restPose('left', null);
@@ -102,9 +102,12 @@ export async function loadSample(id: string): Promise<void> {
   }
 }
 
-/** Cages replaced by a generated one (Generate, Auto cage), newest last: Ctrl+Z (once the pose
- * has nothing left to undo) brings the previous back. Any other cage load clears it. */
-const replaced: CageState[] = [];
+/** A cage replaced by a generated one (Generate, Auto cage) is a step of the app's one history
+ * (app/undo.ts): Undo brings it back, in turn with the pose edits. Any other cage or character
+ * load forgets those steps (a new cage's pose steps go anyway: restPose). */
+function forgetCages(): void {
+  s().history.drop((step) => step.key === 'cage');
+}
 
 /** Load a cage file. `undoable`: the current cage can be brought back by Undo (a generated cage). */
 export async function loadCageBytes(name: string, bytes: ArrayBuffer, undoable = false): Promise<boolean> {
@@ -120,13 +123,14 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer, undoable =
     // Recorded before installing: the new cage is current (and Undo may be pressed) as soon as it
     // is drawn, while its bind can take seconds.
     const prev = s().cage;
-    const pushed = undoable && !!prev;
-    if (pushed) replaced.push(prev);
-    else if (!undoable) replaced.length = 0;
+    const step: CageStep | null = undoable && prev ? { key: 'cage', cage: prev } : null;
+    if (step) s().history.push(step);
+    else if (!undoable) forgetCages();
     try {
       await installCage({ name, parsed });
     } catch (e) {
-      if (pushed && replaced[replaced.length - 1] === prev && s().cage === prev) replaced.pop();
+      // Failed before it was drawn: there is nothing to undo.
+      if (step && s().cage === prev) s().history.drop((x) => x === step);
       throw e;
     }
     return true;
@@ -137,15 +141,16 @@ export async function loadCageBytes(name: string, bytes: ArrayBuffer, undoable =
   }
 }
 
-/** Undo the last cage replacement (true: a previous cage is being restored). */
-export function undoCageReplacement(): boolean {
-  const prev = replaced.pop();
-  if (!prev) return false;
-  installCage(prev).then(
-    () => hints.set(`Undo: the previous cage ${prev.name} is back.`),
-    (e) => showMessage(`Undo: the previous cage could not be restored (${errorMessage(e)}).`),
+/** Bring back a cage the history recorded (`verb`: Undo or Redo); no cage: the cage is cleared. */
+export function restoreCage(cage: CageState | null, verb: 'Undo' | 'Redo'): void {
+  if (!cage) {
+    clearCage();
+    return;
+  }
+  installCage(cage).then(
+    () => hints.set(`${verb}: the cage ${cage.name} is back.`),
+    (e) => showMessage(`${verb}: the cage ${cage.name} could not be restored (${errorMessage(e)}).`),
   );
-  return true;
 }
 
 /** Make `cage` the current rest cage: draw it, bind it (when closed), warn about its problems. */

@@ -6,7 +6,7 @@
 import { poseEdit, type PoseInput } from '../../pkg/cagelab_web.js';
 import { app } from './context';
 import { selectionOf, type Side } from './selection';
-import { selectedCount } from './store';
+import { selectedCount, type PoseStep } from './store';
 
 const s = () => app.store.state;
 
@@ -74,17 +74,9 @@ export function resetPose(side: Side): void {
   setPose(side, rest.slice());
 }
 
-/** Undo the last pose edit (of either view); false when there is none. */
-export function undoPose(): boolean {
-  const step = s().history.undo((prev) => ({ key: prev.key, pose: s()[prev.key] }));
-  if (step) setKey(step.key, step.pose, true);
-  return !!step;
-}
-
-export function redoPose(): boolean {
-  const step = s().history.redo((next) => ({ key: next.key, pose: s()[next.key] }));
-  if (step) setKey(step.key, step.pose, true);
-  return !!step;
+/** Put back a pose the history recorded (undo / redo: drawn exactly). */
+export function applyPoseStep(step: PoseStep): void {
+  setKey(step.key, step.pose, true);
 }
 
 /** The views draw the store's poses: the left view store.pose, the right one its own (two cages)
@@ -105,12 +97,10 @@ export function mountPose(): void {
 }
 
 /** Test hooks: the pose as the app has it, setting it (as a shown key would), and edits as a
- * drag makes them. */
+ * drag makes them (undo / redo: app/undo.ts). */
 export const poseHooks = {
   pose: (side: Side = 'left') => poseOf(side),
   setPose: (p: ArrayLike<number>, side: Side = 'left') => setPose(side, Float64Array.from(p)),
   beginEdit: (side: Side = 'left') => beginEdit(side),
   editPose: (input: PoseInput, side: Side = 'left') => editPose(side, input),
-  undoPose,
-  redoPose,
 };

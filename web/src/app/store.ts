@@ -123,8 +123,9 @@ export type AppState = {
   pose2: Float64Array;
   /** Lock cage: no pose edit starts. */
   locked: boolean;
-  /** The app's undo history of pose edits (Ctrl+Z / Ctrl+Shift+Z). */
-  history: History<PoseStep>;
+  /** The app's one undo history (Ctrl+Z / Ctrl+Shift+Z): pose edits of either view and cage
+   * replacements, in the order they happened (app/undo.ts). */
+  history: History<Step>;
   /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
   edits: number;
   samples: Sample[];
@@ -168,7 +169,7 @@ export function initialState(): AppState {
     pose: new Float64Array(0),
     pose2: new Float64Array(0),
     locked: false,
-    history: new History<PoseStep>(200),
+    history: new History<Step>(200),
     edits: 0,
     samples: [],
     backend: '',
@@ -183,6 +184,15 @@ export function initialState(): AppState {
 
 /** A pose before an edit, and whose it is (`pose`: the cage; `pose2`: the right view's own cage). */
 export type PoseStep = { key: 'pose' | 'pose2'; pose: Float64Array };
+/** The cage a generated one replaced (Generate, Auto cage): undo brings it back. */
+export type CageStep = { key: 'cage'; cage: CageState | null };
+/** One undo step of the app's history. */
+export type Step = PoseStep | CageStep;
+
+/** What `state` has now of the kind `step` records (what undo keeps for redo, and back). */
+export function stepNow(state: AppState, step: Step): Step {
+  return step.key === 'cage' ? { key: 'cage', cage: state.cage } : { key: step.key, pose: state[step.key] };
+}
 
 /** Snapshot undo / redo (like core/edit's History): the state before each edit is pushed; undo
  * gives it back and keeps the current one for redo. At most `limit` undo steps. */

@@ -4,8 +4,8 @@
 import { ACTIONS, Actions, type ActionHost } from './actions';
 import { mirrorEdits } from './binding';
 import { frameModel, frontView, moveCamera } from './camera';
-import { beginEdit, editPose, mountPose, redoPose, setPose, undoPose } from './pose';
-import { undoCageReplacement } from './load';
+import { beginEdit, editPose, mountPose, setPose } from './pose';
+import { redo, undo } from './undo';
 import { app } from './context';
 import { poseOf } from '../project';
 import { attachSelection, mountSelection, selectAllOrNone } from './selection';
@@ -41,16 +41,14 @@ export const host: ActionHost = {
   undo() {
     if (s().mode === 'skeleton') app.skeleton?.undo();
     else {
-      // Pose edits first; once none is left, a generated cage gives back the one it replaced.
-      if (!undoPose() && undoCageReplacement()) return;
-      cageEdited();
+      // A cage step restores its cage (which announces itself); a pose step is a cage edit.
+      if (undo()?.key !== 'cage') cageEdited();
     }
   },
   redo() {
     if (s().mode === 'skeleton') app.skeleton?.redo();
     else {
-      redoPose();
-      cageEdited();
+      if (redo()?.key !== 'cage') cageEdited();
     }
   },
   canUndo() {

@@ -3,7 +3,8 @@
 // symmetry — computed in the worker and loaded as the cage (the usual cage rules apply: a new
 // vertex count forks a keyed project, the cage is bound right away). Cancel (the busy overlay)
 // keeps the previous cage: the cage is only replaced once the result is back. A generated cage is
-// one undo step (Undo, once the pose has nothing left to undo, brings back the cage it replaced).
+// one step of the app's undo history (app/undo.ts: after the pose edits made on it, Undo brings
+// back the cage it replaced, at rest; Redo the generated one).
 // While the panel is open, the sections of the current settings are drawn (section-preview.ts),
 // also while a bending node is dragged; Generate's progress bar names the stage.
 
