@@ -36,7 +36,7 @@ function winding(cage: { v: V3[]; f: number[][] }, p: V3): number {
 }
 /** The camera's target and distance from the viewer's `cagelab-camera 1 tx ty tz d …` text. */
 async function camera(page: import('@playwright/test').Page): Promise<{ target: V3; distance: number }> {
-  const t = (await page.evaluate(() => (window as any).__cagelab.viewer.cameraText())) as string;
+  const t = (await page.evaluate(() => (window as any).__cagelab.cameraText())) as string;
   const n = t.split(/\s+/).slice(2).map(Number);
   return { target: [n[0], n[1], n[2]], distance: n[3] };
 }
@@ -187,7 +187,7 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   const h = await page.evaluate(() => {
     const v = (window as any).__cagelab.viewer;
     const c = document.getElementById('canvas') as HTMLCanvasElement;
-    const n = v.cagePositions().length / 3;
+    const n = (window as any).__cagelab.pose().length / 3;
     let best = { i: -1, x: -1, y: 0 };
     for (let i = 0; i < n; i++) {
       const p = v.handleScreen(i, c.clientWidth, c.clientHeight);
@@ -215,7 +215,7 @@ test('Auto cage loads a cage with its validity report; Cancel mid-way keeps the 
   expect(changed).toBeGreaterThan(0.001);
 });
 
-test('Cage generation offers Suggest without bending nodes; a generated cage is one undo step', async ({ page }) => {
+test('Cage generation offers Suggest without bending nodes; a generated cage is one undo / redo step', async ({ page }) => {
   test.setTimeout(300_000);
   await dinopetForCageGen(page);
   await expect(page.locator('#btn-cagegen-suggest')).toBeHidden();
@@ -240,5 +240,10 @@ test('Cage generation offers Suggest without bending nodes; a generated cage is 
   await page.click('#btn-undo');
   await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v4);
   await expect(page.locator('#cv-status')).toHaveText(/^(VALID|INVALID)$/, { timeout: 60_000 });
-  console.log(`[cage-gen undo] ${v6} → undo → ${v4} vertices`);
+  // Redo (the app's one history kept the generated cage for it): the n = 6 cage again; Undo: n = 4.
+  await page.click('#btn-redo');
+  await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v6);
+  await page.click('#btn-undo');
+  await expect.poll(() => cageVertices(page), { timeout: 60_000 }).toBe(v4);
+  console.log(`[cage-gen undo] ${v6} → undo → ${v4} → redo → ${v6} → undo → ${v4} vertices`);
 });

@@ -5,6 +5,7 @@
 
 import './style.css';
 import init, { createViewer } from '../pkg/cagelab_web.js';
+import { mountCamera } from './app/camera';
 import { app } from './app/context';
 import { autosave } from './app/persist';
 import { exposeHooks } from './app/hooks';
@@ -53,7 +54,7 @@ function afterFirstPaint(ms = 600): Promise<void> {
 }
 
 async function start(): Promise<void> {
-  setupNarrow();
+  setupNarrow(app.store);
   toolbar.mount(app, actions);
   modelPanel.mount(app);
   projectPanel.mount(app);
@@ -84,6 +85,7 @@ async function start(): Promise<void> {
     };
     viewport.onError = (e) => showMessage(`Drawing failed: ${errorMessage(e)}`);
     attachViewport();
+    mountCamera();
     displayPanel.mount(app);
     cameraPanel.mount(app, actions);
     cagePanel.mount(app);

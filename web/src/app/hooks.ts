@@ -2,11 +2,14 @@
 // for users. e2e specs and benchmarks drive the app through them.
 
 import { bindSettings, gpuBindRaw } from './binding';
+import { currentCameraText } from './camera';
 import { app } from './context';
 import { loadBytes, loadCageBytes } from './load';
 import { saveNow, snapshot } from './persist';
+import { poseHooks } from './pose';
 import { selectionHooks } from './selection';
 import { actions } from './tools';
+import { undoHooks } from './undo';
 
 export function exposeHooks(): void {
   Object.assign(window, {
@@ -22,8 +25,12 @@ export function exposeHooks(): void {
       bindSettings,
       gpuBindRaw,
       ...selectionHooks,
+      ...poseHooks,
+      ...undoHooks,
       snapshot,
       saveNow,
+      /** The app's camera as text (what projects and share links store). */
+      cameraText: currentCameraText,
       get viewport() {
         return app.viewport;
       },

@@ -8,10 +8,12 @@ import { CancelledError, type ParsedSkeleton } from '../protocol';
 import { checkFragment, ShareLinkError } from '../share';
 import { askToFetch, checkModelUrl, fetchCapped } from '../remote-model';
 import { sha256Hex } from '../storage';
-import { linkCameras, mirrorEdits } from './binding';
+import { mirrorEdits } from './binding';
+import { frameModel, keepInView, setCameraText } from './camera';
 import { app } from './context';
 import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
+import { setPose } from './pose';
 import { setSelection } from './selection';
 import { mergeDisplay, selectionFrom } from './store';
 import { host } from './tools';
@@ -122,7 +124,7 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
       const cage = { positions: Float64Array.from(c.rest), sizes: Uint32Array.from(c.sizes), indices: Uint32Array.from(c.indices) };
       const text = await app.worker.run('cageText', { cage, format: 'obj' });
       if (await loadCageBytes(c.name, new TextEncoder().encode(text).buffer as ArrayBuffer)) {
-        viewer.mirrorPose(Float64Array.from(c.pose));
+        setPose('left', Float64Array.from(c.pose));
         mirrorEdits();
         app.store.set({ edits: s().edits + 1 });
       }
@@ -130,12 +132,11 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
     if (p.skeleton && skeleton && s().model) showSkeleton(p.skeleton.name, skeleton);
     if (p.camera) {
       try {
-        viewer.setCameraText(p.camera);
+        setCameraText(p.camera);
       } catch {
-        viewer.frame();
+        frameModel();
       }
     }
-    linkCameras(viewer);
     restoreView(p.view);
     app.store.touch('project');
     app.viewport?.request();
@@ -183,8 +184,7 @@ export async function openShareLink(fragment: string): Promise<boolean> {
   if (ok || s().pending) dropFragment();
   if (ok && app.viewer) {
     // The sender's camera, on a screen maybe narrower than theirs: the character stays whole.
-    app.viewer.keepInView();
-    app.viewport?.request();
+    keepInView();
   }
   return ok;
 }

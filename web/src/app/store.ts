@@ -4,7 +4,7 @@
 // web/tests/store.test.ts.
 
 import { newProject, type Coords, type ModelRef, type Project } from '../project';
-import type { BoundKind, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
+import type { BoundKind, CameraValue, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
 import type { Sample } from '../samples';
 
 /** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
@@ -57,6 +57,11 @@ export function defaultDisplay(): Display {
   };
 }
 
+/** The camera before any character is framed (core/render's `Camera::default`). */
+export function defaultCameraValue(): CameraValue {
+  return { target: [0, 0, 0], distance: 3, yaw: 0, pitch: 0, fovY: (40 * Math.PI) / 180, sceneRadius: 1 };
+}
+
 /** Display settings from a stored project: known keys with values of the right type only. */
 export function mergeDisplay(base: Display, d: unknown): Display {
   const out: Display = { ...base };
@@ -101,11 +106,26 @@ export type AppState = {
   /** The project's identity and animation; the rest of a Project is the state above. */
   project: Project;
   display: Display;
+  /** The one camera (both views of a split draw it); moved by the core's pure camera moves
+   * (app/camera.ts), given to the viewers, never read back from them. */
+  camera: CameraValue;
+  /** The Camera panel's saved view. */
+  savedCamera: CameraValue | null;
   mode: Mode;
   /** The selected cage handles, #C flags (1 = selected), of the cage (both views in
    * two-coordinates mode). The app's: the viewers are given it to draw and to pose with, never
    * asked for it. A new cage starts with none. */
   selection: Uint8Array;
+  /** The cage as posed, #C×3 (the left view's; both views' in two-coordinates mode). The app's:
+   * edits ask the core for the next pose (app/pose.ts), the viewers are given it to draw. */
+  pose: Float64Array;
+  /** The right view's own cage as posed (two-cages mode). */
+  pose2: Float64Array;
+  /** Lock cage: no pose edit starts. */
+  locked: boolean;
+  /** The app's one undo history (Ctrl+Z / Ctrl+Shift+Z): pose edits of either view and cage
+   * replacements, in the order they happened (app/undo.ts). */
+  history: History<Step>;
   /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
   edits: number;
   samples: Sample[];
@@ -118,6 +138,8 @@ export type AppState = {
   savedAt: number;
   /** The keyboard-and-mouse help overlay is open. */
   help: boolean;
+  /** The panels drawer is open (narrow screens; see narrow.ts). */
+  drawer: boolean;
   /** The project a load last set aside when it started a new one (the Project panel offers it). */
   forked: Fork | null;
 };
@@ -140,8 +162,14 @@ export function initialState(): AppState {
     compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '', selection2: new Uint8Array(0) },
     project: newProject(),
     display: defaultDisplay(),
+    camera: defaultCameraValue(),
+    savedCamera: null,
     mode: 'camera',
     selection: new Uint8Array(0),
+    pose: new Float64Array(0),
+    pose2: new Float64Array(0),
+    locked: false,
+    history: new History<Step>(200),
     edits: 0,
     samples: [],
     backend: '',
@@ -149,8 +177,65 @@ export function initialState(): AppState {
     restoring: false,
     savedAt: 0,
     help: false,
+    drawer: false,
     forked: null,
   };
+}
+
+/** A pose before an edit, and whose it is (`pose`: the cage; `pose2`: the right view's own cage). */
+export type PoseStep = { key: 'pose' | 'pose2'; pose: Float64Array };
+/** The cage a generated one replaced (Generate, Auto cage): undo brings it back. */
+export type CageStep = { key: 'cage'; cage: CageState | null };
+/** One undo step of the app's history. */
+export type Step = PoseStep | CageStep;
+
+/** What `state` has now of the kind `step` records (what undo keeps for redo, and back). */
+export function stepNow(state: AppState, step: Step): Step {
+  return step.key === 'cage' ? { key: 'cage', cage: state.cage } : { key: step.key, pose: state[step.key] };
+}
+
+/** Snapshot undo / redo (like core/edit's History): the state before each edit is pushed; undo
+ * gives it back and keeps the current one for redo. At most `limit` undo steps. */
+export class History<T> {
+  private undos: T[] = [];
+  private redos: T[] = [];
+  constructor(readonly limit: number) {}
+
+  /** Record the state before an edit; clears redo. */
+  push(before: T): void {
+    this.undos.push(before);
+    this.redos = [];
+    if (this.undos.length > this.limit) this.undos.shift();
+  }
+
+  /** The state to go back to, or null; `current(prev)` is the state now, of the same kind as `prev`. */
+  undo(current: (prev: T) => T): T | null {
+    const prev = this.undos.pop();
+    if (prev === undefined) return null;
+    this.redos.push(current(prev));
+    return prev;
+  }
+
+  redo(current: (next: T) => T): T | null {
+    const next = this.redos.pop();
+    if (next === undefined) return null;
+    this.undos.push(current(next));
+    return next;
+  }
+
+  /** Forget the steps for which `gone` holds (e.g. the poses of a cage that was replaced). */
+  drop(gone: (step: T) => boolean): void {
+    this.undos = this.undos.filter((x) => !gone(x));
+    this.redos = this.redos.filter((x) => !gone(x));
+  }
+
+  get canUndo(): boolean {
+    return this.undos.length > 0;
+  }
+
+  get canRedo(): boolean {
+    return this.redos.length > 0;
+  }
 }
 
 /** `flags` with the handles `indices` selected (op 'add') or not ('remove'), as a new array;

@@ -2,9 +2,10 @@
 // app's one action registry.
 
 import { ACTIONS, Actions, type ActionHost } from './actions';
-import { linkCameras, mirrorEdits } from './binding';
-import { undoCageReplacement } from './load';
-import { projectChanged } from './persist';
+import { mirrorEdits } from './binding';
+import { frameModel, frontView, moveCamera } from './camera';
+import { beginEdit, editPose, mountPose, setPose } from './pose';
+import { redo, undo } from './undo';
 import { app } from './context';
 import { poseOf } from '../project';
 import { attachSelection, mountSelection, selectAllOrNone } from './selection';
@@ -32,28 +33,22 @@ export const host: ActionHost = {
     hints.set(vp.idleHint());
   },
   frame() {
-    app.viewer?.frame();
-    app.viewport?.request();
-    linkCameras(app.viewer);
+    frameModel();
   },
   resetView() {
-    app.viewer?.resetView();
-    app.viewport?.request();
-    linkCameras(app.viewer);
+    frontView();
   },
   undo() {
     if (s().mode === 'skeleton') app.skeleton?.undo();
     else {
-      // Pose edits first; once none is left, a generated cage gives back the one it replaced.
-      if (!app.act().undo() && undoCageReplacement()) return;
-      cageEdited();
+      // A cage step restores its cage (which announces itself); a pose step is a cage edit.
+      if (undo()?.key !== 'cage') cageEdited();
     }
   },
   redo() {
     if (s().mode === 'skeleton') app.skeleton?.redo();
     else {
-      app.act().redo();
-      cageEdited();
+      if (redo()?.key !== 'cage') cageEdited();
     }
   },
   canUndo() {
@@ -98,21 +93,19 @@ export function attachViewport(): void {
     cageEdited();
   };
   vp.onActivate = () => (s().compare.active = 'left');
-  vp.onCameraChange = () => {
-    linkCameras(app.viewer);
-    projectChanged();
-  };
+  vp.onCameraMove = moveCamera;
+  vp.onFrameRequest = frameModel;
+  vp.onPoseBegin = () => beginEdit('left');
+  vp.onPoseEdit = (input) => editPose('left', input);
   attachSelection(vp, 'left');
   mountSelection();
+  mountPose();
 }
 
 /** Show the cage at rest + offsets (playback, scrubbing, a clicked key, video frames); no undo step. */
 export function showOffsets(off: Float64Array): void {
-  const v = app.viewer;
   const rest = app.store.state.cage?.parsed.positions;
-  if (!v || !rest) return;
-  if (rest.length !== off.length) return;
-  v.mirrorPose(poseOf(off, rest));
+  if (!rest || rest.length !== off.length) return;
+  setPose('left', poseOf(off, rest));
   mirrorEdits();
-  app.viewport?.request();
 }

@@ -3,7 +3,8 @@
 // symmetry — computed in the worker and loaded as the cage (the usual cage rules apply: a new
 // vertex count forks a keyed project, the cage is bound right away). Cancel (the busy overlay)
 // keeps the previous cage: the cage is only replaced once the result is back. A generated cage is
-// one undo step (Undo, once the pose has nothing left to undo, brings back the cage it replaced).
+// one step of the app's undo history (app/undo.ts: after the pose edits made on it, Undo brings
+// back the cage it replaced, at rest; Redo the generated one).
 // While the panel is open, the sections of the current settings are drawn (section-preview.ts),
 // also while a bending node is dragged; Generate's progress bar names the stage.
 
@@ -46,14 +47,15 @@ export function mount(app: App): void {
     return v === 'automatic' || v === 'rig' ? { k: kept[v], current: false } : { k: s.skeleton, current: true };
   };
   // Settings and skeleton as the worker wants them (`live`: the Skeleton tool's mid-drag state).
-  const settings = (): { sides: number; seeds: number; radiusFrac: number; symmetry: string } | string => {
+  const settings = (): Pick<CageGenArgs, 'sides' | 'seeds' | 'radiusFrac' | 'symmetry'> | string => {
     const sides = Number($<HTMLInputElement>('cagegen-sides').value);
     const seeds = Number($<HTMLInputElement>('cagegen-seeds').value);
     const radiusFrac = Number($<HTMLInputElement>('cagegen-radius').value);
     if (!Number.isInteger(sides) || sides < 3 || sides > 12) return 'Sides must be a whole number from 3 to 12.';
     if (!Number.isInteger(seeds) || seeds < sides || seeds > 200) return `Seeds must be a whole number from Sides (${sides}) to 200.`;
     if (!(radiusFrac > 0 && radiusFrac < 1)) return 'The seed radius must be a fraction between 0 and 1 (thesis: 0.2).';
-    return { sides, seeds, radiusFrac, symmetry: $<HTMLSelectElement>('cagegen-symmetry').value };
+    const symmetry = $<HTMLSelectElement>('cagegen-symmetry').value === 'off' ? 'off' : 'auto';
+    return { sides, seeds, radiusFrac, symmetry };
   };
   const genArgs = (live: boolean): CageGenArgs | string | null => {
     const { model } = s;
@@ -149,12 +151,6 @@ export function mount(app: App): void {
     }
     const { symmetry } = args;
     const t0 = performance.now();
-    // A background preview (no overlay) may be building the field: Generate waits behind it, so
-    // show the overlay (and its Cancel, which drops both) now rather than when Generate starts.
-    if (app.worker.runningOp === 'cageSections') {
-      $('busy').hidden = false;
-      $('busy-text').textContent = 'Generating cage: waiting for the section preview…';
-    }
     try {
       const r = await app.worker.run('cageBase', args, {
         onProgress: (f, stage) => {

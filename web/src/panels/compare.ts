@@ -1,6 +1,8 @@
 // The Compare panel: split view with the same cage under two coordinates, or a second cage.
 
-import { ensureViewer2, linkCameras, refreshCompare } from '../app/binding';
+import { ensureViewer2, refreshCompare } from '../app/binding';
+import { frameModel } from '../app/camera';
+import { restPose } from '../app/pose';
 import type { App } from '../app/context';
 import type { CompareMode } from '../app/store';
 import { $, filePicker, showMessage } from '../app/ui';
@@ -20,9 +22,7 @@ export function mount(app: App): void {
       // The views changed width: re-frame once the canvases have their new size.
       requestAnimationFrame(() =>
         requestAnimationFrame(() => {
-          app.viewer?.frame();
-          linkCameras(app.viewer);
-          app.viewport?.request();
+          frameModel();
         }),
       );
     });
@@ -43,6 +43,7 @@ export function mount(app: App): void {
       cmp().weights2 = {};
       cmp().selection2 = new Uint8Array(parsed.vertices);
       app.store.touch('compare');
+      restPose('right', parsed.positions);
       $('cage2-info').textContent = `Right cage: ${f.name}, ${formatCount(parsed.vertices)} vertices. Each view is posed on its own.`;
       if (parsed.closedError) showMessage(`${f.name}: ${parsed.closedError}`, 'warning');
       await refreshCompare();
