@@ -13,43 +13,59 @@ fn load(name: &str) -> cagelab_mesh::TriMesh {
     cagelab_mesh::io::read_path(format!("{}/../../data/meshes/{name}.obj", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
-#[test]
-fn six_models_are_valid_and_every_verdict_is_honest() {
-    // Fully automatic VALID today (issue 16): horse, spot, cat, dinopet, lion, animal;
-    // homer_simple is not (its legs are 0.018 of the diagonal apart) and checks that an INVALID
-    // verdict is honest.
-    let valid = ["horse", "spot", "cat", "dinopet", "lion", "animal"];
-    for name in valid.into_iter().chain(["homer_simple"]) {
-        let mesh = load(name);
-        let mut stages = Vec::new();
-        let r = auto_cage(&mesh, &AutoOptions::default(), &mut |s, _| stages.push(s.to_string()), &|| false).unwrap();
-        let rep = &r.report;
-        println!("{name}: {} vertices, {} faces, path {}; {}", r.cage.num_vertices(), r.cage.polygons.len(), r.path.describe(), rep.summary());
-        assert!(stages.iter().any(|s| s == "inflation") && stages.iter().any(|s| s == "base complex"));
-        assert_eq!(r.cage.polygons, r.base.cage.polygons, "{name}: inflation keeps the base complex's connectivity");
-        assert_eq!(rep.valid, r.path != FallbackPath::Invalid, "{name}");
-        assert_eq!(rep.valid, rep.problems.is_empty(), "{name}");
-        // Independent recount: plain solid-angle sums and all-pairs exact tests.
-        let t: Vec<[DVec3; 3]> = r.cage.triangles.iter().map(|t| t.map(|i| r.cage.positions[i as usize])).collect();
-        let outside = mesh
-            .positions
-            .iter()
-            .filter(|&&p| common::winding(&t, p) <= 0.5)
-            .count();
-        assert_eq!(outside, rep.outside.len(), "{name}");
-        let pairs = (0..t.len())
-            .flat_map(|i| (i + 1..t.len()).map(move |j| (i, j)))
-            .filter(|&(i, j)| adjacent_triangles_meet(r.cage.triangles[i], t[i], r.cage.triangles[j], t[j]))
-            .count();
-        assert_eq!(pairs, rep.self_intersections.len(), "{name}");
-        if let Some(e) = rep.symmetry_error {
-            assert!(e < 1e-9, "{name}: symmetry error {e}");
+/// Checks one Auto cage result against an independent recount; returns it.
+fn honest(name: &str, mesh: &cagelab_mesh::TriMesh, opts: &AutoOptions) -> cagelab_cage::pipeline::AutoCage {
+    let mut stages = Vec::new();
+    let r = auto_cage(mesh, opts, &mut |s, _| stages.push(s.to_string()), &|| false).unwrap();
+    let rep = &r.report;
+    println!("{name}: {} vertices, {} faces, path {}; {}", r.cage.num_vertices(), r.cage.polygons.len(), r.path_text(), rep.summary());
+    assert!(stages.iter().any(|s| s == "inflation") && stages.iter().any(|s| s == "base complex"));
+    match r.path {
+        // Refinement splits edges: the base complex's vertices come first, the additions after.
+        FallbackPath::Refined { vertices, .. } => {
+            assert_eq!(r.cage.num_vertices(), r.base.cage.num_vertices() + vertices, "{name}");
+            assert_eq!(vertices, r.refined_vertices, "{name}");
         }
-        if valid.contains(&name) {
-            assert!(rep.valid, "{name}: {:?}", rep.problems);
-            assert!(rep.volume_ratio < 3.0, "{name}: volume ratio {}", rep.volume_ratio);
-        }
+        _ => assert_eq!(r.cage.polygons, r.base.cage.polygons, "{name}: inflation keeps the base complex's connectivity"),
     }
+    assert_eq!(rep.valid, r.path != FallbackPath::Invalid, "{name}");
+    assert_eq!(rep.valid, rep.problems.is_empty(), "{name}");
+    // Independent recount: plain solid-angle sums and all-pairs exact tests.
+    let t: Vec<[DVec3; 3]> = r.cage.triangles.iter().map(|t| t.map(|i| r.cage.positions[i as usize])).collect();
+    let outside = mesh.positions.iter().filter(|&&p| common::winding(&t, p) <= 0.5).count();
+    assert_eq!(outside, rep.outside.len(), "{name}");
+    let pairs = (0..t.len())
+        .flat_map(|i| (i + 1..t.len()).map(move |j| (i, j)))
+        .filter(|&(i, j)| adjacent_triangles_meet(r.cage.triangles[i], t[i], r.cage.triangles[j], t[j]))
+        .count();
+    assert_eq!(pairs, rep.self_intersections.len(), "{name}");
+    if let Some(e) = rep.symmetry_error {
+        assert!(e < 1e-9, "{name}: symmetry error {e}");
+    }
+    r
+}
+
+#[test]
+fn nine_models_are_valid_and_every_verdict_is_honest() {
+    // Fully automatic VALID today (issue 16): six directly, dance directly with face samples,
+    // homer_simple through bending nodes and a wider margin, knight through bending nodes and
+    // local refinement.
+    for name in ["horse", "spot", "cat", "dinopet", "lion", "animal", "dance", "homer_simple", "knight"] {
+        let mesh = load(name);
+        let r = honest(name, &mesh, &AutoOptions::default());
+        assert!(r.report.valid, "{name}: {:?}", r.report.problems);
+        assert!(r.report.volume_ratio < 3.0, "{name}: volume ratio {}", r.report.volume_ratio);
+    }
+}
+
+#[test]
+fn an_invalid_verdict_is_honest() {
+    // Without the ladder (one margin, no bending nodes added, no refinement) homer_simple's legs,
+    // 0.018 of the diagonal apart, stay INVALID: the verdict must say so and agree with the recount.
+    let opts = AutoOptions { margins: vec![2e-3], fallback_rounds: 0, refine_rounds: 0, ..Default::default() };
+    let r = honest("homer_simple (no ladder)", &load("homer_simple"), &opts);
+    assert!(!r.report.valid);
+    assert_eq!(r.path, FallbackPath::Invalid);
 }
 
 #[test]
