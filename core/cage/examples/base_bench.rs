@@ -54,6 +54,13 @@ fn main() {
         let t = Instant::now();
         let field = Field::build(&mesh, &s, &FieldOptions::default(), &mut |_| {}).unwrap();
         let t_field = t.elapsed().as_secs_f64() * 1e3;
+        // PROFILE=k: only k base complexes (n = 4), for `perf record`.
+        if let Some(k) = std::env::var("PROFILE").ok().and_then(|v| v.parse::<usize>().ok()) {
+            for _ in 0..k {
+                std::hint::black_box(base_complex(&mesh, &s, &field, &bn, &BaseOptions::default(), &mut |_, _| {}).ok());
+            }
+            continue;
+        }
         if let Ok(list) = std::env::var("SIDES") {
             for sides in list.split(',').filter_map(|x| x.trim().parse::<usize>().ok()) {
                 let opts = BaseOptions { sides, ..Default::default() };
@@ -108,7 +115,11 @@ fn main() {
                     r.symmetry_error.unwrap_or(f64::NAN)
                 );
                 let st: Vec<String> = r.stage_ms.iter().map(|(s, t)| format!("{s} {t:.1}")).collect();
-                println!("{:<13} stages of the best n=4 run (ms): {}", "", st.join(", "));
+                // A digest of the cage's coordinates, to tell whether a speed-up changed the cage.
+                let digest = bc.cage.positions.iter().flat_map(|p| p.to_array()).fold(0u64, |h, x| {
+                    (h.rotate_left(7) ^ x.to_bits()).wrapping_mul(0x100000001b3)
+                });
+                println!("{:<13} stages of the best n=4 run (ms): {}; digest {digest:016x}", "", st.join(", "));
             }
             Err(e) => println!("{name:<13} {:>6} error: {e}", mesh.num_faces()),
         }

@@ -4,7 +4,7 @@
 use crate::classify::{INSIDE, TUBE};
 use crate::embed;
 use crate::grid::Grid;
-use crate::level::Level;
+use crate::level::{Corners, Level};
 use crate::options::{FieldError, FieldOptions, FieldStats, FieldWarning};
 use cagelab_mesh::{query::MeshQuery, topology, TriMesh};
 use cagelab_skeleton::Skeleton;
@@ -376,9 +376,18 @@ impl Field {
     /// The patch covering p with a defined value there, and its blend weight: 1 deeper than one
     /// coarse cell inside the patch, falling smoothly to 0 at its border.
     fn patch_at(&self, p: DVec3) -> Option<(&Level, f64)> {
+        self.patch_probe(p).map(|(l, _, w)| (l, w))
+    }
+
+    /// [`Self::patch_at`] with p's trilinear corners in that patch, so that value and gradient
+    /// queries find the cell once.
+    fn patch_probe(&self, p: DVec3) -> Option<(&Level, Corners, f64)> {
         let h = self.levels[0].grid.h;
         for l in &self.levels[1..] {
-            if l.covers(p) && l.corners(p).is_some() {
+            if !l.covers(p) {
+                continue;
+            }
+            if let Some(c) = l.corners(p) {
                 let g = &l.grid;
                 let mut d = f64::INFINITY;
                 for a in 0..3 {
@@ -387,26 +396,48 @@ impl Field {
                     d = d.min(p[a] - lo).min(hi - p[a]);
                 }
                 let t = (d / h).clamp(0.0, 1.0);
-                return Some((l, t * t * (3.0 - 2.0 * t)));
+                return Some((l, c, t * t * (3.0 - 2.0 * t)));
             }
         }
         None
+    }
+
+    /// (f(p), ∇f(p), the level answering at p) with one cell lookup per level: what
+    /// [`Self::value`], [`Self::gradient`] and [`Self::level_at`] give, bit for bit. The tracer
+    /// calls it once per step point.
+    pub(crate) fn probe(&self, p: DVec3) -> (f64, DVec3, &Level) {
+        let nan = (f64::NAN, DVec3::splat(f64::NAN));
+        let coarse = &self.levels[0];
+        match self.patch_probe(p) {
+            Some((l, c, w)) if w < 1.0 => {
+                let (vf, gf) = (l.value_at(&c), l.gradient_at(&c));
+                let (vc, gc) = coarse.corners(p).map_or(nan, |cc| (coarse.value_at(&cc), coarse.gradient_at(&cc)));
+                let v = if vc.is_finite() { w * vf + (1.0 - w) * vc } else { vf };
+                let g = if gc.is_finite() { gf * w + gc * (1.0 - w) } else { gf };
+                (v, g, l)
+            }
+            Some((l, c, _)) => (l.value_at(&c), l.gradient_at(&c), l),
+            None => {
+                let (v, g) = coarse.corners(p).map_or(nan, |c| (coarse.value_at(&c), coarse.gradient_at(&c)));
+                (v, g, coarse)
+            }
+        }
     }
 
     /// f(p): trilinear in the grid cell (NaN far outside M). Inside M and outside the
     /// skeleton tube it is in [0, 1] up to interpolation overshoot in boundary cells, where
     /// corners carry values linearly extrapolated across the boundary (so f is smooth across it).
     pub fn value(&self, p: DVec3) -> f64 {
-        match self.patch_at(p) {
-            Some((l, w)) if w < 1.0 => {
-                let (vf, vc) = (l.value(p), self.levels[0].value(p));
+        match self.patch_probe(p) {
+            Some((l, c, w)) if w < 1.0 => {
+                let (vf, vc) = (l.value_at(&c), self.levels[0].value(p));
                 if vc.is_finite() {
                     w * vf + (1.0 - w) * vc
                 } else {
                     vf
                 }
             }
-            Some((l, _)) => l.value(p),
+            Some((l, c, _)) => l.value_at(&c),
             None => self.levels[0].value(p),
         }
     }
@@ -414,17 +445,19 @@ impl Field {
     /// ∇f(p): trilinear interpolation of the node gradients (C0, so integral lines are smooth;
     /// the gradient of the trilinear f itself would jump at every cell face). NaN far outside.
     pub fn gradient(&self, p: DVec3) -> DVec3 {
-        match self.patch_at(p) {
-            Some((l, w)) if w < 1.0 => {
-                let (gf, gc) = (l.gradient(p), self.levels[0].gradient(p));
+        let coarse = &self.levels[0];
+        let grad = |l: &Level| l.corners(p).map_or(DVec3::splat(f64::NAN), |c| l.gradient_at(&c));
+        match self.patch_probe(p) {
+            Some((l, c, w)) if w < 1.0 => {
+                let (gf, gc) = (l.gradient_at(&c), grad(coarse));
                 if gc.is_finite() {
                     gf * w + gc * (1.0 - w)
                 } else {
                     gf
                 }
             }
-            Some((l, _)) => l.gradient(p),
-            None => self.levels[0].gradient(p),
+            Some((l, c, _)) => l.gradient_at(&c),
+            None => grad(coarse),
         }
     }
 

@@ -12,6 +12,9 @@ use glam::DVec3;
 
 pub(crate) const NONE: u32 = u32::MAX;
 
+/// Trilinear corners of a point's cell: (slot, renormalised weight) for the first n of 8.
+pub(crate) type Corners = ([(u32, f64); 8], usize);
+
 /// A solved grid.
 pub struct Level {
     pub grid: Grid,
@@ -212,15 +215,16 @@ impl Level {
     }
 
     /// Trilinear weights of the defined corners of p's cell, renormalised; None if none defined.
-    pub(crate) fn corners(&self, p: DVec3) -> Option<([(u32, f64); 8], usize)> {
+    pub(crate) fn corners(&self, p: DVec3) -> Option<Corners> {
         let (c, t) = self.grid.cell(p)?;
         let mut out = [(NONE, 0.0); 8];
         let mut n = 0;
         let mut wsum = 0.0;
+        let base = self.grid.id(c[0], c[1], c[2]);
+        let (sy, sz) = (self.grid.n[0], self.grid.n[0] * self.grid.n[1]);
         for k in 0..8 {
             let (dx, dy, dz) = (k & 1, (k >> 1) & 1, (k >> 2) & 1);
-            let id = self.grid.id(c[0] + dx, c[1] + dy, c[2] + dz);
-            let sl = self.slot[id];
+            let sl = self.slot[base + dx + dy * sy + dz * sz];
             if sl == NONE {
                 continue;
             }
@@ -240,21 +244,27 @@ impl Level {
         Some((out, n))
     }
 
+    /// f from p's corners ([`Self::corners`]).
+    #[inline]
+    pub(crate) fn value_at(&self, c: &Corners) -> f64 {
+        c.0[..c.1].iter().map(|&(s, w)| w * self.vals[s as usize]).sum()
+    }
+
+    /// ∇f from p's corners ([`Self::corners`]).
+    #[inline]
+    pub(crate) fn gradient_at(&self, c: &Corners) -> DVec3 {
+        c.0[..c.1].iter().fold(DVec3::ZERO, |acc, &(s, w)| {
+            let g = self.grads[s as usize];
+            acc + DVec3::new(g[0] as f64, g[1] as f64, g[2] as f64) * w
+        })
+    }
+
     pub fn value(&self, p: DVec3) -> f64 {
-        match self.corners(p) {
-            Some((c, n)) => c[..n].iter().map(|&(s, w)| w * self.vals[s as usize]).sum(),
-            None => f64::NAN,
-        }
+        self.corners(p).map_or(f64::NAN, |c| self.value_at(&c))
     }
 
     pub fn gradient(&self, p: DVec3) -> DVec3 {
-        match self.corners(p) {
-            Some((c, n)) => c[..n].iter().fold(DVec3::ZERO, |acc, &(s, w)| {
-                let g = self.grads[s as usize];
-                acc + DVec3::new(g[0] as f64, g[1] as f64, g[2] as f64) * w
-            }),
-            None => DVec3::splat(f64::NAN),
-        }
+        self.corners(p).map_or(DVec3::splat(f64::NAN), |c| self.gradient_at(&c))
     }
 
     /// Is p in a cell whose 8 corners are inside M and touch no skin-crossing edge?

@@ -40,11 +40,15 @@ pub struct Trace {
     pub status: TraceStatus,
 }
 
+/// g normalised; None where it vanishes or is undefined.
+fn unit(g: DVec3) -> Option<DVec3> {
+    let l = g.length();
+    (l.is_finite() && l > 1e-12).then(|| g / l)
+}
+
 impl Field {
     fn direction(&self, p: DVec3) -> Option<DVec3> {
-        let g = self.gradient(p);
-        let l = g.length();
-        (l.is_finite() && l > 1e-12).then(|| g / l)
+        unit(self.gradient(p))
     }
 
     /// Follow +∇f from `p` to the skin (see [`Trace`]).
@@ -79,21 +83,26 @@ impl Field {
         let mut step = s;
         let mut d = DVec3::ZERO;
         let mut n = 0;
+        // Direction and clear-cell test at x, carried over from the step that reached x (and kept
+        // while a step is retried shorter): each step probes the field at its end point only.
+        let (_, g0, l0) = self.probe(x);
+        let mut at_x = (unit(g0), l0.clear_cell(x));
         while n < max_steps {
             n += 1;
-            let Some(k1) = self.direction(x) else { return self.stuck(x, d, path) };
+            let Some(k1) = at_x.0 else { return self.stuck(x, d, path) };
             let k2 = self.direction(x + k1 * (0.5 * step)).unwrap_or(k1);
             let k3 = self.direction(x + k2 * (0.5 * step)).unwrap_or(k2);
             let k4 = self.direction(x + k3 * step).unwrap_or(k3);
             d = ((k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0).normalize_or(k1);
             let y = x + d * step;
-            if !(self.clear_cell(x) && self.clear_cell(y)) {
+            let (fy, gy, ly) = self.probe(y);
+            let clear_y = ly.clear_cell(y);
+            if !(at_x.1 && clear_y) {
                 if let Some(hit) = self.query.ray_hit(x, y - x, 1.0) {
                     path.push(hit.point);
                     return Trace { hit: hit.point, path, status: TraceStatus::Reached };
                 }
             }
-            let fy = self.value(y);
             if !fy.is_finite() {
                 return done(path, TraceStatus::LeftVolume);
             }
@@ -116,6 +125,7 @@ impl Field {
             path.push(y);
             x = y;
             f = fy;
+            at_x = (unit(gy), clear_y);
             s = cells * self.spacing_at(x);
             step = (step * 2.0).min(s);
         }
