@@ -27,6 +27,9 @@ fn main() {
     if let Some(m) = std::env::var("FIELD_SCHWARZ").ok().and_then(|v| v.parse().ok()) {
         opts.schwarz_iters = m;
     }
+    if let Some(m) = std::env::var("FIELD_TOL").ok().and_then(|v| v.parse().ok()) {
+        opts.tol = m;
+    }
     opts.refine = std::env::var("FIELD_REFINE").map_or(opts.refine, |v| v != "0");
     println!(
         "{:<12} {:>6} {:>11} {:>14} {:>9} {:>8} {:>5} {:>8} {:>7} {:>8} {:>9} {:>7} {:>7}",
@@ -54,6 +57,12 @@ fn main() {
         }
         let tb = t0.elapsed().as_secs_f64();
         let cb = cpu_s() - c0;
+        // DUMP_F=dir: f at every solved node of every level (f64 LE, grid order), to compare two
+        // builds' values (max |Δf|) when only the solver changed.
+        if let Ok(dir) = std::env::var("DUMP_F") {
+            let b: Vec<u8> = field.node_values().iter().flat_map(|(_, v)| v.to_le_bytes()).collect();
+            std::fs::write(format!("{dir}/{name}.f64"), b).unwrap();
+        }
         let st = field.stats().clone();
         for w in field.warnings() {
             println!("  warning: {w}");
