@@ -176,15 +176,17 @@ impl Field {
         }
         let max_steps = (4.0 * self.diag / (cells * self.stats().h_fine)).ceil() as usize + 16;
         let mut step = cells * self.spacing_at(p);
+        // the direction at x comes from the probe that reached x
+        let mut k1x = self.direction(x);
         for _ in 0..max_steps {
             if f <= f_stop {
                 break;
             }
-            let Some(k1) = self.direction(x) else { break };
+            let Some(k1) = k1x else { break };
             let k2 = self.direction(x - k1 * (0.5 * step)).unwrap_or(k1);
             let d = k2;
             let y = x - d * step;
-            let fy = self.value(y);
+            let (fy, gy, _) = self.probe(y);
             if !fy.is_finite() {
                 break;
             }
@@ -198,6 +200,7 @@ impl Field {
             path.push(y);
             x = y;
             f = fy;
+            k1x = unit(gy);
             step = (step * 2.0).min(cells * self.spacing_at(x));
         }
         path
