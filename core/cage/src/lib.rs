@@ -38,6 +38,7 @@ pub mod error;
 pub mod hull;
 pub mod inflate;
 pub mod intersect;
+pub(crate) mod par;
 pub mod pca;
 pub mod pipeline;
 pub mod pre_inflate;
@@ -349,18 +350,24 @@ fn cut(
                 cn.tangent = control_nodes::smooth_tangent(skel, b, cn.t, field.max_ball_radius(cn.position));
             }
         }
+        // Sections not in the cache are cut in parallel (each traces its own seeds); the first
+        // error in node order is the one reported, as a serial loop would.
+        progress("sections", 0.15);
+        let key = |cn: &ControlNode| (cn.branch, cn.t.to_bits());
+        let mut todo: Vec<usize> = Vec::new();
+        for (i, cn) in nodes.iter().enumerate() {
+            if !cache.contains_key(&key(cn)) && todo.iter().all(|&j| key(&nodes[j]) != key(cn)) {
+                todo.push(i);
+            }
+        }
+        let made = par::map(&todo, |&i| section::section(field, i as u32, &nodes[i], so));
+        for (&i, s) in todo.iter().zip(made) {
+            cache.insert(key(&nodes[i]), s?);
+        }
+        progress("sections", 0.7);
         let mut sections = Vec::with_capacity(nodes.len());
         for (i, cn) in nodes.iter().enumerate() {
-            progress("sections", 0.15 + 0.55 * i as f64 / nodes.len().max(1) as f64);
-            let key = (cn.branch, cn.t.to_bits());
-            let mut s = match cache.get(&key) {
-                Some(s) => s.clone(),
-                None => {
-                    let s = section::section(field, i as u32, cn, so)?;
-                    cache.insert(key, s.clone());
-                    s
-                }
-            };
+            let mut s = cache[&key(cn)].clone();
             s.node = i as u32;
             sections.push(s);
         }

@@ -330,7 +330,7 @@ fn bending_near(skel: &Skeleton, existing: &[BendingNode], also: &[BendingNode],
 /// mere distance), continued by the segment to the nearest skeleton point; where the field
 /// gives no line, that segment alone.
 pub fn ways_in(skel: &Skeleton, field: &Field, points: &[DVec3]) -> Vec<Vec<DVec3>> {
-    let down: Vec<Vec<DVec3>> = points.iter().map(|&p| field.trace_down(p, 0.1)).collect();
+    let down: Vec<Vec<DVec3>> = crate::par::map(points, |&p| field.trace_down(p, 0.1));
     let ends: Vec<DVec3> = down.iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect();
     let anchors = skeleton_anchors(skel, &ends);
     down.into_iter()

@@ -136,9 +136,10 @@ fn icp_step(pl: &Plane, pts: &[DVec3], q: &MeshQuery) -> (f64, Option<Plane>) {
     let mut n = DVec3::ZERO;
     let mut err = 0.0;
     let mut mids = Vec::with_capacity(pts.len());
-    for &p in pts {
+    // closest points in parallel, sums in point order (the same bits as a serial loop)
+    let closest = crate::par::map(pts, |&p| q.closest_point(pl.reflect(p)).point);
+    for (&p, c) in pts.iter().zip(closest) {
         let r = pl.reflect(p);
-        let c = q.closest_point(r).point;
         err += (r - c).length();
         let d = p - c;
         n += if d.dot(pl.normal) >= 0.0 { d } else { -d };
