@@ -109,6 +109,9 @@ pub struct ValidityReport {
     /// Max pair error of the mirror / mesh diagonal (None without a mirror).
     pub symmetry_error: Option<f64>,
     pub mesh_diagonal: f64,
+    /// Vertices and faces of the mesh checked against (the full mesh, also when a proxy built the cage).
+    pub mesh_vertices: usize,
+    pub mesh_faces: usize,
     pub cage_vertices: usize,
     pub cage_polygons: usize,
     pub cage_triangles: usize,
@@ -256,6 +259,8 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
     let diag = m.bbox_diagonal();
     let mut r = ValidityReport {
         mesh_diagonal: diag,
+        mesh_vertices: m.num_vertices(),
+        mesh_faces: m.num_faces(),
         cage_vertices: cage.positions.len(),
         cage_polygons: cage.polygons.len(),
         cage_triangles: cage.triangles.len(),
@@ -416,6 +421,8 @@ impl ValidityReport {
             "max_distance": self.max_distance,
             "symmetry_error": self.symmetry_error,
             "mesh_diagonal": self.mesh_diagonal,
+            "mesh_vertices": self.mesh_vertices,
+            "mesh_faces": self.mesh_faces,
         })
     }
 

@@ -2,9 +2,13 @@
 //! 2-manifold of the same genus, and stays close to the original (Hausdorff-type distances
 //! measured both ways with the BVH).
 
+mod common;
+
+use cagelab_cage::pipeline::{auto_cage, AutoOptions};
 use cagelab_cage::proxy::decimate;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::topology;
+use cagelab_mesh::DVec3;
 
 fn data(rel: &str) -> String {
     format!("{}/../../data/{rel}", env!("CARGO_MANIFEST_DIR"))
@@ -35,4 +39,32 @@ fn decimated_meshes_keep_topology_and_shape() {
     // Below the target: unchanged.
     let m = cagelab_testkit::icosphere(2);
     assert_eq!(decimate(&m, 10_000), m);
+}
+
+/// Above the proxy threshold the skeleton, field and base complex come from the proxy, but the
+/// cage is inflated against and checked on the FULL mesh: the report counts the full mesh's
+/// vertices and faces, and an independent brute-force winding number (plain solid-angle sums
+/// over the cage's triangles) finds every full-mesh vertex inside.
+#[test]
+fn proxy_cage_is_checked_against_the_full_mesh() {
+    // horse subdivided once (midpoint: the same surface, 4 × 4,796 faces), proxy at 8,000 faces
+    let mesh = cagelab_testkit::subdivide(&common::load("horse"));
+    let opts = AutoOptions { proxy_faces: 8000, ..Default::default() };
+    let a = auto_cage(&mesh, &opts, &mut |_, _| {}, &|| false).unwrap();
+    let proxy = a.proxy_faces.expect("a mesh above the threshold goes through the proxy");
+    assert!(proxy <= 8000, "proxy of {proxy} faces");
+    let r = &a.report;
+    assert_eq!((r.mesh_vertices, r.mesh_faces), (mesh.num_vertices(), mesh.num_faces()));
+    assert!(r.valid, "{:?}", r.problems);
+    let tris: Vec<[DVec3; 3]> =
+        a.cage.triangles.iter().map(|t| t.map(|i| a.cage.positions[i as usize])).collect();
+    let outside = mesh.positions.iter().filter(|&&p| common::winding(&tris, p) <= 0.5).count();
+    assert_eq!(outside, 0, "full-mesh vertices outside the proxy-built cage");
+    println!(
+        "horse ×4: {} faces, proxy {proxy}, cage {} vertices, volume ratio {:.3}, path {}",
+        mesh.num_faces(),
+        a.cage.num_vertices(),
+        r.volume_ratio,
+        a.path.describe()
+    );
 }
