@@ -3,7 +3,8 @@
 //! and run `node core/cage/examples/cage_wasm_time.mjs <wasm> <mesh.obj>…` (V8, as in Chrome).
 //! Exports: `alloc(n) -> ptr`, `load(ptr, n) -> faces` (OBJ bytes), `setup() -> bending nodes`
 //! (automatic skeleton, suggestion, field: not timed), `base(sides) -> cage vertices` (< 0 on
-//! error), `faces() -> faces of the last cage`.
+//! error), `faces() -> faces of the last cage`, `field() -> unknowns` (the field again, for timing
+//! it), `auto() -> cage vertices` (*Auto cage* end to end on the loaded mesh; < 0 when INVALID).
 
 use cagelab_cage::{base_complex, BaseComplex, BaseOptions};
 use cagelab_field::{Field, FieldOptions};
@@ -76,4 +77,30 @@ pub extern "C" fn base(sides: usize) -> i32 {
 #[no_mangle]
 pub extern "C" fn faces() -> i32 {
     LAST.with(|l| l.borrow().as_ref().map(|b| b.cage.polygons.len() as i32).unwrap_or(-1))
+}
+
+#[no_mangle]
+pub extern "C" fn field() -> i32 {
+    SETUP.with(|c| {
+        let c = c.borrow();
+        let Some((mesh, s, _, _)) = c.as_ref() else { return -1 };
+        match Field::build(mesh, s, &FieldOptions::default(), &mut |_| {}) {
+            Ok(f) => (f.stats().unknowns + f.stats().patch_unknowns) as i32,
+            Err(_) => -2,
+        }
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn auto() -> i32 {
+    use cagelab_cage::pipeline::{auto_cage, AutoOptions};
+    SETUP.with(|c| {
+        let c = c.borrow();
+        let Some((mesh, ..)) = c.as_ref() else { return i32::MIN };
+        match auto_cage(mesh, &AutoOptions::default(), &mut |_, _| {}, &|| false) {
+            Ok(a) if a.report.valid => a.cage.num_vertices() as i32,
+            Ok(a) => -(a.cage.num_vertices() as i32),
+            Err(_) => i32::MIN,
+        }
+    })
 }
