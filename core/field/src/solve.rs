@@ -114,8 +114,8 @@ pub fn pcg(sys: &System, x0: Vec<f64>, tol: f64, max_iters: usize, progress: &mu
     let mut x = x0;
     let mut r = vec![0.0; n];
     sys.apply(&x, &mut r);
-    for i in 0..n {
-        r[i] = sys.rhs[i] - r[i];
+    for (ri, b) in r.iter_mut().zip(&sys.rhs) {
+        *ri = b - *ri;
     }
     let bnorm = dot(&sys.rhs, &sys.rhs).sqrt().max(1e-300);
     let mut res = dot(&r, &r).sqrt() / bnorm;
@@ -141,7 +141,7 @@ pub fn pcg(sys: &System, x0: Vec<f64>, tol: f64, max_iters: usize, progress: &mu
             w[u] += t[u];
             pq += p[u] * w[u];
         }
-        if !(pq > 0.0) {
+        if pq.is_nan() || pq <= 0.0 {
             break;
         }
         let alpha = rz / pq;
