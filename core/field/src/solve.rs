@@ -93,7 +93,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// (ω* ≈ 2 − O(h)); 2 − 10/∛n fits the measured best on the shared models (coarse grids of
 /// ~300k unknowns: ω 1.85 takes 20–23 CG iterations where 1.6 took 29; small patches do best
 /// near 1.6–1.75, so it is clamped there).
-fn ssor_omega(n: usize) -> f64 {
+pub(crate) fn ssor_omega(n: usize) -> f64 {
     (2.0 - 10.0 / (n.max(1) as f64).cbrt()).clamp(1.6, 1.85)
 }
 
