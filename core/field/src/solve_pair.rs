@@ -78,7 +78,7 @@ fn dot(a: &[P], b: &[P]) -> P {
 /// ‖r‖₂ ≤ tol·‖b‖₂ or `max_iters`.
 pub fn pcg_pair(sys: &System, rhs: &[P], tol: f64, max_iters: usize) -> PairSolution {
     let n = sys.len();
-    let omega = 1.6;
+    let omega = crate::solve::ssor_omega(n);
     let mut x = vec![[0.0; 2]; n];
     let mut r = rhs.to_vec();
     let bb = dot(rhs, rhs);
