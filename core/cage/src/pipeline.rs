@@ -69,8 +69,10 @@ impl Default for AutoOptions {
         AutoOptions {
             // The skeleton's tip walk (issue 12) puts leaf sections at the tips, where inflation
             // does not cope yet: horse goes VALID (92 vertices) → INVALID (144, 80 self-intersecting
-            // pairs). The cage keeps the leaves where thinning leaves them until it does.
-            skeleton: auto::AutoOptions { reach_tips: false, ..auto::AutoOptions::default() },
+            // pairs). The cage keeps the leaves where thinning leaves them until it does. The
+            // finer grids on thin parts (fingers, toes) do the same: dinopet goes VALID → INVALID
+            // (296 vertices, 7 self-intersecting pairs, 130 mesh vertices outside).
+            skeleton: auto::AutoOptions { reach_tips: false, refine: false, ..auto::AutoOptions::default() },
             suggest: SuggestOptions::default(),
             field: FieldOptions::default(),
             base: BaseOptions::default(),

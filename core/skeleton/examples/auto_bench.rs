@@ -1,6 +1,6 @@
 //! Benchmark of the automatic curve skeleton on every shared mesh:
 //! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`
-//! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1 override the defaults).
+//! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1, REFINE=0|1 override the defaults).
 //! Prints per model: faces, time (best of `RUNS`, default 1), nodes, branches, leaves, branching
 //! nodes, nodes outside, edges leaving the mesh (31 winding-number samples per edge), then the tip
 //! table: reference tips (`cagelab_testkit::tips`, tube / sheet), tip recall, leaf precision,
@@ -40,7 +40,8 @@ fn main() {
         let d = auto::AutoOptions::default();
         let protrude = std::env::var("PROTRUDE").ok().and_then(|v| v.parse().ok()).unwrap_or(d.protrude);
         let reach_tips = std::env::var("REACH").map_or(d.reach_tips, |v| v != "0");
-        let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, protrude, reach_tips, ..d };
+        let refine = std::env::var("REFINE").map_or(d.refine, |v| v != "0");
+        let opts = auto::AutoOptions { resolution: res, prune, collapse_thin, protrude, reach_tips, refine, ..d };
         let (mut total, mut marks, mut s) = (f64::INFINITY, [0.0f64; 4], None);
         for _ in 0..runs.max(1) {
             let t0 = Instant::now();

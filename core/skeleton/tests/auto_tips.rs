@@ -86,10 +86,8 @@ fn a_capsule_has_two_leaves_at_its_ends() {
 }
 
 /// Recall ≥ 95 % and precision ≥ 90 % (the goal of issue 12) are asserted on these models, the
-/// ones that reach it at the default settings; the others are printed. None does yet: the misses
-/// are fingers, toes and claws thinner than a voxel (beast, dance, homer, ogre, dinopet's hands),
-/// which the voxel skeleton has no branch for, and fans on sheets (elephant's ears).
-const GOAL_MET: &[&str] = &[];
+/// ones that reach it at the default settings; the others are printed.
+const GOAL_MET: &[&str] = &["arm", "dance"];
 
 #[test]
 fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
@@ -130,12 +128,13 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     }
     assert!(failed.is_empty(), "below the goal: {failed:?}");
     // all 18 together, against the reference: before issue 12 (voxel skeleton only) 47 of 149 tips
-    // reached and 87 of 144 leaves near a tip (60 %); now 65 and 95 of 125 (76 %). Floors a little
+    // reached and 87 of 144 leaves near a tip (60 %); with tip walks 65 and 95 of 125 (76 %); with
+    // finer grids on the thin parts (auto::refine) 107 and 135 of 168 (80 %). Floors a little
     // under the present figures catch a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
         "all: {reached_all} of {tips_all} tips reached, {precise_all} of {leaves_all} leaves near a tip ({:.0} %)",
         100.0 * precision
     );
-    assert!(reached_all >= 60 && precision >= 0.72, "{reached_all} tips reached, precision {precision:.2}");
+    assert!(reached_all >= 100 && precision >= 0.77, "{reached_all} tips reached, precision {precision:.2}");
 }

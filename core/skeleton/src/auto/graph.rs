@@ -39,7 +39,7 @@ impl VoxGraph {
         }
         self.alive[v] = false;
     }
-    fn to_skeleton(&self) -> (Skeleton, Vec<u32>) {
+    pub fn to_skeleton(&self) -> (Skeleton, Vec<u32>) {
         let mut map = vec![u32::MAX; self.pos.len()];
         let mut nodes = Vec::new();
         let mut radii = Vec::new();

@@ -32,6 +32,10 @@
 //! 7. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
 //!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
 //!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
+//! 7b. **Resolution that follows the shape** ([`refine`], before 7): skin that no ball of the
+//!    skeleton comes near (a hand's fingers, a foot's toes thinner than a voxel) is skeletonised
+//!    again on a grid over its bounding box, with ~4 cells across its thin end (2–16× finer), and
+//!    the new branches that stick out are grafted on; sheets (wider than 3 radii across) are not.
 //! 8. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
 //!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
 //!    thinning merged, and is rerouted through the solid by a local lattice search
@@ -41,13 +45,14 @@
 //! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
 //! well-conditioned Laplacian solve per iteration and remeshing, and can stall on thin parts;
 //! thinning is linear-time, has no failure mode on bad triangles, and always terminates.
-//! Limits: a limb thinner than ~2 voxels along its whole length (a finger of a small hand) has
-//! no voxel branch to walk on from, so it gets no leaf (raise `resolution`); solid components
+//! Limits: a limb thinner than ~2 fine voxels (h/16) along its whole length has no voxel branch
+//! to walk on from, so it gets no leaf (raise `resolution`); solid components
 //! under 0.5 % of the inside volume are dropped.
 
 pub mod edt;
 pub mod graph;
 pub mod reach;
+pub mod refine;
 pub mod reroute;
 pub mod thin;
 pub mod voxelize;
@@ -83,11 +88,14 @@ pub struct AutoOptions {
     pub protrude: f64,
     /// Continue each leaf along the ridge of the exact distance to the end of its limb. Default on.
     pub reach_tips: bool,
+    /// Skeletonise the thin parts the voxels miss (skin no ball of the skeleton comes near) again
+    /// on finer grids over their bounding boxes, and graft their branches ([`refine`]). Default on.
+    pub refine: bool,
 }
 
 impl Default for AutoOptions {
     fn default() -> Self {
-        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6, protrude: 1.5, reach_tips: true }
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6, protrude: 1.5, reach_tips: true, refine: true }
     }
 }
 
@@ -163,34 +171,11 @@ pub fn skeletonize_with(
     // A closed manifold genus-0 mesh has a tree skeleton; cycles then are voxel artefacts.
     let keep_cycles = topo.genus != Some(0);
     let mut gr = graph::from_voxels(&g, &skel_cells, &rad_cell, keep_cycles, &|a, b| q.segment_intersects(a, b));
-    // radii under ~3 cells are quantisation noise: do not let them make spurs look long
-    let min_r = 3.0 * h;
-    graph::prune_spurs(&mut gr, opts.prune, min_r);
-    graph::merge_junctions(&mut gr, opts.merge);
-    graph::prune_spurs(&mut gr, opts.prune, min_r);
-    graph::collapse_thin(&mut gr, opts.collapse_thin);
-    graph::prune_spurs(&mut gr, opts.prune, min_r);
+    clean_graph(&mut gr, q, opts, h);
     let diag = mesh.bbox_diagonal();
-    let ahead = |p: DVec3, d: DVec3| q.ray_hit(p, d.normalize_or_zero(), 2.0 * diag).map_or(0.0, |hit| hit.t);
-    if opts.protrude > 0.0 && graph::prune_non_protrusions(&mut gr, opts.protrude, &|p, t| reach::half_width(q, p, t), &ahead) > 0 {
-        graph::merge_junctions(&mut gr, opts.merge);
-        graph::prune_spurs(&mut gr, opts.prune, min_r);
-    }
     progress(0.75);
-    let inside_dist = |p: DVec3| -> f64 {
-        let c = g.to_grid(p).round();
-        if c.min_element() < 0.0 || (0..3).any(|a| c[a] as usize >= g.dims[a]) {
-            return 0.0;
-        }
-        dt2[g.index(c.x as usize, c.y as usize, c.z as usize)].sqrt()
-    };
-    let params = graph::GraphParams {
-        prune: opts.prune,
-        merge: opts.merge,
-        spacing: opts.spacing,
-        smooth_iters: opts.smooth_iters,
-        extend_leaves: opts.extend_leaves,
-    };
+    let inside_dist = |p: DVec3| grid_depth(&g, &dt2, p);
+    let params = graph::GraphParams::from(opts);
     let (mut s, anchors) = graph::polylines(&gr, &g, &params, &inside_dist);
     progress(0.8);
     // exact radii; nodes that slipped outside (or onto the skin) fall back to their voxel centre
@@ -245,6 +230,9 @@ pub fn skeletonize_with(
     trim_thin_tips(&mut s, &inside, 0.25 * h);
     // nodes from here on (tip walks, inside repairs) are centred on the ridge at the end
     let before = s.nodes.len();
+    if opts.refine {
+        refine::refine_thin_parts(&mut s, mesh, q, h, opts);
+    }
     if opts.reach_tips {
         reach::reach_tips(&mut s, q, opts.spacing.max(0.1), 1e-3 * diag);
     }
@@ -253,6 +241,53 @@ pub fn skeletonize_with(
     s.validate()?;
     progress(1.0);
     Ok(s)
+}
+
+/// The graph clean-up of the voxel skeleton `gr` (cell size `h`, mesh query `q`): spur pruning,
+/// junction merging, thin-sheet collapse, removal of leaves that do not stick out (§ 4 of the
+/// module comment). Shared by the coarse grid and the finer grids of [`refine`].
+fn clean_graph(gr: &mut graph::VoxGraph, q: &MeshQuery, opts: &AutoOptions, h: f64) {
+    // radii under ~3 cells are quantisation noise: do not let them make spurs look long
+    let min_r = 3.0 * h;
+    graph::prune_spurs(gr, opts.prune, min_r);
+    graph::merge_junctions(gr, opts.merge);
+    graph::prune_spurs(gr, opts.prune, min_r);
+    graph::collapse_thin(gr, opts.collapse_thin);
+    graph::prune_spurs(gr, opts.prune, min_r);
+    if opts.protrude > 0.0 && prune_non_protrusions(gr, q, opts.protrude) > 0 {
+        graph::merge_junctions(gr, opts.merge);
+        graph::prune_spurs(gr, opts.prune, min_r);
+    }
+}
+
+/// [`graph::prune_non_protrusions`] with the exact measures of the mesh: the half-width across a
+/// branch and the way to the skin ahead of a leaf. Returns how many leaf branches went.
+fn prune_non_protrusions(gr: &mut graph::VoxGraph, q: &MeshQuery, scale: f64) -> usize {
+    let far = 2.0 * q.mesh().bbox_diagonal();
+    let ahead = |p: DVec3, d: DVec3| q.ray_hit(p, d.normalize_or_zero(), far).map_or(0.0, |hit| hit.t);
+    graph::prune_non_protrusions(gr, scale, &|p, t| reach::half_width(q, p, t), &ahead)
+}
+
+/// Distance (cells) from `p` to the outside of the voxel set by its squared EDT `dt2` on grid
+/// `g`, at the nearest cell centre; 0 outside the grid.
+fn grid_depth(g: &voxelize::Grid, dt2: &[f64], p: DVec3) -> f64 {
+    let c = g.to_grid(p).round();
+    if c.min_element() < 0.0 || (0..3).any(|a| c[a] as usize >= g.dims[a]) {
+        return 0.0;
+    }
+    dt2[g.index(c.x as usize, c.y as usize, c.z as usize)].sqrt()
+}
+
+impl From<&AutoOptions> for graph::GraphParams {
+    fn from(o: &AutoOptions) -> Self {
+        graph::GraphParams {
+            prune: o.prune,
+            merge: o.merge,
+            spacing: o.spacing,
+            smooth_iters: o.smooth_iters,
+            extend_leaves: o.extend_leaves,
+        }
+    }
 }
 
 /// Depth in the voxel set (cells to its outside) from which a gap pair counts as a contact of
