@@ -3,7 +3,8 @@
 //! and run `node core/skeleton/examples/wasm_time.mjs <wasm> <mesh.obj>…` (V8, as in Chrome).
 //! Exports: `alloc(n) -> ptr`, `load(ptr, n) -> faces` (OBJ bytes), `skeleton(res) -> nodes`,
 //! `skeleton_voxel_only(res) -> nodes` (without the issue-12 steps: protrusion pruning and tip
-//! reaching off, for before/after timing), `leaves() -> leaves of the last skeleton`.
+//! reaching off, for before/after timing), `skeleton_no_refine(res) -> nodes` (without the finer
+//! grids on thin parts, `auto::refine`), `leaves() -> leaves of the last skeleton`.
 
 use cagelab_skeleton::{auto, branches, Skeleton};
 use std::cell::RefCell;
@@ -43,7 +44,12 @@ pub extern "C" fn skeleton(res: usize) -> i32 {
 
 #[no_mangle]
 pub extern "C" fn skeleton_voxel_only(res: usize) -> i32 {
-    run(auto::AutoOptions { resolution: res, protrude: 0.0, reach_tips: false, ..Default::default() })
+    run(auto::AutoOptions { resolution: res, protrude: 0.0, reach_tips: false, refine: false, ..Default::default() })
+}
+
+#[no_mangle]
+pub extern "C" fn skeleton_no_refine(res: usize) -> i32 {
+    run(auto::AutoOptions { resolution: res, refine: false, ..Default::default() })
 }
 
 fn run(opts: auto::AutoOptions) -> i32 {

@@ -425,14 +425,16 @@ fn extend(pts: &[DVec3], r: f64, g: &Grid, scale: f64, inside_dist: &dyn Fn(DVec
     last_ok
 }
 
+/// A node of a subtree as [`collapse_thin`]'s sheet test sees it: position, branch direction, radius.
+pub type SheetSample = (DVec3, DVec3, f64);
+
 /// Collapse thin appendages: a subtree hanging off a branching node J whose radii outside J's
 /// ball all stay below `ratio × r(J)` and that has several leaves (the medial-axis tree of a thin sheet such as an
-/// ear, or a limb end with small spurs) keeps only its longest path from J. Components with
-/// cycles are left unchanged.
-pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64) {
-    if ratio <= 0.0 {
-        return;
-    }
+/// ear, or a limb end with small spurs) keeps only its longest path from J; so does one that
+/// `is_sheet` says is a sheet, given (position, branch direction, radius) of up to 7 of its nodes
+/// outside J's ball (a flat ear as thick as the head it hangs from is not thin, but it is flat).
+/// `ratio` ≤ 0 turns the first rule off. Components with cycles are left unchanged.
+pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64, is_sheet: &dyn Fn(&[SheetSample]) -> bool) {
     let n = gr.pos.len();
     let mut comp_seen = vec![false; n];
     for start in 0..n {
@@ -508,9 +510,11 @@ pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64) {
                     let (c, rv) = (gr.pos[v], gr.rad[v]);
                     let mut m = 0.0f64;
                     let mut sub = vec![w];
+                    let mut out = Vec::new();
                     while let Some(u) = sub.pop() {
                         if (gr.pos[u] - c).length() > rv {
                             m = m.max(gr.rad[u]);
+                            out.push(u);
                         }
                         for &x in &gr.adj[u] {
                             if x as usize != parent[u] {
@@ -518,7 +522,15 @@ pub fn collapse_thin(gr: &mut VoxGraph, ratio: f64) {
                             }
                         }
                     }
-                    m < ratio * rv
+                    (ratio > 0.0 && m < ratio * rv) || {
+                        // direction along the branch: from two nodes back toward the root
+                        let k = out.len().min(7);
+                        let samples: Vec<SheetSample> = (0..k)
+                            .map(|i| out[i * out.len() / k.max(1)])
+                            .map(|u| (gr.pos[u], gr.pos[u] - gr.pos[parent[parent[u]]], gr.rad[u]))
+                            .collect();
+                        !samples.is_empty() && is_sheet(&samples)
+                    }
                 };
                 if thin_sub {
                     // keep the longest path w → deepest leaf, drop the rest of subtree(w)

@@ -29,14 +29,14 @@
 //!    within its normal plane while the distance grows (a few mean-shift passes onto the ridge).
 //! 6. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
-//! 7. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
-//!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
-//!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
-//! 7b. **Resolution that follows the shape** ([`refine`], before 7): skin that no ball of the
+//! 7. **Resolution that follows the shape** ([`refine`]): skin that no ball of the
 //!    skeleton comes near (a hand's fingers, a foot's toes thinner than a voxel) is skeletonised
 //!    again on a grid over its bounding box, with ~4 cells across its thin end (2–16× finer), and
 //!    the new branches that stick out are grafted on; sheets (wider than 3 radii across) are not.
-//! 8. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
+//! 8. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
+//!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
+//!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
+//! 9. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
 //!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
 //!    thinning merged, and is rerouted through the solid by a local lattice search
 //!    ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
@@ -80,7 +80,8 @@ pub struct AutoOptions {
     /// Centring passes on the exact distance to the skin. Default 3.
     pub center_iters: usize,
     /// A many-leaved subtree whose radii stay below `collapse_thin × r` of the branching node it
-    /// hangs from (a thin sheet like an ear) keeps only its longest path; 0 disables. Default 0.6.
+    /// hangs from (a thin sheet like an ear) keeps only its longest path; 0 disables (a subtree
+    /// wider than 3 radii across its branches at most nodes, a flat sheet, always does). Default 0.6.
     pub collapse_thin: f64,
     /// A leaf branch must stick out of the ball of its branching node by `protrude ×` the
     /// half-width of the part across it (its radius for a limb, half its width for a sheet), or
@@ -252,7 +253,12 @@ fn clean_graph(gr: &mut graph::VoxGraph, q: &MeshQuery, opts: &AutoOptions, h: f
     graph::prune_spurs(gr, opts.prune, min_r);
     graph::merge_junctions(gr, opts.merge);
     graph::prune_spurs(gr, opts.prune, min_r);
-    graph::collapse_thin(gr, opts.collapse_thin);
+    // a sheet: wider across its branches than `SHEET` radii at most of its nodes
+    let is_sheet = |nodes: &[graph::SheetSample]| {
+        let flat = nodes.iter().filter(|&&(p, t, r)| reach::half_width(q, p, t) > refine::SHEET * r.max(1e-300)).count();
+        2 * flat > nodes.len()
+    };
+    graph::collapse_thin(gr, opts.collapse_thin, &is_sheet);
     graph::prune_spurs(gr, opts.prune, min_r);
     if opts.protrude > 0.0 && prune_non_protrusions(gr, q, opts.protrude) > 0 {
         graph::merge_junctions(gr, opts.merge);

@@ -16,7 +16,7 @@ use glam::DVec3;
 
 /// Half-width across a branch over its radius above which a part is a sheet, not a limb (a round
 /// limb has 1, an elliptic one up to ~2).
-const SHEET: f64 = 3.0;
+pub const SHEET: f64 = 3.0;
 /// Cells of one fine grid at most (a patch's grid is coarsened to stay under it).
 const MAX_CELLS: f64 = 400_000.0;
 /// Cells of all fine grids together at most: bounds the time on a mesh with many thin parts.
