@@ -18,9 +18,9 @@ use glam::DVec3;
 /// limb has 1, an elliptic one up to ~2).
 pub const SHEET: f64 = 3.0;
 /// Cells of one fine grid at most (a patch's grid is coarsened to stay under it).
-const MAX_CELLS: f64 = 400_000.0;
+const MAX_CELLS: f64 = 250_000.0;
 /// Cells of all fine grids together at most: bounds the time on a mesh with many thin parts.
-const TOTAL_CELLS: f64 = 1_600_000.0;
+const TOTAL_CELLS: f64 = 800_000.0;
 
 /// Grafts branches for the thin parts of `mesh` that the coarse skeleton `s` (#N nodes with radii,
 /// coarse voxel size `h`) does not reach. `opts` are the coarse settings (the same pruning rules,
