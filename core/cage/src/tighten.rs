@@ -67,6 +67,8 @@ pub fn tighten(
         return Tightened { cage: cage.clone(), accepted, undone };
     }
     let partner = mirror.map(|m| m.partners(nv)).unwrap_or_else(|| vec![None; nv]);
+    // Per point a lower bound of its (inside) distance to the cage at `pos`; 0: unknown.
+    let mut lb = vec![0.0f64; points.len()];
     for _ in 0..opts.rounds {
         if cancel() {
             break;
@@ -91,10 +93,27 @@ pub fn tighten(
             }
             let mut fail_points: Vec<DVec3> = Vec::new();
             if fail_tris.is_empty() {
-                fail_points = points_too_close(&tc, &old, &moved_tri, points, need);
-            }
-            if fail_tris.is_empty() && fail_points.is_empty() {
-                break;
+                let delta = (0..nv).map(|v| (trial[v] - old[v]).length()).fold(0.0, f64::max);
+                let (fails, found) = points_too_close(&tc, &old, &moved_tri, points, need, &lb, delta);
+                fail_points = fails;
+                if fail_points.is_empty() {
+                    // Accepted: bounds for the new positions (exact where measured).
+                    let mut exact = vec![false; lb.len()];
+                    for &(i, d) in &found {
+                        lb[i as usize] = d.max(0.0);
+                        exact[i as usize] = true;
+                    }
+                    for (l, e) in lb.iter_mut().zip(&exact) {
+                        if !e {
+                            *l = (*l - delta).max(0.0);
+                        }
+                    }
+                    break;
+                }
+                // Rejected: what was measured still bounds the distance at `old`.
+                for &(i, d) in &found {
+                    lb[i as usize] = lb[i as usize].max(d - delta);
+                }
             }
             // Undo the moving corners of the failing triangles, and of every moved triangle
             // whose swept box comes near a failing point.
@@ -134,8 +153,19 @@ pub fn tighten(
 }
 
 /// Points (of `points`) near the moved triangles that are outside the cage `c` or closer to it
-/// than `need`. `old`: the positions before the move (for the swept boxes).
-fn points_too_close(c: &Cage, old: &[DVec3], moved: &[bool], points: &[DVec3], need: f64) -> Vec<DVec3> {
+/// than `need`, and the distances found (point, distance; −1 when outside). `old`: the positions
+/// before the move (for the swept boxes); `lb`: per point a lower bound of its distance to the
+/// cage at `old`, inside (a point with lb − `delta` ≥ need is skipped: no corner moved more than
+/// `delta`, so neither did the surface near it).
+fn points_too_close(
+    c: &Cage,
+    old: &[DVec3],
+    moved: &[bool],
+    points: &[DVec3],
+    need: f64,
+    lb: &[f64],
+    delta: f64,
+) -> (Vec<DVec3>, Vec<(u32, f64)>) {
     let boxes: Vec<(DVec3, DVec3)> =
         c.triangles.iter().enumerate().filter(|(t, _)| moved[*t]).map(|(_, tri)| swept_box(tri, old, &c.positions)).collect();
     let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
@@ -143,9 +173,9 @@ fn points_too_close(c: &Cage, old: &[DVec3], moved: &[bool], points: &[DVec3], n
     let q = MeshQuery::new(&tm);
     let sides = Sides::new(&tm);
     let sign_out = tm.signed_volume() < 0.0;
-    let mut out = Vec::new();
-    for &x in points {
-        if box_distance(x, union) >= need || boxes.iter().all(|&b| box_distance(x, b) >= need) {
+    let (mut out, mut found) = (Vec::new(), Vec::new());
+    for (i, &x) in points.iter().enumerate() {
+        if lb[i] - delta >= need || box_distance(x, union) >= need {
             continue;
         }
         let cp = q.closest_point(x);
@@ -153,11 +183,12 @@ fn points_too_close(c: &Cage, old: &[DVec3], moved: &[bool], points: &[DVec3], n
             Some(o) => o == sign_out,
             None => false,
         };
+        found.push((i as u32, if inside { cp.distance } else { -1.0 }));
         if !inside || cp.distance < need {
             out.push(x);
         }
     }
-    out
+    (out, found)
 }
 
 /// Box of a triangle's corners before (`old`) and after (`new`) a move.

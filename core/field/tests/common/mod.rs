@@ -29,6 +29,7 @@ pub fn icosphere(c: DVec3, r: f64, level: u32) -> TriMesh {
     TriMesh::new(m.positions.iter().map(|p| c + *p * r).collect(), m.triangles)
 }
 
+#[allow(unused_imports)] // used by some of the test crates that include this module
 pub use cagelab_testkit::cylinder;
 
 /// Limbs: the skeleton's edges grouped into branches between nodes of valence ≠ 2.
