@@ -347,12 +347,9 @@ pub fn inflate(
             .triangles
             .iter()
             .filter(|t| t.iter().any(|&v| pos[v as usize] != old[v as usize]))
-            .map(|t| {
-                let pts = t.map(|v| pos[v as usize]).into_iter().chain(t.map(|v| old[v as usize]));
-                pts.fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
-            })
+            .map(|t| swept_box(t, &old, &pos))
             .collect();
-        let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+        let union = union_box(&boxes);
         for (s, &x) in slack.iter_mut().zip(&points) {
             if *s <= 0.0 || box_distance(x, union) - target >= *s {
                 continue;
@@ -431,6 +428,19 @@ fn exit_along(
         return None;
     }
     way.windows(2).rev().find_map(|s| cq.ray_hit(s[1], s[0] - s[1], 1.0))
+}
+
+/// Box of a triangle's corners before (`old`) and after (`new`) a move: the triangle stays in it
+/// during the move (every point of a linear triangle moves within its corners' hull).
+pub(crate) fn swept_box(tri: &[u32; 3], old: &[DVec3], new: &[DVec3]) -> (DVec3, DVec3) {
+    tri.iter()
+        .flat_map(|&v| [old[v as usize], new[v as usize]])
+        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+}
+
+/// The box around `boxes` (an empty box, lo > hi, when there are none).
+pub(crate) fn union_box(boxes: &[(DVec3, DVec3)]) -> (DVec3, DVec3) {
+    boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)))
 }
 
 /// Distance from p to the box (lo, hi) (0 inside).

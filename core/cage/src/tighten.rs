@@ -10,7 +10,7 @@
 //! stay in the box of their old and new corners: the points far from every such box are not
 //! re-tested.
 
-use crate::inflate::{box_distance, keep_sides, symmetrize_positions};
+use crate::inflate::{box_distance, keep_sides, swept_box, symmetrize_positions, union_box};
 use crate::side::Sides;
 use crate::validity::{self, Mirror};
 use crate::Cage;
@@ -168,7 +168,7 @@ fn points_too_close(
 ) -> (Vec<DVec3>, Vec<(u32, f64)>) {
     let boxes: Vec<(DVec3, DVec3)> =
         c.triangles.iter().enumerate().filter(|(t, _)| moved[*t]).map(|(_, tri)| swept_box(tri, old, &c.positions)).collect();
-    let union = boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+    let union = union_box(&boxes);
     let tm = c.trimesh();
     let q = MeshQuery::new(&tm);
     let sides = Sides::new(&tm);
@@ -190,11 +190,3 @@ fn points_too_close(
     }
     (out, found)
 }
-
-/// Box of a triangle's corners before (`old`) and after (`new`) a move.
-fn swept_box(tri: &[u32; 3], old: &[DVec3], new: &[DVec3]) -> (DVec3, DVec3) {
-    tri.iter()
-        .flat_map(|&v| [old[v as usize], new[v as usize]])
-        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
-}
-
