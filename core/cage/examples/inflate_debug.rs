@@ -17,7 +17,7 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
-    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE override the defaults.
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none override the defaults.
     let env = |k: &str| std::env::var(k).ok();
     if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
         opts.base.sides = n;
@@ -43,6 +43,15 @@ fn main() {
     }
     if let Some(k) = env("CAGE_REFINE").and_then(|v| v.parse().ok()) {
         opts.refine_rounds = k;
+    }
+    if let Some(t) = env("CAGE_BN_THRESH").and_then(|v| v.parse().ok()) {
+        opts.suggest.threshold = t;
+    }
+    if let Some(t) = env("CAGE_BN_SEP").and_then(|v| v.parse().ok()) {
+        opts.suggest.separation = t;
+    }
+    if env("CAGE_BN").as_deref() == Some("none") {
+        opts.given_bending = Some(Vec::new());
     }
     if let Some(k) = env("CAGE_ROUNDS").and_then(|v| v.parse().ok()) {
         opts.fallback_rounds = k;
@@ -72,6 +81,21 @@ fn main() {
         let shared = ta.iter().filter(|v| tb.contains(v)).count();
         let kinds = |t: u32| sec(t).iter().map(|&s| r.base.control_nodes.get(s as usize).map(|n| format!("{}", n.describe())).unwrap_or("-".into())).collect::<Vec<_>>().join("|");
         println!("  blocked {a}-{b}: shared {shared}; [{}] vs [{}]", kinds(*a), kinds(*b));
+    }
+    // Pairs the untangling left (the inflation cannot remove them).
+    for [a, b] in cagelab_cage::validity::self_intersections(&r.pre_inflated, None).iter().take(12) {
+        let d = |t: u32| {
+            let tri = r.pre_inflated.triangles[t as usize];
+            tri.iter()
+                .map(|&v| {
+                    let s = r.base.vertex_section.get(v as usize).copied().unwrap_or(u32::MAX);
+                    let k = r.base.control_nodes.get(s as usize).map(|n| n.describe()).unwrap_or("steiner".into());
+                    format!("v{v} {k}")
+                })
+                .collect::<Vec<_>>()
+                .join(" | ")
+        };
+        println!("  tangled {a}-{b}: [{}] vs [{}]", d(*a), d(*b));
     }
     for &i in r.report.outside.iter().take(20) {
         println!("  outside: mesh vertex {i} at {:.3?}", mesh.positions[i as usize]);

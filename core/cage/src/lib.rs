@@ -47,6 +47,7 @@ pub mod proxy;
 pub mod refine;
 pub mod report;
 pub mod section;
+pub mod stubs;
 pub mod side;
 pub mod symmetry;
 pub mod tighten;

@@ -76,6 +76,9 @@ pub struct AutoOptions {
     pub given_skeleton: Option<Skeleton>,
     /// Bending nodes to start from instead of the suggestion (`--bending FILE|none`). None: suggested.
     pub given_bending: Option<Vec<BendingNode>>,
+    /// Leaf branches sticking out of their junction's ball by less than this many of their own radii get no tube
+    /// ([`crate::stubs`]); 0: keep all. Not applied to a given skeleton.
+    pub stub_ratio: f64,
 }
 
 impl Default for AutoOptions {
@@ -100,6 +103,9 @@ impl Default for AutoOptions {
             margins: vec![InflateOptions::default().margin, 5e-3],
             given_skeleton: None,
             given_bending: None,
+            // The arm's thumb and a knuckle stick out 0.5 and 1.3 of their radii: INVALID with
+            // them (859 mesh vertices outside), VALID without (direct, 36 vertices, 1.969).
+            stub_ratio: 1.5,
         }
     }
 }
@@ -117,6 +123,9 @@ pub struct AutoCage {
     /// Bending nodes used for the final base complex (suggested + added by the fallback).
     pub bending: Vec<BendingNode>,
     pub added_bending: Vec<BendingNode>,
+    /// Suggested bending nodes dropped because the tube folded there (untangling could not
+    /// separate the sections next to them).
+    pub dropped_bending: Vec<BendingNode>,
     /// Cage vertices added by local refinement (the cage has the base complex's plus these).
     pub refined_vertices: usize,
     pub base: BaseComplex,
@@ -137,7 +146,10 @@ impl AutoCage {
     /// The path taken, with the inflation margin when it was not the first one tried, e.g.
     /// "direct, margin 5.0e-3 of the diagonal".
     pub fn path_text(&self) -> String {
-        let d = self.path.describe();
+        let mut d = self.path.describe();
+        if !self.dropped_bending.is_empty() {
+            d += &format!(", {} folding bending node(s) dropped", self.dropped_bending.len());
+        }
         if self.margin != InflateOptions::default().margin && self.path != FallbackPath::Invalid {
             format!("{d}, margin {:.1e} of the diagonal", self.margin)
         } else {
@@ -185,6 +197,7 @@ pub fn auto_cage(
     let skel = match &opts.given_skeleton {
         Some(s) => s.clone(),
         None => auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
+            .map(|s| crate::stubs::drop_stubs(&s, opts.stub_ratio).0)
             .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?,
     };
     lap("skeleton", &mut stage_ms);
@@ -205,6 +218,8 @@ pub fn auto_cage(
     let ways_in = ways_in(&skel, &field, &crate::inflate::test_points(mesh, opts.inflate.face_samples));
     lap("ways_in", &mut stage_ms);
     let mut added = Vec::new();
+    let mut dropped: Vec<BendingNode> = Vec::new();
+    let mut unfold_rounds = 0;
     let mut round = 0;
     loop {
         if cancel() {
@@ -218,16 +233,33 @@ pub fn auto_cage(
         let mut pre = pre_inflate(&bc.cage, &field, mirror.as_ref(), &opts.pre);
         lap("pre_inflate", &mut stage_ms);
         // Crowded sections can leave the cage intersecting itself; the inflation needs a clean start.
+        // Per vertex its section's skeleton point; a joint's hull vertices have no section and
+        // shrink toward their nearest skeleton point (left in place, they kept beast's joints
+        // tangled: 41 pairs after 40 rounds).
+        let nearest = skeleton_anchors(&skel, &pre.cage.positions);
         let anchors: Vec<DVec3> = (0..pre.cage.positions.len())
             .map(|v| {
                 let s = bc.vertex_section.get(v).and_then(|&s| bc.control_nodes.get(s as usize));
-                s.map(|n| n.position).unwrap_or(pre.cage.positions[v])
+                s.map(|n| n.position).unwrap_or(nearest[v])
             })
             .collect();
         let un = untangle(&pre.cage, &anchors, mirror.as_ref(), 0.7, 40);
         if un.pairs_before > 0 {
-            pre.cage = un.cage;
             lap("untangle", &mut stage_ms);
+        }
+        // A tube folding at a bending node stays tangled: drop the node and cut again.
+        let folds = if unfold_rounds < 4 { folding_bending(&bc, &un.left) } else { Vec::new() };
+        if !folds.is_empty() {
+            unfold_rounds += 1;
+            let mut idx = folds;
+            idx.sort_unstable_by(|a, b| b.cmp(a));
+            for i in idx {
+                dropped.push(bn.remove(i));
+            }
+            continue;
+        }
+        if un.pairs_before > 0 {
+            pre.cage = un.cage;
         }
         if cancel() {
             return Err(cancelled());
@@ -337,6 +369,7 @@ pub fn auto_cage(
                 skeleton: skel,
                 bending: bn,
                 added_bending: added,
+                dropped_bending: dropped,
                 refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,
@@ -352,6 +385,31 @@ pub fn auto_cage(
         added.extend(new_nodes.iter().copied());
         bn.extend(new_nodes);
     }
+}
+
+/// Bending nodes (indices into the list the base complex was cut with) where the tube folds:
+/// per branch, the bending node whose section owns the most corners of the `tangled` triangle
+/// pairs (#P) the untangling left.
+fn folding_bending(bc: &BaseComplex, tangled: &[[u32; 2]]) -> Vec<usize> {
+    let mut hits: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
+    for &t in tangled.iter().flatten() {
+        let Some(tri) = bc.cage.triangles.get(t as usize) else { continue };
+        for &v in tri {
+            let s = bc.vertex_section.get(v as usize).and_then(|&s| bc.control_nodes.get(s as usize));
+            if let Some(crate::control_nodes::ControlNode { kind: crate::control_nodes::ControlKind::Bending(i), .. }) = s {
+                *hits.entry(*i as usize).or_default() += 1;
+            }
+        }
+    }
+    let mut best: std::collections::BTreeMap<u32, (usize, usize)> = std::collections::BTreeMap::new();
+    for (&i, &n) in &hits {
+        let Some(b) = bc.control_nodes.iter().find(|c| c.kind == crate::control_nodes::ControlKind::Bending(i as u32)) else { continue };
+        let e = best.entry(b.branch).or_insert((i, n));
+        if n > e.1 || (n == e.1 && i < e.0) {
+            *e = (i, n);
+        }
+    }
+    best.values().map(|&(i, _)| i).collect()
 }
 
 /// Where two tube parts block each other's inflation, each is too coarse to fit the room it

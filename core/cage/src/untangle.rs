@@ -19,6 +19,9 @@ pub struct Untangled {
     /// Intersecting triangle pairs at the start and at the end (0 unless `rounds` ran out).
     pub pairs_before: usize,
     pub pairs_after: usize,
+    /// The pairs left (empty unless `rounds` ran out): shrinking toward the anchors is a
+    /// homothety around each section's own point, so a tube that folds at a section stays folded.
+    pub left: Vec<[u32; 2]>,
     /// Shrink rounds used.
     pub rounds: usize,
 }
@@ -46,5 +49,5 @@ pub fn untangle(cage: &Cage, anchors: &[DVec3], mirror: Option<&Mirror>, keep: f
         cur = cage.with_positions(pos.clone()).unwrap_or_else(|_| cage.clone());
         bad = validity::self_intersections(&cur, None);
     }
-    Untangled { cage: cur, pairs_before, pairs_after: bad.len(), rounds: used }
+    Untangled { cage: cur, pairs_before, pairs_after: bad.len(), left: bad, rounds: used }
 }

@@ -46,11 +46,11 @@ fn honest(name: &str, mesh: &cagelab_mesh::TriMesh, opts: &AutoOptions) -> cagel
 }
 
 #[test]
-fn ten_models_are_valid_and_every_verdict_is_honest() {
-    // Fully automatic VALID today (issue 16): seven directly (dance thanks to face samples),
-    // homer, homer_simple and knight through bending nodes (homer and homer_simple with the wider
-    // margin).
-    for name in ["horse", "spot", "cat", "dinopet", "lion", "animal", "dance", "homer", "homer_simple", "knight"] {
+fn eleven_models_are_valid_and_every_verdict_is_honest() {
+    // Fully automatic VALID today (issue 16): eight directly (dance thanks to face samples, arm
+    // once its thumb and knuckle stubs get no tube), homer, homer_simple and knight through
+    // bending nodes (homer and homer_simple with the wider margin).
+    for name in ["horse", "spot", "cat", "dinopet", "lion", "animal", "dance", "arm", "homer", "homer_simple", "knight"] {
         let mesh = load(name);
         let r = honest(name, &mesh, &AutoOptions::default());
         assert!(r.report.valid, "{name}: {:?}", r.report.problems);

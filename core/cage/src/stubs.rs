@@ -1,0 +1,100 @@
+//! Stubs: leaf branches too short to carry a tube of their own. A leaf whose tip sticks out of
+//! its junction's ball (radius r_j) by less than `ratio` × its own mean radius ends inside, or
+//! just outside, the junction's own tube; its sections crowd the junction's and the inflation
+//! cannot separate them (the arm's thumb and a knuckle: 0.5 and 1.3 radii out). Dropping the stub
+//! leaves its bump to the junction's tube, which the inflation then pushes out around it.
+//! Scale-free: every length is in units of the local radius.
+
+use cagelab_skeleton::{branches, edit, Skeleton};
+
+/// `s` without its stubs (leaf branches with (length − r_junction) < `ratio` × their mean radius),
+/// repeated until none is left (a junction can become a leaf's end when its last sibling goes);
+/// the number of branches dropped. Never drops a branch of a two-leaf skeleton (a capsule's
+/// only branch) and needs radii (none: `s` unchanged).
+pub fn drop_stubs(s: &Skeleton, ratio: f64) -> (Skeleton, usize) {
+    let mut s = s.clone();
+    let mut dropped = 0;
+    while let Some(r) = s.radii.clone() {
+        let val = s.valences();
+        let bs = branches::branches(&s);
+        let leaves = val.iter().filter(|&&v| v == 1).count();
+        if leaves <= 2 {
+            break;
+        }
+        let stub = bs.iter().enumerate().filter_map(|(i, b)| {
+            let (a, z) = (b.nodes[0] as usize, *b.nodes.last()? as usize);
+            let junc = match (val[a], val[z]) {
+                (1, v) if v > 2 => z,
+                (v, 1) if v > 2 => a,
+                _ => return None,
+            };
+            let own: Vec<f64> = b.nodes.iter().filter(|&&v| v as usize != junc).map(|&v| r[v as usize]).collect();
+            let mean = own.iter().sum::<f64>() / own.len().max(1) as f64;
+            let k = (b.length() - r[junc]) / mean.max(1e-300);
+            (k < ratio).then_some((k, i))
+        });
+        let Some((_, i)) = stub.min_by(|a, b| a.0.total_cmp(&b.0)) else { break };
+        match edit::delete_branch(&s, i as u32) {
+            Ok(t) => s = t,
+            Err(_) => break,
+        }
+        dropped += 1;
+    }
+    (s, dropped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cagelab_mesh::DVec3;
+
+    /// A trunk along x (radius 1) with side leaves at x = 4 (tip 1 + `a` out, radius 0.5) and at
+    /// x = 8 (tip 1 + `b` out, radius 0.5).
+    fn comb(a: f64, b: f64) -> Skeleton {
+        let mut nodes: Vec<DVec3> = (0..=12).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let mut edges: Vec<[u32; 2]> = (0..12).map(|i| [i, i + 1]).collect();
+        let mut radii = vec![1.0; 13];
+        for (x, out) in [(4u32, a), (8u32, b)] {
+            let tip = nodes.len() as u32;
+            nodes.push(DVec3::new(x as f64, 1.0 + out, 0.0));
+            radii.push(0.5);
+            edges.push([x, tip]);
+        }
+        Skeleton { nodes, edges, radii: Some(radii) }
+    }
+
+    #[test]
+    fn drops_only_the_leaf_that_barely_sticks_out() {
+        // Leaf 1: 1.25 − 1 = 0.25 out of the junction ball = 0.5 own radii; leaf 2: 3.5 radii.
+        let s = comb(0.25, 1.75);
+        let (t, n) = drop_stubs(&s, 1.5);
+        assert_eq!(n, 1);
+        assert_eq!(t.nodes.len(), s.nodes.len() - 1);
+        assert!(t.nodes.iter().all(|p| p.y != 1.25), "the stub's tip is gone");
+        assert!(t.nodes.iter().any(|p| p.y == 2.75), "the long leaf stays");
+        assert_eq!(t.valences().iter().filter(|&&v| v == 1).count(), 3);
+        t.validate().unwrap();
+    }
+
+    #[test]
+    fn keeps_long_leaves_two_leaf_skeletons_and_skeletons_without_radii() {
+        let s = comb(1.0, 2.0);
+        assert_eq!(drop_stubs(&s, 1.5).1, 0, "both leaves stick out ≥ 2 radii");
+        let capsule = Skeleton { nodes: vec![DVec3::ZERO, DVec3::X * 0.1], edges: vec![[0, 1]], radii: Some(vec![1.0, 1.0]) };
+        assert_eq!(drop_stubs(&capsule, 1.5).1, 0);
+        let bare = Skeleton { radii: None, ..comb(0.1, 0.1) };
+        assert_eq!(drop_stubs(&bare, 1.5).1, 0);
+    }
+
+    #[test]
+    fn the_scale_does_not_matter() {
+        let mut s = comb(0.25, 1.75);
+        for p in &mut s.nodes {
+            *p *= 1e-3;
+        }
+        for r in s.radii.as_mut().unwrap() {
+            *r *= 1e-3;
+        }
+        assert_eq!(drop_stubs(&s, 1.5).1, 1);
+    }
+}
