@@ -82,7 +82,7 @@ test('section preview: drawn before Generate, follows Sides, live while a bendin
     const canvas = document.getElementById('canvas')!;
     const [w, h] = [canvas.clientWidth, canvas.clientHeight];
     const bp = c.state.skeleton.parsed.bendingParams as Float64Array;
-    const v = c.viewer;
+    const v = c.skel;
     return { p0: Array.from(v.skelBendingScreen(0, w, h) as number[]), a: Array.from(v.skelBranchScreen(bp[0], Math.min(0.95, bp[1] + 0.25), w, h) as number[]), t0: bp[1] };
   });
   expect(screen.p0.length).toBe(2);

@@ -21,7 +21,7 @@ async function canvasBox(page: Page): Promise<{ x: number; y: number; w: number;
   return { x: b.x, y: b.y, w: b.width, h: b.height };
 }
 
-/** Evaluate with the viewer and the canvas size. */
+/** Evaluate with the skeleton hooks (app/skeleton.ts: screen positions with the app's camera), the state and the canvas size. */
 async function view<T, A>(page: Page, f: (a: { v: any; w: number; h: number; s: any; arg: A }) => T, arg: A): Promise<T> {
   return page.evaluate(
     ({ src, arg }) => {
@@ -29,7 +29,7 @@ async function view<T, A>(page: Page, f: (a: { v: any; w: number; h: number; s: 
       const canvas = document.getElementById('canvas')!;
       // eslint-disable-next-line no-new-func
       const fn = new Function('a', `return (${src})(a)`);
-      return fn({ v: c.viewer, w: canvas.clientWidth, h: canvas.clientHeight, s: c.state, arg });
+      return fn({ v: c.skel, w: canvas.clientWidth, h: canvas.clientHeight, s: c.state, arg });
     },
     { src: f.toString(), arg },
   ) as Promise<T>;

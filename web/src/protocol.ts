@@ -77,10 +77,14 @@ export type BindPath = {
 /** A range of rows from one bind worker. */
 export type WeightChunk = Plain<core.WeightChunk>;
 
-/** A skeleton as the worker returns it (and as the Skeleton tool keeps it after each edit, with
- * `bendingParams`: #B×2 (branch id, t = arc-length fraction along the branch), same order as
- * `bending`). The project's stored form is `SkeletonData` in project.ts (plain arrays). */
-export type ParsedSkeleton = Plain<core.ParsedSkeleton> & { bendingParams?: Float64Array };
+/** A skeleton document: what the worker returns, what the app keeps (store.skeleton.parsed) and
+ * what each skeleton edit returns (core/wasm/src/skeleton_edit.rs). `bendingParams`: #B×2 (branch
+ * id, t = arc-length fraction along the branch), same order as `bending`. The project's stored
+ * form is `SkeletonData` in project.ts (plain arrays). */
+export type ParsedSkeleton = Plain<core.ParsedSkeleton>;
+/** A node, a branch or a bending node of a skeleton; the Skeleton tool's sub-mode. */
+export type SkelItem = core.SkelItem;
+export type SkelSub = core.SkelSub;
 
 export type SliceData = Plain<core.SliceData>;
 

@@ -9,7 +9,7 @@ export type Hints = { set(text: string): void; idle(): void };
 
 export type { Mode };
 
-/** A tool that takes left-button input in its mode first (see skeleton-edit.ts). */
+/** A tool that takes left-button input in its mode first (the Skeleton tool: app/skeleton.ts). */
 export type PointerTool = {
   /** Press at (x, y) CSS px; true = the tool takes this drag (else the camera orbits). */
   down(x: number, y: number, e: PointerEvent): boolean;

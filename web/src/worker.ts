@@ -2,6 +2,7 @@
 
 import init, * as wasm from '../pkg/cagelab_web.js';
 import type { ArgsOf, CageGenArgs, ExportArgs, OpName, Plain, Request, ResultOf } from './protocol';
+import { plain } from './plain';
 import { zipSync } from 'fflate';
 import { decodeShareNative, ShareLinkError } from './share';
 import { readProjectFile } from './project-file';
@@ -37,24 +38,6 @@ function buffersOf(o: object): Transferable[] {
   return Object.values(o)
     .filter((v): v is ArrayBufferView => ArrayBuffer.isView(v))
     .map((v) => v.buffer as ArrayBuffer);
-}
-
-/** A result class of the core (core/wasm/src/results.rs) as a plain object to post: every field
- * read once through its getter (a typed array is a reference, not a copy), nested results too,
- * `undefined` (Rust's None) as null; the wasm-side value is freed. The type is the class's. */
-function plain<T>(x: T): Plain<T> {
-  const conv = (v: unknown): unknown => {
-    if (v === undefined) return null;
-    if (Array.isArray(v)) return v.map(conv);
-    if (v === null || typeof v !== 'object' || ArrayBuffer.isView(v) || typeof (v as { free?: unknown }).free !== 'function') return v;
-    const o: Record<string, unknown> = {};
-    for (const [k, d] of Object.entries(Object.getOwnPropertyDescriptors(Object.getPrototypeOf(v)))) {
-      if (d.get) o[k] = conv((v as Record<string, unknown>)[k]);
-    }
-    (v as { free(): void }).free();
-    return o;
-  };
-  return conv(x) as Plain<T>;
 }
 
 /** A core result as a plain object, with its typed arrays transferred. */

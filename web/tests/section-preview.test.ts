@@ -1,7 +1,7 @@
-// SectionPreview (panels/section-preview.ts): debounced, one request in flight, only the newest
+// SectionPreview (app/section-preview.ts): debounced, one request in flight, only the newest
 // settings sent after it, stale results never drawn, errors shown and the drawing cleared.
 import { describe, expect, it, vi } from 'vitest';
-import { SectionPreview, type PreviewHost } from '../src/panels/section-preview';
+import { SectionPreview, type PreviewHost } from '../src/app/section-preview';
 import type { CageGenArgs, ResultOf } from '../src/protocol';
 
 type R = ResultOf<'cageSections'>;

@@ -30,3 +30,5 @@ pub mod anim;
 pub mod camera;
 #[cfg(target_arch = "wasm32")]
 pub mod pose_edit;
+#[cfg(target_arch = "wasm32")]
+pub mod skeleton_edit;

@@ -114,8 +114,10 @@ pub struct GpuTables {
     pub diag: f64,
 }
 
-/// A skeleton as the viewer and the Skeleton tool take it.
+/// A skeleton document (the app's store.skeleton.parsed): what the worker returns and what each
+/// skeleton edit returns (core/wasm/src/skeleton_edit.rs).
 #[wasm_bindgen(getter_with_clone)]
+#[derive(Clone)]
 pub struct ParsedSkeleton {
     /// #N×3 node positions.
     #[wasm_bindgen(readonly)]
@@ -133,9 +135,15 @@ pub struct ParsedSkeleton {
     pub leaves: u32,
     #[wasm_bindgen(readonly)]
     pub branching: u32,
-    /// #B×3 suggested bending node positions.
+    /// Number of branches (paths between leaf and branching nodes).
+    #[wasm_bindgen(readonly)]
+    pub branches: u32,
+    /// #B×3 bending node positions (sorted by branch, then t; from the worker: suggested).
     #[wasm_bindgen(readonly)]
     pub bending: Float64Array,
+    /// #B×2 (branch id, t = arc-length fraction along the branch) of the bending nodes, same order.
+    #[wasm_bindgen(readonly, js_name = bendingParams)]
+    pub bending_params: Float64Array,
     /// Number of nodes outside the character, and their ids.
     #[wasm_bindgen(readonly)]
     pub outside: u32,

@@ -163,7 +163,8 @@ pub fn cage_text(cage: &CageArrays, format: &str) -> Result<String, JsError> {
 
 /// Skeleton result for the viewer, with radii and suggested bending nodes.
 fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::MeshQuery) -> Result<ParsedSkeleton, JsError> {
-    use cagelab_skeleton::{bending, branches, radius};
+    use cagelab_skeleton::{bending, radius};
+    use cagelab_edit::skeleton_edit::Doc;
     // Nodes far outside the character are refused first (every later step scales with the bones).
     let (lo, hi) = q.mesh().bbox();
     cagelab_skeleton::bounds::check_near_box(s, lo, hi).map_err(|e| JsError::new(&e.to_string()))?;
@@ -173,23 +174,9 @@ fn skeleton_object(s: &cagelab_skeleton::Skeleton, q: &cagelab_mesh::query::Mesh
         None => radius::resample_by_radius(s, q, 0.5, q.mesh().bbox_diagonal() / 400.0).map_err(|e| JsError::new(&e.to_string()))?,
     };
     let s = if s.radii.is_some() { s } else { radius::with_radii(&s, q) };
-    let nodes: Vec<f64> = s.nodes.iter().flat_map(|p| p.to_array()).collect();
-    let edges: Vec<u32> = s.edges.iter().flatten().copied().collect();
-    let (leaves, branching) = branches::node_kinds(&s);
-    let outside: Vec<u32> = (0..s.nodes.len() as u32).filter(|&i| !q.is_inside(s.nodes[i as usize])).collect();
+    let outside: Vec<bool> = s.nodes.iter().map(|p| !q.is_inside(*p)).collect();
     let bn = bending::suggest_inside(&s, q, &bending::SuggestOptions::default()).unwrap_or_default();
-    let b: Vec<f64> = bn.iter().flat_map(|n| n.position.to_array()).collect();
-    Ok(ParsedSkeleton {
-        nodes: Float64Array::from(&nodes[..]),
-        edges: Uint32Array::from(&edges[..]),
-        radii: Float64Array::from(&s.radii.clone().unwrap_or_default()[..]),
-        valences: Uint32Array::from(&s.valences()[..]),
-        leaves: leaves as u32,
-        branching: branching as u32,
-        bending: Float64Array::from(&b[..]),
-        outside: outside.len() as u32,
-        outside_nodes: Uint32Array::from(&outside[..]),
-    })
+    Ok(ParsedSkeleton::from(&Doc::new(s, &bn, Some(outside), None)))
 }
 
 /// Automatic curve skeleton of the character (`resolution` voxels along the longest side,

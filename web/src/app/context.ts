@@ -1,6 +1,6 @@
 // The services every part of the app shares: the store, the geometry worker and the bind pool,
-// storage, the views (wasm Viewer + canvas Viewport, left and right), and the APIs the Animator
-// and Skeleton panels offer to the rest (so no panel imports another). main.ts fills the views.
+// storage, the views (wasm Viewer + canvas Viewport, left and right), and the API the Animator
+// panel offers to the rest (so no panel imports another). main.ts fills the views.
 
 import type { Viewer } from '../../pkg/cagelab_web.js';
 import { BindPool, poolSize } from '../bind-pool';
@@ -28,25 +28,6 @@ export type AnimApi = {
   onFrame: (t: number) => void;
 };
 
-/** The Skeleton tool (panels/skeleton.ts), for loading a skeleton and the keymap. */
-export type SkeletonApi = {
-  /** Start editing a new skeleton (fills `parsed.bendingParams`). */
-  load(parsed: import('../protocol').ParsedSkeleton): void;
-  /** Replace the bending nodes by the suggestion; the number suggested, null when it failed. */
-  suggest(): number | null;
-  undo(): void;
-  redo(): void;
-  canUndo(): boolean;
-  canRedo(): boolean;
-  deleteSelected(): void;
-  setSub(s: 'bending' | 'nodes'): void;
-  hint(): string;
-  /** Called on every drag step that changed the skeleton (before the edit is committed on release). */
-  onDrag: (() => void) | null;
-  /** The skeleton as drawn now, mid-drag included: #N×3 nodes, #E×2 edges, #B×2 bending (branch, t). */
-  live(): { nodes: Float64Array; edges: Uint32Array; bending: Float64Array } | null;
-};
-
 const spawnWorker = () => new Worker(new URL('../worker.ts', import.meta.url), { type: 'module' }) as WorkerLike;
 
 export function createApp() {
@@ -63,9 +44,8 @@ export function createApp() {
     viewer2: null as Viewer | null,
     viewport2: null as Viewport | null,
     anim: null as AnimApi | null,
-    skeleton: null as SkeletonApi | null,
     /** The Cage generation panel's section preview (its counters are read by tests). */
-    cagePreview: null as import('../panels/section-preview').SectionPreview | null,
+    cagePreview: null as import('./section-preview').SectionPreview | null,
     /** The viewer edits go to: the right one in two-cages mode when it was used last. */
     act(): Viewer {
       const c = app.store.state.compare;

@@ -8,6 +8,7 @@ import { loadBytes, loadCageBytes } from './load';
 import { saveNow, snapshot } from './persist';
 import { poseHooks } from './pose';
 import { selectionHooks } from './selection';
+import { skeletonHooks } from './skeleton';
 import { actions } from './tools';
 import { undoHooks } from './undo';
 
@@ -27,6 +28,8 @@ export function exposeHooks(): void {
       ...selectionHooks,
       ...poseHooks,
       ...undoHooks,
+      /** The skeleton's points on screen, its branches, a hover (app/skeleton.ts). */
+      skel: skeletonHooks,
       snapshot,
       saveNow,
       /** The app's camera as text (what projects and share links store). */

@@ -39,7 +39,6 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
     forgetCages();
     const v = app.viewer;
     v?.setMesh(mesh.vertices, mesh.triangles, mesh.edges, mesh.bbox);
-    v?.clearSkeleton();
     v?.clearSlice();
     const loadMs = performance.now() - t0;
     s().compare.weights2 = {};

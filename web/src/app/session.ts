@@ -1,6 +1,5 @@
 // The session: opening projects (stored, from a project file, from a share link), restoring the
-// last one at start-up, files dropped while a project waits for its model, new projects, and the
-// skeleton the whole app shares.
+// last one at start-up, files dropped while a project waits for its model, and new projects.
 
 import { errorMessage, fileSizeProblem, formatCount } from '../format';
 import { newProject, validateProject, type ModelRef, type Project, type SkeletonData, type ViewState } from '../project';
@@ -15,6 +14,7 @@ import { clearCage, fetchSampleFile, loadBytes, loadCageBytes } from './load';
 import { prepareLoad, saveNow, storageFailed } from './persist';
 import { setPose } from './pose';
 import { setSelection } from './selection';
+import { showSkeleton } from './skeleton';
 import { mergeDisplay, selectionFrom } from './store';
 import { host } from './tools';
 import { currentMessage, hideMessage, hints, showMessage } from './ui';
@@ -22,15 +22,6 @@ import { currentMessage, hideMessage, hints, showMessage } from './ui';
 const s = () => app.store.state;
 /** Share fragments this tab made itself (a reload must not import them as new projects). */
 export const OWN_LINK_KEY = 'cagelab-own-link';
-
-/** Show a computed, loaded or restored skeleton and start editing it. */
-export function showSkeleton(name: string, parsed: ParsedSkeleton): void {
-  app.skeleton?.load(parsed);
-  app.viewer?.clearSlice();
-  app.store.set({ skeleton: { name, parsed }, field: false });
-  if (parsed.outside) showMessage(`${name}: ${parsed.outside} skeleton nodes lie outside the character.`, 'warning');
-  app.viewport?.request();
-}
 
 async function modelBytesFor(p: Project): Promise<ArrayBuffer | null> {
   const m = p.model;
@@ -112,7 +103,6 @@ export async function openProject(p: Project, bytes?: ArrayBuffer | null): Promi
   app.anim?.pause();
   try {
     clearCage();
-    viewer.clearSkeleton();
     const project = { ...s().project, id: p.id, name: p.name, created: p.created, modified: p.modified, anim: p.anim };
     const display = mergeDisplay(s().display, p.view?.display);
     app.store.set({ pending: null, skeleton: null, project, coords: p.coords, display });
@@ -219,7 +209,6 @@ export async function startNewProject(): Promise<void> {
   app.anim?.pause();
   clearCage();
   const v = app.viewer;
-  v?.clearSkeleton();
   v?.clearSlice();
   v?.clearMesh();
   app.store.set({ project: newProject(), pending: null, skeleton: null, model: null, field: false });

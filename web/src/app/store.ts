@@ -4,7 +4,7 @@
 // web/tests/store.test.ts.
 
 import { newProject, type Coords, type ModelRef, type Project } from '../project';
-import type { BoundKind, CameraValue, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, Weights } from '../protocol';
+import type { BoundKind, CameraValue, MeshInfo, ParsedCage, ParsedMesh, ParsedSkeleton, SkelItem, SkelSub, Weights } from '../protocol';
 import type { Sample } from '../samples';
 
 /** Tools (thesis §5.3.2): camera, select, deselect, deform; skeleton edit (issue 6). */
@@ -28,6 +28,8 @@ export type ModelState = {
   mesh: ParsedMesh;
 };
 export type CageState = { name: string; parsed: ParsedCage };
+/** A skeleton and its document (nodes, edges, radii, bending nodes, outside flags). An edit
+ * replaces `parsed` and keeps the object; a new skeleton is a new object (app/skeleton.ts). */
 export type SkeletonState = { name: string; parsed: ParsedSkeleton };
 
 /** Display settings, keyed by the ids of their inputs (as projects store them). */
@@ -100,6 +102,15 @@ export type AppState = {
    * deformed with. Set where the viewer is given weights or loses them (new character, cage, Rebind). */
   bound: BoundKind | '';
   skeleton: SkeletonState | null;
+  /** The Skeleton tool's selection (a node, a branch or a bending node of store.skeleton). */
+  skeletonSelection: SkelItem | null;
+  /** What the pointer is over in the Skeleton tool (drawn highlighted). */
+  skeletonHover: SkelItem | null;
+  /** The Skeleton tool's sub-mode (keys 1 / 2). */
+  skeletonSub: SkelSub;
+  /** A drag in progress in the Skeleton tool: the document as dragged (drawn, and previewed by the
+   * Cage generation panel); `skeleton` keeps the one before until the release commits it. */
+  skeletonDrag: ParsedSkeleton | null;
   /** Whether the worker holds a field for the current character and skeleton. */
   field: boolean;
   compare: CompareState;
@@ -123,8 +134,8 @@ export type AppState = {
   pose2: Float64Array;
   /** Lock cage: no pose edit starts. */
   locked: boolean;
-  /** The app's one undo history (Ctrl+Z / Ctrl+Shift+Z): pose edits of either view and cage
-   * replacements, in the order they happened (app/undo.ts). */
+  /** The app's one undo history (Ctrl+Z / Ctrl+Shift+Z): pose edits of either view, cage
+   * replacements and skeleton edits, in the order they happened (app/undo.ts). */
   history: History<Step>;
   /** Counts cage edits and selection changes (panels that show the pose subscribe to it). */
   edits: number;
@@ -158,6 +169,10 @@ export function initialState(): AppState {
     weights: {},
     bound: '',
     skeleton: null,
+    skeletonSelection: null,
+    skeletonHover: null,
+    skeletonSub: 'bending',
+    skeletonDrag: null,
     field: false,
     compare: { mode: 'off', coords2: 'green', cage2: null, weights2: {}, active: 'left', bound2: '', selection2: new Uint8Array(0) },
     project: newProject(),
@@ -186,12 +201,16 @@ export function initialState(): AppState {
 export type PoseStep = { key: 'pose' | 'pose2'; pose: Float64Array };
 /** The cage a generated one replaced (Generate, Auto cage): undo brings it back. */
 export type CageStep = { key: 'cage'; cage: CageState | null };
+/** The skeleton's document before an edit (the steps of a replaced skeleton are dropped). */
+export type SkeletonStep = { key: 'skeleton'; parsed: ParsedSkeleton };
 /** One undo step of the app's history. */
-export type Step = PoseStep | CageStep;
+export type Step = PoseStep | CageStep | SkeletonStep;
 
 /** What `state` has now of the kind `step` records (what undo keeps for redo, and back). */
 export function stepNow(state: AppState, step: Step): Step {
-  return step.key === 'cage' ? { key: 'cage', cage: state.cage } : { key: step.key, pose: state[step.key] };
+  if (step.key === 'cage') return { key: 'cage', cage: state.cage };
+  if (step.key === 'skeleton') return { key: 'skeleton', parsed: state.skeleton?.parsed ?? step.parsed };
+  return { key: step.key, pose: state[step.key] };
 }
 
 /** Snapshot undo / redo (like core/edit's History): the state before each edit is pushed; undo

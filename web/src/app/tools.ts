@@ -1,4 +1,4 @@
-// What the actions act on (ActionHost over the views, the Skeleton tool and the Animator), and the
+// What the actions act on (ActionHost over the views, the skeleton and the Animator), and the
 // app's one action registry.
 
 import { ACTIONS, Actions, type ActionHost } from './actions';
@@ -6,6 +6,7 @@ import { mirrorEdits } from './binding';
 import { frameModel, frontView, moveCamera } from './camera';
 import { beginEdit, editPose, mountPose, setPose } from './pose';
 import { redo, undo } from './undo';
+import { deleteSelected, setSub } from './skeleton';
 import { app } from './context';
 import { poseOf } from '../project';
 import { attachSelection, mountSelection, selectAllOrNone } from './selection';
@@ -38,24 +39,22 @@ export const host: ActionHost = {
   resetView() {
     frontView();
   },
+  // One history (app/undo.ts): the last step, whichever tool made it. A cage or skeleton step
+  // announces itself; a pose step is a cage edit.
   undo() {
-    if (s().mode === 'skeleton') app.skeleton?.undo();
-    else {
-      // A cage step restores its cage (which announces itself); a pose step is a cage edit.
-      if (undo()?.key !== 'cage') cageEdited();
-    }
+    const k = undo()?.key;
+    if (k === 'pose' || k === 'pose2') cageEdited();
   },
   redo() {
-    if (s().mode === 'skeleton') app.skeleton?.redo();
-    else {
-      if (redo()?.key !== 'cage') cageEdited();
-    }
+    const k = redo()?.key;
+    if (k === 'pose' || k === 'pose2') cageEdited();
   },
+  // The Skeleton tool's buttons follow the history; elsewhere they stay on with a cage.
   canUndo() {
-    return s().mode === 'skeleton' ? !!app.skeleton?.canUndo() : !!s().cage;
+    return s().history.canUndo || (s().mode !== 'skeleton' && !!s().cage);
   },
   canRedo() {
-    return s().mode === 'skeleton' ? !!app.skeleton?.canRedo() : !!s().cage;
+    return s().history.canRedo || (s().mode !== 'skeleton' && !!s().cage);
   },
   selectAllOrNone() {
     if (!app.viewer) return;
@@ -68,8 +67,8 @@ export const host: ActionHost = {
     vp.axis = vp.axis === a ? -1 : a;
     hints.set(vp.idleHint());
   },
-  skeletonDelete: () => app.skeleton?.deleteSelected(),
-  skeletonSubMode: (sub) => app.skeleton?.setSub(sub),
+  skeletonDelete: () => deleteSelected(),
+  skeletonSubMode: (sub) => setSub(sub),
   playPause() {
     const a = app.anim;
     if (a?.isPlaying) a.pause();

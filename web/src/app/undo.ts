@@ -1,17 +1,19 @@
-// The app's one undo history (store.history): pose edits of either view and cage replacements
-// (Generate, Auto cage) are undone and redone in the reverse order they happened. A step holds the
-// state before it; undo keeps the state now for redo (stepNow). Skeleton edits have their own
-// history in the Skeleton tool.
+// The app's one undo history (store.history): pose edits of either view, cage replacements
+// (Generate, Auto cage) and skeleton edits are undone and redone in the reverse order they
+// happened, whichever tool is on. A step holds the state before it; undo keeps the state now for
+// redo (stepNow).
 
 import { app } from './context';
 import { restoreCage } from './load';
 import { applyPoseStep } from './pose';
+import { applySkeletonStep } from './skeleton';
 import { stepNow, type Step } from './store';
 
 const s = () => app.store.state;
 
 function apply(step: Step, verb: 'Undo' | 'Redo'): void {
   if (step.key === 'cage') restoreCage(step.cage, verb);
+  else if (step.key === 'skeleton') applySkeletonStep(step);
   else applyPoseStep(step);
 }
 

@@ -5,16 +5,18 @@
 // keeps the previous cage: the cage is only replaced once the result is back. A generated cage is
 // one step of the app's undo history (app/undo.ts: after the pose edits made on it, Undo brings
 // back the cage it replaced, at rest; Redo the generated one).
-// While the panel is open, the sections of the current settings are drawn (section-preview.ts),
-// also while a bending node is dragged; Generate's progress bar names the stage.
+// While the panel is open, the sections of the current settings are drawn (app/section-preview.ts),
+// also while a bending node is dragged (store.skeletonDrag); Generate's progress bar names the
+// stage.
 
 import type { App } from '../app/context';
 import type { SkeletonState } from '../app/store';
 import { loadCageBytes } from '../app/load';
+import { SectionPreview } from '../app/section-preview';
+import { suggestFromPanel } from '../app/skeleton';
 import { $, progress, showMessage, stem } from '../app/ui';
 import { errorMessage, formatMs } from '../format';
 import { CancelledError, type CageGenArgs, type ValidityReport } from '../protocol';
-import { SectionPreview } from './section-preview';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -26,7 +28,7 @@ export function mount(app: App): void {
     btn.disabled = !s.model || !s.skeleton;
     auto.disabled = !s.model;
     // Without bending nodes only the leaves (and branch middles) get sections: offer the suggestion.
-    suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0 || !app.skeleton;
+    suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0;
   });
   // Skeleton source: the current skeleton (edits included), or a copy of the last automatic
   // skeleton / loaded rig taken when it arrived (a new SkeletonState object; edits keep the object).
@@ -41,12 +43,12 @@ export function mount(app: App): void {
     for (const o of Array.from(source.options)) o.disabled = o.value !== 'current' && !kept[o.value as keyof typeof kept];
     if (source.selectedOptions[0]?.disabled) source.value = 'current';
   });
-  /** The skeleton to build on, and whether it is the Skeleton tool's (so mid-drag state applies). */
+  /** The skeleton to build on, and whether it is the current one (so mid-drag state applies). */
   const chosen = (): { k: SkeletonState | null; current: boolean } => {
     const v = source.value;
     return v === 'automatic' || v === 'rig' ? { k: kept[v], current: false } : { k: s.skeleton, current: true };
   };
-  // Settings and skeleton as the worker wants them (`live`: the Skeleton tool's mid-drag state).
+  // Settings and skeleton as the worker wants them (`live`: mid-drag state included).
   const settings = (): Pick<CageGenArgs, 'sides' | 'seeds' | 'radiusFrac' | 'symmetry'> | string => {
     const sides = Number($<HTMLInputElement>('cagegen-sides').value);
     const seeds = Number($<HTMLInputElement>('cagegen-seeds').value);
@@ -64,11 +66,11 @@ export function mount(app: App): void {
     const set = settings();
     if (typeof set === 'string') return set;
     const k = skeleton.parsed;
-    const l = live && current ? app.skeleton?.live() : null;
+    const l = live && current ? s.skeletonDrag : null;
     // Mid-drag only the bending nodes are taken live: a moved skeleton node needs a new field
     // (seconds), which waits for the release.
     const sameNodes = !!l && l.nodes.length === k.nodes.length && l.nodes.every((x, i) => x === k.nodes[i]) && l.edges.length === k.edges.length;
-    const bending = l && sameNodes ? l.bending : (k.bendingParams ?? new Float64Array());
+    const bending = l && sameNodes ? l.bendingParams : k.bendingParams;
     return { meshBytes: model.bytes.slice(0), meshName: model.name, nodes: k.nodes, edges: k.edges, radii: k.radii, bending, ...set };
   };
   const panel = $<HTMLDetailsElement>('cagegen-panel');
@@ -101,9 +103,10 @@ export function mount(app: App): void {
   for (const id of ['cagegen-symmetry', 'cagegen-preview-on', 'cagegen-source']) $(id).addEventListener('change', refreshPreview);
   panel.addEventListener('toggle', refreshPreview);
   store.subscribe(['skeleton', 'model'], refreshPreview);
-  if (app.skeleton) app.skeleton.onDrag = () => panel.open && previewOn.checked && chosen().current && preview.schedule();
+  // A drag step in the Skeleton tool: the sections of the dragged bending nodes.
+  store.subscribe(['skeletonDrag'], () => s.skeletonDrag && panel.open && previewOn.checked && chosen().current && preview.schedule());
   suggest.addEventListener('click', () => {
-    const k = app.skeleton?.suggest();
+    const k = suggestFromPanel();
     if (k === 0) showMessage('Cage generation: no bending node was suggested for this skeleton (no bend above the threshold).', 'info');
   });
   // Auto cage (issue 16): the whole pipeline from the bare mesh in one worker task, progress

@@ -20,7 +20,7 @@ const APPLY: { [K in Field]: (v: Viewer, x: Display[K]) => void } = {
   'show-cage': (v, x) => v.setShowCage(x),
   'handle-size': (v, x) => v.setHandleSize(Number(x)),
   'show-weights': (v, x) => v.setShowWeights(x),
-  'show-skeleton': (v, x) => v.skelSetShown(x),
+  'show-skeleton': (v, x) => v.setShowSkeleton(x),
 };
 
 /** Give viewer `v` the settings of `d` that differ from `old` (all of them without `old`). */

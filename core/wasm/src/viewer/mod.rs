@@ -2,8 +2,8 @@
 //! methods and asks for a frame when something changed; it never computes geometry itself.
 //! One file per concept, each with its own `impl Viewer`: this one holds the struct, the
 //! character and the drawing style; [`camera`], [`cage`] (cage and weights), [`pose`]
-//! (selection and posing), [`field`] (slice and traces), [`skeleton`] (drawing and the Skeleton
-//! tool) and [`gpu`] (the GPU deformation path).
+//! (selection and posing), [`field`] (slice and traces), [`skeleton`] (drawing the app's
+//! skeleton) and [`gpu`] (the GPU deformation path).
 
 use cagelab_render::{gpu::Gpu, style, Camera, Shading, Style};
 use glam::{DVec3, Vec3};
@@ -34,8 +34,8 @@ pub struct Viewer {
     /// Handle sphere radius as a fraction of the cage's bbox diagonal.
     handle_frac: f32,
     show_cage: bool,
-    /// The Skeleton edit tool (see `skeleton`).
-    skel_ui: skeleton::SkelUi,
+    /// The skeleton the app gave to draw (see `skeleton`).
+    skel: skeleton::SkelView,
     /// The GPU holds the bound weights and deforms (see `gpu`); `force_cpu` is a test hook.
     pub(crate) gpu_deform: bool,
     pub(crate) force_cpu: bool,
@@ -69,7 +69,7 @@ pub async fn create_viewer(canvas: web_sys::HtmlCanvasElement, w: u32, h: u32) -
         handle_frac: 0.005,
         show_cage: true,
         show_weights: false,
-        skel_ui: Default::default(),
+        skel: Default::default(),
         gpu_deform: false,
         force_cpu: false,
         skel_pose: Default::default(),
