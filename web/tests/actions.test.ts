@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { ACTIONS, Actions, helpSections, keyBelongsToTarget, keyLabel, keyMatches, POINTER, type ActionHost, type KeyLike } from '../src/app/actions';
+import { ACTIONS, Actions, activatesTarget, helpSections, keyBelongsToTarget, keyLabel, keyMatches, POINTER, type ActionHost, type KeyLike } from '../src/app/actions';
 import { initialState, Store } from '../src/app/store';
 
 /** A host that records what the actions asked for. */
@@ -69,6 +69,19 @@ describe('keyBelongsToTarget (the one input guard)', () => {
     expect(keyBelongsToTarget(key('s', { target: { tagName: 'BUTTON' } }))).toBe(false);
     expect(keyBelongsToTarget(key('s', { target: { tagName: 'CANVAS' } }))).toBe(false);
     expect(keyBelongsToTarget(key('s'))).toBe(false);
+  });
+});
+
+describe('activatesTarget', () => {
+  it('Space and Enter press an element with role="button" that is not a button; other keys and elements do not', () => {
+    const row = (role: string | null, tagName = 'TR') => ({ tagName, getAttribute: (n: string) => (n === 'role' ? role : null) });
+    expect(activatesTarget(key('Enter', { target: row('button') }))).toBe(true);
+    expect(activatesTarget(key(' ', { target: row('button') }))).toBe(true);
+    expect(activatesTarget(key('x', { target: row('button') }))).toBe(false);
+    expect(activatesTarget(key('Enter', { target: row(null) }))).toBe(false);
+    // a real button is pressed by the browser itself
+    expect(activatesTarget(key('Enter', { target: row('button', 'BUTTON') }))).toBe(false);
+    expect(activatesTarget(key('Enter'))).toBe(false);
   });
 });
 

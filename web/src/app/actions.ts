@@ -173,6 +173,13 @@ export function keyBelongsToTarget(e: KeyLike): boolean {
   return tag === 'BUTTON' && (e.key === ' ' || e.key === 'Enter');
 }
 
+/** Space / Enter on a focused element that acts as a button without being one (role="button",
+ * e.g. a clickable table row): the listener clicks it, as a browser does for a button. */
+export function activatesTarget(e: KeyLike): boolean {
+  const t = e.target as { tagName?: string; getAttribute?: (n: string) => string | null } | null | undefined;
+  return (e.key === ' ' || e.key === 'Enter') && t?.tagName !== 'BUTTON' && t?.getAttribute?.('role') === 'button';
+}
+
 const KEY_NAMES: Record<string, string> = { ' ': 'Space', escape: 'Esc', home: 'Home', delete: 'Delete', backspace: 'Backspace' };
 
 /** "Ctrl+Shift+Z", "Esc", "Space", "?". */
@@ -237,9 +244,15 @@ export class Actions<H> {
     return true;
   }
 
-  /** The app's one keydown listener. Returns a function that removes it. */
+  /** The app's one keydown listener (it also presses role="button" elements: activatesTarget).
+   * Returns a function that removes it. */
   listen(target: Pick<Window, 'addEventListener' | 'removeEventListener'>): () => void {
-    const f = (e: KeyboardEvent) => void this.handleKey(e);
+    const f = (e: KeyboardEvent) => {
+      if (activatesTarget(e)) {
+        e.preventDefault();
+        (e.target as HTMLElement).click();
+      } else void this.handleKey(e);
+    };
     target.addEventListener('keydown', f);
     return () => target.removeEventListener('keydown', f);
   }

@@ -165,13 +165,8 @@ export function mount(app: App): void {
   };
   for (const key of Object.keys(lines)) {
     const row = $(`cv-row-${key}`);
+    // Enter / Space on the focused row click it (the app's keydown listener: role="button").
     row.addEventListener('click', () => frameFirst(key));
-    row.addEventListener('keydown', (e) => {
-      if (e.key === 'Enter' || e.key === ' ') {
-        e.preventDefault();
-        frameFirst(key);
-      }
-    });
   }
   const showReport = (r: ValidityReport | null, state: string, status: string) => {
     report = r;
@@ -195,6 +190,8 @@ export function mount(app: App): void {
       const go = !!(r && lines[key](r));
       row.classList.toggle('cv-go', go);
       row.tabIndex = go ? 0 : -1;
+      if (go) row.setAttribute('role', 'button');
+      else row.removeAttribute('role');
       row.title = go ? 'Click to frame the first one' : '';
     }
     showOffenders();
