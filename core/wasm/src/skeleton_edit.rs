@@ -5,7 +5,7 @@
 
 use crate::camera::CameraValue;
 use crate::results::ParsedSkeleton;
-use cagelab_edit::skeleton_edit::{add_bending, clear_bending, Character, Doc, Item, Press, Screen, SubMode, Target, Tool};
+use cagelab_edit::skeleton_edit::{clear_bending, Character, Doc, Item, Press, Screen, SubMode, Target, Tool};
 use cagelab_render::Camera;
 use cagelab_skeleton::bending::{self, BendingNode, SuggestOptions};
 use cagelab_skeleton::{branches, Skeleton};
@@ -306,12 +306,6 @@ pub fn skel_suggest(ch: &SkeletonCharacter, doc: &SkeletonDoc, smoothing: f64, t
 #[wasm_bindgen(js_name = skelClearBending)]
 pub fn skel_clear_bending(doc: &SkeletonDoc) -> Result<Option<ParsedSkeleton>, JsError> {
     Ok(clear_bending(&doc.to_doc()?).as_ref().map(ParsedSkeleton::from))
-}
-
-/// A bending node added at fraction `t` of branch `branch`; undefined when there is no such branch.
-#[wasm_bindgen(js_name = skelAddBending)]
-pub fn skel_add_bending(doc: &SkeletonDoc, branch: u32, t: f64) -> Result<Option<ParsedSkeleton>, JsError> {
-    Ok(add_bending(&doc.to_doc()?, branch, t).as_ref().map(ParsedSkeleton::from))
 }
 
 /// The selection deleted (what: "node", "branch", "bending node"; "" when nothing is selected).

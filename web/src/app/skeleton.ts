@@ -191,9 +191,6 @@ export function itemText(it: SkelItem | null): string {
 /** The press in progress (a drag is computed from the committed document, store.skeleton). */
 let press: SkelPress | null = null;
 
-/** Duration of the last pick on pointer down, ms (for figures). */
-export let lastPickMs = 0;
-
 function pointer(vp: Viewport, x: number, y: number, e?: { ctrlKey: boolean; metaKey: boolean; altKey: boolean }) {
   return { x, y, w: vp.canvas.clientWidth, h: vp.canvas.clientHeight, ctrl: !!(e && (e.ctrlKey || e.metaKey)), alt: !!e?.altKey };
 }
@@ -214,9 +211,7 @@ export function pressAt(vp: Viewport, x: number, y: number, e: PointerEvent): bo
     hints.set(POSED_HINT);
     return false;
   }
-  const t0 = performance.now();
   const p = tryEdit('Skeleton', (d) => skelPress(s().camera, d, mode(), pointer(vp, x, y, e)));
-  lastPickMs = performance.now() - t0;
   press?.free();
   press = p ?? null;
   return !!p;
