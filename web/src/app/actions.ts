@@ -30,7 +30,7 @@ export interface ActionHost {
   setMode(m: Mode): void;
   frame(): void;
   resetView(): void;
-  /** Undo / redo of the active tool's edits (skeleton edits in the Skeleton tool, else the cage). */
+  /** Undo / redo the last step of the app's one history (pose, generated cage or skeleton edit). */
   undo(): void;
   redo(): void;
   canUndo(): boolean;
@@ -82,7 +82,7 @@ export const ACTIONS: Action<ActionHost>[] = [
   { id: 'skeleton-nodes', label: 'Sub-mode: nodes', tool: 'Skeleton', keys: [{ key: '2' }], enabled: inSkeleton, perform: (h) => h.skeletonSubMode('nodes') },
   {
     id: 'undo',
-    label: 'Undo (the cage, or the skeleton in the Skeleton tool)',
+    label: 'Undo (the last pose, cage or skeleton edit)',
     tool: 'Every tool',
     keys: [{ key: 'z', ctrl: true, shift: false }],
     enabled: (h) => h.canUndo(),
