@@ -50,6 +50,8 @@ export class Viewport {
   private drag: { button: number; x: number; y: number; x0: number; y0: number; mode: Mode | 'grab'; editing: boolean } | null = null;
   /** The Skeleton tool's input handler (mode 'skeleton'). */
   tool: PointerTool | null = null;
+  /** Whether this view shows a cage (the app's state says; cage tools need one). */
+  showsCage: () => boolean = () => false;
   /** Something draggable in camera mode (the field slice): offered every left press first. */
   grab: PointerTool | null = null;
   private lastWheelEdit = 0;
@@ -157,7 +159,7 @@ export class Viewport {
         return;
       }
     }
-    const mode = this.mode === 'skeleton' ? 'camera' : this.viewer.hasCage() ? effectiveMode(this.mode, e) : 'camera';
+    const mode = this.mode === 'skeleton' ? 'camera' : this.showsCage() ? effectiveMode(this.mode, e) : 'camera';
     if (mode === 'camera' && e.button === 0 && this.grab) {
       const [x, y] = this.local(e);
       if (this.grab.down(x, y, e)) {
@@ -278,7 +280,7 @@ export class Viewport {
     const r = this.canvas.getBoundingClientRect();
     // One notch ≈ 100 px of deltaY in Chromium; trackpads give smaller deltas.
     const steps = -e.deltaY / (e.deltaMode === 1 ? 3 : 100);
-    const mode = this.viewer.hasCage() && this.mode !== 'skeleton' ? effectiveMode(this.mode, e) : 'camera';
+    const mode = this.showsCage() && this.mode !== 'skeleton' ? effectiveMode(this.mode, e) : 'camera';
     if (mode === 'deform') {
       // One undo step per burst of wheel events.
       const now = performance.now();

@@ -191,6 +191,7 @@ export async function ensureViewer2(): Promise<Viewer | null> {
   vp.onPoseBegin = () => beginEdit('right');
   vp.onPoseEdit = (input) => editPose('right', input);
   vp.onActivate = () => (s().compare.active = 'right');
+  vp.showsCage = () => !!(s().compare.mode === 'cages' ? s().compare.cage2 : s().cage);
   vp.onCageChange = () => app.store.set({ edits: s().edits + 1 });
   attachSelection(vp, 'right');
   app.viewer2 = v2;

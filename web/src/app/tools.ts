@@ -92,6 +92,7 @@ export function attachViewport(): void {
     cageEdited();
   };
   vp.onActivate = () => (s().compare.active = 'left');
+  vp.showsCage = () => !!s().cage;
   vp.onCameraMove = moveCamera;
   vp.onFrameRequest = frameModel;
   vp.onPoseBegin = () => beginEdit('left');
