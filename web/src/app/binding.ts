@@ -5,7 +5,7 @@ import { createViewer, type Viewer } from '../../pkg/cagelab_web.js';
 import { errorMessage, formatCount, formatMs } from '../format';
 import { GPU_THRESHOLDS, GpuBinder, type GpuBindKind, type GpuBindResult } from '../gpu-bind';
 import { COORDS_NAMES } from '../project';
-import { CancelledError, type BoundKind, type CageArrays, type Weights } from '../protocol';
+import { CancelledError, type BoundKind, type CageArrays, type ParsedCage, type Weights } from '../protocol';
 import { Viewport } from '../viewport';
 import { app } from './context';
 import { frameModel, moveCamera, showCamera } from './camera';
@@ -160,10 +160,20 @@ export function weightShape(kind: BoundKind): { rows: number; cols: number } | n
   return { rows: model.info.vertices, cols: kind === 'green' ? p.vertices + p.triangles : p.vertices };
 }
 
+/** The cage last given to the right view (what it draws, kept here so it is never read back). */
+let rightCage: ParsedCage | null = null;
+
+/** Give the right view a cage to draw (null: none). */
+export function showRightCage(v2: Viewer, p: ParsedCage | null): void {
+  if (p) v2.setCage(p);
+  else v2.clearCage();
+  rightCage = p;
+}
+
 /** In two-coordinates mode the right view shows the left view's pose and selection. */
 export function mirrorEdits(): void {
   const { viewer, viewer2 } = app;
-  if (s().compare.mode !== 'coords' || !viewer || !viewer2 || !viewer2.hasCage()) return;
+  if (s().compare.mode !== 'coords' || !viewer || !viewer2 || !rightCage) return;
   viewer2.setPose(s().pose, true);
   viewer2.setSelection(s().selection);
   app.viewport2?.request();
@@ -223,20 +233,20 @@ export async function refreshCompare(): Promise<void> {
   if (cmp.mode === 'coords') {
     if (cage) {
       const p = cage.parsed;
-      viewer2.setCage(p);
+      showRightCage(viewer2, p);
       mirrorEdits();
       kind = cmp.coords2;
       if (!p.closedError) w = await weightsFor(kind, p, s().weights);
-    } else viewer2.clearCage();
+    } else showRightCage(viewer2, null);
   } else if (cmp.cage2) {
     const p = cmp.cage2.parsed;
-    if (!viewer2.hasCage()) viewer2.setCage(p);
+    if (rightCage !== p) showRightCage(viewer2, p);
     viewer2.setPose(s().pose2, true);
     const coords = s().coords;
     kind = coords === 'none' ? null : coords;
     if (kind && !p.closedError) w = await weightsFor(kind, p, cmp.weights2);
     if (!kind) viewer2.clearWeights();
-  } else viewer2.clearCage();
+  } else showRightCage(viewer2, null);
   s().compare.bound2 = kind && w && useWeights(viewer2, kind, w, 'Right view: ') ? kind : '';
   app.store.touch('compare');
   app.viewport2?.request();

@@ -1,6 +1,6 @@
 // The Compare panel: split view with the same cage under two coordinates, or a second cage.
 
-import { ensureViewer2, refreshCompare } from '../app/binding';
+import { ensureViewer2, refreshCompare, showRightCage } from '../app/binding';
 import { frameModel } from '../app/camera';
 import { restPose } from '../app/pose';
 import type { App } from '../app/context';
@@ -38,7 +38,7 @@ export function mount(app: App): void {
       const parsed = await app.worker.run('parseCage', { bytes: await f.arrayBuffer(), name: f.name });
       const v2 = await ensureViewer2();
       if (!v2) return;
-      v2.setCage(parsed);
+      showRightCage(v2, parsed);
       cmp().cage2 = { name: f.name, parsed };
       cmp().weights2 = {};
       cmp().selection2 = new Uint8Array(parsed.vertices);

@@ -30,11 +30,6 @@ impl Viewer {
         self.skel_follow_pose();
     }
 
-    #[wasm_bindgen(js_name = hasCage)]
-    pub fn has_cage(&self) -> bool {
-        self.cage.is_some()
-    }
-
     /// Bind weights (`kind` "mvc" | "green"; `wt` column-major cols × rows f32).
     #[wasm_bindgen(js_name = setWeights)]
     pub fn set_weights(&mut self, kind: &str, rows: usize, cols: usize, wt: Vec<f32>) -> Result<(), JsError> {
