@@ -158,6 +158,14 @@ impl AutoCage {
     }
 }
 
+/// The skeleton *Auto cage* cuts the cage from: the automatic one (`opts.skeleton`) without its
+/// stubs (`opts.stub_ratio`, [`crate::stubs`]). `mesh` (V: #V×3, F: #F×3) with its query `q`.
+pub fn auto_skeleton(mesh: &TriMesh, q: &MeshQuery, opts: &AutoOptions) -> Result<Skeleton, CageError> {
+    auto::skeletonize_with(mesh, q, &opts.skeleton, &mut |_| {})
+        .map(|s| crate::stubs::drop_stubs(&s, opts.stub_ratio).0)
+        .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))
+}
+
 /// The cage's mirror (plane + vertex pairs, self-pairs on the plane) from the base complex.
 pub fn mirror_of(bc: &BaseComplex) -> Option<Mirror> {
     let pl = bc.plane?;
@@ -196,9 +204,7 @@ pub fn auto_cage(
     progress("skeleton", 0.05);
     let skel = match &opts.given_skeleton {
         Some(s) => s.clone(),
-        None => auto::skeletonize_with(&work, &work_q, &opts.skeleton, &mut |_| {})
-            .map(|s| crate::stubs::drop_stubs(&s, opts.stub_ratio).0)
-            .map_err(|e| CageError::Skeleton(e.to_string().trim_end_matches('.').to_string()))?,
+        None => auto_skeleton(&work, &work_q, opts)?,
     };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);

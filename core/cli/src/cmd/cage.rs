@@ -17,7 +17,7 @@ use cagelab_field::Field;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
 use cagelab_skeleton::bending::{self, BendingNode};
-use cagelab_skeleton::{auto, io, radius, Skeleton};
+use cagelab_skeleton::{io, radius, Skeleton};
 use std::time::Instant;
 
 /// Everything the stages start from, with the time each input took (ms).
@@ -56,7 +56,7 @@ pub fn inputs(a: &Args) -> Result<Inputs, String> {
     let skeleton = match a.flag("--skeleton") {
         Some(p) => skeleton_file(p, &mesh, &q)?,
         None => {
-            auto::skeletonize_with(&mesh, &q, &cagelab_cage::pipeline::AutoOptions::default().skeleton, &mut |_| {}).map_err(|e| e.to_string())?
+            cagelab_cage::pipeline::auto_skeleton(&mesh, &q, &cagelab_cage::pipeline::AutoOptions::default()).map_err(|e| e.to_string())?
         }
     };
     times.push(("skeleton".into(), ms(t)));
