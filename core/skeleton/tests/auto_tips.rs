@@ -129,12 +129,13 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     assert!(failed.is_empty(), "below the goal: {failed:?}");
     // all 18 together, against the reference: before issue 12 (voxel skeleton only) 47 of 149 tips
     // reached and 87 of 144 leaves near a tip (60 %); with tip walks 65 and 95 of 125 (76 %); with
-    // finer grids on the thin parts (auto::refine) 107 and 135 of 168 (80 %). Floors a little
-    // under the present figures catch a regression.
+    // finer grids on the thin parts (auto::refine) 107 and 135 of 168 (80 %); with up to three
+    // rounds of finer grids and grafts that keep a tip's way in from a stretch or past the box
+    // 117 and 152 of 186 (82 %). Floors a little under the present figures catch a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
         "all: {reached_all} of {tips_all} tips reached, {precise_all} of {leaves_all} leaves near a tip ({:.0} %)",
         100.0 * precision
     );
-    assert!(reached_all >= 100 && precision >= 0.77, "{reached_all} tips reached, precision {precision:.2}");
+    assert!(reached_all >= 112 && precision >= 0.79, "{reached_all} tips reached, precision {precision:.2}");
 }

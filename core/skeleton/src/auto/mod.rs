@@ -33,6 +33,7 @@
 //!    skeleton comes near (a hand's fingers, a foot's toes thinner than a voxel) is skeletonised
 //!    again on a grid over its bounding box, with ~4 cells across its thin end (2–16× finer), and
 //!    the new branches that stick out are grafted on; sheets (wider than 3 radii across) are not.
+//!    Skin still uncovered goes again on grids at least 4×, then 8× finer than the coarse one.
 //! 8. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
 //!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
 //!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.

@@ -2,7 +2,9 @@
 //! toes, claws) get no voxel branch. The coarse skeleton says where that happened — skin that
 //! none of its balls comes near — and each such patch is skeletonised again on a finer grid
 //! restricted to its bounding box, sized from the patch's own thickness (rays along the inward
-//! normal), and the new branches are grafted onto the coarse skeleton.
+//! normal), and the new branches are grafted onto the coarse skeleton. Skin still uncovered
+//! after that (toes next to each other on a foot whose patch looked thicker) goes again, up to
+//! three rounds, each at least twice as fine as the last.
 
 // `!(x > 0.0)` style tests are deliberate: they are also true for NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -17,40 +19,56 @@ use glam::DVec3;
 /// Half-width across a branch over its radius above which a part is a sheet, not a limb (a round
 /// limb has 1, an elliptic one up to ~2).
 pub const SHEET: f64 = 3.0;
+/// Rounds of refinement, each at least twice as fine as the last (2×, 4×, 8× the coarse grid).
+const ROUNDS: usize = 3;
 /// Cells of one fine grid at most (a patch's grid is coarsened to stay under it).
 const MAX_CELLS: f64 = 250_000.0;
 /// Cells of all fine grids together at most: bounds the time on a mesh with many thin parts.
-const TOTAL_CELLS: f64 = 800_000.0;
+const TOTAL_CELLS: f64 = 1_600_000.0;
 
 /// Grafts branches for the thin parts of `mesh` that the coarse skeleton `s` (#N nodes with radii,
 /// coarse voxel size `h`) does not reach. `opts` are the coarse settings (the same pruning rules,
 /// in units of the local radius, apply on the fine grids). Returns how many branches were grafted.
 pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64, opts: &super::AutoOptions) -> usize {
-    let patches = uncovered_patches(s, mesh, h);
     let mut grafted = 0;
     let mut cells_left = TOTAL_CELLS;
     let normals = mesh.vertex_normals();
-    for patch in patches {
-        let thin_r = patch_thickness(q, mesh, &normals, &patch);
-        let (lo, hi) = bounds(mesh, &patch);
-        // a margin of 3 coarse voxels reaches back into the part the coarse skeleton covers
-        let (lo, hi) = (lo - DVec3::splat(3.0 * h), hi + DVec3::splat(3.0 * h));
-        let ext = hi - lo;
-        // about 4 cells across the thinnest part, at least 2× and at most 16× finer than coarse
-        let mut hf = (0.5 * thin_r).clamp(h / 16.0, h / 2.0);
-        let vol = ext.x * ext.y * ext.z;
-        hf = hf.max((vol / MAX_CELLS.min(cells_left)).cbrt());
-        if hf >= 0.75 * h {
-            continue; // no budget left for a grid finer than the coarse one
-        }
-        let g = sub_grid(lo, hi, hf);
-        cells_left -= g.len() as f64;
-        if let Some(piece) = fine_skeleton(mesh, q, &g, opts) {
-            let k = graft(s, q, &piece, &g, opts.protrude);
-            if std::env::var("REFINE_DEBUG").is_ok() {
-                eprintln!("patch {} verts lo {lo:.3} h/h' {:.1} cells {} leaves {} grafted {k}", patch.len(), h / hf, g.len(), crate::branches::node_kinds(&piece).0);
+    // the cell size each node was found at: its ball covers the skin up to 2 of its cells away
+    let mut cell = vec![h; s.nodes.len()];
+    for round in 0..ROUNDS {
+        // each round at least twice as fine as the last: skin still uncovered after a round was
+        // too thin for its grid (a patch's thickness is a percentile, a foot's toes are thinner)
+        let finest = h / f64::from(2u32 << round);
+        let mut this_round = 0;
+        // reach back into the covered part: 3 cells of the grid that covered it
+        let margin = 3.0 * (2.0 * finest).min(h);
+        for patch in uncovered_patches(s, mesh, &cell, 2.0 * finest) {
+            let thin_r = patch_thickness(q, mesh, &normals, &patch);
+            let (lo, hi) = bounds(mesh, &patch);
+            let (lo, hi) = (lo - DVec3::splat(margin), hi + DVec3::splat(margin));
+            let ext = hi - lo;
+            // about 4 cells across the thinnest part, at most 16× finer than coarse
+            let mut hf = (0.5 * thin_r).clamp(h / 16.0, finest);
+            let vol = ext.x * ext.y * ext.z;
+            let budget = MAX_CELLS.min(cells_left);
+            hf = hf.max((vol / budget).cbrt());
+            if budget <= 0.0 || !(hf < 1.5 * finest) {
+                continue; // no budget left for a grid this fine
             }
-            grafted += k;
+            let g = sub_grid(lo, hi, hf);
+            cells_left -= g.len() as f64;
+            if let Some(piece) = fine_skeleton(mesh, q, &g, opts) {
+                let k = graft(s, q, &piece, &g, opts.protrude);
+                if std::env::var("REFINE_DEBUG").is_ok() {
+                    eprintln!("round {round} patch {} verts lo {lo:.3} hi {hi:.3} h/h' {:.1} cells {} leaves {} grafted {k}", patch.len(), h / hf, g.len(), crate::branches::node_kinds(&piece).0);
+                }
+                this_round += k;
+            }
+            cell.resize(s.nodes.len(), hf);
+        }
+        grafted += this_round;
+        if this_round == 0 {
+            break;
         }
     }
     if grafted > 0 && opts.protrude > 0.0 {
@@ -70,15 +88,16 @@ pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64
 }
 
 /// Connected patches (vertex ids) of the skin that no ball of `s` comes near: vertices farther
-/// than r + max(r, 2h) from every node (a limb's skin is r away from its nodes; a bump on it a
-/// little more). Patches spanning under 2 coarse voxels are bumps, not parts.
-fn uncovered_patches(s: &Skeleton, mesh: &TriMesh, h: f64) -> Vec<Vec<u32>> {
+/// than r + max(r, 2 `cell`) from every node (a limb's skin is r away from its nodes; a bump on
+/// it a little more; `cell`: #N, the cell size each node was found at). Patches spanning under
+/// `min_span` are bumps, not parts.
+fn uncovered_patches(s: &Skeleton, mesh: &TriMesh, cell: &[f64], min_span: f64) -> Vec<Vec<u32>> {
     let r = s.radii.as_ref().unwrap();
     let n = mesh.num_vertices();
     let far: Vec<bool> = (0..n)
         .map(|v| {
             let p = mesh.positions[v];
-            s.nodes.iter().zip(r).all(|(&c, &rc)| (p - c).length() > rc + rc.max(2.0 * h))
+            (0..s.nodes.len()).all(|i| (p - s.nodes[i]).length() > r[i] + r[i].max(2.0 * cell[i]))
         })
         .collect();
     let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -110,7 +129,7 @@ fn uncovered_patches(s: &Skeleton, mesh: &TriMesh, h: f64) -> Vec<Vec<u32>> {
             k += 1;
         }
         let (lo, hi) = bounds(mesh, &comp);
-        if (hi - lo).max_element() >= 2.0 * h {
+        if (hi - lo).max_element() >= min_span {
             out.push(comp);
         }
     }
@@ -125,7 +144,7 @@ fn bounds(mesh: &TriMesh, vs: &[u32]) -> (DVec3, DVec3) {
     })
 }
 
-/// Half-thickness of the thin end of a patch: the 25th percentile, over up to 64 of its
+/// Half-thickness of the thin end of a patch: the 10th percentile, over up to 64 of its
 /// vertices, of half the distance to the opposite skin along the inward normal.
 fn patch_thickness(q: &MeshQuery, mesh: &TriMesh, normals: &[DVec3], patch: &[u32]) -> f64 {
     let far = 2.0 * mesh.bbox_diagonal();
@@ -146,7 +165,7 @@ fn patch_thickness(q: &MeshQuery, mesh: &TriMesh, normals: &[DVec3], patch: &[u3
         return f64::INFINITY;
     }
     t.sort_by(f64::total_cmp);
-    t[t.len() / 4]
+    t[t.len() / 10]
 }
 
 /// A grid of cell size `h` covering [lo, hi] with one empty layer around it.
@@ -204,16 +223,19 @@ fn fine_skeleton(mesh: &TriMesh, q: &MeshQuery, g: &Grid, opts: &super::AutoOpti
 }
 
 /// Adds to `s` the parts of the fine skeleton `piece` (built on grid `g`) that lie outside every
-/// ball of `s` and end in a leaf away from the grid's box: each such part hangs from the coarse
-/// node nearest its way in. A part must stick out of that node's ball by `protrude ×` its own
-/// median radius (scale-free, as the coarse pruning). Returns how many parts were added.
+/// ball of `s` and end in a leaf away from the grid's box (a tip). Each tip is kept with its
+/// shortest way, within those parts, to where it comes in: a node next to a covered one (a door),
+/// or a leaf at the box (an exit: the part goes on past the box, uncovered); the ways sharing an
+/// entry form one tree, hung from the coarse node nearest that entry (for an exit, the nearest
+/// one it sees without crossing the skin). A stretch between two covered parts with a finger on
+/// it thus gives the finger, not nothing. A tree must stick out of that node's ball by
+/// `protrude ×` its own median radius (scale-free, as the coarse pruning), and a sheet gets none.
+/// Returns how many trees were added.
 fn graft(s: &mut Skeleton, q: &MeshQuery, piece: &Skeleton, g: &Grid, protrude: f64) -> usize {
     let (cn, rs, rp) = (s.nodes.clone(), s.radii.clone().unwrap(), piece.radii.as_ref().unwrap());
+    let gap = |p: DVec3, i: usize| (p - cn[i]).length() - rs[i];
     let nearest = |p: DVec3| -> (usize, f64) {
-        (0..cn.len())
-            .map(|i| (i, (p - cn[i]).length() - rs[i]))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap()
+        (0..cn.len()).map(|i| (i, gap(p, i))).min_by(|a, b| a.1.total_cmp(&b.1)).unwrap()
     };
     let lo = g.origin + DVec3::splat(g.h);
     let hi = g.origin + DVec3::new(g.dims[0] as f64, g.dims[1] as f64, g.dims[2] as f64) * g.h - DVec3::splat(g.h);
@@ -221,14 +243,23 @@ fn graft(s: &mut Skeleton, q: &MeshQuery, piece: &Skeleton, g: &Grid, protrude: 
     let n = piece.nodes.len();
     let new: Vec<bool> = (0..n).map(|i| nearest(piece.nodes[i]).1 > 0.0).collect();
     let adj = piece.adjacency();
+    let is_leaf = |v: usize| adj[v].len() == 1;
+    let door = |v: usize| adj[v].iter().any(|&w| !new[w as usize]);
+    let exit = |v: usize| is_leaf(v) && near_box(piece.nodes[v]);
+    // shortest ways over the new nodes from every entry (Dijkstra from all at once)
+    let mut dist = vec![f64::INFINITY; n];
+    let mut from = vec![usize::MAX; n]; // the entry each node's way starts at
+    let mut parent = vec![usize::MAX; n];
+    let mut heap = std::collections::BinaryHeap::new();
+    let key = |d: f64| std::cmp::Reverse((d * 1e12 / (1.0 + g.h)) as u64);
     let mut seen = vec![false; n];
-    let mut added = 0;
     for start in 0..n {
         if !new[start] || seen[start] {
             continue;
         }
-        seen[start] = true;
+        // this component's entries; a floating piece comes in at its node nearest `s`
         let mut comp = vec![start];
+        seen[start] = true;
         let mut k = 0;
         while k < comp.len() {
             for &w in &adj[comp[k]] {
@@ -239,26 +270,61 @@ fn graft(s: &mut Skeleton, q: &MeshQuery, piece: &Skeleton, g: &Grid, protrude: 
             }
             k += 1;
         }
-        let leaves: Vec<usize> = comp.iter().copied().filter(|&v| adj[v].len() == 1).collect();
-        if leaves.is_empty() || leaves.iter().any(|&v| near_box(piece.nodes[v])) {
+        let mut entries: Vec<usize> = comp.iter().copied().filter(|&v| door(v) || exit(v)).collect();
+        if entries.is_empty() {
+            entries.push(*comp.iter().min_by(|&&a, &&b| nearest(piece.nodes[a]).1.total_cmp(&nearest(piece.nodes[b]).1)).unwrap());
+        }
+        for e in entries {
+            dist[e] = 0.0;
+            from[e] = e;
+            heap.push((key(0.0), e));
+        }
+    }
+    while let Some((_, v)) = heap.pop() {
+        for &w in &adj[v] {
+            let w = w as usize;
+            let d = dist[v] + (piece.nodes[w] - piece.nodes[v]).length();
+            if new[w] && d < dist[w] {
+                (dist[w], from[w], parent[w]) = (d, from[v], v);
+                heap.push((key(d), w));
+            }
+        }
+    }
+    // the tips and their ways, grouped by entry
+    let mut trees: std::collections::BTreeMap<usize, (Vec<usize>, Vec<usize>)> = Default::default();
+    let mut kept = vec![false; n];
+    for v in 0..n {
+        if !new[v] || !is_leaf(v) || exit(v) || from[v] == usize::MAX || from[v] == v && door(v) {
             continue;
         }
-        // the way in: a node of the part next to a dropped one (else the one nearest `s`)
-        let doors: Vec<usize> =
-            comp.iter().copied().filter(|&v| adj[v].iter().any(|&w| !new[w as usize])).collect();
-        if doors.len() > 1 {
-            continue; // a stretch between covered parts, not a protrusion
+        let t = trees.entry(from[v]).or_default();
+        t.1.push(v);
+        let mut c = v;
+        while c != usize::MAX && !kept[c] {
+            kept[c] = true;
+            t.0.push(c);
+            c = parent[c];
         }
-        let door = doors.first().copied().unwrap_or_else(|| {
-            *comp.iter().min_by(|&&a, &&b| nearest(piece.nodes[a]).1.total_cmp(&nearest(piece.nodes[b]).1)).unwrap()
-        });
-        let (c, _) = nearest(piece.nodes[door]);
-        let mut radii: Vec<f64> = comp.iter().map(|&v| rp[v]).collect();
+    }
+    let mut added = 0;
+    for (entry, (nodes, tips)) in trees {
+        let c = if exit(entry) {
+            // the coarse node it sees nearest (of the 8 nearest), or none
+            let mut order: Vec<usize> = (0..cn.len()).collect();
+            order.sort_by(|&a, &b| gap(piece.nodes[entry], a).total_cmp(&gap(piece.nodes[entry], b)));
+            match order.into_iter().take(8).find(|&i| !q.segment_intersects(cn[i], piece.nodes[entry])) {
+                Some(i) => i,
+                None => continue,
+            }
+        } else {
+            nearest(piece.nodes[entry]).0
+        };
+        let mut radii: Vec<f64> = nodes.iter().map(|&v| rp[v]).collect();
         radii.sort_by(f64::total_cmp);
         let median = radii[radii.len() / 2];
         // a sheet (a plate, a flat ear) is much wider across its branch than it is thick: it gets
         // no fan of branches (the coarse skeleton gave it one curve along its middle, or none)
-        let mut flat: Vec<f64> = comp
+        let mut flat: Vec<f64> = nodes
             .iter()
             .filter(|&&v| adj[v].len() == 2)
             .map(|&v| {
@@ -270,23 +336,23 @@ fn graft(s: &mut Skeleton, q: &MeshQuery, piece: &Skeleton, g: &Grid, protrude: 
         if flat.get(flat.len() / 2).is_some_and(|&f| f > SHEET) {
             continue;
         }
-        let out = leaves.iter().map(|&v| (piece.nodes[v] - cn[c]).length() - rs[c]).fold(0.0, f64::max);
+        let out = tips.iter().map(|&v| gap(piece.nodes[v], c)).fold(0.0, f64::max);
         if !(out >= protrude * median) {
             continue;
         }
         let base = s.nodes.len() as u32;
         let mut map = std::collections::HashMap::new();
-        for (k, &v) in comp.iter().enumerate() {
+        for (k, &v) in nodes.iter().enumerate() {
             map.insert(v, base + k as u32);
             s.nodes.push(piece.nodes[v]);
             s.radii.as_mut().unwrap().push(rp[v]);
         }
-        for e in &piece.edges {
-            if let (Some(&a), Some(&b)) = (map.get(&(e[0] as usize)), map.get(&(e[1] as usize))) {
-                s.edges.push([a, b]);
+        for &v in &nodes {
+            if parent[v] != usize::MAX {
+                s.edges.push([map[&v], map[&parent[v]]]);
             }
         }
-        s.edges.push([c as u32, map[&door]]);
+        s.edges.push([c as u32, map[&entry]]);
         added += 1;
     }
     added
