@@ -1,6 +1,8 @@
 //! Benchmark of the automatic curve skeleton on every shared mesh:
 //! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`
-//! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1, REFINE=0|1 override the defaults).
+//! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1, REFINE=0|1 override the defaults; MESHES=DIR
+//! reads DIR's .obj files instead of the shared meshes, e.g. a 200k-face mesh from
+//! `cargo run --release -p cagelab-cage --example subdivide`).
 //! Prints per model: faces, time (best of `RUNS`, default 1), nodes, branches, leaves, branching
 //! nodes, nodes outside, edges leaving the mesh (31 winding-number samples per edge), then the tip
 //! table: reference tips (`cagelab_testkit::tips`, tube / sheet), tip recall, leaf precision,
@@ -14,11 +16,11 @@ mod tip_table;
 use std::time::Instant;
 
 fn main() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes");
+    let dir = std::env::var("MESHES").unwrap_or(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/meshes").into());
     let args: Vec<String> = std::env::args().skip(1).collect();
     let res: usize = args.first().and_then(|a| a.parse().ok()).unwrap_or(96);
     let only: Vec<&String> = args.iter().filter(|a| a.parse::<usize>().is_err()).collect();
-    let mut names: Vec<String> = std::fs::read_dir(dir)
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("shared meshes")
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|n| n.ends_with(".obj"))

@@ -33,6 +33,12 @@ pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64
     let mut grafted = 0;
     let mut cells_left = TOTAL_CELLS;
     let normals = mesh.vertex_normals();
+    let boxes: Vec<(DVec3, DVec3)> = (0..mesh.num_faces())
+        .map(|f| {
+            let t = mesh.tri(f);
+            (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]))
+        })
+        .collect();
     // the cell size each node was found at: its ball covers the skin up to 2 of its cells away
     let mut cell = vec![h; s.nodes.len()];
     for round in 0..ROUNDS {
@@ -57,7 +63,14 @@ pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64
             }
             let g = sub_grid(lo, hi, hf);
             cells_left -= g.len() as f64;
-            if let Some(piece) = fine_skeleton(mesh, q, &g, opts) {
+            let (glo, ghi) = (g.origin, g.origin + DVec3::new(g.dims[0] as f64, g.dims[1] as f64, g.dims[2] as f64) * g.h);
+            let faces: Vec<u32> = (0..boxes.len() as u32)
+                .filter(|&f| {
+                    let (a, b) = boxes[f as usize];
+                    (0..3).filter(|&k| a[k] <= ghi[k] && b[k] >= glo[k]).count() >= 2
+                })
+                .collect();
+            if let Some(piece) = fine_skeleton(mesh, &faces, q, &g, opts) {
                 let k = graft(s, q, &piece, &g, opts.protrude);
                 if std::env::var("REFINE_DEBUG").is_ok() {
                     eprintln!("round {round} patch {} verts lo {lo:.3} hi {hi:.3} h/h' {:.1} cells {} leaves {} grafted {k}", patch.len(), h / hf, g.len(), crate::branches::node_kinds(&piece).0);
@@ -177,11 +190,12 @@ fn sub_grid(lo: DVec3, hi: DVec3, h: f64) -> Grid {
 }
 
 /// The curve skeleton of the solid inside grid `g` (the mesh clipped to the grid's box, the
-/// box's outer layer emptied), by the coarse pipeline's steps. Nodes are inside the mesh, radii
-/// exact. `None` when the box holds no solid.
-fn fine_skeleton(mesh: &TriMesh, q: &MeshQuery, g: &Grid, opts: &super::AutoOptions) -> Option<Skeleton> {
+/// box's outer layer emptied; `faces`: the triangles that can cross the grid's rows), by the
+/// coarse pipeline's steps. Nodes are inside the mesh, radii exact. `None` when the box holds
+/// no solid.
+fn fine_skeleton(mesh: &TriMesh, faces: &[u32], q: &MeshQuery, g: &Grid, opts: &super::AutoOptions) -> Option<Skeleton> {
     // rows take every crossing from −∞ (triangles outside the box too), so winding is exact
-    let (mut inside, _) = voxelize::voxelize_with_gaps(mesh, g);
+    let (mut inside, _) = voxelize::voxelize_faces(mesh, Some(faces), g);
     let [nx, ny, nz] = g.dims;
     for k in 0..nz {
         for j in 0..ny {

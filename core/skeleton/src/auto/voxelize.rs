@@ -57,10 +57,17 @@ impl Grid {
 /// centres — two parts closer together than a voxel, which touch in the voxel set. (An inner
 /// surface of overlapping shells, where the winding number goes 1 → 2 → 1, is not a gap.)
 pub fn voxelize_with_gaps(mesh: &TriMesh, g: &Grid) -> (Vec<u8>, Vec<[u32; 2]>) {
+    voxelize_faces(mesh, None, g)
+}
+
+/// [`voxelize_with_gaps`] reading only the triangles `faces` (None: all): a small grid on a
+/// large mesh (auto::refine) passes the ones that can cross its rows, those whose bounding box
+/// overlaps the grid's in at least two of the three coordinates.
+pub fn voxelize_faces(mesh: &TriMesh, faces: Option<&[u32]>, g: &Grid) -> (Vec<u8>, Vec<[u32; 2]>) {
     let mut votes = vec![0u8; g.len()];
     let mut gaps = Vec::new();
     for a in 0..3 {
-        vote_axis(mesh, g, a, &mut votes, &mut gaps);
+        vote_axis(mesh, faces, g, a, &mut votes, &mut gaps);
     }
     let inside: Vec<u8> = votes.iter().map(|&v| (v >= 2) as u8).collect();
     gaps.retain(|p: &[u32; 2]| inside[p[0] as usize] != 0 && inside[p[1] as usize] != 0);
@@ -69,15 +76,16 @@ pub fn voxelize_with_gaps(mesh: &TriMesh, g: &Grid) -> (Vec<u8>, Vec<[u32; 2]>) 
 
 /// Votes of the rows along axis `a`; `gaps` gets the neighbouring cell pairs along those rows
 /// that are inside at both centres and outside somewhere between them.
-fn vote_axis(mesh: &TriMesh, g: &Grid, a: usize, votes: &mut [u8], gaps: &mut Vec<[u32; 2]>) {
+fn vote_axis(mesh: &TriMesh, faces: Option<&[u32]>, g: &Grid, a: usize, votes: &mut [u8], gaps: &mut Vec<[u32; 2]>) {
     // (a, b, c) cyclic so the 2D cross product in (b, c) is the normal's a-component.
     let (b, c) = ((a + 1) % 3, (a + 2) % 3);
     let (nb, nc, na) = (g.dims[b], g.dims[c], g.dims[a]);
     let o = g.origin;
     let h = g.h;
     let mut hits: Vec<(u32, f64, i8)> = Vec::new();
-    for f in 0..mesh.num_faces() {
-        let t = mesh.tri(f);
+    let n = faces.map_or(mesh.num_faces(), |f| f.len());
+    for i in 0..n {
+        let t = mesh.tri(faces.map_or(i, |f| f[i] as usize));
         let p = t.map(|v| ((v[b] - o[b]) / h - 0.5, (v[c] - o[c]) / h - 0.5, v[a]));
         let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[1].1 - p[0].1) * (p[2].0 - p[0].0);
         if area == 0.0 || !area.is_finite() {
