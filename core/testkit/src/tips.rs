@@ -106,6 +106,8 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
     };
     // geodesic distance from the centre of each connected piece
     let mut g = vec![f64::INFINITY; n];
+    // per vertex: the radius of its piece's centre ball
+    let mut body = vec![0.0; n];
     loop {
         let todo: Vec<usize> = (0..n).filter(|&v| g[v].is_infinite() && !adj[v].is_empty()).collect();
         if todo.is_empty() {
@@ -124,6 +126,9 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
             .copied()
             .unwrap();
         let c = centre_of(&best);
+        for &v in &todo {
+            body[v] = best.1;
+        }
         let mut heap = BinaryHeap::new();
         for &v in &todo {
             if v == best.0 || (m.positions[v] - c).length() <= 1.05 * best.1 {
@@ -203,8 +208,10 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         members[cur].push(v as u32);
         peak[cur] = top;
     }
-    // each surviving component's maximum: prominence from the source level 0; its protrusion is
-    // the upper half of its piece (the whole component would include the body)
+    // each surviving component's maximum (the farthest point from the centre): its prominence is
+    // measured above the centre ball's own surface, which reaches g = π/2 R from where the ball
+    // touches (the far end of a plain body is not a tip: the bunny's haunch was one); its
+    // protrusion is the upper half of its piece (the whole component would include the body)
     let mut survivors = Vec::new();
     for v in 0..n {
         if seen[v] && uf.find(v) == v && members[v].len() >= 3 {
@@ -212,7 +219,7 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
             let half = piece(&adj, &g, pk, 0.5 * g[pk as usize]);
             let region: Vec<u32> = (0..n as u32).filter(|&w| half[w as usize]).collect();
             if region.len() >= 3 {
-                survivors.push((pk, 0.0, region));
+                survivors.push((pk, std::f64::consts::FRAC_PI_2 * body[pk as usize], region));
             }
         }
     }
@@ -223,12 +230,13 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
         );
         eprintln!(
             "survivors {:?}",
-            survivors.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize], d.2.len())).collect::<Vec<_>>()
+            survivors.iter().map(|d| (m.positions[d.0 as usize], g[d.0 as usize] - d.1, d.2.len())).collect::<Vec<_>>()
         );
     }
+    let first_survivor = dead.len();
     dead.extend(survivors);
     let mut tips = Vec::new();
-    for (pk, saddle, region) in dead {
+    for (k, (pk, saddle, region)) in dead.into_iter().enumerate() {
         let apex = m.positions[pk as usize];
         let prom = g[pk as usize] - saddle;
         let limb = median_ball(&region, &mut ball);
@@ -244,6 +252,11 @@ pub fn find(mesh: &TriMesh, opts: &TipOptions) -> Reference {
                 break;
             }
             radius = ball_quantile(&near, 0.9, &mut ball);
+        }
+        // the upper half of a survivor's piece holds every protrusion near it (a bunny's ears
+        // with its back), so its median ball understates the part: its own tip radius counts too
+        if k >= first_survivor && !(prom >= opts.min_prominence * radius) {
+            continue;
         }
         // level-set perimeter below the tip: dA/dg over the band [ℓ/2, ℓ] under the apex
         let ell = prom.min(12.0 * radius);
