@@ -48,7 +48,9 @@ pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64
         let mut this_round = 0;
         // reach back into the covered part: 3 cells of the grid that covered it
         let margin = 3.0 * (2.0 * finest).min(h);
-        for patch in uncovered_patches(s, mesh, &cell, 2.0 * finest) {
+        let patches = uncovered_patches(s, mesh, &cell, 2.0 * finest);
+        let count = patches.len();
+        for (k, patch) in patches.into_iter().enumerate() {
             let thin_r = patch_thickness(q, mesh, &normals, &patch);
             let (lo, hi) = bounds(mesh, &patch);
             let (lo, hi) = (lo - DVec3::splat(margin), hi + DVec3::splat(margin));
@@ -56,7 +58,9 @@ pub fn refine_thin_parts(s: &mut Skeleton, mesh: &TriMesh, q: &MeshQuery, h: f64
             // about 4 cells across the thinnest part, at most 16× finer than coarse
             let mut hf = (0.5 * thin_r).clamp(h / 16.0, finest);
             let vol = ext.x * ext.y * ext.z;
-            let budget = MAX_CELLS.min(cells_left);
+            // at most twice a fair share of what is left: the first patches found must not take
+            // the budget of the others (dinopet's toes, found last)
+            let budget = MAX_CELLS.min(cells_left).min(2.0 * cells_left / (count - k) as f64);
             hf = hf.max((vol / budget).cbrt());
             if budget <= 0.0 || !(hf < 1.5 * finest) {
                 continue; // no budget left for a grid this fine
