@@ -132,12 +132,13 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     // finer grids on the thin parts (auto::refine) 107 and 135 of 168 (80 %); with up to three
     // rounds of finer grids and grafts that keep a tip's way in from a stretch or past the box
     // 117 and 152 of 186 (82 %); after the reference's fix for the farthest point (the bunny's
-    // lower back is a sheet tip now) 116 of 148 and 153 of 186. Floors a little under the
-    // present figures catch a regression.
+    // lower back is a sheet tip now) 116 of 148 and 153 of 186; with fair shares of the fine
+    // cells 117 of 148 and 157 of 188 (84 %). Floors a little under the present figures catch
+    // a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
         "all: {reached_all} of {tips_all} tips reached, {precise_all} of {leaves_all} leaves near a tip ({:.0} %)",
         100.0 * precision
     );
-    assert!(reached_all >= 112 && precision >= 0.79, "{reached_all} tips reached, precision {precision:.2}");
+    assert!(reached_all >= 112 && precision >= 0.81, "{reached_all} tips reached, precision {precision:.2}");
 }
