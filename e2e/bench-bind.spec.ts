@@ -13,6 +13,8 @@ import { join } from 'node:path';
 import { loadBeast, openApp, SHARED } from './helpers';
 
 const RUNS = 3;
+/** BIND_KINDS=mvc,green runs only those. */
+const KINDS = (process.env.BIND_KINDS ?? 'mvc,green,qmvc').split(',');
 
 /** Control: the same fixed JS work in 1 and in 2 Node worker threads at once (best of `runs`).
  *  2 · t1 / t2 is the parallelism the machine gave at that moment (2.0 on two idle cores), to judge the
@@ -45,17 +47,18 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
   const poly = [...readFileSync(join(SHARED, 'cages', 'beast_cage_poly.obj'))];
   const load0 = loadavg();
   const r = await page.evaluate(
-    async ({ poly, runs }) => {
+    async ({ poly, runs, kinds }) => {
       const app = (window as any).__cagelab;
       const bytes = new Uint8Array(poly).buffer;
       const quad = await app.worker.run('parseCage', { bytes, name: 'beast_cage_poly.obj' });
       const cages: Record<string, any> = { mvc: app.state.cage.parsed, green: app.state.cage.parsed, qmvc: quad };
       const out: Record<string, unknown>[] = [];
-      for (const kind of ['mvc', 'green', 'qmvc']) {
+      for (const kind of kinds) {
         const args = { points: app.state.model.points, cage: cages[kind], kind };
         const best: Record<number, number> = {};
         const all: Record<number, number[]> = {};
         const w: Record<number, any> = {};
+        const stats: Record<number, any> = {};
         for (const workers of [2, 1]) {
           best[workers] = Infinity;
           all[workers] = [];
@@ -64,11 +67,12 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
             w[workers] = await app.pool.bind(args, { workers });
             const ms = performance.now() - t0;
             all[workers].push(Math.round(ms));
+            if (ms < best[workers]) stats[workers] = app.pool.lastStats;
             best[workers] = Math.min(best[workers], ms);
           }
         }
         // Fixed cost of one chunk (cage set-up, result conversion and transfer, messages): a
-        // 64-row bind, best of `runs`; the 2-worker bind runs 8 chunks.
+        // 64-row bind, best of `runs`; the 2-worker bind runs 7 chunks (guidedRanges).
         let chunk = Infinity;
         const few = Uint32Array.from({ length: 64 }, (_, i) => i * 443);
         for (let k = 0; k < runs; k++) {
@@ -78,11 +82,11 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
         }
         let same = w[1].weights.length === w[2].weights.length;
         for (let i = 0; same && i < w[1].weights.length; i += 97) same = w[1].weights[i] === w[2].weights[i];
-        out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all, chunk });
+        out.push({ kind, rows: w[2].rows, cols: w[2].cols, same, best, all, chunk, stats });
       }
       return { out, size: app.pool.size, cores: navigator.hardwareConcurrency, isolated: crossOriginIsolated };
     },
-    { poly, runs: RUNS },
+    { poly, runs: RUNS, kinds: KINDS },
   );
   const load1 = loadavg();
   const cap = await parallelCapacity(RUNS);
@@ -104,5 +108,14 @@ test('bench: browser bind of the beast, MVC / Green / QMVC, pool of 2 workers vs
         `1 worker ${k.best[1].toFixed(0).padStart(5)} ms (runs ${k.all[1].join(', ')}), pool ${(k.best[1] / k.best[2]).toFixed(2)}x; ` +
         `a 64-row chunk ${k.chunk.toFixed(1)} ms`,
     );
+    // Stages of the best run: per worker the in-worker coordinates (f32 columns) and copy out of wasm
+    // and the round trips the page saw (the rest is messages and waiting), then the page's copies.
+    for (const n of [2, 1]) {
+      const s = k.stats[n];
+      const per = s.workers
+        .map((x: any, i: number) => `w${i}: ${x.chunks} chunks, bind ${x.bind.toFixed(0)} + copy ${x.copy.toFixed(0)}, round trips ${x.roundTrip.toFixed(0)}`)
+        .join('; ');
+      console.log(`[bench-bind]   ${k.kind} ${n} worker(s), stages (ms): ${per}; assemble ${s.assemble.toFixed(0)}; wall ${s.wall.toFixed(0)}`);
+    }
   }
 });

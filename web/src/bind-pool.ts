@@ -1,11 +1,14 @@
 // Binding with several workers. The character's rows are cut into chunks that a pool of geometry
 // workers takes in turn (a worker that finishes early takes the next chunk, so a core busy with
-// something else slows the bind less); each chunk comes back as column-major f32 (cols × chunk
-// rows, transferred, no SharedArrayBuffer) and is copied into the full cols × rows matrix the viewer
-// takes. Workers are spawned on the first bind and kept; each gets the character's positions once
-// per model. Cancel cancels every worker; a crash in one is reported and restarts them all.
+// something else slows the bind less); chunks shrink toward the end (guidedRanges), so the first
+// ones keep the per-chunk cost low and the last ones balance the workers. Each chunk comes back as
+// column-major f32 (cols × chunk rows, transferred, no SharedArrayBuffer) and is copied into the full
+// cols × rows matrix the viewer takes as soon as it arrives, while the workers compute the others;
+// a single chunk is the matrix itself. Workers are spawned on `warm` (when a model loads) or the
+// first bind and kept; each gets the character's positions once per model. Cancel cancels every
+// worker; a crash in one is reported and restarts them all.
 
-import { WorkerCrashError, type BoundKind, type CageArrays, type WeightChunk, type Weights } from './protocol';
+import { WorkerCrashError, type BoundKind, type CageArrays, type ChunkWeights, type WeightChunk, type Weights } from './protocol';
 import { WorkerClient, type WorkerLike } from './worker-client';
 
 export type BindArgs = {
@@ -14,6 +17,14 @@ export type BindArgs = {
   /** The rest cage. */
   cage: CageArrays;
   kind: BoundKind;
+};
+/** Where the last bind's time went (benchmarks): per worker, its chunks, the sum of their
+ *  in-worker stages (coordinates in f32 columns, copy out of wasm memory) and of their round trips
+ *  as the page saw them; the page's copies of the chunks into the matrix; the whole bind. */
+export type BindStats = {
+  workers: { chunks: number; bind: number; copy: number; roundTrip: number }[];
+  assemble: number;
+  wall: number;
 };
 export type BindOptions = {
   onProgress?: (fraction: number) => void;
@@ -36,19 +47,42 @@ export function splitRows(rows: number, parts: number): [number, number][] {
   return rows === 0 ? [[0, 0]] : out;
 }
 
-/** Chunks per worker: enough for load balancing, few enough that per-chunk overhead stays small. */
-const CHUNKS_PER_WORKER = 4;
+/** The smallest chunk (but the last): its fixed cost (messages, cage set-up) stays a few % of it. */
 const MIN_CHUNK_ROWS = 1024;
 
-/** Copy chunks (each column-major cols × chunk.rows, starting at row chunk.start) into one
- *  column-major cols × rows matrix. */
-export function assemble(chunks: WeightChunk[], rows: number, cols: number): Float32Array {
-  const out = new Float32Array(rows * cols);
-  for (const ch of chunks) {
-    if (ch.cols !== cols || ch.start + ch.rows > rows || ch.weights.length !== ch.rows * cols)
-      throw new Error('a bind worker returned a chunk of the wrong size');
-    for (let c = 0; c < cols; c++) out.set(ch.weights.subarray(c * ch.rows, (c + 1) * ch.rows), c * rows + ch.start);
+/** Chunks of 0..rows for `workers` workers: each a 1/(workers + 1) share of the rows left, at
+ *  least `min` rows (the last takes what is left when less than `min` would remain), so sizes
+ *  shrink toward the end. One worker: one chunk. */
+export function guidedRanges(rows: number, workers: number, min = MIN_CHUNK_ROWS): [number, number][] {
+  if (workers <= 1 || rows <= min) return [[0, rows]];
+  const out: [number, number][] = [];
+  for (let start = 0; start < rows; ) {
+    const left = rows - start;
+    let n = Math.max(min, Math.ceil(left / (workers + 1)));
+    if (left - n < min) n = left;
+    out.push([start, start + n]);
+    start += n;
   }
+  return out;
+}
+
+/** Copy a chunk (column-major cols × chunk.rows, starting at row chunk.start) into `out`, the
+ *  column-major cols × rows matrix. */
+export function place(out: Float32Array, ch: ChunkWeights, rows: number, cols: number): void {
+  checkChunk(ch, rows, cols);
+  if (out.length !== rows * cols) throw new Error('the weight matrix has the wrong size');
+  for (let c = 0; c < cols; c++) out.set(ch.weights.subarray(c * ch.rows, (c + 1) * ch.rows), c * rows + ch.start);
+}
+
+function checkChunk(ch: ChunkWeights, rows: number, cols: number): void {
+  if (ch.cols !== cols || ch.start + ch.rows > rows || ch.weights.length !== ch.rows * cols)
+    throw new Error('a bind worker returned a chunk of the wrong size');
+}
+
+/** Copy chunks into one column-major cols × rows matrix. */
+export function assemble(chunks: ChunkWeights[], rows: number, cols: number): Float32Array {
+  const out = new Float32Array(rows * cols);
+  for (const ch of chunks) place(out, ch, rows, cols);
   return out;
 }
 
@@ -59,6 +93,8 @@ export class BindPool {
   /** Binds run one after the other. */
   private tail: Promise<unknown> = Promise.resolve();
   private running = 0;
+  /** The last bind's stage times (ms). */
+  lastStats: BindStats | null = null;
   /** Called when a bind starts or ends (busy indicator). */
   onBusyChange: (busy: boolean, op?: string) => void = () => {};
 
@@ -100,6 +136,15 @@ export class BindPool {
     });
   }
 
+  /** Spawn every worker (the wasm module compiles and instantiates) and give each the character's
+   *  positions, ahead of the first bind; runs before the binds asked for after it. Rejects like a
+   *  bind when a worker fails to start. */
+  warm(points: Float64Array): Promise<void> {
+    return this.queue(async () => {
+      await Promise.all(Array.from({ length: this.size }, (_, k) => this.ensurePoints(k, points)));
+    });
+  }
+
   private queue<T>(f: () => Promise<T>): Promise<T> {
     const run = this.tail.then(f, f);
     this.tail = run.catch(() => undefined);
@@ -131,9 +176,8 @@ export class BindPool {
   private bindNow(args: BindArgs, opts: BindOptions): Promise<Weights> {
     const rows = args.points.length / 3;
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
-    const chunkRows = Math.max(MIN_CHUNK_ROWS, Math.ceil(rows / (nw * CHUNKS_PER_WORKER)));
     // Harmonic coordinates solve on the whole cage whatever the rows: one chunk.
-    const ranges = nw === 1 || args.kind === 'harmonic' ? splitRows(rows, 1) : splitRows(rows, Math.ceil(rows / chunkRows));
+    const ranges = guidedRanges(rows, args.kind === 'harmonic' ? 1 : nw);
     const { cage, kind } = args;
     return this.runChunks(args, opts, ranges, rows, (c, start, end, onProgress) => c.run('bindRows', { cage, kind, start, end }, { onProgress }));
   }
@@ -150,7 +194,23 @@ export class BindPool {
     const nw = Math.max(1, Math.min(opts.workers ?? this.size, this.size));
     const workers = Math.min(nw, ranges.length);
     const done = new Array<number>(ranges.length).fill(0);
-    const chunks: WeightChunk[] = [];
+    const t0 = performance.now();
+    const stats: BindStats = { workers: [], assemble: 0, wall: 0 };
+    // The matrix, filled as chunks arrive (a single chunk is the matrix).
+    let out: Float32Array | null = null;
+    let cols = 0;
+    const take = (ch: WeightChunk) => {
+      const t = performance.now();
+      if (ranges.length === 1) {
+        checkChunk(ch, ch.rows, ch.cols);
+        if (ch.rows !== rows) throw new Error('a bind worker returned a chunk of the wrong size');
+        [out, cols] = [ch.weights, ch.cols];
+        return;
+      }
+      if (!out) [out, cols] = [new Float32Array(rows * ch.cols), ch.cols];
+      place(out, ch, rows, cols);
+      stats.assemble += performance.now() - t;
+    };
     let next = 0;
     let stop = false;
     let lastReport = -1;
@@ -166,14 +226,19 @@ export class BindPool {
     const loop = async (k: number) => {
       await this.ensurePoints(k, args.points);
       const c = this.client(k);
+      const st = (stats.workers[k] = { chunks: 0, bind: 0, copy: 0, roundTrip: 0 });
       while (!stop && next < ranges.length) {
         const i = next++;
         const [start, end] = ranges[i];
+        const t = performance.now();
         const r = await op(c, start, end, (f) => {
           done[i] = f;
           report();
         });
-        chunks.push(r);
+        st.roundTrip += performance.now() - t;
+        st.chunks++;
+        [st.bind, st.copy] = [st.bind + r.times[0], st.copy + r.times[1]];
+        take(r);
         done[i] = 1;
         report();
       }
@@ -181,8 +246,9 @@ export class BindPool {
     return this.busyWhile(async () => {
       try {
         await Promise.all(Array.from({ length: workers }, (_, k) => loop(k)));
-        const cols = chunks[0]?.cols ?? 0;
-        return { weights: assemble(chunks, rows, cols), rows, cols };
+        stats.wall = performance.now() - t0;
+        this.lastStats = stats;
+        return { weights: out ?? new Float32Array(0), rows, cols };
       } catch (e) {
         stop = true;
         // Stop the others (terminate + fresh worker); their rejections are already handled by Promise.all.

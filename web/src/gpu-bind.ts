@@ -6,7 +6,7 @@
 
 import shader from './gpu-bind.wgsl?raw';
 import { assemble } from './bind-pool';
-import { CancelledError, type Plain, type WeightChunk } from './protocol';
+import { CancelledError, type Plain, type ChunkWeights } from './protocol';
 import type * as core from '../pkg/cagelab_web.js';
 
 /** A cage's tables for the shader (cagelab_coords::gpu_tables, worker op gpuTables; the type is
@@ -161,7 +161,7 @@ export class GpuBinder {
         dev.queue.submit([enc.finish()]);
         jobs.push({ start, count, back });
       }
-      const chunks: WeightChunk[] = [];
+      const chunks: ChunkWeights[] = [];
       const redo: number[] = [];
       const byCode = [0, 0, 0, 0, 0, 0];
       for (const [k, j] of jobs.entries()) {

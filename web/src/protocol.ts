@@ -76,6 +76,8 @@ export type BindPath = {
 };
 /** A range of rows from one bind worker. */
 export type WeightChunk = Plain<core.WeightChunk>;
+/** A chunk's weights and place, without the worker's stage times (what `assemble` takes). */
+export type ChunkWeights = Omit<WeightChunk, 'times'>;
 
 /** A skeleton as the worker returns it (and as the Skeleton tool keeps it after each edit, with
  * `bendingParams`: #B×2 (branch id, t = arc-length fraction along the branch), same order as

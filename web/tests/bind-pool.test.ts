@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { assemble, BindPool, poolSize, splitRows } from '../src/bind-pool';
+import { assemble, BindPool, guidedRanges, poolSize, splitRows } from '../src/bind-pool';
 import type { WorkerLike } from '../src/worker-client';
 import { CancelledError, WorkerCrashError } from '../src/protocol';
 
@@ -33,13 +33,13 @@ class FakeWorker implements WorkerLike {
         const w = new Float32Array(COLS * n);
         for (let c = 0; c < COLS; c++) for (let r = 0; r < n; r++) w[c * n + r] = weightOf(c, start + r);
         reply({ id: m.id, kind: 'progress', fraction: 0.5 });
-        reply({ id: m.id, kind: 'ok', result: { weights: w, start, rows: n, cols: COLS } });
+        reply({ id: m.id, kind: 'ok', result: { weights: w, start, rows: n, cols: COLS, times: new Float64Array(3) } });
       } else if (m.op === 'bindPicked') {
         const rows: Uint32Array = m.args.rows;
         const n = rows.length;
         const w = new Float32Array(COLS * n);
         for (let c = 0; c < COLS; c++) for (let j = 0; j < n; j++) w[c * n + j] = weightOf(c, rows[j]);
-        reply({ id: m.id, kind: 'ok', result: { weights: w, start: 0, rows: n, cols: COLS } });
+        reply({ id: m.id, kind: 'ok', result: { weights: w, start: 0, rows: n, cols: COLS, times: new Float64Array(3) } });
       }
     }, 0);
   }
@@ -84,6 +84,22 @@ describe('BindPool helpers', () => {
       expect(r.every(([a, b]) => b > a)).toBe(true);
     }
   });
+  it('guidedRanges covers every row once, in chunks that shrink toward the end and are never too small', () => {
+    for (const [rows, workers] of [[28388, 2], [10_000, 3], [5000, 8], [1500, 2], [700, 2], [0, 2], [28388, 1]]) {
+      const r = guidedRanges(rows, workers, 1024);
+      expect(r[0][0]).toBe(0);
+      expect(r[r.length - 1][1]).toBe(rows);
+      for (let k = 1; k < r.length; k++) expect(r[k][0]).toBe(r[k - 1][1]);
+      const sizes = r.map(([a, b]) => b - a);
+      // Every chunk but the last holds at least 1024 rows, and none but the last is larger than the one before.
+      for (let k = 0; k + 1 < sizes.length; k++) expect(sizes[k]).toBeGreaterThanOrEqual(1024);
+      for (let k = 1; k + 1 < sizes.length; k++) expect(sizes[k]).toBeLessThanOrEqual(sizes[k - 1]);
+      if (workers === 1 || rows <= 1024) expect(r.length).toBe(1);
+    }
+    // The first chunk is 1/(workers + 1) of the rows; the beast in a pool of 2: 8 chunks.
+    expect(guidedRanges(28388, 2, 1024)[0]).toEqual([0, 9463]);
+    expect(guidedRanges(28388, 2, 1024).length).toBe(8);
+  });
   it('assemble places column-major chunks at their rows', () => {
     const a = { weights: new Float32Array([1, 2, 10, 20]), start: 0, rows: 2, cols: 2 };
     const b = { weights: new Float32Array([3, 30]), start: 2, rows: 1, cols: 2 };
@@ -112,6 +128,16 @@ describe('BindPool', () => {
     const before = workers[1].ops.length;
     check(await pool.bind({ points, ...cage }, { workers: 1 }), 10_000);
     expect(workers[1].ops.length).toBe(before);
+  });
+
+  it('warm spawns every worker and sends the points once, ahead of the bind', async () => {
+    const { pool, workers } = setup(2);
+    const points = new Float64Array(3 * 3000);
+    await pool.warm(points);
+    expect(workers.length).toBe(2);
+    expect(workers.map((wk) => wk.ops)).toEqual([['setBindPoints'], ['setBindPoints']]);
+    check(await pool.bind({ points, ...cage }), 3000);
+    expect(workers.map((wk) => wk.ops.filter((o) => o === 'setBindPoints').length)).toEqual([1, 1]);
   });
 
   it('bindPicked returns the listed rows in order, split over the workers', async () => {

@@ -21,23 +21,29 @@ const put = (arr, Ctor) => {
 };
 const np = mesh.v.length / 3, nv = cage.v.length / 3, nt = cage.f.length / 3;
 const pp = put(mesh.v, Float64Array), cp = put(cage.v, Float64Array), tp = put(cage.f, Uint32Array);
+// Best wall time and best CPU time (process.cpuUsage: less sensitive to a shared machine).
 const time = (kind, n, runs) => {
-  let best = Infinity, sum = 0;
+  let best = Infinity, cpu = Infinity, sum = 0;
   for (let r = 0; r < runs; r++) {
-    const t0 = performance.now();
+    const t0 = performance.now(), c0 = process.cpuUsage();
     sum = e.bind(kind, pp, n, cp, nv, tp, nt);
+    const c = process.cpuUsage(c0);
     best = Math.min(best, performance.now() - t0);
+    cpu = Math.min(cpu, (c.user + c.system) / 1000);
   }
-  return [best, sum];
+  return [best, sum, cpu];
 };
 console.log(`beast ${np} points, cage ${nv} vertices / ${nt} triangles (wasm, node ${process.version})`);
-const [tr, sr] = time(0, np, 2);
-console.log(`bind MVC reference: ${tr.toFixed(0)} ms (checksum ${sr.toFixed(6)})`);
-const [to, so] = time(1, np, 3);
-console.log(`bind MVC optimised: ${to.toFixed(0)} ms (checksum ${so.toFixed(6)})  speed-up ${(tr / to).toFixed(2)}x`);
+const runs = +(process.env.RUNS ?? 3);
+if (!process.env.NO_REFERENCE) {
+  const [tr, sr] = time(0, np, 2);
+  console.log(`bind MVC reference: ${tr.toFixed(0)} ms (checksum ${sr.toFixed(6)})`);
+}
+const [to, so, co] = time(1, np, runs);
+console.log(`bind MVC optimised: ${to.toFixed(0)} ms wall, ${co.toFixed(0)} ms CPU (checksum ${so.toFixed(6)})`);
 const gn = Math.min(np, +(greenN ?? np));
-const [tg] = time(2, gn, 1);
-console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);
+const [tg, , cg] = time(2, gn, runs);
+console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms wall, ${cg.toFixed(0)} ms CPU${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);
 e.deform_frames(100000, 200, 0, 0); // setup
 for (const [mode, what] of [[0, "full product"], [1, "delta, 10 handles moved"]]) {
   const frames = 20, t0 = performance.now();

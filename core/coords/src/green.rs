@@ -25,6 +25,7 @@
 //! Output: #P×(#C+#F) row-major, φ columns then ψ columns (triangles in `Cage::triangles` order).
 
 use crate::lanes::{self, V};
+use crate::layout::Out;
 use crate::rows::{check_rows, for_blocks};
 use crate::{Cage, CoordsError};
 use cagelab_mesh::query::closest_point_on_triangle;
@@ -50,16 +51,22 @@ pub fn green_rows(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
     check_rows(points.len(), &rows)?;
+    let mut out = vec![0.0; rows.len() * (cage.num_vertices() + cage.num_triangles())];
+    green_into(cage, points, rows, Out::Rows(&mut out), progress)?;
+    Ok(out)
+}
+
+/// [`green_rows`] into `out` (#rows×(#C+#F), either layout).
+pub(crate) fn green_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
+    check_rows(points.len(), &rows)?;
     cage.check_closed()?;
     let gc = GreenCage::new(cage);
     let cols = gc.columns();
-    let n = rows.len();
-    let mut out = vec![0.0; n * cols];
     let mut s = GreenScratch::new(&gc);
-    for_blocks(rows, cols, 2, &mut out, progress, |first, len, rows_out| {
+    for_blocks(rows, cols, 2, out, progress, |first, len, rows_out| {
         gc.block([points[first], points[first + len - 1]], len, rows_out, &mut s);
     });
-    Ok(out)
+    Ok(())
 }
 
 /// Per-cage data shared by all points: outward triangles, unit normals, unique edges and the

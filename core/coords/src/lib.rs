@@ -10,6 +10,7 @@
 //!   quads as bilinear patches.
 //! * [`harmonic`] — Harmonic Coordinates (Joshi et al. 2007) on the guiding field's embedded-boundary grid.
 //! * [`gpu_tables`] — flat f32 tables of a cage for the WebGPU compute-shader bind (MVC, Green).
+//! * [`layout`] — weight matrices row-major f64 (the core's) or column-major f32 (the viewer's).
 //! * [`deform`] — deformed points from weights and a deformed cage (f64, and a fast f32 path).
 //! * [`weights_file`] — the CageLab text format for weights.
 //! * [`enclosure`] — how many character vertices lie outside the cage.
@@ -28,6 +29,7 @@ pub mod gpu_tables;
 pub mod green;
 pub mod harmonic;
 mod lanes;
+pub mod layout;
 pub mod mvc;
 pub mod qmvc;
 mod rows;
@@ -113,4 +115,28 @@ pub fn bind_rows(
 /// Weights of `kind` for all `points`: #P × `kind.columns(..)` row-major.
 pub fn bind(kind: CoordsKind, cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
     bind_rows(kind, cage, points, 0..points.len(), progress)
+}
+
+/// Weights of `kind` for the rows `rows` of `points`, column-major f32 (cols × #rows), the layout the
+/// viewer deforms with: written a tile of rows at a time (no f64 matrix is held, except for harmonic
+/// coordinates, which solve for every row at once).
+pub fn bind_rows_columns(
+    kind: CoordsKind,
+    cage: &Cage,
+    points: &[DVec3],
+    rows: std::ops::Range<usize>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<f32>, CoordsError> {
+    rows::check_rows(points.len(), &rows)?;
+    let n = rows.len();
+    let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
+    let mut wt = vec![0f32; n * cols];
+    let out = layout::Out::Columns(&mut wt);
+    match kind {
+        CoordsKind::Mvc => mvc::mvc_into(cage, points, rows, out, progress)?,
+        CoordsKind::Green => green::green_into(cage, points, rows, out, progress)?,
+        CoordsKind::Qmvc => qmvc::qmvc_into(cage, points, rows, out, progress)?,
+        CoordsKind::Harmonic => return Ok(layout::to_columns_f32(&bind_rows(kind, cage, points, rows, progress)?, n, cols)),
+    }
+    Ok(wt)
 }

@@ -20,6 +20,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::lanes::{self, V};
+use crate::layout::Out;
 use crate::rows::{check_rows, for_blocks};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
@@ -51,18 +52,24 @@ pub fn mvc_rows(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
     check_rows(points.len(), &rows)?;
+    let mut out = vec![0.0; rows.len() * cage.num_vertices()];
+    mvc_into(cage, points, rows, Out::Rows(&mut out), progress)?;
+    Ok(out)
+}
+
+/// [`mvc_rows`] into `out` (#rows×#C, either layout).
+pub(crate) fn mvc_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
+    check_rows(points.len(), &rows)?;
     cage.check_closed()?;
     let pre = Precomputed::new(cage);
     let nc = cage.num_vertices();
-    let n = rows.len();
-    let mut out = vec![0.0; n * nc];
     let mut scratch = Scratch::new(&pre);
-    for_blocks(rows, nc, BLOCK, &mut out, progress, |first, len, rows_out| {
+    for_blocks(rows, nc, BLOCK, out, progress, |first, len, rows_out| {
         let mut xs = [points[first]; BLOCK];
         xs[..len].copy_from_slice(&points[first..first + len]);
         block_kernel(&pre, &xs, len, rows_out, &mut scratch);
     });
-    Ok(out)
+    Ok(())
 }
 
 /// Per-cage data shared by all points: unique edges and, per face, its edges with orientation signs.

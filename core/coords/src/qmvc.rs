@@ -29,6 +29,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::lanes::{self, V};
+use crate::layout::Out;
 use crate::rows::{check_rows, for_blocks};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
@@ -57,14 +58,20 @@ pub fn qmvc_rows(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
     check_rows(points.len(), &rows)?;
+    let mut out = vec![0.0; rows.len() * cage.num_vertices()];
+    qmvc_into(cage, points, rows, Out::Rows(&mut out), progress)?;
+    Ok(out)
+}
+
+/// [`qmvc_rows`] into `out` (#rows×#C, either layout).
+pub(crate) fn qmvc_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
+    check_rows(points.len(), &rows)?;
     cage.check_closed()?;
     let qc = QmvcCage::new(cage);
     let nc = cage.num_vertices();
-    let n = rows.len();
-    let mut out = vec![0.0; n * nc];
     let mut s = Scratch { u: vec![DVec3::ZERO; nc], d: vec![0.0; nc] };
-    for_blocks(rows, nc, 1, &mut out, progress, |first, _, row| qc.point(points[first], row, &mut s));
-    Ok(out)
+    for_blocks(rows, nc, 1, out, progress, |first, _, row| qc.point(points[first], row, &mut s));
+    Ok(())
 }
 
 /// The cage split into outward triangles and outward quads.

@@ -3,13 +3,13 @@
 
 use cagelab_coords::{Cage, CoordsKind};
 use glam::DVec3;
-use js_sys::Float32Array;
+use js_sys::{Float32Array, Float64Array};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
 use crate::cage_arg::CageArrays;
 use crate::results::{GpuTables, WeightChunk};
-use crate::worker::{js_progress, to_columns_f32};
+use crate::worker::js_progress;
 
 thread_local! {
     /// The character's vertex positions (#V×3), as last set by `setBindPoints`.
@@ -35,7 +35,7 @@ pub fn set_bind_points(points: &[f64]) -> Result<u32, JsError> {
 #[wasm_bindgen(js_name = bindRows)]
 pub fn bind_rows(cage: &CageArrays, kind: &str, start: usize, end: usize, progress: &js_sys::Function) -> Result<WeightChunk, JsError> {
     bind_stored(cage, kind, start, progress, |kind, cage, p, cb| {
-        cagelab_coords::bind_rows(kind, cage, p, start..end, cb).map_err(|e| JsError::new(&e.to_string()))
+        cagelab_coords::bind_rows_columns(kind, cage, p, start..end, cb).map_err(|e| JsError::new(&e.to_string()))
     })
 }
 
@@ -49,23 +49,24 @@ pub fn bind_picked(cage: &CageArrays, kind: &str, rows: &[u32], progress: &js_sy
             .iter()
             .map(|&r| p.get(r as usize).copied().ok_or_else(|| JsError::new(&format!("row {r} is not a character vertex"))))
             .collect::<Result<Vec<DVec3>, JsError>>()?;
-        cagelab_coords::bind(kind, cage, &picked, cb).map_err(|e| JsError::new(&e.to_string()))
+        cagelab_coords::bind_rows_columns(kind, cage, &picked, 0..picked.len(), cb).map_err(|e| JsError::new(&e.to_string()))
     })
 }
 
-/// Parse the kind and cage, run `bind` on the stored points, and wrap its row-major result as a
-/// chunk `{ weights (column-major), start, rows, cols }`.
+/// Parse the kind and cage, run `bind` on the stored points, and wrap its column-major result as a
+/// chunk `{ weights, start, rows, cols, times }`.
 fn bind_stored(
     cage: &CageArrays,
     kind: &str,
     start: usize,
     progress: &js_sys::Function,
-    bind: impl FnOnce(CoordsKind, &Cage, &[DVec3], &mut dyn FnMut(f64)) -> Result<Vec<f64>, JsError>,
+    bind: impl FnOnce(CoordsKind, &Cage, &[DVec3], &mut dyn FnMut(f64)) -> Result<Vec<f32>, JsError>,
 ) -> Result<WeightChunk, JsError> {
     let kind = CoordsKind::parse(kind).ok_or_else(|| JsError::new("unknown coordinates (use mvc, green, qmvc or harmonic)"))?;
     let cage = cage.to_cage()?;
     cage.check_closed().map_err(|e| JsError::new(&e.to_string()))?;
     let mut cb = js_progress(progress);
+    let t0 = now();
     let w = POINTS.with(|p| {
         let p = p.borrow();
         if p.is_empty() {
@@ -73,10 +74,19 @@ fn bind_stored(
         }
         bind(kind, &cage, &p, &mut cb)
     })?;
+    let t1 = now();
     let cols = kind.columns(cage.num_vertices(), cage.num_triangles());
     let rows = w.len() / cols.max(1);
-    let wt = to_columns_f32(&w, rows, cols);
-    Ok(WeightChunk { weights: Float32Array::from(&wt[..]), start: start as u32, rows: rows as u32, cols: cols as u32 })
+    let weights = Float32Array::from(&w[..]);
+    let times = Float64Array::from(&[t1 - t0, now() - t1][..]);
+    Ok(WeightChunk { weights, start: start as u32, rows: rows as u32, cols: cols as u32, times })
+}
+
+#[wasm_bindgen]
+extern "C" {
+    /// `performance.now()` (ms), in the worker's scope.
+    #[wasm_bindgen(js_namespace = performance, js_name = now)]
+    fn now() -> f64;
 }
 
 /// The cage's tables for the compute-shader bind (cagelab_coords::gpu_tables). Errors: a cage

@@ -96,6 +96,10 @@ pub struct WeightChunk {
     pub rows: u32,
     #[wasm_bindgen(readonly)]
     pub cols: u32,
+    /// Milliseconds in the worker: the coordinates (in f32 column-major), their copy out of wasm
+    /// memory (the pool's per-stage figures).
+    #[wasm_bindgen(readonly)]
+    pub times: Float64Array,
 }
 
 /// A cage's tables for the compute-shader bind (web/src/gpu-bind.wgsl): vertices #C×8 (f32 hi and lo parts),

@@ -1,6 +1,7 @@
 //! The worker-side API: heavy work runs here, off the UI thread. Results are plain JS objects
 //! with typed arrays (transferable).
 
+use cagelab_coords::layout::to_columns_f32;
 use cagelab_coords::{enclosure, green, mvc, Cage, CoordsKind};
 use cagelab_mesh::{io, topology, TriMesh};
 use js_sys::{Float32Array, Float64Array, Uint32Array};
@@ -45,23 +46,6 @@ pub fn parse_mesh(bytes: &[u8], name: &str) -> Result<ParsedMesh, JsError> {
         bbox: Float32Array::from(&bbox[..]),
         info: mesh_info(&mesh),
     })
-}
-
-/// Row-major f64 weights (rows × cols) to column-major f32, the layout the viewer deforms with.
-pub(crate) fn to_columns_f32(w: &[f64], rows: usize, cols: usize) -> Vec<f32> {
-    // In 32×32 tiles: a plain loop writes with a stride of `rows` and misses the cache on every entry.
-    const T: usize = 32;
-    let mut wt = vec![0f32; rows * cols];
-    for r0 in (0..rows).step_by(T) {
-        for c0 in (0..cols).step_by(T) {
-            for r in r0..(r0 + T).min(rows) {
-                for c in c0..(c0 + T).min(cols) {
-                    wt[c * rows + r] = w[r * cols + c] as f32;
-                }
-            }
-        }
-    }
-    wt
 }
 
 /// Progress callback into JS (`f(fraction)`), called at most ~100 times.

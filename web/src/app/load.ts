@@ -50,6 +50,8 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
       weights: {},
       bound: '',
     });
+    // The bind workers start (wasm compiled, positions sent) while the user looks at the model.
+    app.pool.warm(mesh.positions).catch(() => undefined);
     if (frame) frontView();
     // IndexedDB clones the bytes itself.
     if (hash && app.storage.available) app.storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
