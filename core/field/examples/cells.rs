@@ -7,8 +7,7 @@ fn main() {
     let models: Vec<String> = if args.is_empty() { common::MODELS.iter().map(|s| s.to_string()).collect() } else { args };
     for name in models {
         let Some((mesh, skel)) = common::load_model(&name) else { return };
-        let mut o = FieldOptions::default();
-        o.refine = std::env::var("REFINE").map_or(true, |v| v != "0");
+        let o = FieldOptions { refine: std::env::var("REFINE").map_or(true, |v| v != "0"), ..Default::default() };
         let f = Field::build(&mesh, &skel, &o, &mut |_| {}).unwrap();
         for w in f.warnings() {
             println!("  warning: {w}");

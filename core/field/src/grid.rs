@@ -53,7 +53,7 @@ impl Grid {
     #[inline]
     pub fn neighbour(&self, id: usize, c: [usize; 3], dir: usize) -> Option<usize> {
         let a = dir / 2;
-        if dir % 2 == 0 {
+        if dir.is_multiple_of(2) {
             (c[a] > 0).then(|| id - self.stride(a))
         } else {
             (c[a] + 1 < self.n[a]).then(|| id + self.stride(a))
@@ -66,7 +66,7 @@ impl Grid {
         let mut c = [0usize; 3];
         let mut t = DVec3::ZERO;
         for a in 0..3 {
-            if !(q[a] >= 0.0) || q[a] > (self.n[a] - 1) as f64 {
+            if q[a].is_nan() || q[a] < 0.0 || q[a] > (self.n[a] - 1) as f64 {
                 return None;
             }
             let f = q[a].floor().min((self.n[a] - 2) as f64);

@@ -428,7 +428,7 @@ impl Prepared {
             let fa = vals[sl as usize];
             let domain = (sl as usize) < nu;
             let mut g = [0f32; 3];
-            for a in 0..3 {
+            for (a, ga) in g.iter_mut().enumerate() {
                 let side = |dir: usize| -> Option<(f64, f64)> {
                     if domain {
                         if let Some(cv) = lookup(sl as usize, id, dir) {
@@ -446,7 +446,7 @@ impl Prepared {
                     (None, Some((dr, fr))) => (fr - fa) / dr,
                     (None, None) => 0.0,
                 };
-                g[a] = (d / h) as f32;
+                *ga = (d / h) as f32;
             }
             grads[sl as usize] = g;
         }

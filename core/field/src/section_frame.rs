@@ -42,7 +42,7 @@ pub fn tangent(s: &Skeleton, node: usize) -> DVec3 {
             m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
         );
         let l = w.length();
-        if !(l > 0.0) {
+        if l.is_nan() || l <= 0.0 {
             break;
         }
         v = w / l;

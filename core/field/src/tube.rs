@@ -91,7 +91,7 @@ fn node_range(grid: &Grid, a: DVec3, b: DVec3, pad: f64) -> Option<([usize; 3], 
         let x1 = ((a[k].max(b[k]) + pad - grid.lo[k]) / grid.h).ceil();
         let x0 = x0.max(0.0);
         let x1 = x1.min((grid.n[k] - 1) as f64);
-        if !(x0 <= x1) {
+        if x0.is_nan() || x1.is_nan() || x0 > x1 {
             return None;
         }
         lo[k] = x0 as usize;
@@ -129,8 +129,8 @@ pub fn cuts(grid: &Grid, segs: &[(DVec3, DVec3, f64)], flags: &[u8], out: &mut V
                     let c = [i, j, k];
                     let id = grid.id(i, j, k);
                     let o = grid.pos(c);
-                    for axis in 0..3 {
-                        if c[axis] + 1 >= grid.n[axis] {
+                    for (axis, &ca) in c.iter().enumerate() {
+                        if ca + 1 >= grid.n[axis] {
                             continue;
                         }
                         let id1 = id + grid.stride(axis);

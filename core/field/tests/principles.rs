@@ -36,7 +36,7 @@ fn check_max_principle(field: &Field, label: &str) {
         }
         tested += 1;
         let v = field.value(p);
-        if !(v >= -1e-5 && v <= 1.0 + 1e-5) {
+        if !(-1e-5..=1.0 + 1e-5).contains(&v) {
             bad += 1;
         }
     }

@@ -21,7 +21,7 @@ fn sphere_slice_and_isolines() {
     for j in 0..h {
         for i in 0..w {
             let (v, r) = (vals[j * w + i], px(i, j).length());
-            if r > 1.05 || r < 0.1 {
+            if !(0.1..=1.05).contains(&r) {
                 assert!(v.is_nan(), "pixel at r {r} has {v}");
             }
             if !v.is_nan() {

@@ -103,7 +103,7 @@ pub fn limb_check(field: &cagelab_field::Field, radius_frac: f64, seeds: usize) 
         for t in traces {
             rep.traces += 1;
             let vals: Vec<f64> = t.path[..t.path.len().saturating_sub(1)].iter().map(|&p| field.value(p)).collect();
-            if vals.windows(2).any(|w| !(w[1] > w[0])) {
+            if vals.windows(2).any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)) {
                 rep.monotone_violations += 1;
             }
             if t.status != cagelab_field::TraceStatus::Reached {
