@@ -75,6 +75,23 @@ mod tests {
         (0..8).map(move |k| Vec3::new([lo.x, hi.x][k & 1], [lo.y, hi.y][(k >> 1) & 1], [lo.z, hi.z][k >> 2]))
     }
 
+    /// A random box (lower corner in at.0..at.1 per axis, sides in size.0..size.1) and viewport w×h.
+    fn random_box(r: &mut Lcg, at: (f32, f32), size: (f32, f32)) -> (Vec3, Vec3, f32, f32) {
+        let lo = r.vec(at.0, at.1);
+        let hi = lo + r.vec(size.0, size.1);
+        (lo, hi, r.range(200.0, 1600.0), r.range(200.0, 1200.0))
+    }
+
+    /// Every corner of lo..hi projects into the w×h viewport (to within `slack` pixels) and, with
+    /// `depth`, between the near and far planes.
+    fn assert_box_in_view(d: &Camera, lo: Vec3, hi: Vec3, (w, h): (f32, f32), slack: f32, depth: bool, what: &str) {
+        for p in corners(lo, hi) {
+            let (x, y, z) = d.project(p, w, h).expect("corner behind the eye");
+            assert!((-slack..=w + slack).contains(&x) && (-slack..=h + slack).contains(&y), "{what} {w}×{h}: {p} at {x}, {y}");
+            assert!(!depth || (0.0..=1.0).contains(&z), "{what}: {p} clipped (depth {z})");
+        }
+    }
+
     fn random_camera(r: &mut Lcg) -> Camera {
         Camera {
             target: r.vec(-5.0, 5.0),
@@ -132,16 +149,10 @@ mod tests {
         let mut r = Lcg(4);
         for i in 0..200 {
             let c = random_camera(&mut r);
-            let lo = r.vec(-10.0, 10.0);
-            let hi = lo + r.vec(0.01, 8.0);
-            let (w, h) = (r.range(200.0, 1600.0), r.range(200.0, 1200.0));
+            let (lo, hi, w, h) = random_box(&mut r, (-10.0, 10.0), (0.01, 8.0));
             let m = if i % 2 == 0 { CameraMove::Frame { lo, hi } } else { CameraMove::FrontView { lo, hi } };
             let d = moved(&c, &m, w, h);
-            for p in corners(lo, hi) {
-                let (x, y, z) = d.project(p, w, h).expect("corner behind the eye");
-                assert!((0.0..=w).contains(&x) && (0.0..=h).contains(&y), "{m:?} {w}×{h}: {p} at {x}, {y}");
-                assert!((0.0..=1.0).contains(&z), "{m:?}: {p} clipped (depth {z})");
-            }
+            assert_box_in_view(&d, lo, hi, (w, h), 0.0, true, &format!("{m:?}"));
             if i % 2 == 1 {
                 assert_eq!((d.yaw, d.pitch), (0.0, 0.0));
             } else {
@@ -155,16 +166,11 @@ mod tests {
         let mut r = Lcg(5);
         for _ in 0..200 {
             let c = random_camera(&mut r);
-            let lo = r.vec(-3.0, 3.0);
-            let hi = lo + r.vec(0.1, 3.0);
-            let (w, h) = (r.range(200.0, 1600.0), r.range(200.0, 1200.0));
+            let (lo, hi, w, h) = random_box(&mut r, (-3.0, 3.0), (0.1, 3.0));
             let d = moved(&c, &CameraMove::KeepInView { lo, hi }, w, h);
             assert!(d.distance >= c.distance);
             assert_eq!((d.target, d.yaw, d.pitch), (c.target, c.yaw, c.pitch));
-            for p in corners(lo, hi) {
-                let (x, y, _) = d.project(p, w, h).expect("corner behind the eye");
-                assert!((-0.5..=w + 0.5).contains(&x) && (-0.5..=h + 0.5).contains(&y), "{p} at {x}, {y} in {w}×{h}");
-            }
+            assert_box_in_view(&d, lo, hi, (w, h), 0.5, false, "keep in view");
         }
     }
 
@@ -178,10 +184,7 @@ mod tests {
             let hi = lo + Vec3::splat(0.05);
             let d = moved(&c, &CameraMove::FramePart { lo, hi, scene_lo: slo, scene_hi: shi }, 800.0, 600.0);
             assert!((d.target - (lo + hi) * 0.5).length() < 1e-4);
-            for p in corners(lo, hi) {
-                let (x, y, z) = d.project(p, 800.0, 600.0).unwrap();
-                assert!((0.0..=800.0).contains(&x) && (0.0..=600.0).contains(&y) && (0.0..=1.0).contains(&z));
-            }
+            assert_box_in_view(&d, lo, hi, (800.0, 600.0), 0.0, true, "frame part");
             for p in corners(slo, shi) {
                 if let Some((_, _, z)) = d.project(p, 800.0, 600.0) {
                     assert!(z <= 1.0, "scene corner {p} beyond the far plane");
