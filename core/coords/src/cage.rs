@@ -354,13 +354,15 @@ pub fn read_off(src: &str) -> Result<Cage, CoordsError> {
     Cage::new(pos, polys)
 }
 
+/// A PLY header element: name, count, properties (name, is_list).
+type PlyElement = (String, usize, Vec<(String, bool)>);
+
 /// Polygon-preserving ASCII PLY reader: `vertex` (x, y, z properties) and `face`
 /// (`vertex_indices` / `vertex_index` list) elements; other elements are skipped.
 pub fn read_ply_ascii(src: &str) -> Result<Cage, CoordsError> {
     let err = |m: String| CoordsError::CageFile(m);
     let mut lines = src.lines().enumerate();
-    // Elements: (name, count, properties (name, is_list)).
-    let mut elems: Vec<(String, usize, Vec<(String, bool)>)> = Vec::new();
+    let mut elems: Vec<PlyElement> = Vec::new();
     for (_, line) in lines.by_ref() {
         let t: Vec<&str> = line.split_whitespace().collect();
         match t.first().copied() {

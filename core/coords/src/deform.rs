@@ -54,7 +54,7 @@ pub fn controls(kind: CoordsKind, rest: &Cage, posed: &[DVec3]) -> Result<Vec<DV
 /// P' = W · K in f64. W: #P×cols row-major, K: cols×3. Returns #P×3. Errors on size mismatch.
 pub fn deform(weights: &[f64], controls: &[DVec3]) -> Result<Vec<DVec3>, CoordsError> {
     let cols = controls.len();
-    if cols == 0 || weights.len() % cols != 0 {
+    if cols == 0 || !weights.len().is_multiple_of(cols) {
         return Err(CoordsError::CountMismatch {
             what: "weight matrix entries (a multiple of the number of controls)".into(),
             expected: cols,

@@ -32,13 +32,13 @@ use crate::{Cage, CoordsError};
 use cagelab_field::classify::{self, Cut, INSIDE};
 use cagelab_field::solve::System;
 use cagelab_field::solve_pair::pcg_pair;
+use cagelab_field::nodes::{number_nodes, NONE};
 use cagelab_field::Grid;
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::TriMesh;
 use glam::DVec3;
 use std::collections::HashMap;
 
-const NONE: u32 = u32::MAX;
 /// Cells across the local radius the patches aim at (the guiding field's `cells_per_radius`).
 const CELLS_PER_RADIUS: f64 = 4.0;
 
@@ -130,22 +130,12 @@ struct Level {
     patch: bool,
 }
 
-/// Classify `grid`'s nodes against the cage: inside flags, the number inside, the cut edges.
+/// Classify `grid`'s nodes against the cage (the field's classification): inside flags, the number
+/// inside, the cut edges sorted.
 fn classify_grid(mesh: &TriMesh, query: &MeshQuery, grid: &Grid) -> (Vec<u8>, usize, Vec<Cut>) {
-    let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, grid, a)).collect();
-    let mut votes = vec![0u8; grid.len()];
-    for s in &scans {
-        classify::add_votes(s, grid, &mut votes);
-    }
-    let (inside, _) = classify::resolve_votes(&votes, grid, query);
-    let count = inside.iter().filter(|&&b| b).count();
-    let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
-    let mut cuts: Vec<Cut> = Vec::new();
-    for s in &scans {
-        classify::skin_cuts(s, grid, &mut flags, &mut cuts);
-    }
-    cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
-    cuts.dedup_by_key(|c| c.key);
+    let (flags, mut cuts) = classify::classify_grid(mesh, query, grid);
+    classify::sort_cuts(&mut cuts);
+    let count = flags.iter().filter(|&&f| f & INSIDE != 0).count();
     (flags, count, cuts)
 }
 
@@ -160,29 +150,15 @@ impl Level {
     /// Rows of the embedded-boundary Laplacian on a classified grid. `patch`: the inside nodes of
     /// the outer layer are fixed border nodes. None when no node is an unknown.
     fn assemble(mesh: &TriMesh, query: &MeshQuery, grid: Grid, flags: &[u8], cuts: &[Cut], nc: usize, patch: bool) -> Option<Level> {
-        let on_border = |c: [usize; 3]| (0..3).any(|a| c[a] == 0 || c[a] + 1 == grid.n[a]);
-        let mut slot = vec![NONE; grid.len()];
-        let mut node_of = Vec::new();
-        let mut border = Vec::new();
-        for (id, &f) in flags.iter().enumerate() {
-            if f & INSIDE != 0 {
-                if patch && on_border(grid.ijk(id)) {
-                    border.push(id);
-                } else {
-                    slot[id] = node_of.len() as u32;
-                    node_of.push(id as u32);
-                }
-            }
-        }
+        // A patch's outer layer of inside nodes is fixed (all of it).
+        let mut all = |_: usize| true;
+        let border = patch.then_some(&mut all as &mut dyn FnMut(usize) -> bool);
+        let (slot, node_of, fixed) = number_nodes(&grid, flags, |f| f & INSIDE != 0, border);
         let nu = node_of.len();
         if nu == 0 {
             return None;
         }
-        let mut border_pos = Vec::with_capacity(border.len());
-        for (k, &id) in border.iter().enumerate() {
-            slot[id] = (nu + k) as u32;
-            border_pos.push(grid.pos(grid.ijk(id)));
-        }
+        let border_pos: Vec<DVec3> = fixed.iter().map(|&id| grid.pos(grid.ijk(id as usize))).collect();
         let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
         let mut bnd: Vec<Boundary> = Vec::new();
         let mut ghost_of: HashMap<u32, u32> = HashMap::new();

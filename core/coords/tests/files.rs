@@ -36,7 +36,7 @@ fn flat_arrays_round_trip_and_bad_counts_are_refused() {
     let c = Cage::read_bytes(QUAD_BOX_OBJ.as_bytes(), "box.obj").unwrap();
     let (p, sizes, idx) = c.to_flat();
     assert_eq!((p.len(), sizes, idx.len()), (24, vec![4; 6], 24));
-    assert_eq!(Cage::from_flat(&p, &vec![4; 6], &idx).unwrap(), c);
+    assert_eq!(Cage::from_flat(&p, &[4; 6], &idx).unwrap(), c);
     let e = Cage::from_flat(&p[..23], &[4; 6], &idx).unwrap_err().to_string();
     assert!(e.contains("triples"), "{e}");
     let e = Cage::from_flat(&p, &[4; 5], &idx).unwrap_err().to_string();

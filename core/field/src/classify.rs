@@ -248,3 +248,28 @@ pub fn skin_cuts(scan: &Scan, grid: &Grid, flags: &mut [u8], out: &mut Vec<Cut>)
         }
     }
 }
+
+/// Classify every node of `grid` against the closed mesh: flags (INSIDE, SKIN_NEAR) and the grid edges
+/// the skin cuts, unsorted. The scans and votes are dropped before returning (they are the big part).
+pub fn classify_grid(mesh: &TriMesh, query: &MeshQuery, grid: &Grid) -> (Vec<u8>, Vec<Cut>) {
+    let scans: Vec<Scan> = (0..3).map(|a| scan(mesh, grid, a)).collect();
+    let mut votes = vec![0u8; grid.len()];
+    for s in &scans {
+        add_votes(s, grid, &mut votes);
+    }
+    let (inside, _ties) = resolve_votes(&votes, grid, query);
+    drop(votes);
+    let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
+    drop(inside);
+    let mut cuts: Vec<Cut> = Vec::new();
+    for s in &scans {
+        skin_cuts(s, grid, &mut flags, &mut cuts);
+    }
+    (flags, cuts)
+}
+
+/// Cuts by node and direction (`key`), the one nearest the node first, then one per key.
+pub fn sort_cuts(cuts: &mut Vec<Cut>) {
+    cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
+    cuts.dedup_by_key(|c| c.key);
+}

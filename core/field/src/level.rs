@@ -5,12 +5,13 @@
 
 use crate::classify::{self, Cut, INSIDE, SKIN_NEAR, TUBE};
 use crate::grid::Grid;
+use crate::nodes::number_nodes;
 use crate::options::FieldOptions;
 use crate::solve::{self, System};
 use cagelab_mesh::{query::MeshQuery, TriMesh};
 use glam::DVec3;
 
-pub(crate) const NONE: u32 = u32::MAX;
+pub(crate) use crate::nodes::NONE;
 
 /// Trilinear corners of a point's cell: (slot, renormalised weight) for the first n of 8.
 pub(crate) type Corners = ([(u32, f64); 8], usize);
@@ -61,63 +62,32 @@ impl Level {
         fixed: Option<&dyn Fn(DVec3) -> f64>,
         progress: &mut dyn FnMut(f64),
     ) -> Option<Prepared> {
-        let scans: Vec<classify::Scan> = (0..3).map(|a| classify::scan(mesh, &grid, a)).collect();
+        let (mut flags, mut cuts) = classify::classify_grid(mesh, query, &grid);
         progress(0.4);
-        let mut votes = vec![0u8; grid.len()];
-        for s in &scans {
-            classify::add_votes(s, &grid, &mut votes);
-        }
-        let (inside, _ties) = classify::resolve_votes(&votes, &grid, query);
-        drop(votes);
-        let mut flags: Vec<u8> = inside.iter().map(|&b| if b { INSIDE } else { 0 }).collect();
-        drop(inside);
-        let mut cuts: Vec<Cut> = Vec::new();
-        for s in &scans {
-            classify::skin_cuts(s, &grid, &mut flags, &mut cuts);
-        }
-        drop(scans);
         let skin_cuts = cuts.len();
         crate::tube::mark(&grid, segs, &mut flags);
         crate::tube::cuts(&grid, segs, &flags, &mut cuts);
         let tube_cuts = cuts.len() - skin_cuts;
-        cuts.sort_by(|a, b| a.key.cmp(&b.key).then(a.theta.total_cmp(&b.theta)));
-        cuts.dedup_by_key(|c| c.key);
+        classify::sort_cuts(&mut cuts);
         progress(0.8);
 
         // Unknowns; for a patch the outer layer of domain nodes is fixed (not unknown).
-        let is_domain = |f: u8| f & (INSIDE | TUBE) == INSIDE;
-        let on_border = |c: [usize; 3]| (0..3).any(|a| c[a] == 0 || c[a] + 1 == grid.n[a]);
-        let mut slot = vec![NONE; grid.len()];
-        let mut node_of: Vec<u32> = Vec::new();
-        let mut fixed_nodes: Vec<(u32, f64)> = Vec::new();
-        for (id, &f) in flags.iter().enumerate() {
-            if !is_domain(f) {
-                continue;
+        // A border node is fixed where `fixed` gives it a finite value.
+        let mut border_vals = Vec::new();
+        let mut keep = |id: usize| {
+            let v = fixed.map_or(f64::NAN, |fx| fx(grid.pos(grid.ijk(id))));
+            v.is_finite() && {
+                border_vals.push(v);
+                true
             }
-            if let Some(fx) = fixed {
-                let c = grid.ijk(id);
-                if on_border(c) {
-                    let v = fx(grid.pos(c));
-                    if v.is_finite() {
-                        fixed_nodes.push((id as u32, v));
-                    }
-                    continue;
-                }
-            }
-            slot[id] = node_of.len() as u32;
-            node_of.push(id as u32);
-        }
+        };
+        let border = fixed.is_some().then_some(&mut keep as &mut dyn FnMut(usize) -> bool);
+        let (slot, node_of, fixed_nodes) = number_nodes(&grid, &flags, |f| f & (INSIDE | TUBE) == INSIDE, border);
         let nu = node_of.len();
         if nu == 0 {
             return None;
         }
-        let mut border_vals = Vec::with_capacity(fixed_nodes.len());
-        let mut border_pos = Vec::with_capacity(fixed_nodes.len());
-        for (k, &(id, v)) in fixed_nodes.iter().enumerate() {
-            slot[id as usize] = (nu + k) as u32;
-            border_vals.push(v);
-            border_pos.push(grid.pos(grid.ijk(id as usize)));
-        }
+        let border_pos: Vec<DVec3> = fixed_nodes.iter().map(|&id| grid.pos(grid.ijk(id as usize))).collect();
         let mut sys = System { nbr: vec![[NONE; 6]; nu], diag: vec![0.0; nu], rhs: vec![0.0; nu] };
         let mut links: Vec<(u32, u32)> = Vec::new();
         let mut inconsistent = 0;

@@ -45,6 +45,7 @@ pub mod embed;
 pub mod field;
 pub mod grid;
 pub mod level;
+pub mod nodes;
 pub mod options;
 pub mod section_frame;
 pub mod slice;
