@@ -1,6 +1,6 @@
 // The bind runs on a pool of workers: Cancel stops every worker and the pool still binds afterwards.
 import { expect, test } from '@playwright/test';
-import { openApp } from './helpers';
+import { cancelGreenBind, openApp } from './helpers';
 
 test('cancelling a pooled Green bind keeps MVC; binding again works', async ({ page }, info) => {
   test.skip(info.project.name !== 'webgl2', 'CPU work: once is enough');
@@ -11,13 +11,8 @@ test('cancelling a pooled Green bind keeps MVC; binding again works', async ({ p
   expect(size).toBeGreaterThanOrEqual(1);
   expect(await page.evaluate(() => (window as any).__cagelab.pool.spawned)).toBe(size);
   const starts = await page.evaluate(() => (window as any).__cagelab.pool.starts);
-  // Green on the beast takes seconds: cancel it while it runs.
-  await page.selectOption('#coords', 'green');
-  await expect(page.locator('#busy')).toBeVisible();
-  await page.click('#btn-cancel');
-  await expect(page.locator('#status-hint')).toHaveText('Binding cancelled.');
-  await expect(page.locator('#busy')).toBeHidden();
-  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');
+  // Green on the beast takes a while: cancel it while it runs.
+  await cancelGreenBind(page);
   // Every pool worker was terminated and replaced.
   expect(await page.evaluate(() => (window as any).__cagelab.pool.starts)).toBe(starts + size);
   await page.click('#btn-bind');

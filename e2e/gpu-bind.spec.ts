@@ -5,7 +5,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { dismiss, openApp, SHARED } from './helpers';
+import { cancelGreenBind, dismiss, openApp, SHARED } from './helpers';
 
 /** Load a character and a cage from data/ through the app's loaders (MVC binds on load). */
 async function loadPair(page: Page, mesh: string, cage: string, vertices: string): Promise<void> {
@@ -196,12 +196,7 @@ test('cancelling a GPU Green bind keeps MVC; binding again works on the GPU', as
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', 'gpu');
   await dismiss(page);
   // Green on SwiftShader takes seconds: cancel it while the GPU works.
-  await page.selectOption('#coords', 'green');
-  await expect(page.locator('#busy')).toBeVisible();
-  await page.click('#btn-cancel');
-  await expect(page.locator('#status-hint')).toHaveText('Binding cancelled.');
-  await expect(page.locator('#busy')).toBeHidden();
-  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');
+  await cancelGreenBind(page);
   await page.click('#btn-bind');
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'green', { timeout: 120_000 });
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bind-path', 'gpu');

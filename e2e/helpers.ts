@@ -34,6 +34,17 @@ export async function loadBeast(page: Page): Promise<void> {
   await settle(page);
 }
 
+/** Switch a bound character to Green and cancel while it binds: the hint says so, the busy overlay
+ *  goes, and the Mean Value binding is kept. */
+export async function cancelGreenBind(page: Page): Promise<void> {
+  await page.selectOption('#coords', 'green');
+  await expect(page.locator('#busy')).toBeVisible();
+  await page.click('#btn-cancel');
+  await expect(page.locator('#status-hint')).toHaveText('Binding cancelled.');
+  await expect(page.locator('#busy')).toBeHidden();
+  await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');
+}
+
 /** Dinopet with its automatic skeleton (drawn), the Skeleton panel open. */
 export async function dinopetWithSkeleton(page: Page): Promise<void> {
   await openApp(page);

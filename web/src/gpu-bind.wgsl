@@ -89,6 +89,19 @@ fn corners(t: vec4<u32>, x: Point) -> Corners {
   return Corners(a0, a1, a2, vec3<f32>(length(a0), length(a1), length(a2)));
 }
 
+// x within eps_v of a corner: the row goes to the CPU (flag 1), for both kinds.
+fn on_vertex(k: Corners) -> bool {
+  return min(k.d.x, min(k.d.y, k.d.z)) < P.eps_v;
+}
+
+// Adds v to row r's columns of the face's corners t.
+fn add_corners(t: vec4<u32>, r: u32, v: vec3<f32>) {
+  let n = P.count;
+  w[t.x * n + r] += v.x;
+  w[t.y * n + r] += v.y;
+  w[t.z * n + r] += v.z;
+}
+
 // Zeroes row r's #C vertex columns; returns its point.
 fn start_row(r: u32) -> Point {
   for (var i = 0u; i < P.nv; i++) {
@@ -112,39 +125,31 @@ fn mvc(@builtin(global_invocation_id) gid: vec3<u32>) {
   for (var f = 0u; f < P.nf; f++) {
     let t = tri[f];
     let k = corners(t, x);
-    let a0 = k.a0;
-    let a1 = k.a1;
-    let a2 = k.a2;
-    let d0 = k.d.x;
-    let d1 = k.d.y;
-    let d2 = k.d.z;
-    if (min(d0, min(d1, d2)) < P.eps_v) {
+    if (on_vertex(k)) {
       code = 1u;
       break;
     }
     // A face seen edge-on from afar: the formula below divides two small numbers (det → 0), while its
     // true weights h ∫ b_k / r⁴ dA are O(h) and smooth; the edge-midpoint rule (degree 2) gives them.
     let nrm = gf[6u * f];
-    let h = dot(a0, nrm.xyz);
-    let dmin = min(d0, min(d1, d2));
+    let h = dot(k.a0, nrm.xyz);
+    let dmin = min(k.d.x, min(k.d.y, k.d.z));
     let lmax = max(gf[6u * f + 1u].w, max(gf[6u * f + 2u].w, gf[6u * f + 3u].w));
     if (abs(h) < P.graze * dmin && dmin > 2.0 * lmax) {
-      let g01 = h / sq(dot(a0 + a1, a0 + a1) * 0.25);
-      let g12 = h / sq(dot(a1 + a2, a1 + a2) * 0.25);
-      let g20 = h / sq(dot(a2 + a0, a2 + a0) * 0.25);
+      let g01 = h / sq(dot(k.a0 + k.a1, k.a0 + k.a1) * 0.25);
+      let g12 = h / sq(dot(k.a1 + k.a2, k.a1 + k.a2) * 0.25);
+      let g20 = h / sq(dot(k.a2 + k.a0, k.a2 + k.a0) * 0.25);
       let k6 = nrm.w / 12.0; // area / 3 · ½ (b_k = ½ at the two midpoints of its edges)
       let w0 = k6 * (g01 + g20);
       let w1 = k6 * (g01 + g12);
       let w2 = k6 * (g12 + g20);
-      w[t.x * n + r] += w0;
-      w[t.y * n + r] += w1;
-      w[t.z * n + r] += w2;
+      add_corners(t, r, vec3<f32>(w0, w1, w2));
       sum += w0 + w1 + w2;
       continue;
     }
-    let u0 = a0 / d0;
-    let u1 = a1 / d1;
-    let u2 = a2 / d2;
+    let u0 = k.a0 / k.d.x;
+    let u1 = k.a1 / k.d.y;
+    let u2 = k.a2 / k.d.z;
     // Edge k is opposite corner k: (u_{k+1}, u_{k+2}).
     let q0 = cross(u1, u2);
     let q1 = cross(u2, u0);
@@ -168,17 +173,15 @@ fn mvc(@builtin(global_invocation_id) gid: vec3<u32>) {
     let c20 = dot(n2, n0);
     // The mean-vector form (mvc.rs): w_k = sinθ_k (θ_k + θ_j n_j·n_k + θ_l n_l·n_k) / (2 det d_k).
     let hd = 0.5 / det;
-    let w0 = s0 * (t0 + t1 * c01 + t2 * c20) * hd / d0;
-    let w1 = s1 * (t1 + t2 * c12 + t0 * c01) * hd / d1;
-    let w2 = s2 * (t2 + t0 * c20 + t1 * c12) * hd / d2;
-    w[t.x * n + r] += w0;
-    w[t.y * n + r] += w1;
-    w[t.z * n + r] += w2;
+    let w0 = s0 * (t0 + t1 * c01 + t2 * c20) * hd / k.d.x;
+    let w1 = s1 * (t1 + t2 * c12 + t0 * c01) * hd / k.d.y;
+    let w2 = s2 * (t2 + t0 * c20 + t1 * c12) * hd / k.d.z;
+    add_corners(t, r, vec3<f32>(w0, w1, w2));
     sum += w0 + w1 + w2;
     // First-order error of w = A⁻¹ m for unit-rounding errors in A = [u0 u1 u2] and m: row k of A⁻¹
     // has norm s_k/|det|, so |δw_k| ≲ ε s_k (|m| + |A w|) / (|det| d_k); summed over the faces, in units of ε.
-    let mw = t0 + t1 + t2 + abs(w0 * d0) + abs(w1 * d1) + abs(w2 * d2);
-    err += (s0 / d0 + s1 / d1 + s2 / d2) * mw / abs(det);
+    let mw = t0 + t1 + t2 + abs(w0 * k.d.x) + abs(w1 * k.d.y) + abs(w2 * k.d.z);
+    err += (s0 / k.d.x + s1 / k.d.y + s2 / k.d.z) * mw / abs(det);
   }
   if (code == 0u && !(abs(sum) > 1e-30 && abs(sum) < 1e30)) {
     code = 4u;
@@ -231,20 +234,14 @@ fn green(@builtin(global_invocation_id) gid: vec3<u32>) {
     let lb = gf[6u * f + 4u].xyz;
     let c = gf[6u * f + 5u].xyz;
     let k = corners(t, x);
-    let a0 = k.a0;
-    let a1 = k.a1;
-    let a2 = k.a2;
-    let r0 = k.d.x;
-    let r1 = k.d.y;
-    let r2 = k.d.z;
-    if (min(r0, min(r1, r2)) < P.eps_v) {
+    if (on_vertex(k)) {
       code = 1u;
       break;
     }
     // Edge l runs from corner l to corner l + 1.
-    let e0 = edge_log(a0, a1, r0, r1, m0.w);
-    let e1 = edge_log(a1, a2, r1, r2, m1.w);
-    let e2 = edge_log(a2, a0, r2, r0, m2.w);
+    let e0 = edge_log(k.a0, k.a1, k.d.x, k.d.y, m0.w);
+    let e1 = edge_log(k.a1, k.a2, k.d.y, k.d.z, m1.w);
+    let e2 = edge_log(k.a2, k.a0, k.d.z, k.d.x, m2.w);
     if (min(e0.y, min(e1.y, e2.y)) < P.near_edge) {
       code = 3u;
       break;
@@ -252,22 +249,20 @@ fn green(@builtin(global_invocation_id) gid: vec3<u32>) {
     let l0 = e0.x;
     let l1 = e1.x;
     let l2 = e2.x;
-    let h = dot(a0, nrm.xyz);
+    let h = dot(k.a0, nrm.xyz);
     // Solid angle (Van Oosterom–Strackee), Ω/4π.
-    let den = r0 * r1 * r2 + dot(a0, a1) * r2 + dot(a1, a2) * r0 + dot(a2, a0) * r1;
+    let den = k.d.x * k.d.y * k.d.z + dot(k.a0, k.a1) * k.d.z + dot(k.a1, k.a2) * k.d.x + dot(k.a2, k.a0) * k.d.y;
     let det = nrm.w * h;
     let half = atan2p(abs(det), den);
     let om = select(half, -half, det < 0.0) / (2.0 * PI);
-    let d0 = dot(a0, m0.xyz);
-    let d1 = dot(a1, m1.xyz);
-    let d2 = dot(a2, m2.xyz);
+    let d0 = dot(k.a0, m0.xyz);
+    let d1 = dot(k.a1, m1.xyz);
+    let d2 = dot(k.a2, m2.xyz);
     w[(P.nv + f) * n + r] = (d0 * l0 + d1 * l1 + d2 * l2 - h * om) * P.diag;
     let s0 = l0 + c.x * l1 + c.z * l2;
     let s1 = l1 + c.y * l2 + c.x * l0;
     let s2 = l2 + c.z * l0 + c.y * l1;
-    w[t.x * n + r] += lb.x * (d1 * om + h * s1);
-    w[t.y * n + r] += lb.y * (d2 * om + h * s2);
-    w[t.z * n + r] += lb.z * (d0 * om + h * s0);
+    add_corners(t, r, lb * vec3<f32>(d1 * om + h * s1, d2 * om + h * s2, d0 * om + h * s0));
   }
   var sum = 0.0;
   for (var i = 0u; i < P.nv; i++) {
