@@ -1,32 +1,13 @@
 // Node harness for wasm_bench.wasm: node wasm_bench.mjs WASM DATA_DIR [green_points]
-import { readFileSync } from "node:fs";
+import { beastInWasm } from "./beast_wasm.mjs";
 const [wasmPath, data, greenN] = process.argv.slice(2);
-const readObj = (p) => {
-  const v = [], f = [];
-  for (const l of readFileSync(p, "utf8").split("\n")) {
-    const t = l.trim().split(/\s+/);
-    if (t[0] === "v") v.push(+t[1], +t[2], +t[3]);
-    else if (t[0] === "f") for (let k = 2; k + 1 < t.length; k++) f.push(+t[1].split("/")[0] - 1, +t[k].split("/")[0] - 1, +t[k + 1].split("/")[0] - 1);
-  }
-  return { v, f };
-};
-const mesh = readObj(`${data}/meshes/beast.obj`);
-const cage = readObj(`${data}/cages/beast_cage.obj`);
-const { instance } = await WebAssembly.instantiate(readFileSync(wasmPath), {});
-const e = instance.exports;
-const put = (arr, Ctor) => {
-  const ptr = e.alloc(arr.length * Ctor.BYTES_PER_ELEMENT);
-  new Ctor(e.memory.buffer, ptr, arr.length).set(arr);
-  return ptr;
-};
-const np = mesh.v.length / 3, nv = cage.v.length / 3, nt = cage.f.length / 3;
-const pp = put(mesh.v, Float64Array), cp = put(cage.v, Float64Array), tp = put(cage.f, Uint32Array);
+const { e, np, nv, nt, bind } = await beastInWasm(wasmPath, data);
 // Best wall time and best CPU time (process.cpuUsage: less sensitive to a shared machine).
 const time = (kind, n, runs) => {
   let best = Infinity, cpu = Infinity, sum = 0;
   for (let r = 0; r < runs; r++) {
     const t0 = performance.now(), c0 = process.cpuUsage();
-    sum = e.bind(kind, pp, n, cp, nv, tp, nt);
+    sum = bind(kind, n);
     const c = process.cpuUsage(c0);
     best = Math.min(best, performance.now() - t0);
     cpu = Math.min(cpu, (c.user + c.system) / 1000);

@@ -26,7 +26,7 @@
 
 use crate::lanes::{self, V};
 use crate::layout::Out;
-use crate::rows::{check_rows, for_blocks};
+use crate::rows::{check_input, for_blocks, row_major};
 use crate::{Cage, CoordsError};
 use cagelab_mesh::query::closest_point_on_triangle;
 use glam::DVec3;
@@ -50,16 +50,12 @@ pub fn green_rows(
     rows: Range<usize>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
-    check_rows(points.len(), &rows)?;
-    let mut out = vec![0.0; rows.len() * (cage.num_vertices() + cage.num_triangles())];
-    green_into(cage, points, rows, Out::Rows(&mut out), progress)?;
-    Ok(out)
+    row_major(cage, points.len(), &rows, cage.num_vertices() + cage.num_triangles(), |out| green_into(cage, points, rows.clone(), out, progress))
 }
 
 /// [`green_rows`] into `out` (#rows×(#C+#F), either layout).
 pub(crate) fn green_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
-    check_rows(points.len(), &rows)?;
-    cage.check_closed()?;
+    check_input(cage, points.len(), &rows)?;
     let gc = GreenCage::new(cage);
     let cols = gc.columns();
     let mut s = GreenScratch::new(&gc);

@@ -21,7 +21,7 @@
 
 use crate::lanes::{self, V};
 use crate::layout::Out;
-use crate::rows::{check_rows, for_blocks};
+use crate::rows::{check_input, for_blocks, row_major};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -31,11 +31,11 @@ use std::ops::Range;
 pub const BLOCK: usize = 2;
 
 /// A vertex closer than this × bbox diagonal to the point gets weight 1.
-const ON_VERTEX_REL: f64 = 1e-12;
+pub(crate) const ON_VERTEX_REL: f64 = 1e-12;
 /// |det[u0,u1,u2]| below this (and the point inside the face): the point is on the face.
-const ON_FACE_DET: f64 = 1e-13;
+pub(crate) const ON_FACE_DET: f64 = 1e-13;
 /// |det| below this: the face is (nearly) coplanar with the point; use the careful scalar path.
-const NEAR_PLANE_DET: f64 = 1e-9;
+pub(crate) const NEAR_PLANE_DET: f64 = 1e-9;
 
 /// MVC of `points` (P: #P×3) for a closed cage, all rows. Returns W: #P×#C row-major.
 pub fn mvc(cage: &Cage, points: &[DVec3], progress: &mut dyn FnMut(f64)) -> Result<Vec<f64>, CoordsError> {
@@ -51,16 +51,12 @@ pub fn mvc_rows(
     rows: Range<usize>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
-    check_rows(points.len(), &rows)?;
-    let mut out = vec![0.0; rows.len() * cage.num_vertices()];
-    mvc_into(cage, points, rows, Out::Rows(&mut out), progress)?;
-    Ok(out)
+    row_major(cage, points.len(), &rows, cage.num_vertices(), |out| mvc_into(cage, points, rows.clone(), out, progress))
 }
 
 /// [`mvc_rows`] into `out` (#rows×#C, either layout).
 pub(crate) fn mvc_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
-    check_rows(points.len(), &rows)?;
-    cage.check_closed()?;
+    check_input(cage, points.len(), &rows)?;
     let pre = Precomputed::new(cage);
     let nc = cage.num_vertices();
     let mut scratch = Scratch::new(&pre);

@@ -30,17 +30,13 @@
 
 use crate::lanes::{self, V};
 use crate::layout::Out;
-use crate::rows::{check_rows, for_blocks};
+use crate::rows::{check_input, for_blocks, row_major};
 use crate::{Cage, CoordsError};
 use glam::DVec3;
 use std::ops::Range;
 
-/// A vertex closer than this × bbox diagonal gets weight 1.
-const ON_VERTEX_REL: f64 = 1e-12;
-/// |det[u0,u1,u2]| below this (and inside): on the triangle.
-const ON_FACE_DET: f64 = 1e-13;
-/// |det[u0,u1,u2]| below this: nearly coplanar, careful path.
-const NEAR_PLANE_DET: f64 = 1e-9;
+// On a vertex, on a triangle, nearly coplanar with a triangle: the thresholds of MVC's triangles.
+use crate::mvc::{NEAR_PLANE_DET, ON_FACE_DET, ON_VERTEX_REL};
 /// |A's null vector − α B(u,v)| below this × |null vector|: η on the bilinear patch.
 const ON_PATCH_REL: f64 = 1e-10;
 
@@ -57,16 +53,12 @@ pub fn qmvc_rows(
     rows: Range<usize>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<f64>, CoordsError> {
-    check_rows(points.len(), &rows)?;
-    let mut out = vec![0.0; rows.len() * cage.num_vertices()];
-    qmvc_into(cage, points, rows, Out::Rows(&mut out), progress)?;
-    Ok(out)
+    row_major(cage, points.len(), &rows, cage.num_vertices(), |out| qmvc_into(cage, points, rows.clone(), out, progress))
 }
 
 /// [`qmvc_rows`] into `out` (#rows×#C, either layout).
 pub(crate) fn qmvc_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: Out, progress: &mut dyn FnMut(f64)) -> Result<(), CoordsError> {
-    check_rows(points.len(), &rows)?;
-    cage.check_closed()?;
+    check_input(cage, points.len(), &rows)?;
     let qc = QmvcCage::new(cage);
     let nc = cage.num_vertices();
     let mut s = Scratch { u: vec![DVec3::ZERO; nc], d: vec![0.0; nc] };

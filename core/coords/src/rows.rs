@@ -2,7 +2,7 @@
 //! with progress reports (shared by MVC, Green and QMVC).
 
 use crate::layout::{transpose_tile, Out};
-use crate::CoordsError;
+use crate::{Cage, CoordsError};
 use std::ops::Range;
 
 /// Rows staged before a transposition into column-major output (a tile of 64 rows × 452 Green
@@ -18,6 +18,27 @@ pub(crate) fn check_rows(n: usize, rows: &Range<usize>) -> Result<(), CoordsErro
         )));
     }
     Ok(())
+}
+
+/// Errors unless `rows` lies within the `n` points and the cage is closed (every kernel's input).
+pub(crate) fn check_input(cage: &Cage, n: usize, rows: &Range<usize>) -> Result<(), CoordsError> {
+    check_rows(n, rows)?;
+    cage.check_closed()
+}
+
+/// Row-major f64 weights (#rows × cols) from a kernel writing through [`Out`], its input checked
+/// before the matrix is allocated.
+pub(crate) fn row_major(
+    cage: &Cage,
+    n: usize,
+    rows: &Range<usize>,
+    cols: usize,
+    into: impl FnOnce(Out) -> Result<(), CoordsError>,
+) -> Result<Vec<f64>, CoordsError> {
+    check_input(cage, n, rows)?;
+    let mut w = vec![0.0; rows.len() * cols];
+    into(Out::Rows(&mut w))?;
+    Ok(w)
 }
 
 /// Fills `out` (rows.len() × cols) block by block: `f(first row, rows in block, out rows)` with
