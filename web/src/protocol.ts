@@ -76,6 +76,8 @@ export type BindPath = {
 };
 /** A range of rows from one bind worker. */
 export type WeightChunk = Plain<core.WeightChunk>;
+/** A chunk's weights and place, without the worker's stage times (what `assemble` takes). */
+export type ChunkWeights = Omit<WeightChunk, 'times'>;
 
 /** A skeleton document: what the worker returns, what the app keeps (store.skeleton.parsed) and
  * what each skeleton edit returns (core/wasm/src/skeleton_edit.rs). `bendingParams`: #B×2 (branch
