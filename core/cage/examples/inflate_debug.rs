@@ -17,7 +17,7 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
-    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none override the defaults.
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none, CAGE_SKEL_REFINE=on, CAGE_STUB override the defaults.
     let env = |k: &str| std::env::var(k).ok();
     if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
         opts.base.sides = n;
@@ -49,6 +49,12 @@ fn main() {
     }
     if let Some(t) = env("CAGE_BN_SEP").and_then(|v| v.parse().ok()) {
         opts.suggest.separation = t;
+    }
+    if env("CAGE_SKEL_REFINE").as_deref() == Some("on") {
+        opts.skeleton.refine = true;
+    }
+    if let Some(t) = env("CAGE_STUB").and_then(|v| v.parse().ok()) {
+        opts.stub_ratio = t;
     }
     if env("CAGE_BN").as_deref() == Some("none") {
         opts.given_bending = Some(Vec::new());
