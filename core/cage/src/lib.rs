@@ -54,6 +54,7 @@ pub mod tighten;
 pub mod tube;
 pub mod untangle;
 pub mod validity;
+pub mod validity_json;
 
 pub use cagelab_coords::Cage;
 pub use control_nodes::{ControlKind, ControlNode};

@@ -396,47 +396,6 @@ pub fn check(cage: &Cage, mesh: &MeshQuery, opts: &ValidityOptions) -> ValidityR
 }
 
 impl ValidityReport {
-    /// Every figure as JSON (offender lists included, each cut at [`JSON_LIST_CAP`]), for the CLI
-    /// report and the app.
-    pub fn to_json(&self) -> serde_json::Value {
-        let cap = |l: &[u32]| l[..l.len().min(JSON_LIST_CAP)].to_vec();
-        serde_json::json!({
-            "valid": self.valid,
-            "problems": self.problems,
-            "closed": self.closed,
-            "manifold": self.manifold,
-            "oriented": self.oriented,
-            "outward": self.outward,
-            "genus": self.genus,
-            "expected_genus": self.expected_genus,
-            "components": self.components,
-            "cage_vertices": self.cage_vertices,
-            "cage_polygons": self.cage_polygons,
-            "cage_triangles": self.cage_triangles,
-            "degenerate_triangles": cap(&self.degenerate_triangles),
-            "self_intersecting_pairs": self.self_intersections.len(),
-            "self_intersections": self.self_intersections[..self.self_intersections.len().min(JSON_LIST_CAP)],
-            "self_intersecting_polygons": cap(&self.self_intersecting_polygons),
-            "mesh_crossing_pairs": self.mesh_crossing_pairs,
-            "triangles_crossing_mesh": cap(&self.triangles_crossing_mesh),
-            "polygons_crossing_mesh": cap(&self.polygons_crossing_mesh),
-            "vertices_outside": self.outside.len(),
-            "outside": cap(&self.outside),
-            "vertices_too_close": self.too_close.len(),
-            "too_close": cap(&self.too_close),
-            "lists_capped_at": JSON_LIST_CAP,
-            "clearance": self.clearance,
-            "min_clearance": finite_or_null(self.min_clearance),
-            "volume_ratio": finite_or_null(self.volume_ratio),
-            "mean_distance": self.mean_distance,
-            "max_distance": self.max_distance,
-            "symmetry_error": self.symmetry_error,
-            "mesh_diagonal": self.mesh_diagonal,
-            "mesh_vertices": self.mesh_vertices,
-            "mesh_faces": self.mesh_faces,
-        })
-    }
-
     /// Short one-line summary: VALID / INVALID and the main counts.
     pub fn summary(&self) -> String {
         format!(
@@ -452,8 +411,4 @@ impl ValidityReport {
             self.max_distance
         )
     }
-}
-
-fn finite_or_null(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
 }
