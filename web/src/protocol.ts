@@ -19,7 +19,7 @@ export type BoundKind = Exclude<Coords, 'none'>;
 /** A result class of the core (core/wasm/src/results.rs, declared in web/pkg) as the plain object
  * the worker posts (`plain()` in worker.ts): its fields, nested results plain too, Rust's None as
  * null. A field renamed or retyped in Rust changes these types, so the front end's build breaks. */
-export type Plain<T> = T extends ArrayBufferView | string | number | boolean
+export type Plain<T> = T extends ArrayBufferView | string | number | boolean | null
   ? T
   : T extends undefined
     ? null
@@ -34,31 +34,9 @@ export type ParsedMesh = Plain<core.ParsedMesh>;
 /** A parsed cage (its CageArrays and facts); `outside` counts character vertices outside it (null: no character). */
 export type ParsedCage = Plain<core.ParsedCage>;
 
-/** The figures of a validity report the app shows (the JSON of `ValidityReport::to_json`). */
-export type ValidityReport = {
-  valid: boolean;
-  problems: string[];
-  closed: boolean;
-  manifold: boolean;
-  oriented: boolean;
-  genus: number | null;
-  self_intersecting_pairs: number;
-  /** Offender lists (the mesh-vertex ones capped at `lists_capped_at` entries; the counts are not). */
-  self_intersecting_polygons: number[];
-  outside: number[];
-  too_close: number[];
-  triangles_crossing_mesh: number[];
-  polygons_crossing_mesh: number[];
-  mesh_crossing_pairs: number;
-  vertices_outside: number;
-  vertices_too_close: number;
-  clearance: number;
-  min_clearance: number | null;
-  volume_ratio: number | null;
-  mean_distance: number;
-  max_distance: number;
-  mesh_diagonal: number;
-};
+/** A validity report's figures (core/wasm/src/reports.rs, the CLI's `--report` fields; offender
+ * lists capped at `lists_capped_at`, counts exact): a plain object already (tsify), None as null. */
+export type { ValidityReport } from '../pkg/cagelab_web.js';
 
 /** Column-major f32 weights (cols × rows). */
 export type Weights = { weights: Float32Array; rows: number; cols: number; bind?: BindPath };
@@ -136,10 +114,10 @@ export type Ops = {
     CageGenArgs,
     Plain<core.CageSections>
   >;
-  /** The validity report (core/cage/src/validity.rs) of a cage around the character, as JSON text. */
-  cageValidity: Op<MeshFile & { cage: CageArrays }, string>;
+  /** The validity report (core/cage/src/validity.rs) of a cage around the character. */
+  cageValidity: Op<MeshFile & { cage: CageArrays }, core.ValidityReport>;
   /** Auto cage: skeleton → bending nodes → field → base complex → pre-inflation → inflation →
-   * validity; progress is labelled by stage. `report` is the validity JSON text. */
+   * validity; progress is labelled by stage. `report` is the cage's validity report. */
   autoCage: Op<MeshFile, Plain<core.AutoCage>>;
   fieldTrace: Op<{ p: number[] }, Plain<core.FieldTrace>>;
   animText: Op<{ times: Float64Array; offsets: Float64Array; cageVertices: number }, string>;

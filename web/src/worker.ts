@@ -1,7 +1,7 @@
 // The geometry worker: hosts the wasm core and runs every heavy computation off the UI thread.
 
 import init, * as wasm from '../pkg/cagelab_web.js';
-import type { ArgsOf, CageGenArgs, ExportArgs, OpName, Plain, Request, ResultOf } from './protocol';
+import type { ArgsOf, ExportArgs, OpName, Plain, Request, ResultOf } from './protocol';
 import { plain } from './plain';
 import { zipSync } from 'fflate';
 import { decodeShareNative, ShareLinkError } from './share';
@@ -18,12 +18,8 @@ function exportInput(a: ExportArgs): wasm.ExportInput {
 type Progress = (f: number, label?: string) => void;
 type Out<K extends OpName> = { result: ResultOf<K>; transfer?: Transferable[] };
 
-/** The Cage generation ops (core/wasm/src/cage_gen.rs) on one set of inputs, progress labelled by stage. */
-function cageGen<W extends 'base' | 'sections'>(what: W, a: CageGenArgs, progress: Progress): W extends 'base' ? wasm.CageBase : wasm.CageSections {
-  const p = (f: number, stage: string) => progress(f, stage);
-  const f = what === 'base' ? wasm.cageGen : wasm.cageSections;
-  return f(a, p) as W extends 'base' ? wasm.CageBase : wasm.CageSections;
-}
+/** Progress labelled by stage, as the cage ops (core/wasm/src/cage_gen.rs, cage_valid.rs) call it. */
+const staged = (progress: Progress) => (f: number, stage: string) => progress(f, stage);
 /** One handler per op of the protocol, typed by it. */
 type Handlers = {
   [K in OpName]: (args: ArgsOf<K>, progress: Progress) => Out<K> | Promise<Out<K>>;
@@ -93,16 +89,16 @@ const handlers: Handlers = {
     return out(wasm.fieldBuild(new Uint8Array(args.meshBytes), args.meshName, args.nodes, args.edges, p));
   },
   cageBase(args, progress) {
-    return out(cageGen('base', args, progress));
+    return out(wasm.cageGen(args, staged(progress)));
   },
   cageSections(args, progress) {
-    return out(cageGen('sections', args, progress));
+    return out(wasm.cageSections(args, staged(progress)));
   },
   cageValidity(args) {
     return { result: wasm.cageValidity(args.cage, new Uint8Array(args.meshBytes), args.meshName) };
   },
   autoCage(args, progress) {
-    return out(wasm.autoCage(new Uint8Array(args.meshBytes), args.meshName, (f: number, stage: string) => progress(f, stage)));
+    return out(wasm.autoCage(new Uint8Array(args.meshBytes), args.meshName, staged(progress)));
   },
   fieldSlice(args) {
     return out(wasm.fieldSlice(args.axis, args.t, args.res));

@@ -198,10 +198,10 @@ fn base(mesh_bytes: &[u8], mesh_name: &str, inp: &Inputs, progress: &js_sys::Fun
             sides: opts.sides as u32,
             sections: sec,
             section_is_bending: bend,
-            report: rep.to_json(),
             field_ms: t1 - t0,
             base_ms: t2 - t1,
             warnings: rep.warnings.clone(),
+            report: rep.into(),
         })
     })
 }

@@ -3,6 +3,7 @@
 //! `cagelab_cage::pipeline::auto_cage` with progress labelled by stage.
 
 use crate::cage_arg::CageArrays;
+use crate::reports::ValidityReport;
 use crate::results::AutoCage;
 use cagelab_cage::pipeline::{auto_cage as run_auto, AutoOptions};
 use cagelab_cage::validity::{check, ValidityOptions};
@@ -26,14 +27,13 @@ fn lap(laps: &RefCell<Vec<(String, f64)>>, clock: &RefCell<(String, f64)>) {
 }
 
 /// Validity report of `cage` around the character (`mesh_bytes`, a mesh file named `mesh_name`).
-/// Returns the report's JSON text (`ValidityReport::to_json`: valid, problems, closed, manifold,
-/// genus, self_intersecting_pairs, triangles_crossing_mesh, vertices_outside, …).
+/// The report's fields are the CLI report's (core/cage/src/validity_json.rs).
 #[wasm_bindgen(js_name = cageValidity)]
-pub fn cage_validity(cage: &CageArrays, mesh_bytes: &[u8], mesh_name: &str) -> Result<String, JsError> {
+pub fn cage_validity(cage: &CageArrays, mesh_bytes: &[u8], mesh_name: &str) -> Result<ValidityReport, JsError> {
     let cage = cage.to_cage()?;
     let mesh = io::read_bytes(mesh_bytes, mesh_name).map_err(|e| JsError::new(&e.to_string()))?;
     let q = MeshQuery::new(&mesh);
-    Ok(check(&cage, &q, &ValidityOptions::default()).to_json().to_string())
+    Ok(check(&cage, &q, &ValidityOptions::default()).json().into())
 }
 
 /// *Auto cage* on the character: automatic skeleton → suggested bending nodes → field → base
@@ -66,7 +66,7 @@ pub fn auto_cage(mesh_bytes: &[u8], mesh_name: &str, progress: &js_sys::Function
         obj: r.cage.to_obj(),
         vertices: r.cage.num_vertices() as u32,
         faces: r.cage.polygons.len() as u32,
-        report: r.report.to_json().to_string(),
+        report: r.report.json().into(),
         path: r.path_text(),
         stages: stages.join(", "),
     })

@@ -21,6 +21,8 @@ mod cage_arg;
 #[cfg(target_arch = "wasm32")]
 pub mod results;
 #[cfg(target_arch = "wasm32")]
+pub mod reports;
+#[cfg(target_arch = "wasm32")]
 pub mod cage_gen;
 #[cfg(target_arch = "wasm32")]
 pub mod cage_valid;

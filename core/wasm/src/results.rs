@@ -5,6 +5,7 @@
 //! Typed arrays are JS values already: reading a field clones a reference, not the data.
 
 use js_sys::{Float32Array, Float64Array, Uint32Array};
+use crate::reports::{BaseReport, ValidityReport};
 use wasm_bindgen::prelude::*;
 
 /// Facts about a mesh for the Model panel (`topology::analyze`).
@@ -229,9 +230,8 @@ pub struct CageBase {
     /// #S flags: 1 where the section sits at a bending node.
     #[wasm_bindgen(readonly, js_name = sectionIsBending)]
     pub section_is_bending: Uint32Array,
-    /// The base complex report, JSON text.
     #[wasm_bindgen(readonly)]
-    pub report: String,
+    pub report: BaseReport,
     #[wasm_bindgen(readonly, js_name = fieldMs)]
     pub field_ms: f64,
     #[wasm_bindgen(readonly, js_name = baseMs)]
@@ -270,9 +270,8 @@ pub struct AutoCage {
     pub vertices: u32,
     #[wasm_bindgen(readonly)]
     pub faces: u32,
-    /// The validity report, JSON text.
     #[wasm_bindgen(readonly)]
-    pub report: String,
+    pub report: ValidityReport,
     /// Which rung of the fallback ladder made the cage.
     #[wasm_bindgen(readonly)]
     pub path: String,

@@ -210,9 +210,8 @@ export function mount(app: App): void {
     const arrays = { positions: cage.parsed.positions.slice(), sizes: cage.parsed.sizes.slice(), indices: cage.parsed.indices.slice() };
     const t0 = performance.now();
     try {
-      const text = await app.worker.run('cageValidity', { cage: arrays, meshBytes: model.bytes.slice(0), meshName: model.name });
+      const r = await app.worker.run('cageValidity', { cage: arrays, meshBytes: model.bytes.slice(0), meshName: model.name });
       if (my !== token) return;
-      const r = JSON.parse(text) as ValidityReport;
       showReport(r, r.valid ? 'valid' : 'invalid', r.valid ? 'VALID' : 'INVALID');
       cv('time', formatMs(performance.now() - t0));
     } catch (e) {

@@ -16,7 +16,7 @@ import { SectionPreview } from '../app/section-preview';
 import { suggestFromPanel } from '../app/skeleton';
 import { $, progress, showMessage, stem } from '../app/ui';
 import { errorMessage, formatMs } from '../format';
-import { CancelledError, type CageGenArgs, type ValidityReport } from '../protocol';
+import { CancelledError, type CageGenArgs } from '../protocol';
 
 export function mount(app: App): void {
   const { store } = app;
@@ -130,7 +130,7 @@ export function mount(app: App): void {
       store.set({ coords: 'mvc' });
       const name = `${stem(model.name)}_auto_cage.obj`;
       if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer, true))) return;
-      const rep = JSON.parse(r.report) as ValidityReport;
+      const rep = r.report;
       $('cagegen-counts').textContent = `${r.vertices} vertices, ${r.faces} faces`;
       $('cagegen-auto').textContent = `${rep.valid ? 'VALID' : 'INVALID'} (${r.path})`;
       $('cagegen-auto').title = rep.problems.join('\n');
@@ -164,14 +164,14 @@ export function mount(app: App): void {
       preview.clear();
       const name = `${stem(model.name)}_base_complex.obj`;
       if (!(await loadCageBytes(name, new TextEncoder().encode(r.obj).buffer as ArrayBuffer, true))) return;
-      const rep = JSON.parse(r.report) as { control_nodes: number; symmetry_used: boolean; symmetry_error: number | null };
+      const rep = r.report;
       $('cagegen-control').textContent = String(rep.control_nodes);
       $('cagegen-counts').textContent = `${r.vertices} vertices, ${r.faces} faces`;
       const err = rep.symmetry_error;
       $('cagegen-symmetry-info').textContent =
         symmetry === 'off' ? 'off' : `${rep.symmetry_used ? 'used' : 'not used'}${err === null ? '' : ` (error ${err.toFixed(4)})`}`;
       $('cagegen-time').textContent = `${formatMs(r.baseMs)} (field ${formatMs(r.fieldMs)}, total ${formatMs(performance.now() - t0)})`;
-      $('cagegen-time').title = r.report;
+      $('cagegen-time').title = JSON.stringify(rep, null, 2);
       if (r.warnings.length) showMessage(`Cage generation: ${r.warnings.join(' ')}`, 'warning');
     } catch (e) {
       if (!(e instanceof CancelledError)) showMessage(`Cage generation: ${errorMessage(e)} The previous cage is kept.`);
