@@ -79,6 +79,10 @@ pub struct AutoOptions {
     /// Leaf branches sticking out of their junction's ball by less than this many of their own radii get no tube
     /// ([`crate::stubs`]); 0: keep all. Not applied to a given skeleton.
     pub stub_ratio: f64,
+    /// Last rung: when still INVALID, the leaf branches that own the persistent violations get
+    /// no tube of their own (their limb goes into the neighbouring tube) and the cage is cut
+    /// again, this many times. 0: off.
+    pub merge_rounds: usize,
 }
 
 impl Default for AutoOptions {
@@ -106,6 +110,7 @@ impl Default for AutoOptions {
             // The arm's thumb and a knuckle stick out 0.5 and 1.3 of their radii: INVALID with
             // them (859 mesh vertices outside), VALID without (direct, 36 vertices, 1.969).
             stub_ratio: 1.5,
+            merge_rounds: 1,
         }
     }
 }
@@ -126,6 +131,8 @@ pub struct AutoCage {
     /// Suggested bending nodes dropped because the tube folded there (untangling could not
     /// separate the sections next to them).
     pub dropped_bending: Vec<BendingNode>,
+    /// Limbs (leaf branches) merged into their neighbours' tubes by the last rung.
+    pub merged_limbs: usize,
     /// Cage vertices added by local refinement (the cage has the base complex's plus these).
     pub refined_vertices: usize,
     pub base: BaseComplex,
@@ -147,6 +154,9 @@ impl AutoCage {
     /// "direct, margin 5.0e-3 of the diagonal".
     pub fn path_text(&self) -> String {
         let mut d = self.path.describe();
+        if self.merged_limbs > 0 {
+            d += &format!(", {} limb(s) merged into the neighbouring tubes", self.merged_limbs);
+        }
         if !self.dropped_bending.is_empty() {
             d += &format!(", {} folding bending node(s) dropped", self.dropped_bending.len());
         }
@@ -178,6 +188,76 @@ pub fn mirror_of(bc: &BaseComplex) -> Option<Mirror> {
 /// whole)`; `cancel()` true aborts between stages (and between inflation iterations) with
 /// `Err(CageError::Options("cancelled"))`, so the caller keeps its previous state.
 pub fn auto_cage(
+    mesh: &TriMesh,
+    opts: &AutoOptions,
+    progress: &mut dyn FnMut(&str, f64),
+    cancel: &dyn Fn() -> bool,
+) -> Result<AutoCage, CageError> {
+    let mut r = auto_cage_once(mesh, opts, progress, cancel)?;
+    for _ in 0..opts.merge_rounds {
+        if r.report.valid {
+            break;
+        }
+        let limbs = stuck_limbs(mesh, &r);
+        if limbs.is_empty() {
+            break;
+        }
+        progress("merging limbs", 0.9);
+        let skel = crate::stubs::drop_leaf_branches(&r.skeleton, &limbs);
+        let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
+        let mut r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
+        if !r2.report.valid {
+            break;
+        }
+        r2.merged_limbs = r.merged_limbs + limbs.len();
+        let mut ms = std::mem::take(&mut r.stage_ms);
+        ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("merged: {n}"), *t)));
+        r2.stage_ms = ms;
+        r = r2;
+    }
+    Ok(r)
+}
+
+/// Leaf branches (ids into `branches(&r.skeleton)`) that own at least 5 % (and 3) of the
+/// persistent violations of an INVALID result: mesh vertices outside or too close, centroids of
+/// cage triangles crossing the mesh, each owned by the branch nearest to the end of its way in
+/// along −∇f. At most leaves − 2 are returned (a skeleton keeps two leaves).
+fn stuck_limbs(mesh: &TriMesh, r: &AutoCage) -> Vec<u32> {
+    let s = &r.skeleton;
+    let rep = &r.report;
+    let m = mesh.positions.as_slice();
+    let mut pts: Vec<DVec3> = rep.outside.iter().chain(&rep.too_close).map(|&i| m[i as usize]).collect();
+    for &t in &rep.triangles_crossing_mesh {
+        if let Some(tri) = r.cage.triangles.get(t as usize) {
+            pts.push(tri.iter().map(|&v| r.cage.positions[v as usize]).sum::<DVec3>() / 3.0);
+        }
+    }
+    if pts.is_empty() {
+        return Vec::new();
+    }
+    let bs = branches::branches(s);
+    let val = s.valences();
+    let ends: Vec<DVec3> = match Field::build(mesh, s, &FieldOptions::default(), &mut |_| {}) {
+        Ok(f) => ways_in(s, &f, &pts).into_iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect(),
+        Err(_) => skeleton_anchors(s, &pts),
+    };
+    let mut count = vec![0usize; bs.len()];
+    for e in ends {
+        if let Some((b, _)) = branches::nearest_on_any(s, &bs, e) {
+            count[b as usize] += 1;
+        }
+    }
+    let is_leaf = |b: &branches::Branch| val[b.nodes[0] as usize] == 1 || val[*b.nodes.last().unwrap_or(&b.nodes[0]) as usize] == 1;
+    let leaves = val.iter().filter(|&&v| v == 1).count();
+    let min = (pts.len() / 20).max(3);
+    let mut out: Vec<(usize, u32)> =
+        bs.iter().enumerate().filter(|(i, b)| is_leaf(b) && count[*i] >= min).map(|(i, _)| (count[i], i as u32)).collect();
+    out.sort_unstable_by(|a, b| b.cmp(a));
+    out.truncate(leaves.saturating_sub(2));
+    out.into_iter().map(|(_, i)| i).collect()
+}
+
+fn auto_cage_once(
     mesh: &TriMesh,
     opts: &AutoOptions,
     progress: &mut dyn FnMut(&str, f64),
@@ -376,6 +456,7 @@ pub fn auto_cage(
                 bending: bn,
                 added_bending: added,
                 dropped_bending: dropped,
+                merged_limbs: 0,
                 refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,

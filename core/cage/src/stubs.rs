@@ -87,6 +87,33 @@ mod tests {
     }
 
     #[test]
+    fn drop_leaf_branches_takes_only_leaf_branches_and_keeps_junctions() {
+        let s = comb(1.0, 2.0);
+        let bs = branches::branches(&s);
+        let leafy: Vec<u32> = (0..bs.len() as u32)
+            .filter(|&i| {
+                let b = &bs[i as usize];
+                b.nodes.iter().any(|&v| s.nodes[v as usize].y == 3.0)
+            })
+            .collect();
+        assert_eq!(leafy.len(), 1);
+        let t = drop_leaf_branches(&s, &leafy);
+        assert_eq!(t.nodes.len(), s.nodes.len() - 1, "the tip goes, its junction stays");
+        assert!(t.nodes.iter().any(|p| *p == DVec3::new(8.0, 0.0, 0.0)));
+        t.validate().unwrap();
+        // A branch between two junctions is not a leaf branch: nothing happens.
+        let inner: Vec<u32> = (0..bs.len() as u32)
+            .filter(|&i| {
+                let b = &bs[i as usize];
+                let v = s.valences();
+                v[b.nodes[0] as usize] > 2 && v[*b.nodes.last().unwrap() as usize] > 2
+            })
+            .collect();
+        assert_eq!(inner.len(), 1);
+        assert_eq!(drop_leaf_branches(&s, &inner).nodes.len(), s.nodes.len());
+    }
+
+    #[test]
     fn the_scale_does_not_matter() {
         let mut s = comb(0.25, 1.75);
         for p in &mut s.nodes {
@@ -97,4 +124,26 @@ mod tests {
         }
         assert_eq!(drop_stubs(&s, 1.5).1, 1);
     }
+}
+
+/// `s` without the leaf branches `drop` (ids into [`branches::branches`]`(s)`; other branches
+/// are ignored): each goes with its nodes up to, not including, its junction.
+pub fn drop_leaf_branches(s: &Skeleton, drop: &[u32]) -> Skeleton {
+    let val = s.valences();
+    let bs = branches::branches(s);
+    let mut keep = vec![true; s.nodes.len()];
+    for &i in drop {
+        let Some(b) = bs.get(i as usize) else { continue };
+        let (a, z) = (b.nodes[0] as usize, *b.nodes.last().unwrap_or(&b.nodes[0]) as usize);
+        if val[a] != 1 && val[z] != 1 {
+            continue;
+        }
+        for (j, &v) in b.nodes.iter().enumerate() {
+            let end = j == 0 || j + 1 == b.nodes.len();
+            if !end || val[v as usize] == 1 {
+                keep[v as usize] = false;
+            }
+        }
+    }
+    edit::retain_nodes(s, &keep)
 }
