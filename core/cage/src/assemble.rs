@@ -82,11 +82,21 @@ pub fn assemble(
         }
     }
     joints.sort_by_key(|j| j.0);
-    // a section in two joints (the only section of a branch between two branching nodes)
+    // A section in two joints (the only section of a branch between two branching nodes), or in
+    // a joint and a leaf cap (the only section of a leaf branch): the other side may triangulate
+    // it with the chord the joint would use (dinopet and cow with the refined skeleton: a cap
+    // diagonal the joint also made, an edge with four faces).
     let mut uses: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
     for (_, loops) in &joints {
         for l in loops {
             *uses.entry(l[0] / n as u32).or_default() += 1;
+        }
+    }
+    for bn in per {
+        for (end, s) in [(bn.start, bn.nodes.first()), (bn.end, bn.nodes.last())] {
+            if let (End::Leaf(_), Some(&s)) = (end, s) {
+                *uses.entry(s).or_default() += 1;
+            }
         }
     }
     let (mut added, mut removed) = (0, 0);

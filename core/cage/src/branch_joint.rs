@@ -42,9 +42,10 @@ pub struct Joint {
 ///   section (a short branch), that section is seen edge-on and overlaps the others.
 ///
 /// * `shared`: per loop, whether its section is also used by another joint (a branch whose only
-///   section joins two branching nodes). Such a loop gets no chord (an edge between two of its
-///   non-consecutive vertices): the other joint may make the same chord, and that edge would then
-///   have four faces. A projection where the section is not convex gives chords; the next
+///   section joins two branching nodes) or by a leaf cap (a leaf branch with one section). Such
+///   a loop gets no chord (an edge between two of its non-consecutive vertices): the other joint
+///   or the cap's triangulation may make the same chord, and that edge would then have four
+///   faces. A projection where the section is not convex gives chords; the next
 ///   centre or `alpha` is tried instead (the regular-polygon one never has chords).
 ///
 /// The joint faces use every section edge reversed (u → v in a loop appears as v → u), so they
