@@ -85,7 +85,7 @@ fn main() {
     for [a, b] in bp.iter().take(40) {
         let (ta, tb) = (r.cage.triangles[*a as usize], r.cage.triangles[*b as usize]);
         let shared = ta.iter().filter(|v| tb.contains(v)).count();
-        let kinds = |t: u32| sec(t).iter().map(|&s| r.base.control_nodes.get(s as usize).map(|n| format!("{}", n.describe())).unwrap_or("-".into())).collect::<Vec<_>>().join("|");
+        let kinds = |t: u32| sec(t).iter().map(|&s| r.base.control_nodes.get(s as usize).map(|n| n.describe()).unwrap_or("-".into())).collect::<Vec<_>>().join("|");
         println!("  blocked {a}-{b}: shared {shared}; [{}] vs [{}]", kinds(*a), kinds(*b));
     }
     // Pairs the untangling left (the inflation cannot remove them).

@@ -43,6 +43,28 @@ pub fn drop_stubs(s: &Skeleton, ratio: f64) -> (Skeleton, usize) {
     (s, dropped)
 }
 
+/// `s` without the leaf branches `drop` (ids into [`branches::branches`]`(s)`; other branches
+/// are ignored): each goes with its nodes up to, not including, its junction.
+pub fn drop_leaf_branches(s: &Skeleton, drop: &[u32]) -> Skeleton {
+    let val = s.valences();
+    let bs = branches::branches(s);
+    let mut keep = vec![true; s.nodes.len()];
+    for &i in drop {
+        let Some(b) = bs.get(i as usize) else { continue };
+        let (a, z) = (b.nodes[0] as usize, *b.nodes.last().unwrap_or(&b.nodes[0]) as usize);
+        if val[a] != 1 && val[z] != 1 {
+            continue;
+        }
+        for (j, &v) in b.nodes.iter().enumerate() {
+            let end = j == 0 || j + 1 == b.nodes.len();
+            if !end || val[v as usize] == 1 {
+                keep[v as usize] = false;
+            }
+        }
+    }
+    edit::retain_nodes(s, &keep)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,26 +146,4 @@ mod tests {
         }
         assert_eq!(drop_stubs(&s, 1.5).1, 1);
     }
-}
-
-/// `s` without the leaf branches `drop` (ids into [`branches::branches`]`(s)`; other branches
-/// are ignored): each goes with its nodes up to, not including, its junction.
-pub fn drop_leaf_branches(s: &Skeleton, drop: &[u32]) -> Skeleton {
-    let val = s.valences();
-    let bs = branches::branches(s);
-    let mut keep = vec![true; s.nodes.len()];
-    for &i in drop {
-        let Some(b) = bs.get(i as usize) else { continue };
-        let (a, z) = (b.nodes[0] as usize, *b.nodes.last().unwrap_or(&b.nodes[0]) as usize);
-        if val[a] != 1 && val[z] != 1 {
-            continue;
-        }
-        for (j, &v) in b.nodes.iter().enumerate() {
-            let end = j == 0 || j + 1 == b.nodes.len();
-            if !end || val[v as usize] == 1 {
-                keep[v as usize] = false;
-            }
-        }
-    }
-    edit::retain_nodes(s, &keep)
 }

@@ -20,13 +20,15 @@ fn honest(name: &str, mesh: &cagelab_mesh::TriMesh, opts: &AutoOptions) -> cagel
     let rep = &r.report;
     println!("{name}: {} vertices, {} faces, path {}; {}", r.cage.num_vertices(), r.cage.polygons.len(), r.path_text(), rep.summary());
     assert!(stages.iter().any(|s| s == "inflation") && stages.iter().any(|s| s == "base complex"));
-    match r.path {
-        // Refinement splits edges: the base complex's vertices come first, the additions after.
-        FallbackPath::Refined { vertices, .. } => {
-            assert_eq!(r.cage.num_vertices(), r.base.cage.num_vertices() + vertices, "{name}");
-            assert_eq!(vertices, r.refined_vertices, "{name}");
-        }
-        _ => assert_eq!(r.cage.polygons, r.base.cage.polygons, "{name}: inflation keeps the base complex's connectivity"),
+    // Refinement splits edges (on a VALID result and on an INVALID one that tried it): the base
+    // complex's vertices come first, the additions after; otherwise the connectivity is the base's.
+    if let FallbackPath::Refined { vertices, .. } = r.path {
+        assert_eq!(vertices, r.refined_vertices, "{name}");
+    }
+    if r.refined_vertices > 0 {
+        assert_eq!(r.cage.num_vertices(), r.base.cage.num_vertices() + r.refined_vertices, "{name}");
+    } else {
+        assert_eq!(r.cage.polygons, r.base.cage.polygons, "{name}: inflation keeps the base complex's connectivity");
     }
     assert_eq!(rep.valid, r.path != FallbackPath::Invalid, "{name}");
     assert_eq!(rep.valid, rep.problems.is_empty(), "{name}");
@@ -59,10 +61,25 @@ fn eleven_models_are_valid_and_every_verdict_is_honest() {
 }
 
 #[test]
+fn limbs_that_cannot_clear_are_merged_and_the_cage_is_valid() {
+    // Cheburashka's arms rest against its body: no tube pair fits the gap, so the last rung
+    // gives the arms' branches no tube of their own and the cut again is VALID.
+    let mesh = load("cheburashka");
+    let r = honest("cheburashka", &mesh, &AutoOptions::default());
+    assert!(r.report.valid, "{:?}", r.report.problems);
+    assert!(r.merged_limbs >= 1, "path {}", r.path_text());
+    assert!(r.path_text().contains("merged"), "{}", r.path_text());
+    // Without the rung it stays INVALID (so the rung is what made it VALID).
+    let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, ..Default::default() });
+    assert!(!off.report.valid);
+    assert_eq!(off.merged_limbs, 0);
+}
+
+#[test]
 fn an_invalid_verdict_is_honest() {
     // Without the ladder (one margin, no bending nodes added, no refinement) homer_simple's legs,
     // 0.018 of the diagonal apart, stay INVALID: the verdict must say so and agree with the recount.
-    let opts = AutoOptions { margins: vec![2e-3], fallback_rounds: 0, refine_rounds: 0, ..Default::default() };
+    let opts = AutoOptions { margins: vec![2e-3], fallback_rounds: 0, refine_rounds: 0, merge_rounds: 0, ..Default::default() };
     let r = honest("homer_simple (no ladder)", &load("homer_simple"), &opts);
     assert!(!r.report.valid);
     assert_eq!(r.path, FallbackPath::Invalid);
