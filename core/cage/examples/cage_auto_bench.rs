@@ -21,7 +21,7 @@ fn main() {
     for name in names {
         let mesh = cagelab_mesh::io::read_path(format!("{data}/{name}.obj")).unwrap();
         let t = std::time::Instant::now();
-        match auto_cage(&mesh, &AutoOptions::default(), &mut |_, _| {}, &|| false) {
+        match auto_cage(&mesh, &options(), &mut |_, _| {}, &|| false) {
             Ok(a) => {
                 let r = &a.report;
                 let secs = t.elapsed().as_secs_f64();
@@ -44,6 +44,7 @@ fn main() {
                     a.path.describe(),
                     stages.join(", ")
                 );
+                println!("    path: {}", a.path_text());
                 for p in &r.problems {
                     println!("    {p}");
                 }
@@ -55,4 +56,21 @@ fn main() {
     if !ratios.is_empty() {
         println!("volume ratio: median {:.3}, max {:.3}", ratios[ratios.len() / 2], ratios[ratios.len() - 1]);
     }
+}
+
+/// The defaults, with the field's settings overridable for experiments: CAGE_FIELD_TOL,
+/// CAGE_FIELD_MAXU (coarse unknowns), CAGE_FIELD_CPR (cells per radius).
+fn options() -> AutoOptions {
+    let mut o = AutoOptions::default();
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(t) = env("CAGE_FIELD_TOL") {
+        o.field.tol = t;
+    }
+    if let Some(u) = env("CAGE_FIELD_MAXU") {
+        o.field.max_unknowns = u as usize;
+    }
+    if let Some(c) = env("CAGE_FIELD_CPR") {
+        o.field.cells_per_radius = c;
+    }
+    o
 }

@@ -83,6 +83,10 @@ pub struct AutoOptions {
     /// no tube of their own (their limb goes into the neighbouring tube) and the cage is cut
     /// again, this many times. 0: off.
     pub merge_rounds: usize,
+    /// After that, when still INVALID and the bending nodes were suggested: the same skeleton
+    /// without the bending nodes on the branches owning the violations, then without any
+    /// (straight tubes between the joints), each kept only if it ends VALID.
+    pub straight_rung: bool,
 }
 
 impl Default for AutoOptions {
@@ -111,6 +115,7 @@ impl Default for AutoOptions {
             // them (859 mesh vertices outside), VALID without (direct, 36 vertices, 1.969).
             stub_ratio: 1.5,
             merge_rounds: 1,
+            straight_rung: true,
         }
     }
 }
@@ -133,6 +138,8 @@ pub struct AutoCage {
     pub dropped_bending: Vec<BendingNode>,
     /// Limbs (leaf branches) merged into their neighbours' tubes by the last rung.
     pub merged_limbs: usize,
+    /// Suggested bending nodes dropped by the straight-tube rung (0: not taken).
+    pub straightened: usize,
     /// Cage vertices added by local refinement (the cage has the base complex's plus these).
     pub refined_vertices: usize,
     pub base: BaseComplex,
@@ -154,6 +161,9 @@ impl AutoCage {
     /// "direct, margin 5.0e-3 of the diagonal".
     pub fn path_text(&self) -> String {
         let mut d = self.path.describe();
+        if self.straightened > 0 {
+            d += &format!(", straight tubes ({} suggested bending node(s) dropped)", self.straightened);
+        }
         if self.merged_limbs > 0 {
             d += &format!(", {} limb(s) merged into the neighbouring tubes", self.merged_limbs);
         }
@@ -193,16 +203,49 @@ pub fn auto_cage(
     progress: &mut dyn FnMut(&str, f64),
     cancel: &dyn Fn() -> bool,
 ) -> Result<AutoCage, CageError> {
-    let mut r = auto_cage_once(mesh, opts, progress, cancel)?;
+    let r = auto_cage_once(mesh, opts, progress, cancel)?;
+    let r = merge_stuck_limbs(mesh, opts, r, cancel)?;
+    let is_added = |b: &BendingNode| r.added_bending.iter().any(|a| a.branch == b.branch && a.t == b.t);
+    let sugg: Vec<BendingNode> = r.bending.iter().filter(|b| !is_added(b)).cloned().collect();
+    let suggested = sugg.len();
+    if r.report.valid || !opts.straight_rung || opts.given_bending.is_some() || suggested == 0 {
+        return Ok(r);
+    }
+    // Last rung: the same skeleton with fewer bending nodes — first none on the branches that own
+    // the persistent violations, then none at all (straight tubes between the joints). Fewer
+    // sections fold less: beast and cow INVALID -> VALID, elephant with merged limbs too.
+    let owners = violation_owners(mesh, &r, &opts.field);
+    let targeted: Vec<BendingNode> = sugg.iter().filter(|b| !owners.contains(&b.branch)).cloned().collect();
+    let mut tries = vec![Vec::new()];
+    if !targeted.is_empty() && targeted.len() < suggested {
+        tries.insert(0, targeted);
+    }
+    for keep in tries {
+        progress("straight tubes", 0.92);
+        let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), ..opts.clone() };
+        let r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
+        let mut r2 = merge_stuck_limbs(mesh, &o, r2, cancel)?;
+        if r2.report.valid {
+            r2.straightened = suggested - keep.len();
+            let mut ms = r.stage_ms;
+            ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("straight: {n}"), *t)));
+            r2.stage_ms = ms;
+            return Ok(r2);
+        }
+    }
+    Ok(r)
+}
+
+/// The merging rung of [`auto_cage`] on the result `r` of one pass with `opts`.
+fn merge_stuck_limbs(mesh: &TriMesh, opts: &AutoOptions, mut r: AutoCage, cancel: &dyn Fn() -> bool) -> Result<AutoCage, CageError> {
     for _ in 0..opts.merge_rounds {
         if r.report.valid {
             break;
         }
-        let limbs = stuck_limbs(mesh, &r);
+        let limbs = stuck_limbs(mesh, &r, &opts.field);
         if limbs.is_empty() {
             break;
         }
-        progress("merging limbs", 0.9);
         let skel = crate::stubs::drop_leaf_branches(&r.skeleton, &limbs);
         let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
         let mut r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
@@ -218,11 +261,10 @@ pub fn auto_cage(
     Ok(r)
 }
 
-/// Leaf branches (ids into `branches(&r.skeleton)`) that own at least 5 % (and 3) of the
-/// persistent violations of an INVALID result: mesh vertices outside or too close, centroids of
-/// cage triangles crossing the mesh, each owned by the branch nearest to the end of its way in
-/// along −∇f. At most leaves − 2 are returned (a skeleton keeps two leaves).
-fn stuck_limbs(mesh: &TriMesh, r: &AutoCage) -> Vec<u32> {
+/// Per branch of `branches(&r.skeleton)` how many of the persistent violations of an INVALID
+/// result it owns (mesh vertices outside or too close, centroids of cage triangles crossing the
+/// mesh, each owned by the branch nearest to the end of its way in along −∇f), and the total.
+fn violation_counts(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> (Vec<branches::Branch>, Vec<usize>, usize) {
     let s = &r.skeleton;
     let rep = &r.report;
     let m = mesh.positions.as_slice();
@@ -232,24 +274,42 @@ fn stuck_limbs(mesh: &TriMesh, r: &AutoCage) -> Vec<u32> {
             pts.push(tri.iter().map(|&v| r.cage.positions[v as usize]).sum::<DVec3>() / 3.0);
         }
     }
-    if pts.is_empty() {
-        return Vec::new();
-    }
     let bs = branches::branches(s);
-    let val = s.valences();
-    let ends: Vec<DVec3> = match Field::build(mesh, s, &FieldOptions::default(), &mut |_| {}) {
+    let mut count = vec![0usize; bs.len()];
+    if pts.is_empty() {
+        return (bs, count, 0);
+    }
+    let ends: Vec<DVec3> = match Field::build(mesh, s, field, &mut |_| {}) {
         Ok(f) => ways_in(s, &f, &pts).into_iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect(),
         Err(_) => skeleton_anchors(s, &pts),
     };
-    let mut count = vec![0usize; bs.len()];
     for e in ends {
         if let Some((b, _)) = branches::nearest_on_any(s, &bs, e) {
             count[b as usize] += 1;
         }
     }
+    (bs, count, pts.len())
+}
+
+/// Branches owning at least 5 % (and 3) of the persistent violations ([`violation_counts`]).
+fn violation_owners(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u32> {
+    let (_, count, total) = violation_counts(mesh, r, field);
+    let min = (total / 20).max(3);
+    (0..count.len() as u32).filter(|&b| count[b as usize] >= min).collect()
+}
+
+/// Leaf branches (ids into `branches(&r.skeleton)`) that own at least 5 % (and 3) of the
+/// persistent violations ([`violation_counts`]). At most leaves − 2 are returned (a skeleton
+/// keeps two leaves).
+fn stuck_limbs(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u32> {
+    let (bs, count, total) = violation_counts(mesh, r, field);
+    if total == 0 {
+        return Vec::new();
+    }
+    let val = r.skeleton.valences();
     let is_leaf = |b: &branches::Branch| val[b.nodes[0] as usize] == 1 || val[*b.nodes.last().unwrap_or(&b.nodes[0]) as usize] == 1;
     let leaves = val.iter().filter(|&&v| v == 1).count();
-    let min = (pts.len() / 20).max(3);
+    let min = (total / 20).max(3);
     let mut out: Vec<(usize, u32)> =
         bs.iter().enumerate().filter(|(i, b)| is_leaf(b) && count[*i] >= min).map(|(i, _)| (count[i], i as u32)).collect();
     out.sort_unstable_by(|a, b| b.cmp(a));
@@ -457,6 +517,7 @@ fn auto_cage_once(
                 added_bending: added,
                 dropped_bending: dropped,
                 merged_limbs: 0,
+                straightened: 0,
                 refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,

@@ -70,16 +70,35 @@ fn limbs_that_cannot_clear_are_merged_and_the_cage_is_valid() {
     assert!(r.merged_limbs >= 1, "path {}", r.path_text());
     assert!(r.path_text().contains("merged"), "{}", r.path_text());
     // Without the rung it stays INVALID (so the rung is what made it VALID).
-    let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, ..Default::default() });
+    let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, straight_rung: false, ..Default::default() });
     assert!(!off.report.valid);
     assert_eq!(off.merged_limbs, 0);
+}
+
+#[test]
+fn straight_tubes_are_the_last_rung_and_the_cow_is_valid() {
+    // The cow's suggested bending nodes fold its head's tube whatever the other rungs do
+    // (INVALID: 356 mesh vertices outside); the same skeleton without the bending nodes of the
+    // branches that own the violations is VALID.
+    let mesh = load("cow");
+    let r = honest("cow", &mesh, &AutoOptions::default());
+    assert!(r.report.valid, "{:?}", r.report.problems);
+    assert!(r.straightened > 0, "path {}", r.path_text());
+    assert!(r.path_text().contains("straight tubes"), "{}", r.path_text());
 }
 
 #[test]
 fn an_invalid_verdict_is_honest() {
     // Without the ladder (one margin, no bending nodes added, no refinement) homer_simple's legs,
     // 0.018 of the diagonal apart, stay INVALID: the verdict must say so and agree with the recount.
-    let opts = AutoOptions { margins: vec![2e-3], fallback_rounds: 0, refine_rounds: 0, merge_rounds: 0, ..Default::default() };
+    let opts = AutoOptions {
+        margins: vec![2e-3],
+        fallback_rounds: 0,
+        refine_rounds: 0,
+        merge_rounds: 0,
+        straight_rung: false,
+        ..Default::default()
+    };
     let r = honest("homer_simple (no ladder)", &load("homer_simple"), &opts);
     assert!(!r.report.valid);
     assert_eq!(r.path, FallbackPath::Invalid);
