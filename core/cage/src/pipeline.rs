@@ -87,6 +87,9 @@ pub struct AutoOptions {
     /// without the bending nodes on the branches owning the violations, then without any
     /// (straight tubes between the joints), each kept only if it ends VALID.
     pub straight_rung: bool,
+    /// The merging rung first shortens the stuck leaf branches by this fraction of their length
+    /// at the tip ([`crate::stubs::trim_leaf_branches`]) before it drops them. 0: off.
+    pub trim_frac: f64,
 }
 
 impl Default for AutoOptions {
@@ -114,8 +117,9 @@ impl Default for AutoOptions {
             // The arm's thumb and a knuckle stick out 0.5 and 1.3 of their radii: INVALID with
             // them (859 mesh vertices outside), VALID without (direct, 36 vertices, 1.969).
             stub_ratio: 1.5,
-            merge_rounds: 1,
+            merge_rounds: 2,
             straight_rung: true,
+            trim_frac: 0.3,
         }
     }
 }
@@ -140,6 +144,8 @@ pub struct AutoCage {
     pub merged_limbs: usize,
     /// Suggested bending nodes dropped by the straight-tube rung (0: not taken).
     pub straightened: usize,
+    /// Limbs (leaf branches) shortened at their tips by the merging rung.
+    pub trimmed_limbs: usize,
     /// Cage vertices added by local refinement (the cage has the base complex's plus these).
     pub refined_vertices: usize,
     pub base: BaseComplex,
@@ -163,6 +169,9 @@ impl AutoCage {
         let mut d = self.path.describe();
         if self.straightened > 0 {
             d += &format!(", straight tubes ({} suggested bending node(s) dropped)", self.straightened);
+        }
+        if self.trimmed_limbs > 0 {
+            d += &format!(", {} limb(s) shortened at the tip", self.trimmed_limbs);
         }
         if self.merged_limbs > 0 {
             d += &format!(", {} limb(s) merged into the neighbouring tubes", self.merged_limbs);
@@ -204,7 +213,7 @@ pub fn auto_cage(
     cancel: &dyn Fn() -> bool,
 ) -> Result<AutoCage, CageError> {
     let r = auto_cage_once(mesh, opts, progress, cancel)?;
-    let r = merge_stuck_limbs(mesh, opts, r, cancel)?;
+    let r = merge_stuck_limbs(mesh, opts, r, progress, cancel)?;
     let is_added = |b: &BendingNode| r.added_bending.iter().any(|a| a.branch == b.branch && a.t == b.t);
     let sugg: Vec<BendingNode> = r.bending.iter().filter(|b| !is_added(b)).cloned().collect();
     let suggested = sugg.len();
@@ -224,7 +233,7 @@ pub fn auto_cage(
         progress("straight tubes", 0.92);
         let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), ..opts.clone() };
         let r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
-        let mut r2 = merge_stuck_limbs(mesh, &o, r2, cancel)?;
+        let mut r2 = merge_stuck_limbs(mesh, &o, r2, progress, cancel)?;
         if r2.report.valid {
             r2.straightened = suggested - keep.len();
             let mut ms = r.stage_ms;
@@ -237,7 +246,20 @@ pub fn auto_cage(
 }
 
 /// The merging rung of [`auto_cage`] on the result `r` of one pass with `opts`.
-fn merge_stuck_limbs(mesh: &TriMesh, opts: &AutoOptions, mut r: AutoCage, cancel: &dyn Fn() -> bool) -> Result<AutoCage, CageError> {
+fn merge_stuck_limbs(
+    mesh: &TriMesh,
+    opts: &AutoOptions,
+    r: AutoCage,
+    progress: &mut dyn FnMut(&str, f64),
+    cancel: &dyn Fn() -> bool,
+) -> Result<AutoCage, CageError> {
+    // Violations left: a round that does not end VALID but leaves fewer is kept for the next.
+    let left = |r: &AutoCage| {
+        let p = &r.report;
+        p.outside.len() + p.too_close.len() + p.triangles_crossing_mesh.len() + p.self_intersections.len()
+    };
+    let orig = r;
+    let mut r = orig.clone();
     for _ in 0..opts.merge_rounds {
         if r.report.valid {
             break;
@@ -246,19 +268,45 @@ fn merge_stuck_limbs(mesh: &TriMesh, opts: &AutoOptions, mut r: AutoCage, cancel
         if limbs.is_empty() {
             break;
         }
-        let skel = crate::stubs::drop_leaf_branches(&r.skeleton, &limbs);
-        let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
-        let mut r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
-        if !r2.report.valid {
-            break;
+        // First shorten the stuck limbs at their tips (their leaf sections leave the crowded
+        // ends: toes, claws), then give them no tube at all.
+        let mut tries = Vec::new();
+        if opts.trim_frac > 0.0 {
+            tries.push((true, crate::stubs::trim_leaf_branches(&r.skeleton, &limbs, opts.trim_frac)));
         }
-        r2.merged_limbs = r.merged_limbs + limbs.len();
-        let mut ms = std::mem::take(&mut r.stage_ms);
-        ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("merged: {n}"), *t)));
-        r2.stage_ms = ms;
-        r = r2;
+        tries.push((false, crate::stubs::drop_leaf_branches(&r.skeleton, &limbs)));
+        let mut best: Option<AutoCage> = None;
+        for (trimmed, skel) in tries {
+            progress(if trimmed { "shortening limbs" } else { "merging limbs" }, 0.9);
+            let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
+            let mut r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
+            r2.merged_limbs = r.merged_limbs + if trimmed { 0 } else { limbs.len() };
+            r2.trimmed_limbs = r.trimmed_limbs + if trimmed { limbs.len() } else { 0 };
+            let tag = if trimmed { "trimmed" } else { "merged" };
+            let mut ms = r.stage_ms.clone();
+            ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("{tag}: {n}"), *t)));
+            r2.stage_ms = ms;
+            let better = best.as_ref().map_or(left(&r2) < left(&r), |b| left(&r2) < left(b));
+            let valid = r2.report.valid;
+            if valid || better {
+                best = Some(r2);
+            }
+            if valid {
+                break;
+            }
+        }
+        match best {
+            Some(b) => r = b,
+            None => break,
+        }
     }
-    Ok(r)
+    // An INVALID end keeps the skeleton the user had (and the time spent).
+    if r.report.valid {
+        return Ok(r);
+    }
+    let mut o = orig;
+    o.stage_ms = r.stage_ms;
+    Ok(o)
 }
 
 /// Per branch of `branches(&r.skeleton)` how many of the persistent violations of an INVALID
@@ -518,6 +566,7 @@ fn auto_cage_once(
                 dropped_bending: dropped,
                 merged_limbs: 0,
                 straightened: 0,
+                trimmed_limbs: 0,
                 refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,

@@ -4,6 +4,10 @@
 //! cannot separate them (the arm's thumb and a knuckle: 0.5 and 1.3 radii out). Dropping the stub
 //! leaves its bump to the junction's tube, which the inflation then pushes out around it.
 //! Scale-free: every length is in units of the local radius.
+//!
+//! The pipeline's merging rung uses the two edits here on the limbs that own the violations of
+//! an INVALID cage: [`trim_leaf_branches`] (the leaf section leaves a crowded tip: armadillo's
+//! toes) and, when that is not enough, [`drop_leaf_branches`].
 
 use cagelab_skeleton::{branches, edit, Skeleton};
 
@@ -65,6 +69,38 @@ pub fn drop_leaf_branches(s: &Skeleton, drop: &[u32]) -> Skeleton {
     edit::retain_nodes(s, &keep)
 }
 
+/// The skeleton `s` with each leaf branch of `trim` (ids into `branches(s)`) shortened by
+/// `frac` (0–1) of its length at its leaf end: the nodes in that stretch go, and when only the
+/// junction would be left, the tip moves back instead. Other ids are ignored.
+pub fn trim_leaf_branches(s: &Skeleton, trim: &[u32], frac: f64) -> Skeleton {
+    let val = s.valences();
+    let bs = branches::branches(s);
+    let mut keep = vec![true; s.nodes.len()];
+    let mut moved = s.clone();
+    for &i in trim {
+        let Some(b) = bs.get(i as usize) else { continue };
+        let k = b.nodes.len();
+        let (nodes, cum): (Vec<u32>, Vec<f64>) = match (val[b.nodes[0] as usize], val[b.nodes[k - 1] as usize]) {
+            (_, 1) => (b.nodes.clone(), b.cum.clone()),
+            (1, _) => (b.nodes.iter().rev().copied().collect(), b.cum.iter().rev().map(|c| b.length() - c).collect()),
+            _ => continue,
+        };
+        let cut = (1.0 - frac.clamp(0.0, 1.0)) * b.length();
+        let last = (1..k).take_while(|&j| cum[j] <= cut).last();
+        match last {
+            Some(j) => nodes[j + 1..].iter().for_each(|&v| keep[v as usize] = false),
+            None => {
+                // Junction and tip only: the tip slides back along the first edge.
+                let (a, z) = (nodes[0] as usize, nodes[1] as usize);
+                let t = cut / cum[1].max(1e-300);
+                moved.nodes[z] = s.nodes[a].lerp(s.nodes[z], t.max(0.05));
+                nodes[2..].iter().for_each(|&v| keep[v as usize] = false);
+            }
+        }
+    }
+    edit::retain_nodes(&moved, &keep)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,6 +142,38 @@ mod tests {
         assert_eq!(drop_stubs(&capsule, 1.5).1, 0);
         let bare = Skeleton { radii: None, ..comb(0.1, 0.1) };
         assert_eq!(drop_stubs(&bare, 1.5).1, 0);
+    }
+
+    #[test]
+    fn trim_shortens_a_leaf_branch_at_its_tip_only() {
+        // A spine 0..12 on x, a 3-edge leg at x = 4 (y = 1, 2, 3) and a one-edge leaf at x = 8 (y = 2).
+        let mut nodes: Vec<DVec3> = (0..=12).map(|i| DVec3::new(i as f64, 0.0, 0.0)).collect();
+        let mut edges: Vec<[u32; 2]> = (0..12).map(|i| [i, i + 1]).collect();
+        nodes.extend([DVec3::new(4.0, 1.0, 0.0), DVec3::new(4.0, 2.0, 0.0), DVec3::new(4.0, 3.0, 0.0), DVec3::new(8.0, 2.0, 0.0)]);
+        edges.extend([[4, 13], [13, 14], [14, 15], [8, 16]]);
+        let s = Skeleton { radii: Some(vec![0.5; nodes.len()]), nodes, edges };
+        s.validate().unwrap();
+        let bs = branches::branches(&s);
+        let val = s.valences();
+        let with = |v: u32| (0..bs.len() as u32).find(|&i| bs[i as usize].nodes.contains(&v)).unwrap();
+        let (leg, short) = (with(15), with(16));
+        let t = trim_leaf_branches(&s, &[leg, short], 0.3);
+        t.validate().unwrap();
+        // The leg (length 3) loses its last 0.9: the node at y = 3 goes, y = 2 stays.
+        assert!(!t.nodes.contains(&DVec3::new(4.0, 3.0, 0.0)));
+        assert!(t.nodes.contains(&DVec3::new(4.0, 2.0, 0.0)));
+        // The one-edge leaf (length 2) keeps its nodes; its tip moves back to 70 % of the way.
+        assert!(t.nodes.iter().any(|p| (*p - DVec3::new(8.0, 1.4, 0.0)).length() < 1e-12));
+        assert_eq!(t.valences().iter().filter(|&&v| v == 1).count(), val.iter().filter(|&&v| v == 1).count());
+        // A branch between two junctions is nobody's leaf: nothing changes.
+        let inner: Vec<u32> = (0..bs.len() as u32)
+            .filter(|&i| {
+                let b = &bs[i as usize];
+                val[b.nodes[0] as usize] > 2 && val[*b.nodes.last().unwrap() as usize] > 2
+            })
+            .collect();
+        assert_eq!(inner.len(), 1);
+        assert_eq!(trim_leaf_branches(&s, &inner, 0.3).nodes, s.nodes);
     }
 
     #[test]

@@ -62,29 +62,41 @@ fn eleven_models_are_valid_and_every_verdict_is_honest() {
 
 #[test]
 fn limbs_that_cannot_clear_are_merged_and_the_cage_is_valid() {
-    // Cheburashka's arms rest against its body: no tube pair fits the gap, so the last rung
-    // gives the arms' branches no tube of their own and the cut again is VALID.
+    // Cheburashka's arms rest against its body: no tube pair fits the gap, so the merging rung
+    // shortens the arms' branches or gives them no tube of their own, and the cut again is VALID.
     let mesh = load("cheburashka");
     let r = honest("cheburashka", &mesh, &AutoOptions::default());
     assert!(r.report.valid, "{:?}", r.report.problems);
-    assert!(r.merged_limbs >= 1, "path {}", r.path_text());
-    assert!(r.path_text().contains("merged"), "{}", r.path_text());
+    assert!(r.merged_limbs + r.trimmed_limbs >= 1, "path {}", r.path_text());
+    assert!(r.path_text().contains("merged") || r.path_text().contains("shortened"), "{}", r.path_text());
     // Without the rung it stays INVALID (so the rung is what made it VALID).
     let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, straight_rung: false, ..Default::default() });
     assert!(!off.report.valid);
-    assert_eq!(off.merged_limbs, 0);
+    assert_eq!(off.merged_limbs + off.trimmed_limbs, 0);
 }
 
 #[test]
 fn straight_tubes_are_the_last_rung_and_the_cow_is_valid() {
-    // The cow's suggested bending nodes fold its head's tube whatever the other rungs do
-    // (INVALID: 356 mesh vertices outside); the same skeleton without the bending nodes of the
-    // branches that own the violations is VALID.
+    // Without shortened limbs (which make it VALID first) and with one merging round, the cow's
+    // suggested bending nodes fold its head's tube whatever the other rungs do (INVALID: 356
+    // mesh vertices outside); the same skeleton without the bending nodes of the branches that
+    // own the violations is VALID.
     let mesh = load("cow");
-    let r = honest("cow", &mesh, &AutoOptions::default());
+    let r = honest("cow (no shortening)", &mesh, &AutoOptions { trim_frac: 0.0, merge_rounds: 1, ..Default::default() });
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert!(r.straightened > 0, "path {}", r.path_text());
     assert!(r.path_text().contains("straight tubes"), "{}", r.path_text());
+}
+
+#[test]
+fn limbs_are_shortened_at_crowded_tips_and_the_armadillo_is_valid() {
+    // Armadillo's toes crowd its feet's leaf sections (INVALID after every other rung: 69 mesh
+    // vertices outside); shortening the limbs that own the violations makes it VALID.
+    let mesh = load("armadillo");
+    let r = honest("armadillo", &mesh, &AutoOptions::default());
+    assert!(r.report.valid, "{:?}", r.report.problems);
+    assert!(r.trimmed_limbs > 0, "path {}", r.path_text());
+    assert!(r.path_text().contains("shortened at the tip"), "{}", r.path_text());
 }
 
 #[test]
