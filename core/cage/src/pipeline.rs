@@ -90,6 +90,10 @@ pub struct AutoOptions {
     /// The merging rung first shortens the stuck leaf branches by this fraction of their length
     /// at the tip ([`crate::stubs::trim_leaf_branches`]) before it drops them. 0: off.
     pub trim_frac: f64,
+    /// The whole ladder runs first on a field of at most this many coarse unknowns (cheaper, and
+    /// tighter on 15 of the 18 shared meshes: ogre 3.135 -> 1.971, cow 3.043 -> 2.778), then on
+    /// `field` when that ends INVALID (elephant). 0: `field` only.
+    pub coarse_field_unknowns: usize,
 }
 
 impl Default for AutoOptions {
@@ -120,6 +124,7 @@ impl Default for AutoOptions {
             merge_rounds: 2,
             straight_rung: true,
             trim_frac: 0.3,
+            coarse_field_unknowns: 150_000,
         }
     }
 }
@@ -146,6 +151,8 @@ pub struct AutoCage {
     pub straightened: usize,
     /// Limbs (leaf branches) shortened at their tips by the merging rung.
     pub trimmed_limbs: usize,
+    /// The coarse field's ladder ended INVALID and this result is the finer field's.
+    pub finer_field: bool,
     /// Cage vertices added by local refinement (the cage has the base complex's plus these).
     pub refined_vertices: usize,
     pub base: BaseComplex,
@@ -169,6 +176,9 @@ impl AutoCage {
         let mut d = self.path.describe();
         if self.straightened > 0 {
             d += &format!(", straight tubes ({} suggested bending node(s) dropped)", self.straightened);
+        }
+        if self.finer_field {
+            d += ", on the finer field";
         }
         if self.trimmed_limbs > 0 {
             d += &format!(", {} limb(s) shortened at the tip", self.trimmed_limbs);
@@ -207,6 +217,33 @@ pub fn mirror_of(bc: &BaseComplex) -> Option<Mirror> {
 /// whole)`; `cancel()` true aborts between stages (and between inflation iterations) with
 /// `Err(CageError::Options("cancelled"))`, so the caller keeps its previous state.
 pub fn auto_cage(
+    mesh: &TriMesh,
+    opts: &AutoOptions,
+    progress: &mut dyn FnMut(&str, f64),
+    cancel: &dyn Fn() -> bool,
+) -> Result<AutoCage, CageError> {
+    let coarse = opts.coarse_field_unknowns;
+    if coarse == 0 || coarse >= opts.field.max_unknowns {
+        return auto_cage_ladder(mesh, opts, progress, cancel);
+    }
+    // The whole ladder on the coarser field first; the finer one only when that ends INVALID.
+    let o = AutoOptions { field: FieldOptions { max_unknowns: coarse, ..opts.field.clone() }, coarse_field_unknowns: 0, ..opts.clone() };
+    let r = auto_cage_ladder(mesh, &o, progress, cancel)?;
+    if r.report.valid {
+        return Ok(r);
+    }
+    progress("finer field", 0.3);
+    let o = AutoOptions { coarse_field_unknowns: 0, ..opts.clone() };
+    let mut r2 = auto_cage_ladder(mesh, &o, progress, cancel)?;
+    r2.finer_field = true;
+    let mut ms = r.stage_ms;
+    ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("finer field: {n}"), *t)));
+    r2.stage_ms = ms;
+    Ok(r2)
+}
+
+/// [`auto_cage`] with one field: the ladder from *direct* to *straight tubes*.
+fn auto_cage_ladder(
     mesh: &TriMesh,
     opts: &AutoOptions,
     progress: &mut dyn FnMut(&str, f64),
@@ -567,6 +604,7 @@ fn auto_cage_once(
                 merged_limbs: 0,
                 straightened: 0,
                 trimmed_limbs: 0,
+                finer_field: false,
                 refined_vertices,
                 base: bc,
                 pre_inflated: pre.cage,

@@ -65,12 +65,14 @@ fn limbs_that_cannot_clear_are_merged_and_the_cage_is_valid() {
     // Cheburashka's arms rest against its body: no tube pair fits the gap, so the merging rung
     // shortens the arms' branches or gives them no tube of their own, and the cut again is VALID.
     let mesh = load("cheburashka");
-    let r = honest("cheburashka", &mesh, &AutoOptions::default());
+    // On the pipeline's default field (the coarse first try is another path to VALID).
+    let fine = AutoOptions { coarse_field_unknowns: 0, ..Default::default() };
+    let r = honest("cheburashka", &mesh, &fine);
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert!(r.merged_limbs + r.trimmed_limbs >= 1, "path {}", r.path_text());
     assert!(r.path_text().contains("merged") || r.path_text().contains("shortened"), "{}", r.path_text());
     // Without the rung it stays INVALID (so the rung is what made it VALID).
-    let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, straight_rung: false, ..Default::default() });
+    let off = honest("cheburashka (no merging)", &mesh, &AutoOptions { merge_rounds: 0, straight_rung: false, ..fine });
     assert!(!off.report.valid);
     assert_eq!(off.merged_limbs + off.trimmed_limbs, 0);
 }
@@ -82,7 +84,7 @@ fn straight_tubes_are_the_last_rung_and_the_cow_is_valid() {
     // mesh vertices outside); the same skeleton without the bending nodes of the branches that
     // own the violations is VALID.
     let mesh = load("cow");
-    let r = honest("cow (no shortening)", &mesh, &AutoOptions { trim_frac: 0.0, merge_rounds: 1, ..Default::default() });
+    let r = honest("cow (no shortening)", &mesh, &AutoOptions { trim_frac: 0.0, merge_rounds: 1, coarse_field_unknowns: 0, ..Default::default() });
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert!(r.straightened > 0, "path {}", r.path_text());
     assert!(r.path_text().contains("straight tubes"), "{}", r.path_text());
@@ -93,7 +95,7 @@ fn limbs_are_shortened_at_crowded_tips_and_the_armadillo_is_valid() {
     // Armadillo's toes crowd its feet's leaf sections (INVALID after every other rung: 69 mesh
     // vertices outside); shortening the limbs that own the violations makes it VALID.
     let mesh = load("armadillo");
-    let r = honest("armadillo", &mesh, &AutoOptions::default());
+    let r = honest("armadillo", &mesh, &AutoOptions { coarse_field_unknowns: 0, ..Default::default() });
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert!(r.trimmed_limbs > 0, "path {}", r.path_text());
     assert!(r.path_text().contains("shortened at the tip"), "{}", r.path_text());
@@ -114,6 +116,8 @@ fn an_invalid_verdict_is_honest() {
     let r = honest("homer_simple (no ladder)", &load("homer_simple"), &opts);
     assert!(!r.report.valid);
     assert_eq!(r.path, FallbackPath::Invalid);
+    // INVALID on the coarse field, so the finer one was tried too (and the path says so).
+    assert!(r.finer_field && r.path_text().contains("finer field"), "{}", r.path_text());
 }
 
 #[test]
