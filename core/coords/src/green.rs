@@ -274,6 +274,7 @@ impl GreenCage {
             *w = zero;
         }
         let inv_2pi = V::splat(1.0 / (2.0 * PI));
+        let atan_k = lanes::AtanK::new();
         for (f, face) in self.faces.iter().enumerate() {
             let [v0, v1, v2] = face.v.map(|i| i as usize);
             let [e0, e1, e2] = face.e.map(|i| i as usize);
@@ -281,7 +282,7 @@ impl GreenCage {
             let (r0, r1, r2) = (s.r[v0], s.r[v1], s.r[v2]);
             let den = r0 * r1 * r2 + s.dot[e0] * r2 + s.dot[e1] * r0 + s.dot[e2] * r1;
             let det = V::splat(face.two_a) * h;
-            let half = lanes::atan2_pos(det.abs(), den);
+            let half = lanes::atan2_pos_k(det.abs(), den, &atan_k);
             // Ω/4π.
             let om = V::select(det.lt(zero), lanes::neg(half), half) * inv_2pi;
             let (l0, l1, l2) = (s.lg[e0], s.lg[e1], s.lg[e2]);

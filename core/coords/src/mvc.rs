@@ -19,7 +19,7 @@
 
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::lanes::{self, V};
+use crate::lanes::{self, Lanes, V4};
 use crate::layout::Out;
 use crate::rows::{check_input, for_blocks, row_major};
 use crate::{Cage, CoordsError};
@@ -27,8 +27,11 @@ use glam::DVec3;
 use std::f64::consts::PI;
 use std::ops::Range;
 
+/// The kernel's lanes: four points per block as two f64x2 (more independent work per loop
+/// iteration; beast bind, one thread, Chromium 156: 2 lanes 222-236 ms, 4 lanes 222-224, 8 lanes 232-236).
+type L = V4;
 /// Points per block in the vectorised kernel.
-pub const BLOCK: usize = 2;
+pub const BLOCK: usize = L::N;
 
 /// A vertex closer than this × bbox diagonal to the point gets weight 1.
 pub(crate) const ON_VERTEX_REL: f64 = 1e-12;
@@ -127,26 +130,26 @@ impl Precomputed {
 }
 
 struct Scratch {
-    // Per vertex: unit direction and 1/d (two points per V).
-    ux: Vec<V>,
-    uy: Vec<V>,
-    uz: Vec<V>,
-    inv_d: Vec<V>,
+    // Per vertex: unit direction and 1/d (one point per lane).
+    ux: Vec<L>,
+    uy: Vec<L>,
+    uz: Vec<L>,
+    inv_d: Vec<L>,
     // Per edge: unit normal of the plane (x, a, b), sin θ and θ.
-    nx: Vec<V>,
-    ny: Vec<V>,
-    nz: Vec<V>,
-    sn: Vec<V>,
-    th: Vec<V>,
+    nx: Vec<L>,
+    ny: Vec<L>,
+    nz: Vec<L>,
+    sn: Vec<L>,
+    th: Vec<L>,
     // Per vertex: accumulated weights.
-    w: Vec<V>,
+    w: Vec<L>,
 }
 
 impl Scratch {
     fn new(pre: &Precomputed) -> Self {
         let nv = pre.pos.len();
         let ne = pre.edges.len();
-        let z = V::splat(0.0);
+        let z = L::splat(0.0);
         Scratch {
             ux: vec![z; nv],
             uy: vec![z; nv],
@@ -162,32 +165,33 @@ impl Scratch {
     }
 }
 
-/// Computes `len` (≤ BLOCK = 2) rows for the points `xs[..len]` into `out` (len×#C), both points at
-/// once in the two lanes of [`V`].
+/// Computes `len` (≤ BLOCK) rows for the points `xs[..len]` into `out` (len×#C), one point per lane.
 fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f64], s: &mut Scratch) {
     let nv = pre.pos.len();
-    let eps_v = V::splat(ON_VERTEX_REL * pre.diag);
-    let near = V::splat(NEAR_PLANE_DET);
-    let one = V::splat(1.0);
-    let half = V::splat(0.5);
+    let one = L::splat(1.0);
+    let half = L::splat(0.5);
     // 1.0 in a lane that needs the careful scalar path.
-    let mut special = V::splat(0.0);
-    let px = V::new(xs[0].x, xs[1].x);
-    let py = V::new(xs[0].y, xs[1].y);
-    let pz = V::new(xs[0].z, xs[1].z);
+    // The smallest vertex distance and |det| per lane, tested once at the end (a NaN from a point
+    // on an edge line reaches the weight sum, which is tested too).
+    let mut min_d = L::splat(f64::INFINITY);
+    let mut min_det = L::splat(f64::INFINITY);
+    let px = L::load(&xs.map(|x| x.x));
+    let py = L::load(&xs.map(|x| x.y));
+    let pz = L::load(&xs.map(|x| x.z));
     for i in 0..nv {
         let v = pre.pos[i];
-        let ax = V::splat(v.x) - px;
-        let ay = V::splat(v.y) - py;
-        let az = V::splat(v.z) - pz;
+        let ax = L::splat(v.x) - px;
+        let ay = L::splat(v.y) - py;
+        let az = L::splat(v.z) - pz;
         let d = (ax * ax + ay * ay + az * az).sqrt();
-        special = V::select(d.ge(eps_v), special, one);
+        min_d = min_d.min(d);
         let inv = one / d;
         s.ux[i] = ax * inv;
         s.uy[i] = ay * inv;
         s.uz[i] = az * inv;
         s.inv_d[i] = inv;
     }
+    let atan_k = lanes::AtanK::new();
     for (e, &[a, c]) in pre.edges.iter().enumerate() {
         let (a, c) = (a as usize, c as usize);
         let (ax, ay, az) = (s.ux[a], s.uy[a], s.uz[a]);
@@ -202,10 +206,10 @@ fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f
         s.ny[e] = qy * inv;
         s.nz[e] = qz * inv;
         s.sn[e] = l;
-        s.th[e] = lanes::atan2_pos(l, dot);
+        s.th[e] = lanes::atan2_pos_k(l, dot, &atan_k);
     }
     for w in s.w.iter_mut() {
-        *w = V::splat(0.0);
+        *w = L::splat(0.0);
     }
     for f in &pre.faces {
         let (e0, e1, e2) = (f.e[0] as usize, f.e[1] as usize, f.e[2] as usize);
@@ -214,13 +218,13 @@ fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f
         let (n1x, n1y, n1z) = (s.nx[e1], s.ny[e1], s.nz[e1]);
         let (n2x, n2y, n2z) = (s.nx[e2], s.ny[e2], s.nz[e2]);
         // Dots of the oriented normals: σ_a σ_b (n_a · n_b), with the sign products precomputed.
-        let d01 = (n0x * n1x + n0y * n1y + n0z * n1z) * V::splat(f.s01);
-        let d12 = (n1x * n2x + n1y * n2y + n1z * n2z) * V::splat(f.s12);
-        let d20 = (n2x * n0x + n2y * n0y + n2z * n0z) * V::splat(f.s20);
+        let d01 = (n0x * n1x + n0y * n1y + n0z * n1z) * L::splat(f.s01);
+        let d12 = (n1x * n2x + n1y * n2y + n1z * n2z) * L::splat(f.s12);
+        let d20 = (n2x * n0x + n2y * n0y + n2z * n0z) * L::splat(f.s20);
         let (t0, t1, t2) = (s.th[e0], s.th[e1], s.th[e2]);
         // det[u0,u1,u2] = σ0 sinθ0 (u0 · n0).
-        let det = s.sn[e0] * (s.ux[v0] * n0x + s.uy[v0] * n0y + s.uz[v0] * n0z) * V::splat(f.s0);
-        special = V::select(det.abs().ge(near), special, one);
+        let det = s.sn[e0] * (s.ux[v0] * n0x + s.uy[v0] * n0y + s.uz[v0] * n0z) * L::splat(f.s0);
+        min_det = min_det.min(det.abs());
         let k = half / det;
         let w0 = s.sn[e0] * (t0 + t1 * d01 + t2 * d20) * k * s.inv_d[v0];
         let w1 = s.sn[e1] * (t1 + t2 * d12 + t0 * d01) * k * s.inv_d[v1];
@@ -229,21 +233,20 @@ fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f
         s.w[v1] = s.w[v1] + w1;
         s.w[v2] = s.w[v2] + w2;
     }
-    let mut sum = V::splat(0.0);
+    let mut sum = L::splat(0.0);
     for w in &s.w {
         sum = sum + *w;
     }
-    let special = special.to_array();
-    let sum = sum.to_array();
     for b in 0..len {
         let row = &mut out[b * nv..(b + 1) * nv];
-        if special[b] != 0.0 || !(sum[b].is_finite() && sum[b] != 0.0) {
+        let sum = sum.lane(b);
+        if !(min_d.lane(b) >= ON_VERTEX_REL * pre.diag && min_det.lane(b) >= NEAR_PLANE_DET) || !(sum.is_finite() && sum != 0.0) {
             robust_point(pre, xs[b], row);
             continue;
         }
-        let inv = 1.0 / sum[b];
+        let inv = 1.0 / sum;
         for (i, r) in row.iter_mut().enumerate() {
-            *r = s.w[i].to_array()[b] * inv;
+            *r = s.w[i].lane(b) * inv;
         }
     }
 }

@@ -59,7 +59,11 @@ export function createApp() {
     const label = busy ? busyLabel(op, queued ? worker.runningOp : undefined) : null;
     if (label === null || (queued && worker.ops.find((o) => !isBackground(o)) !== op)) return;
     $('busy-text').textContent = label;
-    $<HTMLProgressElement>('busy-progress').removeAttribute('value');
+    // A bind reports its progress: start the bar at 0 rather than indeterminate, whose animation
+    // repaints every frame (25 ms of the two cores per 170 ms bind of the beast on SwiftShader).
+    const bar = $<HTMLProgressElement>('busy-progress');
+    if (op === 'bind') bar.setAttribute('value', '0');
+    else bar.removeAttribute('value');
   };
   return app;
 }

@@ -43,8 +43,16 @@ export const hints = {
   },
 };
 
-/** Show a task's progress in the busy bar (fraction 0..1). */
+/** Time of the last progress bar write (ms). */
+let progressWritten = -Infinity;
+
+/** Show a task's progress in the busy bar (fraction 0..1), at most every 100 ms but the end: each
+ *  write is a repaint, and without a GPU (software compositing) a frame costs the bind's workers
+ *  CPU time on a 2-core machine. */
 export function progress(f: number): void {
+  const now = performance.now();
+  if (f < 1 && now - progressWritten < 100) return;
+  progressWritten = now;
   $<HTMLProgressElement>('busy-progress').setAttribute('value', String(f));
 }
 
