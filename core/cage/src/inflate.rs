@@ -45,6 +45,7 @@
 use crate::side::Sides;
 use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
 use crate::Cage;
+use cagelab_mesh::minmax::{min, vmax, vmin};
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::DVec3;
 
@@ -354,8 +355,8 @@ pub fn inflate(
             if *s <= 0.0 || box_distance(x, union) - target >= *s {
                 continue;
             }
-            let d = boxes.iter().map(|&b| box_distance(x, b)).fold(f64::INFINITY, f64::min);
-            *s = s.min(d - target);
+            let d = boxes.iter().map(|&b| box_distance(x, b)).fold(f64::INFINITY, min);
+            *s = min(*s, d - target);
         }
         log.push((pushes.len(), moved));
         if log.len() > opts.patience {
@@ -435,17 +436,17 @@ fn exit_along(
 pub(crate) fn swept_box(tri: &[u32; 3], old: &[DVec3], new: &[DVec3]) -> (DVec3, DVec3) {
     tri.iter()
         .flat_map(|&v| [old[v as usize], new[v as usize]])
-        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.min(p), hi.max(p)))
+        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), p| (vmin(lo, p), vmax(hi, p)))
 }
 
 /// The box around `boxes` (an empty box, lo > hi, when there are none).
 pub(crate) fn union_box(boxes: &[(DVec3, DVec3)]) -> (DVec3, DVec3) {
-    boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)))
+    boxes.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), b| (vmin(lo, b.0), vmax(hi, b.1)))
 }
 
 /// Distance from p to the box (lo, hi) (0 inside).
 pub(crate) fn box_distance(p: DVec3, (lo, hi): (DVec3, DVec3)) -> f64 {
-    (lo - p).max(p - hi).max(DVec3::ZERO).length()
+    vmax(vmax(lo - p, p - hi), DVec3::ZERO).length()
 }
 
 /// Unit normal of cage triangle t (zero when degenerate).

@@ -9,6 +9,7 @@
 //! (3/3, which happens on open meshes near holes) is settled by the generalized winding number.
 
 use crate::grid::Grid;
+use cagelab_mesh::minmax::{max, min};
 use cagelab_mesh::{query::MeshQuery, TriMesh};
 
 /// Crossings of every grid line parallel to one axis, in CSR layout by line.
@@ -58,10 +59,11 @@ pub fn scan(mesh: &TriMesh, grid: &Grid, axis: usize) -> Scan {
         let v = [i0, i1, i2].map(|i| mesh.positions[i as usize]);
         let pb = v.map(|p| (p[b] - grid.lo[b]) / h);
         let pc = v.map(|p| (p[c] - grid.lo[c]) / h);
-        let bmin = pb.iter().cloned().fold(f64::INFINITY, f64::min).ceil().max(0.0);
-        let bmax = pb.iter().cloned().fold(f64::NEG_INFINITY, f64::max).floor().min((nb - 1) as f64);
-        let cmin = pc.iter().cloned().fold(f64::INFINITY, f64::min).ceil().max(0.0);
-        let cmax = pc.iter().cloned().fold(f64::NEG_INFINITY, f64::max).floor().min((nc - 1) as f64);
+        // minmax: f64::min / max call libm in wasm (see cagelab_mesh::minmax).
+        let bmin = max(pb.iter().cloned().fold(f64::INFINITY, min).ceil(), 0.0);
+        let bmax = min(pb.iter().cloned().fold(f64::NEG_INFINITY, max).floor(), (nb - 1) as f64);
+        let cmin = max(pc.iter().cloned().fold(f64::INFINITY, min).ceil(), 0.0);
+        let cmax = min(pc.iter().cloned().fold(f64::NEG_INFINITY, max).floor(), (nc - 1) as f64);
         if !(bmin <= bmax && cmin <= cmax) {
             continue;
         }

@@ -14,6 +14,7 @@
 
 pub mod error;
 pub mod io;
+pub mod minmax;
 pub mod query;
 pub mod topology;
 pub mod union_find;

@@ -6,6 +6,7 @@
 //! triangle range, which the winding-number precomputation relies on.
 
 use super::{closest_point_on_triangle, ray_triangle, tri_box::tri_box_overlap};
+use crate::minmax::{max, min, vmax, vmin};
 use crate::{DVec3, TriMesh};
 
 /// Max triangles per leaf.
@@ -51,10 +52,16 @@ pub(crate) struct Bvh {
 /// Squared distance from `p` to the box [lo, hi] (0 inside).
 #[inline]
 pub(crate) fn box_dist2(p: DVec3, lo: DVec3, hi: DVec3) -> f64 {
-    let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
-    let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
-    let dz = (lo.z - p.z).max(p.z - hi.z).max(0.0);
+    let dx = max(max(lo.x - p.x, p.x - hi.x), 0.0);
+    let dy = max(max(lo.y - p.y, p.y - hi.y), 0.0);
+    let dz = max(max(lo.z - p.z, p.z - hi.z), 0.0);
     dx * dx + dy * dy + dz * dz
+}
+
+/// The largest |component| of `v` (glam's `max_element` calls libm on wasm, see [`crate::minmax`]).
+#[inline(always)]
+fn max_abs(v: DVec3) -> f64 {
+    max(max(v.x.abs(), v.y.abs()), v.z.abs())
 }
 
 #[inline]
@@ -66,14 +73,6 @@ fn half_area(lo: DVec3, hi: DVec3) -> f64 {
     e.x * e.y + e.y * e.z + e.z * e.x
 }
 
-#[inline]
-fn vmin(a: DVec3, b: DVec3) -> DVec3 {
-    DVec3::new(a.x.min(b.x), a.y.min(b.y), a.z.min(b.z))
-}
-#[inline]
-fn vmax(a: DVec3, b: DVec3) -> DVec3 {
-    DVec3::new(a.x.max(b.x), a.y.max(b.y), a.z.max(b.z))
-}
 
 struct Prim {
     lo: DVec3,
@@ -114,7 +113,7 @@ impl Bvh {
             .iter()
             .map(|&[a, b, c]| {
                 let n = (b - a).cross(c - a).normalize_or_zero();
-                (n, n.dot(b - a).abs().max(n.dot(c - a).abs()))
+                (n, max(n.dot(b - a).abs(), n.dot(c - a).abs()))
             })
             .collect();
         bvh
@@ -144,7 +143,7 @@ impl Bvh {
                     let ap = p - a;
                     // Plane distance minus a slack for rounding (of it and of the closest-point
                     // distance), so ties with the true closest triangle are never skipped.
-                    let slack = 1e-13 * (ap.abs().max_element() + p.abs().max_element());
+                    let slack = 1e-13 * (max_abs(ap) + max_abs(p));
                     let (nrm, thick) = self.normals[k];
                     let pd = nrm.dot(ap).abs() - thick - slack;
                     if pd > 0.0 && pd * pd > best_d2 {
@@ -213,8 +212,8 @@ impl Bvh {
             // which keeps the box: conservative.
             let t0 = (n.lo - o) * inv;
             let t1 = (n.hi - o) * inv;
-            let tn = t0.x.min(t1.x).max(t0.y.min(t1.y)).max(t0.z.min(t1.z)).max(0.0);
-            let tf = t0.x.max(t1.x).min(t0.y.max(t1.y)).min(t0.z.max(t1.z)).min(tmax);
+            let tn = max(max(max(min(t0.x, t1.x), min(t0.y, t1.y)), min(t0.z, t1.z)), 0.0);
+            let tf = min(min(min(max(t0.x, t1.x), max(t0.y, t1.y)), max(t0.z, t1.z)), tmax);
             // Small slack so hits on a box face are never lost to rounding.
             (tn <= tf * (1.0 + 1e-12) + 1e-300).then_some(tn)
         };

@@ -2,6 +2,7 @@
 //! Closed sets: a triangle touching the box boundary counts as overlapping. Needed for voxelising
 //! a surface (which cells does the surface cross).
 
+use crate::minmax::{max, min};
 use crate::DVec3;
 
 /// True when triangle (a, b, c) and the box with centre `c0` and half-extents `h` (all ≥ 0)
@@ -12,8 +13,8 @@ pub fn tri_box_overlap(c0: DVec3, h: DVec3, a: DVec3, b: DVec3, c: DVec3) -> boo
     let v2 = c - c0;
     // 3 box face normals: triangle AABB against the box.
     for k in 0..3 {
-        let mn = v0[k].min(v1[k]).min(v2[k]);
-        let mx = v0[k].max(v1[k]).max(v2[k]);
+        let mn = min(min(v0[k], v1[k]), v2[k]);
+        let mx = max(max(v0[k], v1[k]), v2[k]);
         if mn > h[k] || mx < -h[k] {
             return false;
         }
@@ -32,10 +33,10 @@ pub fn tri_box_overlap(c0: DVec3, h: DVec3, a: DVec3, b: DVec3, c: DVec3) -> boo
             let p1 = axis.dot(v1);
             let p2 = axis.dot(v2);
             let r = h.x * axis.x.abs() + h.y * axis.y.abs() + h.z * axis.z.abs();
-            let mn = p0.min(p1).min(p2);
-            let mx = p0.max(p1).max(p2);
+            let mn = min(min(p0, p1), p2);
+            let mx = max(max(p0, p1), p2);
             // Relative slack: rounding must never separate a touching pair.
-            let eps = 1e-12 * (r + mx.abs().max(mn.abs()));
+            let eps = 1e-12 * (r + max(mx.abs(), mn.abs()));
             if mn > r + eps || mx < -r - eps {
                 return false;
             }
@@ -46,8 +47,8 @@ pub fn tri_box_overlap(c0: DVec3, h: DVec3, a: DVec3, b: DVec3, c: DVec3) -> boo
     let n = edges[0].cross(edges[1]);
     let (p0, p1, p2) = (n.dot(v0), n.dot(v1), n.dot(v2));
     let r = h.x * n.x.abs() + h.y * n.y.abs() + h.z * n.z.abs();
-    let mn = p0.min(p1).min(p2);
-    let mx = p0.max(p1).max(p2);
-    let eps = 1e-12 * (r + mx.abs().max(mn.abs()));
+    let mn = min(min(p0, p1), p2);
+    let mx = max(max(p0, p1), p2);
+    let eps = 1e-12 * (r + max(mx.abs(), mn.abs()));
     !(mn > r + eps || mx < -r - eps)
 }
