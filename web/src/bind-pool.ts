@@ -47,6 +47,25 @@ export function splitRows(rows: number, parts: number): [number, number][] {
   return rows === 0 ? [[0, 0]] : out;
 }
 
+/** Rows of the warm-up bind (see `BindPool.warm`). */
+const WARM_ROWS = 4096;
+
+/** A box cage (8 corners, 6 quads) 10 % larger than the bounding box of `points` (#P×3), or null
+ *  for no points or a non-finite box. */
+export function boxCage(points: Float64Array): CageArrays | null {
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < points.length; i += 3)
+    for (let c = 0; c < 3; c++) [lo[c], hi[c]] = [Math.min(lo[c], points[i + c]), Math.max(hi[c], points[i + c])];
+  const pad = 0.1 * Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) + 1e-3;
+  if (!(pad < Infinity)) return null;
+  const positions = new Float64Array(24);
+  for (let k = 0; k < 8; k++) for (let c = 0; c < 3; c++) positions[3 * k + c] = k & (1 << c) ? hi[c] + pad : lo[c] - pad;
+  // Outward quads of the box whose corner k has bit c set for the +c side.
+  const indices = Uint32Array.from([0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5]);
+  return { positions, sizes: new Uint32Array(6).fill(4), indices };
+}
+
 /** The smallest chunk (but the last): its fixed cost (messages, cage set-up) stays a few % of it. */
 const MIN_CHUNK_ROWS = 1024;
 
@@ -141,7 +160,17 @@ export class BindPool {
    *  bind when a worker fails to start. */
   warm(points: Float64Array): Promise<void> {
     return this.queue(async () => {
-      await Promise.all(Array.from({ length: this.size }, (_, k) => this.ensurePoints(k, points)));
+      const rows = Math.min(points.length / 3, WARM_ROWS);
+      const cage = boxCage(points);
+      await Promise.all(
+        Array.from({ length: this.size }, async (_, k) => {
+          await this.ensurePoints(k, points);
+          // A small bind on a box cage, so the engine has compiled the kernel at full speed before
+          // the first real bind (its first run is in the baseline tier: dinopet's first MVC bind
+          // took 107 ms of worker time instead of ~20).
+          if (rows > 0 && cage) await this.client(k).run('bindRows', { cage, kind: 'mvc', start: 0, end: rows });
+        }),
+      );
     });
   }
 

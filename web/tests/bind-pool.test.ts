@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { assemble, BindPool, guidedRanges, poolSize, splitRows } from '../src/bind-pool';
+import { assemble, BindPool, boxCage, guidedRanges, poolSize, splitRows } from '../src/bind-pool';
 import type { WorkerLike } from '../src/worker-client';
 import { CancelledError, WorkerCrashError } from '../src/protocol';
 
@@ -100,6 +100,25 @@ describe('BindPool helpers', () => {
     expect(guidedRanges(28388, 2, 1024)[0]).toEqual([0, 9463]);
     expect(guidedRanges(28388, 2, 1024).length).toBe(8);
   });
+  it('boxCage encloses every point in a closed box of 6 outward quads', () => {
+    const pts = Float64Array.from([0, 0, 0, 1, 2, 3, -1, 0.5, 2, 0.25, -4, 1]);
+    const c = boxCage(pts)!;
+    expect(Array.from(c.sizes)).toEqual([4, 4, 4, 4, 4, 4]);
+    const p = (k: number) => [0, 1, 2].map((i) => c.positions[3 * k + i]);
+    // Every edge is used once in each direction (closed, consistently oriented).
+    const dir = new Set<string>();
+    for (let f = 0; f < 6; f++) for (let j = 0; j < 4; j++) dir.add(`${c.indices[4 * f + j]}-${c.indices[4 * f + ((j + 1) % 4)]}`);
+    expect(dir.size).toBe(24);
+    for (const e of dir) expect(dir.has(e.split('-').reverse().join('-'))).toBe(true);
+    for (let f = 0; f < 6; f++) {
+      const [a, b, d] = [0, 1, 3].map((j) => p(c.indices[4 * f + j]));
+      const n = [0, 1, 2].map((i) => (b[(i + 1) % 3] - a[(i + 1) % 3]) * (d[(i + 2) % 3] - a[(i + 2) % 3]) - (b[(i + 2) % 3] - a[(i + 2) % 3]) * (d[(i + 1) % 3] - a[(i + 1) % 3]));
+      // Outward: every point lies strictly on the inner side of every face.
+      for (let i = 0; i < pts.length; i += 3) expect(n.reduce((s, ni, k) => s + ni * (pts[i + k] - a[k]), 0)).toBeLessThan(0);
+    }
+    expect(boxCage(new Float64Array(0))).toBeNull();
+  });
+
   it('assemble places column-major chunks at their rows', () => {
     const a = { weights: new Float32Array([1, 2, 10, 20]), start: 0, rows: 2, cols: 2 };
     const b = { weights: new Float32Array([3, 30]), start: 2, rows: 1, cols: 2 };
@@ -130,12 +149,15 @@ describe('BindPool', () => {
     expect(workers[1].ops.length).toBe(before);
   });
 
-  it('warm spawns every worker and sends the points once, ahead of the bind', async () => {
+  it('warm spawns every worker, sends the points once and runs a warm-up bind, ahead of the bind', async () => {
     const { pool, workers } = setup(2);
     const points = new Float64Array(3 * 3000);
     await pool.warm(points);
     expect(workers.length).toBe(2);
-    expect(workers.map((wk) => wk.ops)).toEqual([['setBindPoints'], ['setBindPoints']]);
+    expect(workers.map((wk) => wk.ops)).toEqual([
+      ['setBindPoints', 'bindRows'],
+      ['setBindPoints', 'bindRows'],
+    ]);
     check(await pool.bind({ points, ...cage }), 3000);
     expect(workers.map((wk) => wk.ops.filter((o) => o === 'setBindPoints').length)).toEqual([1, 1]);
   });

@@ -39,6 +39,12 @@ function gpuBinder(): Promise<GpuBinder | null> {
   return binder.then((b) => (b?.lost ? ((binder = null), null) : b));
 }
 
+/** Look for a WebGPU adapter ahead of the first bind (the lookup took 144 ms on a machine without
+ *  one; it happens once). */
+export function warmGpuBinder(): void {
+  if (bindSettings.gpu !== 'cpu') void gpuBinder();
+}
+
 /** Stop a running GPU bind (the Cancel button; the pool is cancelled separately). */
 export function cancelGpuBind(): void {
   void binder?.then((b) => b?.cancel());

@@ -6,7 +6,7 @@ import type { ModelRef } from '../project';
 import type { CageState, CageStep } from './store';
 import { CancelledError } from '../protocol';
 import { sha256Hex } from '../storage';
-import { bindCurrent, refreshCompare } from './binding';
+import { bindCurrent, refreshCompare, warmGpuBinder } from './binding';
 import { frontView } from './camera';
 import { app } from './context';
 import { prepareLoad, storageFailed } from './persist';
@@ -49,8 +49,10 @@ export async function loadBytes(name: string, bytes: ArrayBuffer, ref?: ModelRef
       weights: {},
       bound: '',
     });
-    // The bind workers start (wasm compiled, positions sent) while the user looks at the model.
+    // The bind workers start (wasm compiled, positions sent, kernel warmed up) and the WebGPU
+    // adapter is looked for while the user looks at the model.
     app.pool.warm(mesh.positions).catch(() => undefined);
+    warmGpuBinder();
     if (frame) frontView();
     // IndexedDB clones the bytes itself.
     if (hash && app.storage.available) app.storage.putModel({ hash, name, bytes: keep }).catch(() => storageFailed());
