@@ -2,7 +2,7 @@
 // cage, with n·(control nodes) vertices; another Sides value changes the count; Cancel keeps the
 // previous cage.
 import { expect, test } from '@playwright/test';
-import { cageVertices, dinopetForCageGen } from './helpers';
+import { cageVertices, cancelAsSoonAsBusy, dinopetForCageGen } from './helpers';
 
 test('Generate makes the base complex the cage; Sides changes its vertex count; Cancel keeps it', async ({ page }) => {
   await dinopetForCageGen(page);
@@ -17,12 +17,11 @@ test('Generate makes the base complex the cage; Sides changes its vertex count; 
   expect(control4).toBeGreaterThan(5);
   expect(v4).toBe(4 * control4);
 
-  // Cancel: a fresh worker has no field cached, so Generate takes a while; Cancel keeps n = 4.
+  // Cancel while Generate runs (pressed the moment the busy overlay shows, on a fresh worker with
+  // no field cached): n = 4 is kept.
   await page.evaluate(() => (window as any).__cagelab.worker.reset());
   await page.fill('#cagegen-sides', '6');
-  await page.click('#btn-cagegen');
-  await expect(page.locator('#btn-cancel')).toBeVisible();
-  await page.click('#btn-cancel');
+  await cancelAsSoonAsBusy(page, { click: '#btn-cagegen' });
   await page.waitForTimeout(1500);
   expect(await cageVertices(page)).toBe(v4);
   await expect(page.locator('#cagegen-counts')).toContainText(`${v4} vertices`);

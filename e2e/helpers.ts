@@ -34,12 +34,39 @@ export async function loadBeast(page: Page): Promise<void> {
   await settle(page);
 }
 
+/** Start a task (click `click`, or set the select `select[0]` to `select[1]`) and press Cancel the
+ *  moment the busy overlay shows, in the page itself: a task that ends quickly cannot finish
+ *  between a Playwright check and its click (the Cancel would then hit the next task). */
+export async function cancelAsSoonAsBusy(page: Page, action: { click: string } | { select: [string, string] }): Promise<void> {
+  await page.evaluate(
+    (a) =>
+      new Promise<void>((resolve, reject) => {
+        const busy = document.getElementById('busy')!;
+        if (!busy.hidden) return reject(new Error('the busy overlay is already up'));
+        const obs = new MutationObserver(() => {
+          if (busy.hidden) return;
+          obs.disconnect();
+          clearTimeout(timer);
+          (document.getElementById('btn-cancel') as HTMLButtonElement).click();
+          resolve();
+        });
+        const timer = setTimeout(() => (obs.disconnect(), reject(new Error('the busy overlay never showed'))), 30_000);
+        obs.observe(busy, { attributes: true, attributeFilter: ['hidden'] });
+        if ('click' in a) (document.querySelector(a.click) as HTMLElement).click();
+        else {
+          const sel = document.querySelector(a.select[0]) as HTMLSelectElement;
+          sel.value = a.select[1];
+          sel.dispatchEvent(new Event('change', { bubbles: true }));
+        }
+      }),
+    action,
+  );
+}
+
 /** Switch a bound character to Green and cancel while it binds: the hint says so, the busy overlay
  *  goes, and the Mean Value binding is kept. */
 export async function cancelGreenBind(page: Page): Promise<void> {
-  await page.selectOption('#coords', 'green');
-  await expect(page.locator('#busy')).toBeVisible();
-  await page.click('#btn-cancel');
+  await cancelAsSoonAsBusy(page, { select: ['#coords', 'green'] });
   await expect(page.locator('#status-hint')).toHaveText('Binding cancelled.');
   await expect(page.locator('#busy')).toBeHidden();
   await expect(page.locator('#cage-panel')).toHaveAttribute('data-bound', 'mvc');

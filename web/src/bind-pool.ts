@@ -8,7 +8,7 @@
 // first bind and kept; each gets the character's positions once per model. Cancel cancels every
 // worker; a crash in one is reported and restarts them all.
 
-import { WorkerCrashError, type BoundKind, type CageArrays, type ChunkWeights, type WeightChunk, type Weights } from './protocol';
+import { CancelledError, WorkerCrashError, type BoundKind, type CageArrays, type ChunkWeights, type WeightChunk, type Weights } from './protocol';
 import { WorkerClient, type WorkerLike } from './worker-client';
 
 export type BindArgs = {
@@ -114,6 +114,8 @@ export class BindPool {
   private running = 0;
   /** The last bind's stage times (ms). */
   lastStats: BindStats | null = null;
+  /** Cancels so far (a bind stops when the count changes under it). */
+  private cancels = 0;
   /** Called when a bind starts or ends (busy indicator). */
   onBusyChange: (busy: boolean, op?: string) => void = () => {};
 
@@ -180,9 +182,15 @@ export class BindPool {
     return run;
   }
 
-  /** Cancel the running bind (every worker is terminated and restarted). */
+  /** Cancel the running bind: every worker is terminated and restarted, and a bind whose chunks
+   *  have not all been handed out yet stops before the next one (a Cancel pressed the moment the
+   *  bind starts comes before any chunk reached a worker). */
   cancel(): void {
-    for (const c of this.clients) c.cancel();
+    this.cancels++;
+    for (const c of this.clients) {
+      if (this.running > 0) c.reset();
+      else c.cancel();
+    }
   }
 
   private client(k: number): WorkerClient {
@@ -252,11 +260,14 @@ export class BindPool {
         opts.onProgress?.(f);
       }
     };
+    const epoch = this.cancels;
     const loop = async (k: number) => {
+      if (this.cancels !== epoch) throw new CancelledError();
       await this.ensurePoints(k, args.points);
       const c = this.client(k);
       const st = (stats.workers[k] = { chunks: 0, bind: 0, copy: 0, roundTrip: 0 });
       while (!stop && next < ranges.length) {
+        if (this.cancels !== epoch) throw new CancelledError();
         const i = next++;
         const [start, end] = ranges[i];
         const t = performance.now();
@@ -285,7 +296,7 @@ export class BindPool {
           for (const c of this.clients) c.reset();
           throw new WorkerCrashError(`${e.message} (the bind workers were restarted)`);
         }
-        this.cancel();
+        for (const c of this.clients) c.cancel();
         throw e;
       }
     });

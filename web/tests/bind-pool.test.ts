@@ -189,6 +189,22 @@ describe('BindPool', () => {
     check(await pool.bind({ points, ...cage }), 8000); // points re-sent to the fresh workers
   });
 
+  it('a cancel the moment the bind starts, before any chunk reached a worker, stops it and restarts every worker', async () => {
+    const { pool, workers } = setup(2);
+    const points = new Float64Array(3 * 8000);
+    await pool.warm(points);
+    const starts = pool.starts;
+    // As the Cancel button pressed when the busy overlay appears.
+    pool.onBusyChange = (busy) => {
+      if (busy) pool.cancel();
+    };
+    await expect(pool.bind({ points, ...cage })).rejects.toBeInstanceOf(CancelledError);
+    expect(workers.slice(0, 2).map((w) => w.ops.filter((o) => o === 'bindRows').length)).toEqual([1, 1]); // the warm-up only
+    expect(pool.starts).toBe(starts + 2);
+    pool.onBusyChange = () => {};
+    check(await pool.bind({ points, ...cage }), 8000);
+  });
+
   it('a crash in one worker is a clear error, restarts the pool, and the next bind works', async () => {
     const mode: { panicAt?: number } = { panicAt: 7000 };
     const { pool, workers } = setup(2, mode);
