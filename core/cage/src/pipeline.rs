@@ -170,6 +170,14 @@ pub struct AutoCage {
 }
 
 impl AutoCage {
+    /// Put `earlier`'s stage times (the passes a rung ran before this result's) in front of this
+    /// result's own, which are named "`tag`: stage".
+    fn after_stages(&mut self, earlier: Vec<(String, f64)>, tag: &str) {
+        let mut ms = earlier;
+        ms.extend(self.stage_ms.iter().map(|(n, t)| (format!("{tag}: {n}"), *t)));
+        self.stage_ms = ms;
+    }
+
     /// The path taken, with the inflation margin when it was not the first one tried, e.g.
     /// "direct, margin 5.0e-3 of the diagonal".
     pub fn path_text(&self) -> String {
@@ -236,9 +244,7 @@ pub fn auto_cage(
     let o = AutoOptions { coarse_field_unknowns: 0, ..opts.clone() };
     let mut r2 = auto_cage_ladder(mesh, &o, progress, cancel)?;
     r2.finer_field = true;
-    let mut ms = r.stage_ms;
-    ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("finer field: {n}"), *t)));
-    r2.stage_ms = ms;
+    r2.after_stages(r.stage_ms, "finer field");
     Ok(r2)
 }
 
@@ -273,9 +279,7 @@ fn auto_cage_ladder(
         let mut r2 = merge_stuck_limbs(mesh, &o, r2, progress, cancel)?;
         if r2.report.valid {
             r2.straightened = suggested - keep.len();
-            let mut ms = r.stage_ms;
-            ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("straight: {n}"), *t)));
-            r2.stage_ms = ms;
+            r2.after_stages(r.stage_ms, "straight");
             return Ok(r2);
         }
     }
@@ -320,9 +324,7 @@ fn merge_stuck_limbs(
             r2.merged_limbs = r.merged_limbs + if trimmed { 0 } else { limbs.len() };
             r2.trimmed_limbs = r.trimmed_limbs + if trimmed { limbs.len() } else { 0 };
             let tag = if trimmed { "trimmed" } else { "merged" };
-            let mut ms = r.stage_ms.clone();
-            ms.extend(r2.stage_ms.iter().map(|(n, t)| (format!("{tag}: {n}"), *t)));
-            r2.stage_ms = ms;
+            r2.after_stages(r.stage_ms.clone(), tag);
             let better = best.as_ref().map_or(left(&r2) < left(&r), |b| left(&r2) < left(b));
             let valid = r2.report.valid;
             if valid || better {

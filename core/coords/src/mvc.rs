@@ -170,7 +170,6 @@ fn block_kernel(pre: &Precomputed, xs: &[DVec3; BLOCK], len: usize, out: &mut [f
     let nv = pre.pos.len();
     let one = L::splat(1.0);
     let half = L::splat(0.5);
-    // 1.0 in a lane that needs the careful scalar path.
     // The smallest vertex distance and |det| per lane, tested once at the end (a NaN from a point
     // on an edge line reaches the weight sum, which is tested too).
     let mut min_d = L::splat(f64::INFINITY);

@@ -77,7 +77,7 @@ fn f_increases_strictly_along_lines_and_ends_at_one() {
         n += 1;
         let t = field.trace(p);
         assert_eq!(t.status, TraceStatus::Reached, "from {p:?}");
-        // an inside seed: skipping the inside test changes nothing
+        // an inside seed: leaving out the inside test changes nothing
         assert_eq!(field.trace_inside(p), t, "trace_inside from {p:?}");
         let vals: Vec<f64> = t.path[..t.path.len() - 1].iter().map(|&q| field.value(q)).collect();
         assert!(vals.windows(2).all(|w| w[1] > w[0]), "f not increasing from {p:?}: {vals:?}");
