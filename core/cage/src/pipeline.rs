@@ -104,7 +104,7 @@ impl Default for AutoOptions {
             // pairs). The cage keeps the leaves where thinning leaves them until it does. The
             // finer grids on thin parts (fingers, toes) do the same: dinopet goes VALID → INVALID
             // (296 vertices, 7 self-intersecting pairs, 130 mesh vertices outside).
-            skeleton: auto::AutoOptions { reach_tips: false, refine: false, ..auto::AutoOptions::default() },
+            skeleton: auto::AutoOptions { reach_tips: false, refine: false, sheets: false, ..auto::AutoOptions::default() },
             suggest: SuggestOptions::default(),
             field: FieldOptions::default(),
             base: BaseOptions::default(),

@@ -2,7 +2,8 @@
 //! `cargo run --release -p cagelab-skeleton --example auto_bench [RESOLUTION] [NAME…]`
 //! (env: RUNS, PRUNE, COLLAPSE, PROTRUDE, REACH=0|1, REFINE=0|1 override the defaults; MESHES=DIR
 //! reads DIR's .obj files instead of the shared meshes, e.g. a 200k-face mesh from
-//! `cargo run --release -p cagelab-cage --example subdivide`).
+//! `cargo run --release -p cagelab-cage --example subdivide`; SKEL_OUT=DIR writes each skeleton
+//! there as NAME.tgf).
 //! Prints per model: faces, time (best of `RUNS`, default 1), nodes, branches, leaves, branching
 //! nodes, nodes outside, edges leaving the mesh (31 winding-number samples per edge), then the tip
 //! table: reference tips (`cagelab_testkit::tips`, tube / sheet), tip recall, leaf precision,
@@ -64,6 +65,9 @@ fn main() {
             s = Some(sk);
         }
         let s = s.unwrap();
+        if let Ok(dir) = std::env::var("SKEL_OUT") {
+            cagelab_skeleton::io::write_path(&s, &format!("{dir}/{name}.tgf")).unwrap();
+        }
         let t1 = Instant::now();
         let _ = cagelab_skeleton::radius::radii(&s, &q);
         let rad = t1.elapsed().as_secs_f64() * 1e3;
@@ -108,7 +112,8 @@ fn tip_row(name: &str, mesh: &cagelab_mesh::TriMesh, q: &MeshQuery, s: &cagelab_
         for t in &reference.tips {
             let near = leaves.iter().map(|l| (*l - t.position).length()).fold(f64::INFINITY, f64::min);
             println!(
-                "  {name} tip {:.3?} P/limb {:.1} limb {:.4} r {:.4} sheet {:.2}{} nearest leaf {:.2} r ({:.3} diag)",
+                "  {name} tip{} {:.3?} P/limb {:.1} limb {:.4} r {:.4} sheet {:.2}{} nearest leaf {:.2} r ({:.3} diag)",
+                if sc.missed.contains(&t.position) { " MISSED" } else { "" },
                 t.position, t.prominence / t.limb_radius, t.limb_radius / diag, t.radius / diag, t.sheetness,
                 if t.sheet { " SHEET" } else { "" }, near / t.radius, near / diag
             );

@@ -133,12 +133,30 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     // rounds of finer grids and grafts that keep a tip's way in from a stretch or past the box
     // 117 and 152 of 186 (82 %); after the reference's fix for the farthest point (the bunny's
     // lower back is a sheet tip now) 116 of 148 and 153 of 186; with fair shares of the fine
-    // cells 117 of 148 and 157 of 188 (84 %). Floors a little under the present figures catch
-    // a regression.
+    // cells 117 of 148 and 157 of 188 (84 %); with sheet fans collapsed (auto::sheet) 117 of
+    // 148 and 155 of 180 (86 %). Floors a little under the present figures catch a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
         "all: {reached_all} of {tips_all} tips reached, {precise_all} of {leaves_all} leaves near a tip ({:.0} %)",
         100.0 * precision
     );
-    assert!(reached_all >= 112 && precision >= 0.81, "{reached_all} tips reached, precision {precision:.2}");
+    assert!(reached_all >= 114 && precision >= 0.85, "{reached_all} tips reached, precision {precision:.2}");
+}
+
+#[test]
+fn a_flat_ear_gets_one_branch() {
+    // the elephant's ears are sheets (the reference marks their tips as such) hanging beside the
+    // head at |x| > 12, y > 60 (the head and trunk lie within |x| < 12; the legs below y = 50);
+    // thinning turns each into a fan of branches from the head: 3 leaves per ear without auto::sheet
+    let mesh = cagelab_mesh::io::read_path(format!("{DATA}/meshes/elephant.obj")).unwrap();
+    let (s, _) = skeleton(&mesh, "elephant");
+    let reference = tips::find(&mesh, &Default::default());
+    let ear_tips = reference.tips.iter().filter(|t| t.sheet && t.position.x.abs() > 12.0 && t.position.y > 60.0).count();
+    assert_eq!(ear_tips, 2, "the reference finds both ears as sheets");
+    let lv = leaves(&s);
+    let per_ear = [-1.0, 1.0].map(|side: f64| lv.iter().filter(|l| side * l.x > 12.0 && l.y > 60.0).count());
+    println!("elephant: {} leaves, in the ears {per_ear:?}", lv.len());
+    assert!(per_ear.iter().all(|&c| c <= 1), "an ear with more than one leaf: {per_ear:?}");
+    let sc = reference.score(&lv);
+    assert_eq!(sc.reached, sc.tips, "every tube tip (feet, trunk) keeps its leaf");
 }

@@ -29,15 +29,18 @@
 //!    within its normal plane while the distance grows (a few mean-shift passes onto the ridge).
 //! 6. **Radii and safety** : r(p) = exact distance to the mesh ([`crate::radius`]); a node whose
 //!    winding number is ≤ 0.5 or whose distance is 0 falls back to its voxel centre.
-//! 7. **Resolution that follows the shape** ([`refine`]): skin that no ball of the
+//! 7. **Sheet fans** ([`sheet`]): a big part next to a flat one (a head beside an elephant's ear)
+//!    sends several branches into it; those heading the same way through the same flat part
+//!    become the one reaching farthest.
+//! 8. **Resolution that follows the shape** ([`refine`]): skin that no ball of the
 //!    skeleton comes near (a hand's fingers, a foot's toes thinner than a voxel) is skeletonised
 //!    again on a grid over its bounding box, with ~4 cells across its thin end (2–16× finer), and
 //!    the new branches that stick out are grafted on; sheets (wider than 3 radii across) are not.
 //!    Skin still uncovered goes again on grids at least 4×, then 8× finer than the coarse one.
-//! 8. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
+//! 9. **Tips reached** ([`reach`]): thinning loses the end of a limb thinner than ~2 voxels;
 //!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
 //!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
-//! 9. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
+//! 10. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
 //!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
 //!    thinning merged, and is rerouted through the solid by a local lattice search
 //!    ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
@@ -55,6 +58,7 @@ pub mod graph;
 pub mod reach;
 pub mod refine;
 pub mod reroute;
+pub mod sheet;
 pub mod thin;
 pub mod voxelize;
 
@@ -93,11 +97,14 @@ pub struct AutoOptions {
     /// Skeletonise the thin parts the voxels miss (skin no ball of the skeleton comes near) again
     /// on finer grids over their bounding boxes, and graft their branches ([`refine`]). Default on.
     pub refine: bool,
+    /// Collapse the fans of branches thinning leaves on a flat part (an elephant's ear: several
+    /// branches from the head into one ear) to the one reaching farthest ([`sheet`]). Default on.
+    pub sheets: bool,
 }
 
 impl Default for AutoOptions {
     fn default() -> Self {
-        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6, protrude: 1.5, reach_tips: true, refine: true }
+        AutoOptions { resolution: 96, prune: 1.5, merge: 0.75, spacing: 0.5, smooth_iters: 4, extend_leaves: 1.0, collapse_thin: 0.6, center_iters: 6, protrude: 1.5, reach_tips: true, refine: true, sheets: true }
     }
 }
 
@@ -230,6 +237,9 @@ pub fn skeletonize_with(
     }
     s.radii = Some(radii);
     trim_thin_tips(&mut s, &inside, 0.25 * h);
+    if opts.sheets {
+        sheet::collapse_sheets(&mut s, q);
+    }
     // nodes from here on (tip walks, inside repairs) are centred on the ridge at the end
     let before = s.nodes.len();
     if opts.refine {
@@ -521,16 +531,24 @@ fn trim_thin_tips(s: &mut Skeleton, inside: &[bool], min_r: f64) {
             }
         }
     }
+    keep_nodes(s, &keep);
+}
+
+/// Keeps the nodes of `s` with `keep[i]` (#N) and the edges between them; radii follow.
+pub(crate) fn keep_nodes(s: &mut Skeleton, keep: &[bool]) {
     if keep.iter().all(|&k| k) {
         return;
     }
+    let r = s.radii.clone();
     let mut map = vec![u32::MAX; s.nodes.len()];
     let (mut nodes, mut radii) = (Vec::new(), Vec::new());
     for i in 0..s.nodes.len() {
         if keep[i] {
             map[i] = nodes.len() as u32;
             nodes.push(s.nodes[i]);
-            radii.push(r[i]);
+            if let Some(r) = &r {
+                radii.push(r[i]);
+            }
         }
     }
     let edges = s
@@ -539,5 +557,5 @@ fn trim_thin_tips(s: &mut Skeleton, inside: &[bool], min_r: f64) {
         .filter(|e| keep[e[0] as usize] && keep[e[1] as usize])
         .map(|e| [map[e[0] as usize], map[e[1] as usize]])
         .collect();
-    *s = Skeleton { nodes, edges, radii: Some(radii) };
+    *s = Skeleton { nodes, edges, radii: r.map(|_| radii) };
 }
