@@ -366,8 +366,24 @@ fn cut(
             }
         }
         let made = par::map(&todo, |&i| section::section(field, i as u32, &nodes[i], so));
+        // a leaf at the very end of a thin tip can leave no room for a section (every seed's
+        // trace leaves the field's volume there): it moves inward as a touching one does
+        let mut retry = Vec::new();
         for (&i, s) in todo.iter().zip(made) {
-            cache.insert(key(&nodes[i]), s?);
+            match (s, nodes[i].kind) {
+                (Ok(s), _) => {
+                    cache.insert(key(&nodes[i]), s);
+                }
+                (Err(e), ControlKind::Leaf(v)) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => retry.push((v, e)),
+                (Err(e), _) => return Err(e),
+            }
+        }
+        if !retry.is_empty() {
+            for (v, e) in retry {
+                *leaf_steps.entry(v).or_insert(0) += 1;
+                warnings.push(format!("{e} Leaf node {}'s section moved inward", v + 1));
+            }
+            continue;
         }
         progress("sections", 0.7);
         let mut sections = Vec::with_capacity(nodes.len());

@@ -133,8 +133,9 @@ fn tip_recall_and_leaf_precision_on_the_shared_meshes() {
     // rounds of finer grids and grafts that keep a tip's way in from a stretch or past the box
     // 117 and 152 of 186 (82 %); after the reference's fix for the farthest point (the bunny's
     // lower back is a sheet tip now) 116 of 148 and 153 of 186; with fair shares of the fine
-    // cells 117 of 148 and 157 of 188 (84 %); with sheet fans collapsed (auto::sheet) 117 of
-    // 148 and 155 of 180 (86 %). Floors a little under the present figures catch a regression.
+    // cells 117 of 148 and 157 of 188 (84 %); with sheet fans collapsed (auto::sheet) and tip
+    // walks down to 1e-4 of the diagonal 118 of 148 and 156 of 180 (87 %). Floors a little under
+    // the present figures catch a regression.
     let precision = precise_all as f64 / leaves_all as f64;
     println!(
         "all: {reached_all} of {tips_all} tips reached, {precise_all} of {leaves_all} leaves near a tip ({:.0} %)",

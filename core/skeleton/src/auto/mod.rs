@@ -246,7 +246,7 @@ pub fn skeletonize_with(
         refine::refine_thin_parts(&mut s, mesh, q, h, opts);
     }
     if opts.reach_tips {
-        reach::reach_tips(&mut s, q, opts.spacing.max(0.1), 1e-3 * diag);
+        reach::reach_tips(&mut s, q, opts.spacing.max(0.1), 1e-4 * diag);
     }
     keep_edges_inside(&mut s, q, h);
     centre_new_nodes(&mut s, q, before);
