@@ -18,29 +18,45 @@ use cagelab_mesh::query::MeshQuery;
 /// per component, cycles are left alone). Returns how many nodes were removed.
 pub fn collapse_sheets(s: &mut Skeleton, q: &MeshQuery) -> usize {
     let n0 = s.nodes.len();
+    let mut adj = s.adjacency();
+    let mut sheet: Vec<Option<bool>> = vec![None; n0];
     // one change at a time, then look again: removing a fan changes the subtrees above it
     for _ in 0..64 {
-        let Some(remove) = one_fan(s, q) else { break };
-        let keep: Vec<bool> = (0..s.nodes.len()).map(|i| !remove[i]).collect();
+        // the flags (8 rays a node) are kept across rounds, taken again only where a node's
+        // degree changed (a branching node that lost a branch)
+        for (i, f) in sheet.iter_mut().enumerate() {
+            if f.is_none() {
+                *f = Some(is_sheet_node(s, q, &adj, i));
+            }
+        }
+        let flags: Vec<bool> = sheet.iter().map(|f| f.unwrap_or(false)).collect();
+        let Some(remove) = one_fan(s, q, &adj, &flags) else { break };
+        let keep: Vec<bool> = remove.iter().map(|&r| !r).collect();
+        let degree: Vec<usize> = adj.iter().map(Vec::len).collect();
+        let (old, kept): (Vec<usize>, Vec<Option<bool>>) =
+            (0..keep.len()).filter(|&i| keep[i]).map(|i| (i, sheet[i])).unzip();
         super::keep_nodes(s, &keep);
+        adj = s.adjacency();
+        sheet = kept;
+        for (k, &i) in old.iter().enumerate() {
+            if adj[k].len() != degree[i] {
+                sheet[k] = None;
+            }
+        }
     }
     n0 - s.nodes.len()
 }
 
-/// Per node of `s` (adjacency `adj`): whether it lies on a sheet — the part across its branch is
-/// wider than `SHEET` radii. Branching nodes have no branch direction and are not.
-fn sheet_nodes(s: &Skeleton, q: &MeshQuery, adj: &[Vec<u32>]) -> Vec<bool> {
-    let r = s.radii.as_ref().expect("radii");
-    (0..s.nodes.len())
-        .map(|i| {
-            let t = match adj[i].len() {
-                1 => s.nodes[i] - s.nodes[adj[i][0] as usize],
-                2 => s.nodes[adj[i][1] as usize] - s.nodes[adj[i][0] as usize],
-                _ => return false,
-            };
-            reach::half_width(q, s.nodes[i], t) > super::refine::SHEET * r[i].max(1e-300)
-        })
-        .collect()
+/// Whether node `i` of `s` (adjacency `adj`) lies on a sheet: the part across its branch is wider
+/// than `SHEET` radii. Branching nodes have no branch direction and are not.
+fn is_sheet_node(s: &Skeleton, q: &MeshQuery, adj: &[Vec<u32>], i: usize) -> bool {
+    let Some(r) = s.radii.as_ref() else { return false };
+    let t = match adj[i].len() {
+        1 => s.nodes[i] - s.nodes[adj[i][0] as usize],
+        2 => s.nodes[adj[i][1] as usize] - s.nodes[adj[i][0] as usize],
+        _ => return false,
+    };
+    reach::half_width(q, s.nodes[i], t) > super::refine::SHEET * r[i].max(1e-300)
 }
 
 /// The subtrees hanging from branching node `j`, one per neighbour; `None` when a cycle runs
@@ -75,17 +91,16 @@ fn subtrees(s: &Skeleton, adj: &[Vec<u32>], sheet: &[bool], j: usize) -> Option<
     Some(subs)
 }
 
-/// The nodes to remove for the first sheet fan found, or `None`.
-fn one_fan(s: &Skeleton, q: &MeshQuery) -> Option<Vec<bool>> {
+/// The nodes to remove for the first sheet fan found in `s` (adjacency `adj`, sheet flags
+/// `sheet`: #N), or `None`.
+fn one_fan(s: &Skeleton, q: &MeshQuery, adj: &[Vec<u32>], sheet: &[bool]) -> Option<Vec<bool>> {
     let n = s.nodes.len();
-    let adj = s.adjacency();
-    let sheet = sheet_nodes(s, q, &adj);
     for j in 0..n {
         if adj[j].len() < 3 {
             continue;
         }
         let pj = s.nodes[j];
-        let Some(subs) = subtrees(s, &adj, &sheet, j) else { continue };
+        let Some(subs) = subtrees(s, adj, sheet, j) else { continue };
         let mut sheets: Vec<usize> = (0..subs.len()).filter(|&k| subs[k].is_sheet).collect();
         // j inside the sheet (most of its neighbours are sheet nodes): its branches fan out in
         // the sheet's plane at any angle; j on a body: only branches heading the same way
