@@ -41,10 +41,10 @@
 //!    each leaf walks on along the ridge of the exact distance, steps `spacing × r`, until the
 //!    skin ahead is ~1 r away — the resolution follows the shape there, not the voxels.
 //! 10. **Edges inside**: an edge that crosses a triangle gets a node in the middle of the part
-//!    (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
-//!    thinning merged, and is rerouted through the solid by a local lattice search
-//!    ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
-//!    spanning forest for the same reason (unless they hold a component together).
+//!     (a chord cutting a bend); one that still crosses joins two parts closer than a voxel, which
+//!     thinning merged, and is rerouted through the solid by a local lattice search
+//!     ([`reroute`]). Voxel-graph links whose centres straddle the skin are dropped before the
+//!     spanning forest for the same reason (unless they hold a component together).
 //!
 //! Mean-curvature-flow contraction (Tagliasacchi 2012) gives nicer curves but needs a
 //! well-conditioned Laplacian solve per iteration and remeshing, and can stall on thin parts;

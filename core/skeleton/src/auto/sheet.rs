@@ -118,11 +118,11 @@ fn one_fan(s: &Skeleton, q: &MeshQuery, adj: &[Vec<u32>], sheet: &[bool]) -> Opt
             let da = (s.nodes[subs[head].far] - pj).normalize_or_zero();
             let mut group = vec![head];
             for b in a + 1..sheets.len() {
-                let db = (s.nodes[subs[sheets[b]].far] - pj).normalize_or_zero();
                 let k = sheets[b];
+                let db = (s.nodes[subs[k].far] - pj).normalize_or_zero();
                 if !used[b] && (inner || da.dot(db) > 0.5) && same_part(s, q, &subs[head].nodes, &subs[k].nodes) {
                     used[b] = true;
-                    group.push(sheets[b]);
+                    group.push(k);
                 }
             }
             if group.len() < 2 {
