@@ -5,7 +5,7 @@
 import type { CameraInput, PoseInput, Viewer } from '../pkg/cagelab_web.js';
 import type { Mode } from './app/store';
 
-export type Hints = { set(text: string): void; idle(): void };
+export type Hints = { set(text: string): void; idle(): void; enter(text: string): void };
 
 export type { Mode };
 
@@ -99,7 +99,7 @@ export class Viewport {
     canvas.addEventListener('pointercancel', (e) => this.onUp(e));
     canvas.addEventListener('wheel', (e) => this.onWheel(e), { passive: false });
     canvas.addEventListener('dblclick', () => this.onFrameRequest());
-    canvas.addEventListener('pointerenter', () => this.hints.set(this.idleHint()));
+    canvas.addEventListener('pointerenter', () => this.hints.enter(this.idleHint()));
   }
 
   idleHint(): string {

@@ -15,7 +15,7 @@ vi.mock('../src/app/load', () => ({ restoreCage: () => {} }));
 vi.mock('../src/app/ui', () => ({
   $: () => ({ value: '' }),
   showMessage: (t: string) => h.messages.push(t),
-  hints: { set: (t: string) => h.hints.push(t), idle: () => {} },
+  hints: { set: (t: string) => h.hints.push(t), idle: () => {}, enter: () => {} },
 }));
 h.app = { store: null as unknown as Store, viewer: null, viewer2: null, viewport: null, viewport2: null };
 

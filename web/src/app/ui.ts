@@ -32,11 +32,22 @@ export function hideMessage(): void {
   $('message').hidden = true;
 }
 
-/** The status-bar hint. `idle` shows the active tool's hint (set by the viewport), or what to do first. */
+/** How long a hint stays before the pointer entering the canvas may replace it (ms): a report such
+ *  as "Binding cancelled." must stay readable when the busy overlay over the canvas goes. */
+const HINT_HOLD_MS = 4000;
+let hintSetAt = -Infinity;
+
+/** The status-bar hint. `idle` shows the active tool's hint (set by the viewport), or what to do
+ *  first; `enter` shows the tool's hint when the pointer enters the canvas, unless a hint was set
+ *  in the last HINT_HOLD_MS. */
 export const hints = {
   idleText: (): string => 'Drop a mesh here, or pick a sample.',
   set(text: string): void {
+    hintSetAt = performance.now();
     $('status-hint').textContent = text;
+  },
+  enter(text: string): void {
+    if (performance.now() - hintSetAt >= HINT_HOLD_MS) hints.set(text);
   },
   idle(): void {
     $('status-hint').textContent = hints.idleText();
