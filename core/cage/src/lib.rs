@@ -322,6 +322,10 @@ fn cut(
 ) -> Result<Cut, CageError> {
     let mut skip = vec![false; bending.len()];
     let mut leaf_steps: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    // a leaf's section moves inward (10 % of the gap to its neighbour per step) at most this often,
+    // whether it touched another section or found no room at the tip
+    const MAX_LEAF_STEPS: u32 = 5;
+    let can_step = |steps: &std::collections::HashMap<u32, u32>, v: u32| steps.get(&v).copied().unwrap_or(0) < MAX_LEAF_STEPS;
     loop {
         progress("control nodes", 0.1);
         let kept: Vec<usize> = (0..bending.len()).filter(|&i| !skip[i]).collect();
@@ -374,7 +378,7 @@ fn cut(
                 (Ok(s), _) => {
                     cache.insert(key(&nodes[i]), s);
                 }
-                (Err(e), ControlKind::Leaf(v)) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => retry.push((v, e)),
+                (Err(e), ControlKind::Leaf(v)) if can_step(&leaf_steps, v) => retry.push((v, e)),
                 (Err(e), _) => return Err(e),
             }
         }
@@ -417,7 +421,7 @@ fn cut(
             None => {
                 let leaf = touching.iter().find_map(|&(i, j)| {
                     [j, i].into_iter().find_map(|k| match nodes[k].kind {
-                        ControlKind::Leaf(v) if leaf_steps.get(&v).copied().unwrap_or(0) < 5 => Some((v, i, j)),
+                        ControlKind::Leaf(v) if can_step(&leaf_steps, v) => Some((v, i, j)),
                         _ => None,
                     })
                 });
