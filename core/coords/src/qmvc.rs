@@ -61,7 +61,7 @@ pub(crate) fn qmvc_into(cage: &Cage, points: &[DVec3], rows: Range<usize>, out: 
     check_input(cage, points.len(), &rows)?;
     let qc = QmvcCage::new(cage);
     let nc = cage.num_vertices();
-    let mut s = Scratch { u: vec![DVec3::ZERO; nc], d: vec![0.0; nc] };
+    let mut s = Scratch { u: vec![DVec3::ZERO; nc], d: vec![0.0; nc], atan_k: lanes::AtanK::new() };
     for_blocks(rows, nc, 1, out, progress, |first, _, row| qc.point(points[first], row, &mut s));
     Ok(())
 }
@@ -78,6 +78,9 @@ pub struct QmvcCage {
 struct Scratch {
     u: Vec<DVec3>,
     d: Vec<f64>,
+    /// atan's constants, built once per call: V8 rebuilds a v128 constant on every use inside
+    /// a loop (MVC's kernel 268 -> 222 ms in Chromium when hoisted the same way).
+    atan_k: lanes::AtanK,
 }
 
 /// What one face contributes.
@@ -202,7 +205,7 @@ impl QmvcCage {
         for k in [0, 2] {
             let c = [u[k].cross(u[k + 1]), u[k + 1].cross(u[(k + 2) % 4])];
             let sn = V::new(c[0].length(), c[1].length());
-            let th = lanes::atan2_pos(sn, V::new(u[k].dot(u[k + 1]), u[k + 1].dot(u[(k + 2) % 4]))).to_array();
+            let th = lanes::atan2_pos_k(sn, V::new(u[k].dot(u[k + 1]), u[k + 1].dot(u[(k + 2) % 4])), &s.atan_k).to_array();
             for (l, &snl) in sn.to_array().iter().enumerate() {
                 if snl > 0.0 {
                     m += c[l] * (0.5 * th[l] / snl);
@@ -501,7 +504,7 @@ fn fan_integrals(
         let (bx, by, bz) = (lane(|v| v.x, 1), lane(|v| v.y, 1), lane(|v| v.z, 1));
         let (cx, cy, cz) = (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx);
         let sn = (cx * cx + cy * cy + cz * cz).sqrt();
-        let th = lanes::atan2_pos(sn, ax * bx + ay * by + az * bz);
+        let th = lanes::atan2_pos_k(sn, ax * bx + ay * by + az * bz, &s.atan_k);
         let (nx, ny, nz) = ((cx / sn).to_array(), (cy / sn).to_array(), (cz / sn).to_array());
         let (sn, th) = (sn.to_array(), th.to_array());
         for l in 0..2 {
