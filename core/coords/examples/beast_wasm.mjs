@@ -14,7 +14,7 @@ export const readObj = (p) => {
 };
 
 /** The wasm exports and the beast's rows a..b (default all) and cage in its memory; `bind(kind, n)`
- *  binds the first n of those rows (kind 0 mvc_reference, 1 mvc, 2 green) and returns the checksum. */
+ *  binds the first n of those rows (kind 0 mvc_reference, 1 mvc, 2 green, 3 qmvc in beast_cage_poly) and returns the checksum. */
 export async function beastInWasm(wasmPath, data, a = 0, b = Infinity) {
   const mesh = readObj(`${data}/meshes/beast.obj`);
   const cage = readObj(`${data}/cages/beast_cage.obj`);
@@ -28,5 +28,11 @@ export async function beastInWasm(wasmPath, data, a = 0, b = Infinity) {
   const rows = mesh.v.slice(3 * a, 3 * Math.min(b, mesh.v.length / 3));
   const np = rows.length / 3, nv = cage.v.length / 3, nt = cage.f.length / 3;
   const pp = put(rows, Float64Array), cp = put(cage.v, Float64Array), tp = put(cage.f, Uint32Array);
-  return { e, np, nv, nt, points: mesh.v.length / 3, bind: (kind, n) => e.bind(kind, pp, n, cp, nv, tp, nt) };
+  // The quad cage for QMVC (polygons as they are in the file).
+  const poly = readFileSync(`${data}/cages/beast_cage_poly.obj`, "utf8").split("\n").map((l) => l.trim().split(/\s+/));
+  const qv = poly.filter((t) => t[0] === "v").flatMap((t) => [+t[1], +t[2], +t[3]]);
+  const faces = poly.filter((t) => t[0] === "f").map((t) => t.slice(1).map((x) => +x.split("/")[0] - 1));
+  const qp = put(qv, Float64Array), qi = put(faces.flat(), Uint32Array), qs = put(faces.map((f) => f.length), Uint32Array);
+  const bindQmvc = (n) => e.bind_qmvc(pp, n, qp, qv.length / 3, qi, qs, faces.length);
+  return { e, np, nv, nt, points: mesh.v.length / 3, bind: (kind, n) => (kind === 3 ? bindQmvc(n) : e.bind(kind, pp, n, cp, nv, tp, nt)) };
 }

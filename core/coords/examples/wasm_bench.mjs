@@ -25,6 +25,10 @@ console.log(`bind MVC optimised: ${to.toFixed(0)} ms wall, ${co.toFixed(0)} ms C
 const gn = Math.min(np, +(greenN ?? np));
 const [tg, , cg] = time(2, gn, runs);
 console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms wall, ${cg.toFixed(0)} ms CPU${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);
+if (process.env.QMVC) {
+  const [tq, sq, cq] = time(3, np, runs);
+  console.log(`bind QMVC (beast_cage_poly): ${tq.toFixed(0)} ms wall, ${cq.toFixed(0)} ms CPU (checksum ${sq.toFixed(6)})`);
+}
 e.deform_frames(100000, 200, 0, 0); // setup
 for (const [mode, what] of [[0, "full product"], [1, "delta, 10 handles moved"]]) {
   const frames = 20, t0 = performance.now();

@@ -38,6 +38,32 @@ pub unsafe extern "C" fn bind(kind: u32, pts: *const f64, np: usize, cv: *const 
     }
 }
 
+/// QMVC of the `np` points in the cage of `nv` vertices and `nf` polygons (`sizes[f]` corners each,
+/// `idx` their corners in order). Returns the sum of all weights or −1 on error.
+///
+/// # Safety
+/// The pointers must point to `np`×3 / `nv`×3 f64, `nf` u32 sizes and sum(sizes) u32 corners.
+#[no_mangle]
+pub unsafe extern "C" fn bind_qmvc(pts: *const f64, np: usize, cv: *const f64, nv: usize, idx: *const u32, sizes: *const u32, nf: usize) -> f64 {
+    let p = std::slice::from_raw_parts(pts, np * 3);
+    let c = std::slice::from_raw_parts(cv, nv * 3);
+    let sz = std::slice::from_raw_parts(sizes, nf);
+    let corners = std::slice::from_raw_parts(idx, sz.iter().map(|&k| k as usize).sum());
+    let points: Vec<DVec3> = p.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let pos: Vec<DVec3> = c.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let mut polys = Vec::with_capacity(nf);
+    let mut at = 0;
+    for &k in sz {
+        polys.push(corners[at..at + k as usize].to_vec());
+        at += k as usize;
+    }
+    let Ok(cage) = Cage::new(pos, polys) else { return -1.0 };
+    match cagelab_coords::qmvc::qmvc(&cage, &points, &mut |_| {}) {
+        Ok(w) => w.iter().sum(),
+        Err(_) => -1.0,
+    }
+}
+
 /// Runs `frames` full f32 products of a rows×cols random weight matrix; returns a checksum.
 /// (The JS side times it.) `mode` 0: full product, 1: delta update of 10 columns.
 #[no_mangle]
