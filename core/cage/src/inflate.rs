@@ -45,6 +45,7 @@
 use crate::side::Sides;
 use crate::validity::{self, check, Mirror, ValidityOptions, ValidityReport};
 use crate::Cage;
+use crate::box_tree::BoxTree;
 use cagelab_mesh::minmax::{min, vmax, vmin};
 use cagelab_mesh::query::MeshQuery;
 use cagelab_mesh::DVec3;
@@ -351,12 +352,17 @@ pub fn inflate(
             .map(|t| swept_box(t, &old, &pos))
             .collect();
         let union = union_box(&boxes);
+        let tree = BoxTree::new(&boxes);
         for (s, &x) in slack.iter_mut().zip(&points) {
             if *s <= 0.0 || box_distance(x, union) - target >= *s {
                 continue;
             }
-            let d = boxes.iter().map(|&b| box_distance(x, b)).fold(f64::INFINITY, min);
-            *s = min(*s, d - target);
+            // Only a box nearer than s + target lowers the budget (a hair more, so that rounding
+            // in d − target cannot hide one): the same budgets as the scan over every box.
+            let bound = (*s + target) * (1.0 + 1e-9) + f64::MIN_POSITIVE;
+            if let Some(d) = tree.min_distance_below(x, bound) {
+                *s = min(*s, d - target);
+            }
         }
         log.push((pushes.len(), moved));
         if log.len() > opts.patience {

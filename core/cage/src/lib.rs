@@ -31,6 +31,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod assemble;
+pub mod box_tree;
 pub mod branch_joint;
 pub mod control_nodes;
 pub mod disjoint;

@@ -150,17 +150,26 @@ pub fn padded_box(pts: &[DVec3]) -> (DVec3, DVec3) {
 pub fn self_intersections(cage: &Cage, only: Option<&[bool]>) -> Vec<[u32; 2]> {
     let q = MeshQuery::new(&cage.trimesh());
     let mut out = Vec::new();
+    let flagged = |t: usize| only.is_none_or(|f| f[t]);
     for i in 0..cage.triangles.len() {
+        // Each meeting pair is found from both sides (both boxes hold a common point), so it is
+        // taken from a flagged side only: from the lower one when both are (the inflation's steps
+        // flag a few triangles; querying the others' boxes was a fifth of cow's time).
+        if !flagged(i) {
+            continue;
+        }
         let ti = tri(cage, i);
         let (lo, hi) = padded_box(&ti);
         for j in q.triangles_intersecting_box(lo, hi) {
             let j = j as usize;
-            // Each meeting pair is found from both sides (both boxes hold a common point).
-            if j <= i || !only.is_none_or(|f| f[i] || f[j]) {
+            if j == i || (j < i && flagged(j)) {
                 continue;
             }
-            if adjacent_triangles_meet(cage.triangles[i], ti, cage.triangles[j], tri(cage, j)) {
-                out.push([i.min(j) as u32, i.max(j) as u32]);
+            // The lower triangle first, as the test always had it (degenerate triangles aside,
+            // the exact test does not depend on the order).
+            let (a, b) = (i.min(j), i.max(j));
+            if adjacent_triangles_meet(cage.triangles[a], tri(cage, a), cage.triangles[b], tri(cage, b)) {
+                out.push([a as u32, b as u32]);
             }
         }
     }
