@@ -59,7 +59,7 @@ fn main() {
 }
 
 /// The defaults, with the field's settings overridable for experiments: CAGE_FIELD_TOL,
-/// CAGE_FIELD_MAXU (coarse unknowns), CAGE_FIELD_CPR (cells per radius).
+/// CAGE_FIELD_MAXU (coarse unknowns), CAGE_FIELD_CPR (cells per radius), CAGE_PATIENCE (the inflation's).
 fn options() -> AutoOptions {
     let mut o = AutoOptions::default();
     let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
@@ -71,6 +71,9 @@ fn options() -> AutoOptions {
     }
     if let Some(c) = env("CAGE_FIELD_CPR") {
         o.field.cells_per_radius = c;
+    }
+    if let Some(p) = env("CAGE_PATIENCE") {
+        o.inflate.patience = p as usize;
     }
     o
 }

@@ -17,7 +17,7 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
-    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none, CAGE_SKEL_REFINE=on, CAGE_STUB override the defaults.
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none, CAGE_SKEL_REFINE=on, CAGE_STUB, CAGE_MERGE, CAGE_STRAIGHT=off, CAGE_COARSE, CAGE_UNKNOWNS, CAGE_SHEETS=on, CAGE_SKEL=FILE override the defaults.
     let env = |k: &str| std::env::var(k).ok();
     if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
         opts.base.sides = n;
@@ -62,11 +62,32 @@ fn main() {
     if let Some(k) = env("CAGE_ROUNDS").and_then(|v| v.parse().ok()) {
         opts.fallback_rounds = k;
     }
+    if let Some(k) = env("CAGE_MERGE").and_then(|v| v.parse().ok()) {
+        opts.merge_rounds = k;
+    }
+    if env("CAGE_STRAIGHT").as_deref() == Some("off") {
+        opts.straight_rung = false;
+    }
+    if let Some(k) = env("CAGE_COARSE").and_then(|v| v.parse().ok()) {
+        opts.coarse_field_unknowns = k;
+    }
+    if let Some(k) = env("CAGE_UNKNOWNS").and_then(|v| v.parse().ok()) {
+        opts.field.max_unknowns = k;
+    }
+    if env("CAGE_SHEETS").as_deref() == Some("on") {
+        opts.skeleton.sheets = true;
+    }
+    if let Some(p) = env("CAGE_SKEL") {
+        let s = cagelab_skeleton::io::read_path(&p).unwrap();
+        let q = MeshQuery::new(&mesh);
+        opts.given_skeleton = Some(cagelab_skeleton::radius::resample_by_radius(&s, &q, 0.5, mesh.bbox_diagonal() / 400.0).unwrap());
+    }
     let r = match auto_cage(&mesh, &opts, &mut |_, _| {}, &|| false) {
         Ok(r) => r,
         Err(e) => return println!("{name}: {e}"),
     };
     let q = MeshQuery::new(&mesh);
+    cagelab_skeleton::io::write_path(&r.skeleton, format!("{dir}/{name}_skel.tgf")).unwrap();
     for (tag, c) in [("base", &r.base.cage), ("pre", &r.pre_inflated), ("final", &r.cage)] {
         std::fs::write(format!("{dir}/{name}_{tag}.obj"), c.to_obj()).unwrap();
         println!("{tag}: {}", check(c, &q, &ValidityOptions::default()).summary());
