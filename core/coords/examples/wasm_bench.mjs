@@ -25,6 +25,12 @@ console.log(`bind MVC optimised: ${to.toFixed(0)} ms wall, ${co.toFixed(0)} ms C
 const gn = Math.min(np, +(greenN ?? np));
 const [tg, , cg] = time(2, gn, runs);
 console.log(`bind Green (${gn} points): ${tg.toFixed(0)} ms wall, ${cg.toFixed(0)} ms CPU${gn < np ? ` (≈ ${(tg * np / gn).toFixed(0)} ms for all)` : ""}`);
+if (process.env.COLUMNS) {
+  for (const [k, what] of [[4, "MVC"], [5, "Green"]]) {
+    const [t, , c] = time(k, np, runs);
+    console.log(`bind ${what} as the app's workers do (f32 columns): ${t.toFixed(0)} ms wall, ${c.toFixed(0)} ms CPU`);
+  }
+}
 if (process.env.QMVC) {
   const [tq, sq, cq] = time(3, np, runs);
   console.log(`bind QMVC (beast_cage_poly): ${tq.toFixed(0)} ms wall, ${cq.toFixed(0)} ms CPU (checksum ${sq.toFixed(6)})`);

@@ -4,7 +4,7 @@
 //! `node core/coords/examples/wasm_bench.mjs <path to wasm_bench.wasm> <shared data dir>`.
 //! No bindings: the page-side harness copies positions into linear memory through `alloc`.
 
-use cagelab_coords::{green, mvc, Cage};
+use cagelab_coords::{bind_rows_columns, green, mvc, Cage, CoordsKind};
 use glam::DVec3;
 
 /// Allocates `n` bytes (8-aligned) that the caller fills; never freed (bench only).
@@ -14,7 +14,7 @@ pub extern "C" fn alloc(n: usize) -> *mut u8 {
     Box::leak(v.into_boxed_slice()).as_mut_ptr() as *mut u8
 }
 
-/// kind 0: mvc_reference, 1: mvc, 2: green. Returns the sum of all weights (a checksum) or −1 on error.
+/// kind 0: mvc_reference, 1: mvc, 2: green, 4 / 5: mvc / green as the app's workers bind (f32 columns). Returns the sum of all weights (a checksum) or −1 on error.
 ///
 /// # Safety
 /// The pointers must point to `np`×3 / `nv`×3 f64 and `nt`×3 u32 values written by the caller.
@@ -27,9 +27,13 @@ pub unsafe extern "C" fn bind(kind: u32, pts: *const f64, np: usize, cv: *const 
     let pos: Vec<DVec3> = c.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
     let polys: Vec<Vec<u32>> = t.chunks_exact(3).map(|q| q.to_vec()).collect();
     let Ok(cage) = Cage::new(pos, polys) else { return -1.0 };
+    // 4 and 5: the app's worker path (f32 columns written tile by tile).
+    let columns = |k: CoordsKind| bind_rows_columns(k, &cage, &points, 0..points.len(), &mut |_| {}).map(|w| w.iter().map(|&x| x as f64).collect::<Vec<f64>>());
     let r = match kind {
         0 => mvc::mvc_reference(&cage, &points, &mut |_| {}),
         1 => mvc::mvc(&cage, &points, &mut |_| {}),
+        4 => columns(CoordsKind::Mvc),
+        5 => columns(CoordsKind::Green),
         _ => green::green(&cage, &points, &mut |_| {}),
     };
     match r {
