@@ -423,7 +423,9 @@ fn auto_cage_once(
     let use_proxy = opts.proxy_faces > 0 && mesh.num_faces() > opts.proxy_faces;
     let work: TriMesh = if use_proxy { proxy::decimate(mesh, opts.proxy_faces) } else { mesh.clone() };
     let full_q = MeshQuery::new(mesh);
-    let work_q = if use_proxy { MeshQuery::new(&work) } else { MeshQuery::new(mesh) };
+    // Without a proxy the skeleton's mesh is the full one: one BVH for both.
+    let proxy_q = use_proxy.then(|| MeshQuery::new(&work));
+    let work_q = proxy_q.as_ref().unwrap_or(&full_q);
     lap("proxy", &mut stage_ms);
     if cancel() {
         return Err(cancelled());
@@ -431,13 +433,13 @@ fn auto_cage_once(
     progress("skeleton", 0.05);
     let skel = match &opts.given_skeleton {
         Some(s) => s.clone(),
-        None => auto_skeleton(&work, &work_q, opts)?,
+        None => auto_skeleton(&work, work_q, opts)?,
     };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);
     let mut bn = match &opts.given_bending {
         Some(b) => b.clone(),
-        None => bending::suggest_inside(&skel, &work_q, &opts.suggest)
+        None => bending::suggest_inside(&skel, work_q, &opts.suggest)
             .map_err(|e| CageError::Bending(e.to_string().trim_end_matches('.').to_string()))?,
     };
     lap("bending", &mut stage_ms);
