@@ -182,18 +182,15 @@ pub fn self_intersections(cage: &Cage, only: Option<&[bool]>) -> Vec<[u32; 2]> {
 /// [`self_intersections`], restricts the cage triangles tested.
 pub fn mesh_crossings(cage: &Cage, mesh: &MeshQuery, only: Option<&[bool]>) -> Vec<[u32; 2]> {
     let m = mesh.mesh();
-    let box_size = 0.02 * m.bbox_diagonal();
     let mut out = Vec::new();
     for i in 0..cage.triangles.len() {
         if !only.is_none_or(|f| f[i]) {
             continue;
         }
         let ti = tri(cage, i);
-        let mut cand = Vec::new();
-        sub_boxes(ti, box_size, 0, &mut |lo, hi| cand.extend(mesh.triangles_intersecting_box(lo, hi)));
-        cand.sort_unstable();
-        cand.dedup();
-        for j in cand {
+        // One traversal with the triangle itself: a box query per piece of a large cage
+        // triangle (up to 256 pieces of 0.02 of the diagonal) was most of tightening's time.
+        for j in mesh.triangles_near_triangle(ti[0], ti[1], ti[2]) {
             if triangles_meet(ti, m.tri(j as usize)) {
                 out.push([i as u32, j]);
             }
@@ -201,21 +198,6 @@ pub fn mesh_crossings(cage: &Cage, mesh: &MeshQuery, only: Option<&[bool]>) -> V
     }
     out.sort_unstable();
     out
-}
-
-/// Calls `f(lo, hi)` with padded boxes covering triangle t: the triangle is split 1→4 until a
-/// piece's box is below `size` (at most 4 levels), so a long thin cage triangle does not pull in
-/// every mesh face of its large bounding box. Every point of t lies in some piece's box.
-fn sub_boxes(t: [DVec3; 3], size: f64, depth: usize, f: &mut dyn FnMut(DVec3, DVec3)) {
-    let (lo, hi) = padded_box(&t);
-    if depth >= 4 || (hi - lo).max_element() <= size {
-        return f(lo, hi);
-    }
-    let [a, b, c] = t;
-    let (ab, bc, ca) = ((a + b) * 0.5, (b + c) * 0.5, (c + a) * 0.5);
-    for s in [[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]] {
-        sub_boxes(s, size, depth + 1, f);
-    }
 }
 
 /// Winding numbers of `points` with respect to the cage, sign-corrected so inside ≈ +1 for

@@ -218,3 +218,37 @@ fn json_lists_are_capped_and_counts_are_not() {
     assert_eq!((out[0].as_u64(), out[JSON_LIST_CAP - 1].as_u64()), (Some(0), Some(JSON_LIST_CAP as u64 - 1)));
     assert_eq!(j["too_close"], serde_json::json!([7, 9]));
 }
+
+/// The restricted checks the inflation and tightening call after each step (`only` flags) against
+/// brute force over all pairs: self-intersections with a flagged triangle, and (cage, mesh)
+/// triangle pairs that meet for flagged cage triangles.
+#[test]
+fn flagged_checks_match_brute_force() {
+    use cagelab_cage::validity::{mesh_crossings, self_intersections};
+    let mut cage = sphere_cage(1, 1.5);
+    cage.positions[0] *= -1.2;
+    let all = brute_self_intersections(&cage);
+    let mesh = cagelab_mesh::io::read_path(data("meshes/beast.obj")).unwrap();
+    let beast = Cage::read_path(data("cages/beast_cage.obj")).unwrap();
+    let q = MeshQuery::new(&mesh);
+    let bt = cage_tris(&beast);
+    let mut pairs = Vec::new();
+    for (i, t) in bt.iter().enumerate() {
+        for f in 0..mesh.num_faces() {
+            if triangles_meet(*t, mesh.tri(f)) {
+                pairs.push([i as u32, f as u32]);
+            }
+        }
+    }
+    assert!(!pairs.is_empty() && !all.is_empty());
+    for k in [1usize, 2, 3, 7] {
+        let flags: Vec<bool> = (0..cage.triangles.len()).map(|t| t % k == 0).collect();
+        let want: Vec<[u32; 2]> = all.iter().copied().filter(|p| flags[p[0] as usize] || flags[p[1] as usize]).collect();
+        assert_eq!(self_intersections(&cage, Some(&flags)), want, "every {k}th triangle flagged");
+        let flags: Vec<bool> = (0..beast.triangles.len()).map(|t| t % k == 0).collect();
+        let want: Vec<[u32; 2]> = pairs.iter().copied().filter(|p| flags[p[0] as usize]).collect();
+        assert_eq!(mesh_crossings(&beast, &q, Some(&flags)), want, "every {k}th cage triangle flagged");
+    }
+    assert_eq!(self_intersections(&cage, None), all);
+    assert_eq!(mesh_crossings(&beast, &q, None), pairs);
+}

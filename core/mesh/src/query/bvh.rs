@@ -326,6 +326,68 @@ impl Bvh {
     }
 }
 
+impl Bvh {
+    /// Calls `f(index into tris)` for every triangle that may touch triangle (a, b, c): the nodes
+    /// whose box (padded by a relative hair) the triangle overlaps, then the leaf triangles that
+    /// overlap the triangle's padded box. Conservative: every triangle sharing a point with
+    /// (a, b, c) is among them, so an exact test after it decides. One traversal instead of a
+    /// box query per piece of a large triangle.
+    pub fn for_each_near_triangle(&self, a: DVec3, b: DVec3, c: DVec3, mut f: impl FnMut(usize)) {
+        if self.nodes.is_empty() || !(a.is_finite() && b.is_finite() && c.is_finite()) {
+            return;
+        }
+        let pad = |lo: DVec3, hi: DVec3| {
+            let p = 1e-9 * ((hi - lo).max_element() + lo.abs().max(hi.abs()).max_element()) + f64::MIN_POSITIVE;
+            ((lo + hi) * 0.5, (hi - lo) * 0.5 + DVec3::splat(p))
+        };
+        let (tc, th) = pad(vmin(vmin(a, b), c), vmax(vmax(a, b), c));
+        let (tlo, thi) = (tc - th, tc + th);
+        self.walk(|node| {
+            let n = &self.nodes[node];
+            let (nc, nh) = pad(n.lo, n.hi);
+            if !(n.lo.cmple(thi).all() && n.hi.cmpge(tlo).all() && tri_box_overlap(nc, nh, a, b, c)) {
+                return false;
+            }
+            if n.is_leaf() {
+                let s = n.start as usize;
+                for k in s..s + n.count as usize {
+                    let [p, q, r] = self.tris[k];
+                    if tri_box_overlap(tc, th, p, q, r) {
+                        f(k);
+                    }
+                }
+            }
+            true
+        });
+    }
+
+    /// Depth-first walk from the root: `enter(node)` is called for each node reached and says
+    /// whether to go on into its children (a leaf has none: `enter` handles its triangles).
+    #[inline]
+    pub(crate) fn walk(&self, mut enter: impl FnMut(usize) -> bool) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut node = 0usize;
+        loop {
+            let n = &self.nodes[node];
+            if enter(node) && !n.is_leaf() {
+                stack[sp] = n.start;
+                sp += 1;
+                node += 1;
+                continue;
+            }
+            if sp == 0 {
+                return;
+            }
+            sp -= 1;
+            node = stack[sp] as usize;
+        }
+    }
+}
+
 fn bounds(prims: &[Prim]) -> (DVec3, DVec3, DVec3, DVec3) {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);

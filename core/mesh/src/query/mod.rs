@@ -161,6 +161,13 @@ impl MeshQuery {
         });
         out
     }
+    /// Faces that may touch triangle (a, b, c), in no particular order: a superset of the faces
+    /// sharing a point with it (box tests with a relative hair of padding), for an exact test after.
+    pub fn triangles_near_triangle(&self, a: DVec3, b: DVec3, c: DVec3) -> Vec<u32> {
+        let mut out = Vec::new();
+        self.bvh.for_each_near_triangle(a, b, c, |k| out.push(self.bvh.ids[k]));
+        out
+    }
     /// Does any face overlap the closed box [lo, hi]? Stops at the first one (voxelisation).
     pub fn box_intersects_surface(&self, lo: DVec3, hi: DVec3) -> bool {
         !self.bvh.for_each_in_box(lo, hi, |_| false)

@@ -7,7 +7,7 @@
 //! The expansion is used when |y| > β·r (r = radius of the node's triangles around p̃); otherwise
 //! children are visited and leaves are summed exactly. Cost is O(log F) per query instead of O(F).
 
-use super::bvh::{Bvh, STACK};
+use super::bvh::Bvh;
 use super::solid_angle;
 use crate::DVec3;
 
@@ -176,39 +176,27 @@ fn reduce(m: &Moments, r: f64) -> WnNode {
 
 /// Winding number at `q` with accuracy parameter `beta` (expansion used beyond β·r).
 pub(crate) fn eval(bvh: &Bvh, wn: &[WnNode], q: DVec3, beta: f64) -> f64 {
-    if bvh.nodes.is_empty() {
-        return 0.0;
-    }
     let beta2 = beta * beta;
     let mut omega = 0.0;
-    let mut stack = [0u32; STACK];
-    let mut sp = 0usize;
-    let mut node = 0usize;
-    loop {
+    bvh.walk(|node| {
         let w = &wn[node];
         let y = w.center - q;
         let d2 = y.length_squared();
         let n = &bvh.nodes[node];
         if d2 > beta2 * w.r * w.r {
             omega += expansion(w, y, d2);
+            false
         } else if n.is_leaf() {
             let s = n.start as usize;
             for k in s..s + n.count as usize {
                 let [a, b, c] = bvh.tris[k];
                 omega += solid_angle(q, a, b, c);
             }
+            false
         } else {
-            stack[sp] = n.start;
-            sp += 1;
-            node += 1;
-            continue;
+            true
         }
-        if sp == 0 {
-            break;
-        }
-        sp -= 1;
-        node = stack[sp] as usize;
-    }
+    });
     omega / FOUR_PI
 }
 
