@@ -49,8 +49,12 @@ impl BoxTree {
             return None;
         }
         let mut best = bound;
-        let mut stack = vec![0u32];
-        while let Some(i) = stack.pop() {
+        // No allocation per query (one per point and step): median splits keep the depth ≤ 32.
+        let mut stack = [0u32; 64];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let i = stack[sp];
             let n = &self.nodes[i as usize];
             if box_distance(p, n.bounds) >= best {
                 continue;
@@ -63,8 +67,9 @@ impl BoxTree {
                     }
                 }
             } else {
-                stack.push(n.first);
-                stack.push(i + 1);
+                stack[sp] = n.first;
+                stack[sp + 1] = i + 1;
+                sp += 2;
             }
         }
         (best < bound).then_some(best)

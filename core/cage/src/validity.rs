@@ -141,8 +141,7 @@ pub fn padded_box(pts: &[DVec3]) -> (DVec3, DVec3) {
         lo = lo.min(p);
         hi = hi.max(p);
     }
-    let pad = 1e-9 * ((hi - lo).max_element() + lo.abs().max(hi.abs()).max_element()) + f64::MIN_POSITIVE;
-    (lo - DVec3::splat(pad), hi + DVec3::splat(pad))
+    cagelab_mesh::query::pad_box(lo, hi)
 }
 
 /// Cage triangle pairs (i < j) meeting beyond what they share. `only`: restrict to pairs with

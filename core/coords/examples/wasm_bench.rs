@@ -7,6 +7,11 @@
 use cagelab_coords::{bind_rows_columns, green, mvc, Cage, CoordsKind};
 use glam::DVec3;
 
+/// Flat xyz (#P×3) as points.
+fn dvec3s(xyz: &[f64]) -> Vec<DVec3> {
+    xyz.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect()
+}
+
 /// Allocates `n` bytes (8-aligned) that the caller fills; never freed (bench only).
 #[no_mangle]
 pub extern "C" fn alloc(n: usize) -> *mut u8 {
@@ -23,8 +28,7 @@ pub unsafe extern "C" fn bind(kind: u32, pts: *const f64, np: usize, cv: *const 
     let p = std::slice::from_raw_parts(pts, np * 3);
     let c = std::slice::from_raw_parts(cv, nv * 3);
     let t = std::slice::from_raw_parts(tris, nt * 3);
-    let points: Vec<DVec3> = p.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
-    let pos: Vec<DVec3> = c.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let (points, pos) = (dvec3s(p), dvec3s(c));
     let polys: Vec<Vec<u32>> = t.chunks_exact(3).map(|q| q.to_vec()).collect();
     let Ok(cage) = Cage::new(pos, polys) else { return -1.0 };
     // 4 and 5: the app's worker path (f32 columns written tile by tile).
@@ -53,8 +57,7 @@ pub unsafe extern "C" fn bind_qmvc(pts: *const f64, np: usize, cv: *const f64, n
     let c = std::slice::from_raw_parts(cv, nv * 3);
     let sz = std::slice::from_raw_parts(sizes, nf);
     let corners = std::slice::from_raw_parts(idx, sz.iter().map(|&k| k as usize).sum());
-    let points: Vec<DVec3> = p.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
-    let pos: Vec<DVec3> = c.chunks_exact(3).map(|q| DVec3::new(q[0], q[1], q[2])).collect();
+    let (points, pos) = (dvec3s(p), dvec3s(c));
     let mut polys = Vec::with_capacity(nf);
     let mut at = 0;
     for &k in sz {

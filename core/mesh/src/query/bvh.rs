@@ -49,6 +49,12 @@ pub(crate) struct Bvh {
     pub ranges: Vec<(u32, u32)>,
 }
 
+/// The box [lo, hi] enlarged by a relative hair, so float box tests stay conservative.
+pub fn pad_box(lo: DVec3, hi: DVec3) -> (DVec3, DVec3) {
+    let pad = 1e-9 * ((hi - lo).max_element() + lo.abs().max(hi.abs()).max_element()) + f64::MIN_POSITIVE;
+    (lo - DVec3::splat(pad), hi + DVec3::splat(pad))
+}
+
 /// Squared distance from `p` to the box [lo, hi] (0 inside).
 #[inline]
 pub(crate) fn box_dist2(p: DVec3, lo: DVec3, hi: DVec3) -> f64 {
@@ -324,9 +330,7 @@ impl Bvh {
             node = stack[sp] as usize;
         }
     }
-}
 
-impl Bvh {
     /// Calls `f(index into tris)` for every triangle that may touch triangle (a, b, c): the nodes
     /// whose box (padded by a relative hair) the triangle overlaps, then the leaf triangles that
     /// overlap the triangle's padded box. Conservative: every triangle sharing a point with
@@ -337,8 +341,8 @@ impl Bvh {
             return;
         }
         let pad = |lo: DVec3, hi: DVec3| {
-            let p = 1e-9 * ((hi - lo).max_element() + lo.abs().max(hi.abs()).max_element()) + f64::MIN_POSITIVE;
-            ((lo + hi) * 0.5, (hi - lo) * 0.5 + DVec3::splat(p))
+            let (lo, hi) = pad_box(lo, hi);
+            ((lo + hi) * 0.5, (hi - lo) * 0.5)
         };
         let (tc, th) = pad(vmin(vmin(a, b), c), vmax(vmax(a, b), c));
         let (tlo, thi) = (tc - th, tc + th);

@@ -14,6 +14,7 @@ pub mod naive;
 mod tri_box;
 mod winding;
 
+pub use bvh::pad_box;
 pub use tri_box::tri_box_overlap;
 
 use crate::{DVec3, TriMesh};
