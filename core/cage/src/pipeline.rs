@@ -14,7 +14,7 @@
 use crate::inflate::{inflate, InflateOptions, Inflated};
 use crate::pre_inflate::{pre_inflate, PreInflateOptions};
 use crate::report::now_ms;
-use crate::tighten::{tighten, TightenOptions};
+use crate::tighten::{tighten, tighten_loose, LooseOptions, TightenOptions};
 use crate::untangle::untangle;
 use crate::validity::{self, Mirror, ValidityOptions, ValidityReport};
 use crate::{base_complex, proxy, refine, BaseComplex, BaseOptions, Cage, CageError};
@@ -67,6 +67,9 @@ pub struct AutoOptions {
     pub refine_edges: usize,
     /// Tightening of a VALID result ([`crate::tighten`]); None: off.
     pub tighten: Option<TightenOptions>,
+    /// Refinement where the tightened cage stays loose ([`crate::tighten::tighten_loose`]);
+    /// None: off. Needs `tighten`.
+    pub loose: Option<LooseOptions>,
     /// Inflation margins (fractions of the diagonal) tried in order on each base complex before
     /// the next rung: a wider one gives the pushes more room to clear a thin gap (homer_simple
     /// VALID at 5e-3, not at 2e-3), at the cost of tightness.
@@ -115,6 +118,7 @@ impl Default for AutoOptions {
             refine_rounds: 4,
             refine_edges: 16,
             tighten: Some(TightenOptions::default()),
+            loose: Some(LooseOptions::default()),
             margins: vec![InflateOptions::default().margin, 5e-3],
             given_skeleton: None,
             given_bending: None,
@@ -153,8 +157,13 @@ pub struct AutoCage {
     pub trimmed_limbs: usize,
     /// The coarse field's ladder ended INVALID and this result is the finer field's.
     pub finer_field: bool,
-    /// Cage vertices added by local refinement (the cage has the base complex's plus these).
+    /// Cage vertices added by local refinement (the cage has the base complex's plus these),
+    /// the loose refinement's included.
     pub refined_vertices: usize,
+    /// Of those, the vertices added where the VALID cage stayed loose ([`crate::tighten::tighten_loose`]).
+    pub loose_vertices: usize,
+    /// The cage's mirror (vertex pairs extended to the added vertices); None: not symmetric.
+    pub mirror: Option<Mirror>,
     pub base: BaseComplex,
     pub pre_inflated: Cage,
     pub inflate_iterations: usize,
@@ -193,6 +202,9 @@ impl AutoCage {
         }
         if self.merged_limbs > 0 {
             d += &format!(", {} limb(s) merged into the neighbouring tubes", self.merged_limbs);
+        }
+        if self.loose_vertices > 0 {
+            d += &format!(", {} vertices added where the cage was loose", self.loose_vertices);
         }
         if !self.dropped_bending.is_empty() {
             d += &format!(", {} folding bending node(s) dropped", self.dropped_bending.len());
@@ -531,7 +543,7 @@ fn auto_cage_once(
             nodes
         };
         if done || new_nodes.is_empty() {
-            let (mut r, mut margin, mut refined_vertices) = (r, margin, 0);
+            let (mut r, mut margin, mut refined_vertices, mut loose_vertices) = (r, margin, 0, 0);
             let mut refined_mirror: Option<Mirror> = None;
             if !r.report.valid {
                 // Rung 3: split edges where it is stuck and go on from the least bad result.
@@ -583,9 +595,22 @@ fn auto_cage_once(
                     r.report = rep;
                 }
                 lap("tighten", &mut stage_ms);
+                // Still loose (merged limbs in one coarse tube): split there and tighten again.
+                if let Some(lo) = opts.loose.as_ref().filter(|lo| r.report.valid && r.report.volume_ratio > lo.above) {
+                    progress("loose refinement", 0.97);
+                    if let Some(l) = tighten_loose(&r.cage, &r.report, mirror_now, &full_q, &points, &vo, lo, to, cancel) {
+                        r.cage = l.cage;
+                        r.report = l.report;
+                        loose_vertices = l.added;
+                        refined_vertices += l.added;
+                        refined_mirror = l.mirror;
+                    }
+                    lap("loose", &mut stage_ms);
+                }
             }
-            let path = if r.report.valid && refined_vertices > 0 {
-                FallbackPath::Refined { bending: added.len(), vertices: refined_vertices }
+            let mirror = if refined_vertices > 0 { refined_mirror } else { mirror };
+            let path = if r.report.valid && refined_vertices > loose_vertices {
+                FallbackPath::Refined { bending: added.len(), vertices: refined_vertices - loose_vertices }
             } else if r.report.valid {
                 if added.is_empty() {
                     FallbackPath::Direct
@@ -610,6 +635,8 @@ fn auto_cage_once(
                 trimmed_limbs: 0,
                 finer_field: false,
                 refined_vertices,
+                loose_vertices,
+                mirror,
                 base: bc,
                 pre_inflated: pre.cage,
                 inflate_iterations: r.iterations,

@@ -62,6 +62,15 @@ impl<'a> MirrorEdges<'a> {
     fn splittable(&self, e: (u32, u32)) -> bool {
         self.tri_edges.contains(&e) && (self.mirror.is_none() || self.mirror_of(e).is_some() || self.on_plane(e))
     }
+    /// Triangle t's longest edge that can be split.
+    fn longest_splittable(&self, t: usize) -> Option<(u32, u32)> {
+        let tri = self.cage.triangles[t];
+        let [a, b, c] = validity::tri(self.cage, t);
+        let lens = [(b - a).length(), (c - b).length(), (a - c).length()];
+        let mut ks = [0, 1, 2];
+        ks.sort_by(|&i, &j| lens[j].total_cmp(&lens[i]));
+        ks.iter().map(|&k| key(tri[k], tri[(k + 1) % 3])).find(|&e| self.splittable(e))
+    }
 }
 
 /// Split every edge of `edges` (#E×2 vertex indices; edges that are not edges of the cage's
@@ -155,17 +164,47 @@ pub fn stuck_edges(cage: &Cage, mirror: Option<&Mirror>, tris: &[u32], stuck: &[
     let mut out = Vec::new();
     let mut seen = HashSet::new();
     for t in near.chain(tris.iter().copied()) {
-        let Some(tri) = cage.triangles.get(t as usize) else { continue };
-        let [a, b, c] = validity::tri(cage, t as usize);
-        let lens = [(b - a).length(), (c - b).length(), (a - c).length()];
-        let mut ks = [0, 1, 2];
-        ks.sort_by(|&i, &j| lens[j].total_cmp(&lens[i]));
-        let Some(e) = ks.iter().map(|&k| key(tri[k], tri[(k + 1) % 3])).find(|&e| me.splittable(e)) else { continue };
+        if t as usize >= cage.triangles.len() {
+            continue;
+        }
+        let Some(e) = me.longest_splittable(t as usize) else { continue };
         if seen.insert(e) {
             out.push([e.0, e.1]);
             if out.len() >= max {
                 break;
             }
+        }
+    }
+    out
+}
+
+/// The edges to split where the VALID cage is loosest (#E×2, at most `max` before mirroring):
+/// cage triangles ranked by area × gap, the gap being the distance of the triangle's centroid to
+/// the mesh of `mesh` (the volume a triangle keeps between itself and the skin, roughly); each
+/// triangle whose gap is at least `min_gap` gives its longest edge that [`split_edges`] can
+/// split with `mirror`. Mirror triangles rank alike, so a pair's edges come together.
+pub fn loose_edges(cage: &Cage, mirror: Option<&Mirror>, mesh: &MeshQuery, min_gap: f64, max: usize) -> Vec<[u32; 2]> {
+    let me = MirrorEdges::new(cage, mirror);
+    let mut ranked: Vec<(f64, usize)> = (0..cage.triangles.len())
+        .filter_map(|t| {
+            let [a, b, c] = validity::tri(cage, t);
+            let gap = mesh.closest_point((a + b + c) / 3.0).distance;
+            (gap >= min_gap).then(|| (0.5 * (b - a).cross(c - a).length() * gap, t))
+        })
+        .collect();
+    ranked.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    let mut out = Vec::new();
+    let mut seen = HashSet::new();
+    for (_, t) in ranked {
+        let Some(e) = me.longest_splittable(t) else { continue };
+        // An edge already taken, or its mirror image, is split once.
+        if seen.contains(&e) || me.mirror_of(e).is_some_and(|f| seen.contains(&f)) {
+            continue;
+        }
+        seen.insert(e);
+        out.push([e.0, e.1]);
+        if out.len() >= max {
+            break;
         }
     }
     out

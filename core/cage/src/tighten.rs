@@ -190,3 +190,100 @@ fn points_too_close(
     }
     (out, found)
 }
+
+/// Settings of [`tighten_loose`] (fractions of the mesh's bbox diagonal where lengths).
+#[derive(Clone, Debug)]
+pub struct LooseOptions {
+    /// Only a cage whose volume ratio cage/mesh is above this is refined.
+    pub above: f64,
+    /// Rounds of "split the loosest edges, tighten again".
+    pub rounds: usize,
+    /// Edges split per round (before mirroring).
+    pub edges: usize,
+    /// A triangle whose centroid is nearer the mesh than this is not loose.
+    pub min_gap: f64,
+    /// No round starts once the cage has this many vertices.
+    pub max_vertices: usize,
+    /// A round is kept only if it lowers the volume ratio by this fraction or more (cheburashka:
+    /// rounds 2–5 gained 0.3, 0.7, 0, 0.05 % for 16 vertices each).
+    pub min_gain: f64,
+}
+
+impl Default for LooseOptions {
+    fn default() -> Self {
+        LooseOptions { above: 2.0, rounds: 6, edges: 8, min_gap: 0.02, max_vertices: 120, min_gain: 0.005 }
+    }
+}
+
+/// Outcome of [`tighten_loose`]: the last round that kept the cage VALID and made it tighter.
+#[derive(Clone, Debug)]
+pub struct Loosened {
+    pub cage: Cage,
+    pub mirror: Option<Mirror>,
+    pub report: validity::ValidityReport,
+    /// Vertices added (the cage's last `added`).
+    pub added: usize,
+}
+
+/// Where the tightened VALID `cage` stays loose (volume ratio in `report` above `lo.above`: a
+/// limb merged into its neighbour's tube leaves a coarse tube around two parts), split the
+/// loosest triangles' longest edges at their midpoints ([`crate::refine::loose_edges`]; the
+/// surface does not move, so the cage stays VALID) and [`tighten`] again, so the new vertices go
+/// to the skin. A round is kept only if it ends VALID (checked by `validity::check` with `vo`)
+/// and tighter by `lo.min_gain`; None when no round was kept. `points`, `mirror`, `to`, `cancel`: as for
+/// [`tighten`].
+#[allow(clippy::too_many_arguments)]
+pub fn tighten_loose(
+    cage: &Cage,
+    report: &validity::ValidityReport,
+    mirror: Option<&Mirror>,
+    mesh: &MeshQuery,
+    points: &[DVec3],
+    vo: &validity::ValidityOptions,
+    lo: &LooseOptions,
+    to: &TightenOptions,
+    cancel: &dyn Fn() -> bool,
+) -> Option<Loosened> {
+    let diag = mesh.mesh().bbox_diagonal();
+    let nv = cage.positions.len();
+    let mut best: Option<Loosened> = None;
+    for _ in 0..lo.rounds {
+        let (c, m, rep) = match &best {
+            Some(b) => (&b.cage, b.mirror.as_ref(), &b.report),
+            None => (cage, mirror, report),
+        };
+        if !rep.valid || rep.volume_ratio <= lo.above || c.positions.len() >= lo.max_vertices || cancel() {
+            break;
+        }
+        let edges = crate::refine::loose_edges(c, m, mesh, lo.min_gap * diag, lo.edges);
+        let rf = crate::refine::split_edges(c, &edges, m);
+        if rf.added == 0 {
+            break;
+        }
+        // The new vertices and their neighbours go to the skin; the rest stay (they were
+        // tightened already: moving them again tripled animal's time for 0.004 of volume ratio).
+        let n0 = c.positions.len() as u32;
+        let mut moves = vec![false; rf.cage.positions.len()];
+        for t in rf.cage.triangles.iter().filter(|t| t.iter().any(|&v| v >= n0)) {
+            for &v in t {
+                moves[v as usize] = true;
+            }
+        }
+        let toward: Vec<DVec3> = rf
+            .cage
+            .positions
+            .iter()
+            .zip(&moves)
+            .map(|(&p, &m)| if m { mesh.closest_point(p).point } else { p })
+            .collect();
+        let t = tighten(&rf.cage, &toward, mesh, points, rf.mirror.as_ref(), to, cancel);
+        let vo = validity::ValidityOptions { mirror: rf.mirror.clone(), ..vo.clone() };
+        let r = validity::check(&t.cage, mesh, &vo);
+        if !r.valid || r.volume_ratio > rep.volume_ratio * (1.0 - lo.min_gain) {
+            break;
+        }
+        let added = t.cage.positions.len() - nv;
+        best = Some(Loosened { cage: t.cage, mirror: rf.mirror, report: r, added });
+    }
+    best
+}

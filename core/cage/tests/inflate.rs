@@ -6,7 +6,7 @@ mod common;
 
 use cagelab_cage::inflate::{inflate, InflateOptions};
 use cagelab_cage::intersect::adjacent_triangles_meet;
-use cagelab_cage::tighten::{tighten, TightenOptions};
+use cagelab_cage::tighten::{tighten, tighten_loose, LooseOptions, TightenOptions};
 use cagelab_cage::validity::{check, Mirror, ValidityOptions};
 use cagelab_cage::Cage;
 use cagelab_mesh::query::MeshQuery;
@@ -165,4 +165,51 @@ fn shared_cages_become_valid() {
         assert_eq!(r.cage.polygons, cage.polygons);
         assert_eq!(independent_valid(&r.cage, &mesh), (0, 0));
     }
+}
+
+#[test]
+fn a_loose_cage_is_refined_where_it_is_loose_and_stays_valid() {
+    // A cube around the bumpy sphere: VALID, far from the skin everywhere (volume ratio ~8).
+    let mesh = bumpy(4);
+    let q = MeshQuery::new(&mesh);
+    let s = 1.7;
+    let corners: Vec<DVec3> = (0..8).map(|i| DVec3::new(if i & 1 == 0 { -s } else { s }, if i & 2 == 0 { -s } else { s }, if i & 4 == 0 { -s } else { s })).collect();
+    let quads = vec![vec![0, 2, 3, 1], vec![4, 5, 7, 6], vec![0, 1, 5, 4], vec![2, 6, 7, 3], vec![0, 4, 6, 2], vec![1, 3, 7, 5]];
+    let cage = Cage::new(corners, quads).unwrap();
+    let mirror = x_mirror(&cage);
+    let vo = ValidityOptions { expected_genus: Some(0), mirror: Some(mirror.clone()), ..Default::default() };
+    let rep = check(&cage, &q, &vo);
+    assert!(rep.valid && rep.volume_ratio > 5.0, "{}", rep.summary());
+
+    // The loosest triangles come first: area × centroid gap, computed here independently.
+    let diag = mesh.bbox_diagonal();
+    let edges = cagelab_cage::refine::loose_edges(&cage, Some(&mirror), &q, 0.02 * diag, 4);
+    assert!(!edges.is_empty());
+    let score = |t: usize| {
+        let [a, b, c] = cage.triangles[t].map(|i| cage.positions[i as usize]);
+        // Brute force over the mesh's triangles, not the BVH.
+        let x = (a + b + c) / 3.0;
+        let gap = mesh.triangles.iter().map(|t| (cagelab_mesh::query::closest_point_on_triangle(x, mesh.positions[t[0] as usize], mesh.positions[t[1] as usize], mesh.positions[t[2] as usize]) - x).length()).fold(f64::MAX, f64::min);
+        0.5 * (b - a).cross(c - a).length() * gap
+    };
+    let best = (0..cage.triangles.len()).map(score).fold(0.0, f64::max);
+    let [u, v] = edges[0];
+    let owner = (0..cage.triangles.len()).filter(|&t| cage.triangles[t].contains(&u) && cage.triangles[t].contains(&v)).map(score).fold(0.0, f64::max);
+    assert!((owner - best).abs() <= 1e-12 * best, "first edge from the loosest triangle: {owner} vs {best}");
+    // Nothing is loose when the gap asked for is beyond every triangle's.
+    assert!(cagelab_cage::refine::loose_edges(&cage, Some(&mirror), &q, 10.0 * diag, 4).is_empty());
+
+    let points = cagelab_cage::inflate::test_points(&mesh, 0.02);
+    let lo = LooseOptions { above: 1.5, rounds: 4, edges: 8, min_gap: 0.02, max_vertices: 200, min_gain: 0.005 };
+    let l = tighten_loose(&cage, &rep, Some(&mirror), &q, &points, &vo, &lo, &TightenOptions::default(), &|| false).expect("a round kept");
+    println!("cube around the bumpy sphere: {} vertices added; {} → {}", l.added, rep.summary(), l.report.summary());
+    assert_eq!(l.cage.positions.len(), cage.positions.len() + l.added);
+    assert!(l.added > 0);
+    assert!(l.report.valid, "{:?}", l.report.problems);
+    assert_eq!(independent_valid(&l.cage, &mesh), (0, 0));
+    let mi = l.mirror.as_ref().expect("mirror kept");
+    assert!(mi.error(&l.cage.positions) < 1e-9, "symmetry {}", mi.error(&l.cage.positions));
+    // Tighter by the cage's own volume (divergence theorem, not the report's figure).
+    assert!(l.cage.signed_volume() < 0.8 * cage.signed_volume(), "{} → {}", cage.signed_volume(), l.cage.signed_volume());
+    assert!(l.report.volume_ratio < rep.volume_ratio);
 }

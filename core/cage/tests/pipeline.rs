@@ -22,8 +22,18 @@ fn honest(name: &str, mesh: &cagelab_mesh::TriMesh, opts: &AutoOptions) -> cagel
     assert!(stages.iter().any(|s| s == "inflation") && stages.iter().any(|s| s == "base complex"));
     // Refinement splits edges (on a VALID result and on an INVALID one that tried it): the base
     // complex's vertices come first, the additions after; otherwise the connectivity is the base's.
+    // The loose refinement (a VALID cage still loose) adds vertices too, counted apart.
     if let FallbackPath::Refined { vertices, .. } = r.path {
-        assert_eq!(vertices, r.refined_vertices, "{name}");
+        assert_eq!(vertices + r.loose_vertices, r.refined_vertices, "{name}");
+    }
+    assert!(r.loose_vertices <= r.refined_vertices, "{name}");
+    if r.loose_vertices > 0 {
+        assert!(r.path_text().contains(&format!("{} vertices added where the cage was loose", r.loose_vertices)), "{name}");
+    }
+    // The mirror kept with the result pairs the added vertices too.
+    if let Some(m) = &r.mirror {
+        assert!(m.error(&r.cage.positions) < 1e-9, "{name}: mirror error {}", m.error(&r.cage.positions));
+        assert!(m.pairs.iter().flatten().all(|&v| (v as usize) < r.cage.num_vertices()), "{name}");
     }
     if r.refined_vertices > 0 {
         assert_eq!(r.cage.num_vertices(), r.base.cage.num_vertices() + r.refined_vertices, "{name}");
