@@ -17,7 +17,7 @@ fn main() {
     if let Some(p) = a.get(2).and_then(|s| s.parse().ok()) {
         opts.inflate.patience = p;
     }
-    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none, CAGE_SKEL_REFINE=on, CAGE_STUB, CAGE_MERGE, CAGE_STRAIGHT=off, CAGE_COARSE, CAGE_UNKNOWNS, CAGE_SHEETS=on, CAGE_SKEL=FILE, CAGE_LOOSE=off, CAGE_LOOSE_{ABOVE,GAP,GAIN,ROUNDS,EDGES,MAXV} override the defaults.
+    // Experiments: CAGE_SIDES, CAGE_SYM=off, CAGE_MARGIN, CAGE_ROUNDS, CAGE_SAMPLES, CAGE_REFINE, CAGE_BN_THRESH, CAGE_BN_SEP, CAGE_BN=none, CAGE_SKEL_REFINE=on, CAGE_STUB, CAGE_MERGE, CAGE_STRAIGHT=off, CAGE_COARSE, CAGE_UNKNOWNS, CAGE_SHEETS=on, CAGE_SKEL=FILE, CAGE_TRIM_FIRST=off, CAGE_LOOSE=off, CAGE_LOOSE_{ABOVE,GAP,GAIN,ROUNDS,EDGES,MAXV} override the defaults.
     let env = |k: &str| std::env::var(k).ok();
     if let Some(n) = env("CAGE_SIDES").and_then(|v| v.parse().ok()) {
         opts.base.sides = n;
@@ -73,6 +73,9 @@ fn main() {
     }
     if let Some(k) = env("CAGE_UNKNOWNS").and_then(|v| v.parse().ok()) {
         opts.field.max_unknowns = k;
+    }
+    if env("CAGE_TRIM_FIRST").as_deref() == Some("off") {
+        opts.trim_first = false;
     }
     if env("CAGE_LOOSE").as_deref() == Some("off") {
         opts.loose = None;

@@ -39,6 +39,7 @@ pub mod error;
 pub mod hull;
 pub mod inflate;
 pub mod intersect;
+mod memo;
 pub(crate) mod par;
 pub mod pca;
 pub mod pipeline;

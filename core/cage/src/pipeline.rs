@@ -17,6 +17,7 @@ use crate::report::now_ms;
 use crate::tighten::{tighten, tighten_loose, LooseOptions, TightenOptions};
 use crate::untangle::untangle;
 use crate::validity::{self, Mirror, ValidityOptions, ValidityReport};
+use crate::memo::{self, Memo};
 use crate::{base_complex, proxy, refine, BaseComplex, BaseOptions, Cage, CageError};
 use cagelab_field::{Field, FieldOptions};
 use cagelab_mesh::query::MeshQuery;
@@ -93,6 +94,10 @@ pub struct AutoOptions {
     /// The merging rung first shortens the stuck leaf branches by this fraction of their length
     /// at the tip ([`crate::stubs::trim_leaf_branches`]) before it drops them. 0: off.
     pub trim_frac: f64,
+    /// When the direct pass is INVALID, first try it once more with its stuck leaf branches
+    /// shortened at the tip (`trim_frac`), kept only if VALID directly, before the bending-node
+    /// rungs (cow: 12.6 s of ladder before the trimmed pass that was VALID in 0.9 s).
+    pub trim_first: bool,
     /// The whole ladder runs first on a field of at most this many coarse unknowns (cheaper, and
     /// tighter on 15 of the 18 shared meshes: ogre 3.135 -> 1.971, cow 3.043 -> 2.778), then on
     /// `field` when that ends INVALID (elephant). 0: `field` only.
@@ -129,6 +134,7 @@ impl Default for AutoOptions {
             straight_rung: true,
             trim_frac: 0.3,
             coarse_field_unknowns: 150_000,
+            trim_first: true,
         }
     }
 }
@@ -242,33 +248,65 @@ pub fn auto_cage(
     progress: &mut dyn FnMut(&str, f64),
     cancel: &dyn Fn() -> bool,
 ) -> Result<AutoCage, CageError> {
+    let memo = Memo::default();
+    let memo = &memo;
     let coarse = opts.coarse_field_unknowns;
     if coarse == 0 || coarse >= opts.field.max_unknowns {
-        return auto_cage_ladder(mesh, opts, progress, cancel);
+        return auto_cage_ladder(mesh, opts, memo, progress, cancel);
     }
     // The whole ladder on the coarser field first; the finer one only when that ends INVALID.
     let o = AutoOptions { field: FieldOptions { max_unknowns: coarse, ..opts.field.clone() }, coarse_field_unknowns: 0, ..opts.clone() };
-    let r = auto_cage_ladder(mesh, &o, progress, cancel)?;
+    let r = auto_cage_ladder(mesh, &o, memo, progress, cancel)?;
     if r.report.valid {
         return Ok(r);
     }
     progress("finer field", 0.3);
     let o = AutoOptions { coarse_field_unknowns: 0, ..opts.clone() };
-    let mut r2 = auto_cage_ladder(mesh, &o, progress, cancel)?;
+    let mut r2 = auto_cage_ladder(mesh, &o, memo, progress, cancel)?;
     r2.finer_field = true;
     r2.after_stages(r.stage_ms, "finer field");
     Ok(r2)
 }
 
+/// Inflation patience of the trimmed-first try ([`AutoOptions::trim_first`]).
+const TRIM_FIRST_PATIENCE: usize = 8;
+
 /// [`auto_cage`] with one field: the ladder from *direct* to *straight tubes*.
 fn auto_cage_ladder(
     mesh: &TriMesh,
     opts: &AutoOptions,
+    memo: &Memo,
     progress: &mut dyn FnMut(&str, f64),
     cancel: &dyn Fn() -> bool,
 ) -> Result<AutoCage, CageError> {
-    let r = auto_cage_once(mesh, opts, progress, cancel)?;
-    let r = merge_stuck_limbs(mesh, opts, r, progress, cancel)?;
+    let mut spent = Vec::new();
+    if opts.trim_first && opts.trim_frac > 0.0 && opts.merge_rounds > 0 && opts.given_bending.is_none() {
+        let o = AutoOptions { fallback_rounds: 0, refine_rounds: 0, ..opts.clone() };
+        let d = auto_cage_once(mesh, &o, memo, progress, cancel)?;
+        if d.report.valid {
+            return Ok(d);
+        }
+        let limbs = stuck_limbs(mesh, &d, &opts.field, memo);
+        if !limbs.is_empty() {
+            progress("shortening limbs", 0.4);
+            let skel = crate::stubs::trim_leaf_branches(&d.skeleton, &limbs, opts.trim_frac);
+            // Kept only if VALID, so it need not wait long for progress: an inflation that reaches
+            // VALID seldom stalls, one that does not would spend its whole patience here.
+            let inflate = InflateOptions { patience: opts.inflate.patience.min(TRIM_FIRST_PATIENCE), ..opts.inflate.clone() };
+            let o = AutoOptions { given_skeleton: Some(skel), inflate, ..o };
+            let mut t = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
+            if t.report.valid {
+                t.trimmed_limbs = limbs.len();
+                t.after_stages(d.stage_ms, "trimmed first");
+                return Ok(t);
+            }
+            spent = d.stage_ms.into_iter().chain(t.stage_ms).map(|(n, ms)| (format!("tried trimmed first: {n}"), ms)).collect();
+        }
+    }
+    let mut r = auto_cage_once(mesh, opts, memo, progress, cancel)?;
+    spent.append(&mut r.stage_ms);
+    r.stage_ms = spent;
+    let r = merge_stuck_limbs(mesh, opts, memo, r, progress, cancel)?;
     let is_added = |b: &BendingNode| r.added_bending.iter().any(|a| a.branch == b.branch && a.t == b.t);
     let sugg: Vec<BendingNode> = r.bending.iter().filter(|b| !is_added(b)).cloned().collect();
     let suggested = sugg.len();
@@ -278,7 +316,7 @@ fn auto_cage_ladder(
     // Last rung: the same skeleton with fewer bending nodes — first none on the branches that own
     // the persistent violations, then none at all (straight tubes between the joints). Fewer
     // sections fold less: beast and cow INVALID -> VALID, elephant with merged limbs too.
-    let owners = violation_owners(mesh, &r, &opts.field);
+    let owners = violation_owners(mesh, &r, &opts.field, memo);
     let targeted: Vec<BendingNode> = sugg.iter().filter(|b| !owners.contains(&b.branch)).cloned().collect();
     let mut tries = vec![Vec::new()];
     if !targeted.is_empty() && targeted.len() < suggested {
@@ -287,8 +325,8 @@ fn auto_cage_ladder(
     for keep in tries {
         progress("straight tubes", 0.92);
         let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), ..opts.clone() };
-        let r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
-        let mut r2 = merge_stuck_limbs(mesh, &o, r2, progress, cancel)?;
+        let r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
+        let mut r2 = merge_stuck_limbs(mesh, &o, memo, r2, progress, cancel)?;
         if r2.report.valid {
             r2.straightened = suggested - keep.len();
             r2.after_stages(r.stage_ms, "straight");
@@ -302,6 +340,7 @@ fn auto_cage_ladder(
 fn merge_stuck_limbs(
     mesh: &TriMesh,
     opts: &AutoOptions,
+    memo: &Memo,
     r: AutoCage,
     progress: &mut dyn FnMut(&str, f64),
     cancel: &dyn Fn() -> bool,
@@ -317,7 +356,7 @@ fn merge_stuck_limbs(
         if r.report.valid {
             break;
         }
-        let limbs = stuck_limbs(mesh, &r, &opts.field);
+        let limbs = stuck_limbs(mesh, &r, &opts.field, memo);
         if limbs.is_empty() {
             break;
         }
@@ -332,7 +371,7 @@ fn merge_stuck_limbs(
         for (trimmed, skel) in tries {
             progress(if trimmed { "shortening limbs" } else { "merging limbs" }, 0.9);
             let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
-            let mut r2 = auto_cage_once(mesh, &o, &mut |_, _| {}, cancel)?;
+            let mut r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
             r2.merged_limbs = r.merged_limbs + if trimmed { 0 } else { limbs.len() };
             r2.trimmed_limbs = r.trimmed_limbs + if trimmed { limbs.len() } else { 0 };
             let tag = if trimmed { "trimmed" } else { "merged" };
@@ -363,7 +402,7 @@ fn merge_stuck_limbs(
 /// Per branch of `branches(&r.skeleton)` how many of the persistent violations of an INVALID
 /// result it owns (mesh vertices outside or too close, centroids of cage triangles crossing the
 /// mesh, each owned by the branch nearest to the end of its way in along −∇f), and the total.
-fn violation_counts(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> (Vec<branches::Branch>, Vec<usize>, usize) {
+fn violation_counts(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions, memo: &Memo) -> (Vec<branches::Branch>, Vec<usize>, usize) {
     let s = &r.skeleton;
     let rep = &r.report;
     let m = mesh.positions.as_slice();
@@ -378,8 +417,8 @@ fn violation_counts(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> (Vec<
     if pts.is_empty() {
         return (bs, count, 0);
     }
-    let ends: Vec<DVec3> = match Field::build(mesh, s, field, &mut |_| {}) {
-        Ok(f) => ways_in(s, &f, &pts).into_iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect(),
+    let ends: Vec<DVec3> = match memo.field(memo::fingerprint(mesh), s, field, || Field::build(mesh, s, field, &mut |_| {})) {
+        Ok(f) => ways_in(s, &f.field, &pts).into_iter().map(|w| *w.last().unwrap_or(&DVec3::ZERO)).collect(),
         Err(_) => skeleton_anchors(s, &pts),
     };
     for e in ends {
@@ -391,8 +430,8 @@ fn violation_counts(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> (Vec<
 }
 
 /// Branches owning at least 5 % (and 3) of the persistent violations ([`violation_counts`]).
-fn violation_owners(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u32> {
-    let (_, count, total) = violation_counts(mesh, r, field);
+fn violation_owners(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions, memo: &Memo) -> Vec<u32> {
+    let (_, count, total) = violation_counts(mesh, r, field, memo);
     let min = (total / 20).max(3);
     (0..count.len() as u32).filter(|&b| count[b as usize] >= min).collect()
 }
@@ -400,8 +439,8 @@ fn violation_owners(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u
 /// Leaf branches (ids into `branches(&r.skeleton)`) that own at least 5 % (and 3) of the
 /// persistent violations ([`violation_counts`]). At most leaves − 2 are returned (a skeleton
 /// keeps two leaves).
-fn stuck_limbs(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u32> {
-    let (bs, count, total) = violation_counts(mesh, r, field);
+fn stuck_limbs(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions, memo: &Memo) -> Vec<u32> {
+    let (bs, count, total) = violation_counts(mesh, r, field, memo);
     if total == 0 {
         return Vec::new();
     }
@@ -419,6 +458,7 @@ fn stuck_limbs(mesh: &TriMesh, r: &AutoCage, field: &FieldOptions) -> Vec<u32> {
 fn auto_cage_once(
     mesh: &TriMesh,
     opts: &AutoOptions,
+    memo: &Memo,
     progress: &mut dyn FnMut(&str, f64),
     cancel: &dyn Fn() -> bool,
 ) -> Result<AutoCage, CageError> {
@@ -445,7 +485,7 @@ fn auto_cage_once(
     progress("skeleton", 0.05);
     let skel = match &opts.given_skeleton {
         Some(s) => s.clone(),
-        None => auto_skeleton(&work, work_q, opts)?,
+        None => memo.skeleton(memo::fingerprint(&work), format!("{:?} {}", opts.skeleton, opts.stub_ratio), || auto_skeleton(&work, work_q, opts))?,
     };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);
@@ -459,10 +499,12 @@ fn auto_cage_once(
         return Err(cancelled());
     }
     progress("field", 0.35);
-    let field = Field::build(&work, &skel, &opts.field, &mut |_| {})
+    let solved = memo
+        .field(memo::fingerprint(&work), &skel, &opts.field, || Field::build(&work, &skel, &opts.field, &mut |_| {}))
         .map_err(|e| CageError::Skeleton(format!("the guiding field failed: {e}")))?;
+    let field = &solved.field;
     lap("field", &mut stage_ms);
-    let ways_in = ways_in(&skel, &field, &crate::inflate::test_points(mesh, opts.inflate.face_samples));
+    let ways_in = solved.ways_in(|f| ways_in(&skel, f, &crate::inflate::test_points(mesh, opts.inflate.face_samples)));
     lap("ways_in", &mut stage_ms);
     let mut added = Vec::new();
     let mut dropped: Vec<BendingNode> = Vec::new();
@@ -518,7 +560,11 @@ fn auto_cage_once(
         let mut r: Option<(Inflated, f64)> = None;
         for &margin in &margins {
             let io = InflateOptions { expected_genus: Some(bc.report.genus), margin, ..opts.inflate.clone() };
-            let a = inflate(&pre.cage, &full_q, mirror.as_ref(), Some(&ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel);
+            // The same start, mirror and options on the same field inflate the same way.
+            let what = format!("{:?} {:?} {:?} {:?}", pre.cage.positions, pre.cage.polygons, mirror, io);
+            let a = memo.inflation(&solved, what, || {
+                inflate(&pre.cage, &full_q, mirror.as_ref(), Some(ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel)
+            });
             if a.cancelled {
                 return Err(cancelled());
             }
@@ -566,7 +612,7 @@ fn auto_cage_once(
                         break;
                     }
                     let io = InflateOptions { expected_genus: Some(bc.report.genus), margin, ..opts.inflate.clone() };
-                    let a = inflate(&rf.cage, &full_q, rf.mirror.as_ref(), Some(&ways_in), &io, &mut |_| {}, cancel);
+                    let a = inflate(&rf.cage, &full_q, rf.mirror.as_ref(), Some(ways_in), &io, &mut |_| {}, cancel);
                     if a.cancelled {
                         return Err(cancelled());
                     }

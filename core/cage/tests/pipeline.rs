@@ -137,3 +137,20 @@ fn cancel_stops_with_an_error() {
     assert!(e.to_string().contains("cancelled"), "{e}");
 }
 
+
+#[test]
+fn shortened_limbs_are_tried_first_and_give_the_same_cow() {
+    // The cow's direct pass is INVALID at its crowded tips; with the limbs that own the
+    // violations shortened it is VALID directly, so that try comes before the bending-node rungs.
+    let mesh = load("cow");
+    let r = honest("cow", &mesh, &AutoOptions::default());
+    assert!(r.report.valid, "{:?}", r.report.problems);
+    assert!(r.trimmed_limbs > 0 && r.merged_limbs == 0 && r.added_bending.is_empty(), "path {}", r.path_text());
+    assert!(r.stage_ms.iter().any(|(n, _)| n.starts_with("trimmed first")), "{:?}", r.stage_ms);
+    // The full ladder reaches the same cage after the bending-node rungs: the try changes the
+    // order, not the result (and the rungs that repeat a pass reuse its field and inflation).
+    let off = honest("cow (trimmed first off)", &mesh, &AutoOptions { trim_first: false, ..Default::default() });
+    assert!(off.report.valid && off.trimmed_limbs == r.trimmed_limbs, "path {}", off.path_text());
+    assert_eq!(off.cage.positions, r.cage.positions);
+    assert!(off.stage_ms.len() > r.stage_ms.len());
+}
