@@ -3,7 +3,9 @@
 //! the same guiding field and run the same inflation from the same start. Every step is
 //! deterministic, so a hit returns what the recomputation would; the memo lives for one run.
 //!
-//! Fields are large (15–31 MB on the shared meshes), so only the last two are kept.
+//! Fields are large (15–31 MB on the shared meshes), so only the last one is kept, and dropped
+//! before the next is built (keeping two raised the cow's peak RSS 88 → 129 MB); the inflations
+//! are keyed by what their field was built from, so they outlive it.
 
 use crate::inflate::Inflated;
 use cagelab_field::{Field, FieldOptions};
@@ -12,13 +14,12 @@ use cagelab_skeleton::Skeleton;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-const FIELDS_KEPT: usize = 2;
 
 /// A guiding field and, once asked for, the ways in (integral lines of −∇f) of the inflation's
 /// test points (the same points for the whole run).
 pub(crate) struct Solved {
-    /// Unique within the memo (keys the inflations run on this field).
-    id: u64,
+    /// What the field was built from (keys the inflations run on it).
+    key: FieldKey,
     pub field: Field,
     ways_in: std::cell::OnceCell<Vec<Vec<DVec3>>>,
 }
@@ -30,12 +31,11 @@ impl Solved {
 }
 
 type FieldKey = (u64, Skeleton, FieldOptions);
-type InflationKey = (u64, String);
+type InflationKey = (FieldKey, String);
 
 #[derive(Default)]
 pub(crate) struct Memo {
-    fields: RefCell<Vec<(FieldKey, Rc<Solved>)>>,
-    next_id: std::cell::Cell<u64>,
+    field: RefCell<Option<Rc<Solved>>>,
     skeletons: RefCell<Vec<((u64, String), Skeleton)>>,
     inflations: RefCell<Vec<(InflationKey, Inflated)>>,
 }
@@ -82,18 +82,13 @@ impl Memo {
         build: impl FnOnce() -> Result<Field, E>,
     ) -> Result<Rc<Solved>, E> {
         let key = (mesh, skel.clone(), opts.clone());
-        if let Some((_, s)) = self.fields.borrow().iter().find(|(k, _)| *k == key) {
+        if let Some(s) = self.field.borrow().as_ref().filter(|s| s.key == key) {
             return Ok(s.clone());
         }
+        *self.field.borrow_mut() = None;
         let field = build()?;
-        let id = self.next_id.get();
-        self.next_id.set(id + 1);
-        let s = Rc::new(Solved { id, field, ways_in: Default::default() });
-        let mut f = self.fields.borrow_mut();
-        if f.len() >= FIELDS_KEPT {
-            f.remove(0);
-        }
-        f.push((key, s.clone()));
+        let s = Rc::new(Solved { key, field, ways_in: Default::default() });
+        *self.field.borrow_mut() = Some(s.clone());
         Ok(s)
     }
 
@@ -101,7 +96,7 @@ impl Memo {
     /// mirror and the options, written out) for the field `solved`, from the memo or from `run`.
     /// A cancelled run is not kept.
     pub fn inflation(&self, solved: &Solved, what: String, run: impl FnOnce() -> Inflated) -> Inflated {
-        let key = (solved.id, what);
+        let key = (solved.key.clone(), what);
         if let Some((_, a)) = self.inflations.borrow().iter().find(|(k, _)| *k == key) {
             return a.clone();
         }

@@ -75,9 +75,15 @@ fn final_stage_agrees_with_validate(model: &str) {
     let valid = r["validity"]["valid"].as_bool().unwrap();
     let added = r["bending_added"].as_u64().unwrap();
     assert_eq!(r["stage"], "final");
+    // The loose refinement of a VALID cage is named after the rung with the vertices it added.
+    let loose = r["loose_vertices_added"].as_u64().unwrap();
+    let loose_text = format!(", {loose} vertices added where the cage was loose");
+    assert_eq!(path.contains(&loose_text), loose > 0, "{path}: {loose} loose vertices");
+    assert!(r["vertices_added"].as_u64().unwrap() >= loose);
+    let rung = path.replace(&loose_text, "");
     // The path is one rung of the ladder and says the same as the verdict and the added nodes.
     // A wider inflation margin than the first is named after the rung ("direct, margin …").
-    match path.split(", margin").next().unwrap_or(path) {
+    match rung.split(", margin").next().unwrap_or(&rung) {
         "direct" => assert!(valid && added == 0, "{path}: valid {valid}, {added} added"),
         "invalid" => assert!(!valid, "{path} but VALID"),
         p => assert!(valid && p == format!("{added} bending node(s) added"), "{p}: valid {valid}, {added} added"),

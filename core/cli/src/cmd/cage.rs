@@ -215,6 +215,8 @@ fn run_final(a: &Args, out: &str, base: BaseOptions) -> Result<(), String> {
         "stage": "final",
         "path": path,
         "bending_added": r.added_bending.len(),
+        "vertices_added": r.refined_vertices,
+        "loose_vertices_added": r.loose_vertices,
         "inflation": { "iterations": r.inflate_iterations, "blocked_moves": r.blocked_moves, "path": path },
         "proxy_faces": r.proxy_faces,
     });
