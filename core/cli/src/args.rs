@@ -15,7 +15,7 @@ impl Args {
         "-o", "--out", "--coords", "--node", "--radius-frac", "--seeds", "--resolution", "--prune", "--smooth",
         "--threshold", "--spacing", "--tol", "--max-unknowns", "--interp", "--format", "--prefix",
         "--skeleton", "--bending", "--sides", "--symmetry", "--stage", "--report", "--flatness",
-        "--clearance", "--genus", "--proxy-faces", "--jobs",
+        "--clearance", "--genus", "--proxy-faces", "--jobs", "--loose-above", "--max-vertices",
     ];
 
     pub fn parse(argv: Vec<String>) -> Result<Args, String> {

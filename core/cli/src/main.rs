@@ -18,7 +18,7 @@ const COMMANDS: &[Command] = &[
     ("trace", "cagelab trace MESH SKELETON POINTS.txt -o HITS.txt [--spacing H --max-unknowns N]  trace points to the skin along the guiding field", cmd::trace::run),
     ("section", "cagelab section MESH SKELETON --node I [--radius-frac 0.2 --seeds 20] -o G.txt  cutting-section points G_p", cmd::section::run),
     ("export-gltf", "cagelab export-gltf --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt -o OUT.glb [--interp linear|smooth --with-cage --no-normals]  animation as glTF morph targets", cmd::export_gltf::run),
-    ("cage", "cagelab cage MESH [--skeleton F] [--bending F.txt|auto|none] [--sides N] [--symmetry auto|off] [--stage base|pre|final --proxy-faces N] -o CAGE.{obj,off,ply} [--report R.json]  skeleton-driven cage (final: exit 0 only when VALID)", cmd::cage::run),
+    ("cage", "cagelab cage MESH [--skeleton F] [--bending F.txt|auto|none] [--sides N] [--symmetry auto|off] [--stage base|pre|final --proxy-faces N --loose-above 2.0 --max-vertices 120] -o CAGE.{obj,off,ply} [--report R.json]  skeleton-driven cage (final: exit 0 only when VALID)", cmd::cage::run),
     ("anim-frames", "cagelab anim-frames --coords mvc|green|qmvc|harmonic|none MESH CAGE ANIM.txt --format obj|ply --prefix P -o DIR  one file per keyframe (character + cage)", cmd::anim_frames::run),
     ("table", "cagelab table DIR [--jobs N --proxy-faces 50000] -o TABLE.{md,csv}  Auto cage on every mesh in DIR, one row each (Table 4.1 + validity)", cmd::table::run),
     ("validate", "cagelab validate MESH CAGE [--clearance 1e-4 --genus G --report R.json]  is CAGE a VALID cage for MESH (exit 0 only if so)", cmd::validate::run),

@@ -137,3 +137,31 @@ fn final_stage_uses_a_given_skeleton_and_no_bending_nodes() {
     assert_eq!(r["path"] == "invalid", !valid);
     println!("cheburashka with its rig: {branching} branching nodes, path {}, valid {valid}", r["path"]);
 }
+
+#[test]
+fn final_stage_loose_refinement_follows_its_flags() {
+    // The arm's cage is VALID directly at 1.876 (below the default 2.0): refined only when asked.
+    let d = dir("final-loose");
+    let mesh = format!("{DATA}/meshes/arm.obj");
+    let run = |extra: &[&str], name: &str| {
+        let mut args = vec!["cage", mesh.as_str(), "-o", "c.obj", "--report", name];
+        args.extend_from_slice(extra);
+        let o = cagelab(&d, &args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join(name)).unwrap()).unwrap();
+        let v = cagelab(&d, &["validate", &mesh, "c.obj", "--report", "v.json"]);
+        assert!(v.status.success(), "the written cage is VALID by the other command");
+        let vr: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("v.json")).unwrap()).unwrap();
+        (r["loose_vertices_added"].as_u64().unwrap(), vr["cage_vertices"].as_u64().unwrap(), vr["volume_ratio"].as_f64().unwrap())
+    };
+    let (l0, v0, r0) = run(&["--loose-above", "0"], "off.json");
+    let (l1, v1, r1) = run(&["--loose-above", "1.6", "--max-vertices", "200"], "on.json");
+    println!("arm: off {v0} vertices {r0:.3}; --loose-above 1.6: {v1} vertices ({l1} added) {r1:.3}");
+    assert_eq!(l0, 0);
+    assert!(l1 > 0 && v1 == v0 + l1, "{l1} added: {v0} -> {v1}");
+    assert!(r1 < r0, "tighter: {r0} -> {r1}");
+    let o = cagelab(&d, &["cage", &mesh, "-o", "bad.obj", "--loose-above", "-1"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--loose-above"));
+    assert!(!d.join("bad.obj").exists());
+}

@@ -1,5 +1,5 @@
 //! `cagelab cage MESH [--skeleton FILE.{tgf,skel,cg}] [--bending FILE.txt|auto|none] [--sides N]
-//! [--symmetry auto|off] [--stage base|pre|final] [--proxy-faces N] -o CAGE.{obj,off,ply}
+//! [--symmetry auto|off] [--stage base|pre|final] [--proxy-faces N] [--loose-above R --max-vertices N] -o CAGE.{obj,off,ply}
 //! [--report REPORT.json]`: skeleton-driven cage (thesis ch. 4). Without `--skeleton` the
 //! automatic skeleton is computed; `--bending auto` (default) uses the §4.2 suggestion. Stage
 //! `base` is the base complex (§4.1.3–§4.1.4), `pre` adds the pre-inflation (§4.1.5), `final`
@@ -195,7 +195,15 @@ fn run_final(a: &Args, out: &str, base: BaseOptions) -> Result<(), String> {
     };
     let given_bending = bending_flag(a)?;
     let given_nodes = given_bending.as_ref().map(|b| b.len());
+    // The loose refinement: refine while the volume ratio is above R (0: off), up to N vertices.
+    let mut loose = cagelab_cage::tighten::LooseOptions::default();
+    loose.above = a.num("--loose-above", loose.above)?;
+    loose.max_vertices = a.num("--max-vertices", loose.max_vertices)?;
+    if !(loose.above >= 0.0) {
+        return Err(format!("--loose-above: {} is not a volume ratio (0 turns it off)", loose.above));
+    }
     let opts = AutoOptions {
+        loose: (loose.above > 0.0).then_some(loose),
         base,
         field: field_options(a)?,
         proxy_faces: a.num("--proxy-faces", cagelab_cage::proxy::DEFAULT_PROXY_FACES)?,
