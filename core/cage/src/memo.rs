@@ -14,7 +14,6 @@ use cagelab_skeleton::Skeleton;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-
 /// A guiding field and, once asked for, the ways in (integral lines of −∇f) of the inflation's
 /// test points (the same points for the whole run).
 pub(crate) struct Solved {

@@ -478,6 +478,7 @@ fn auto_cage_once(
     // Without a proxy the skeleton's mesh is the full one: one BVH for both.
     let proxy_q = use_proxy.then(|| MeshQuery::new(&work));
     let work_q = proxy_q.as_ref().unwrap_or(&full_q);
+    let work_fp = memo::fingerprint(&work);
     lap("proxy", &mut stage_ms);
     if cancel() {
         return Err(cancelled());
@@ -485,7 +486,7 @@ fn auto_cage_once(
     progress("skeleton", 0.05);
     let skel = match &opts.given_skeleton {
         Some(s) => s.clone(),
-        None => memo.skeleton(memo::fingerprint(&work), format!("{:?} {}", opts.skeleton, opts.stub_ratio), || auto_skeleton(&work, work_q, opts))?,
+        None => memo.skeleton(work_fp, format!("{:?} {}", opts.skeleton, opts.stub_ratio), || auto_skeleton(&work, work_q, opts))?,
     };
     lap("skeleton", &mut stage_ms);
     progress("bending nodes", 0.3);
@@ -500,7 +501,7 @@ fn auto_cage_once(
     }
     progress("field", 0.35);
     let solved = memo
-        .field(memo::fingerprint(&work), &skel, &opts.field, || Field::build(&work, &skel, &opts.field, &mut |_| {}))
+        .field(work_fp, &skel, &opts.field, || Field::build(&work, &skel, &opts.field, &mut |_| {}))
         .map_err(|e| CageError::Skeleton(format!("the guiding field failed: {e}")))?;
     let field = &solved.field;
     lap("field", &mut stage_ms);

@@ -62,9 +62,9 @@ impl<'a> MirrorEdges<'a> {
     fn splittable(&self, e: (u32, u32)) -> bool {
         self.tri_edges.contains(&e) && (self.mirror.is_none() || self.mirror_of(e).is_some() || self.on_plane(e))
     }
-    /// Triangle t's longest edge that can be split.
+    /// Triangle t's longest edge that can be split; None also when t is no triangle.
     fn longest_splittable(&self, t: usize) -> Option<(u32, u32)> {
-        let tri = self.cage.triangles[t];
+        let tri = *self.cage.triangles.get(t)?;
         let [a, b, c] = validity::tri(self.cage, t);
         let lens = [(b - a).length(), (c - b).length(), (a - c).length()];
         let mut ks = [0, 1, 2];
@@ -164,9 +164,6 @@ pub fn stuck_edges(cage: &Cage, mirror: Option<&Mirror>, tris: &[u32], stuck: &[
     let mut out = Vec::new();
     let mut seen = HashSet::new();
     for t in near.chain(tris.iter().copied()) {
-        if t as usize >= cage.triangles.len() {
-            continue;
-        }
         let Some(e) = me.longest_splittable(t as usize) else { continue };
         if seen.insert(e) {
             out.push([e.0, e.1]);

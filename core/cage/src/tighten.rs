@@ -261,7 +261,8 @@ pub fn tighten_loose(
             break;
         }
         // The new vertices and their neighbours go to the skin; the rest stay (they were
-        // tightened already: moving them again tripled animal's time for 0.004 of volume ratio).
+        // tightened already: moving every vertex again took animal, refined above 1.5, from 432
+        // to 628 ms for a volume ratio within 0.007).
         let n0 = c.positions.len() as u32;
         let mut moves = vec![false; rf.cage.positions.len()];
         for t in rf.cage.triangles.iter().filter(|t| t.iter().any(|&v| v >= n0)) {
