@@ -110,6 +110,51 @@ pub struct Inflated {
     pub log: Vec<(usize, f64)>,
     /// Cage triangle pairs that blocked a step in the last iteration (where the pushes collide).
     pub blocked_pairs: Vec<[u32; 2]>,
+    /// Set when the run stopped for want of progress (`patience`): where to go on from with
+    /// more patience ([`inflate_with_patience`]).
+    pub resume: Option<Box<Resume>>,
+}
+
+/// The state of an inflation between two iterations, beyond what [`Inflated`] holds.
+#[derive(Clone, Debug)]
+pub struct Resume {
+    pos: Vec<DVec3>,
+    slack: Vec<f64>,
+    clean: bool,
+}
+
+/// The log length (iterations) at which patience `p` stops a run whose per-iteration log is
+/// `log`, if it does within it: the violations pushed have not dropped by 1 % over `p`
+/// iterations.
+pub fn patience_stop(log: &[(usize, f64)], p: usize) -> Option<usize> {
+    (p + 1..=log.len()).find(|&n| log[n - 1].0 as f64 > 0.99 * log[n - 1 - p].0 as f64)
+}
+
+/// What [`inflate`] with `opts` would return, from `done`, a finished run from the same start,
+/// mirror, ways in and options except the patience: `done` itself, `done` continued (when its
+/// own patience stopped it and the new one would not have, within its log), or `None` when
+/// the new patience would have stopped it earlier (run it anew). Every answer is bit for bit
+/// the one [`inflate`] gives.
+pub fn inflate_with_patience(
+    done: &Inflated,
+    cage: &Cage,
+    mesh: &MeshQuery,
+    mirror: Option<&Mirror>,
+    ways_in: Option<&[Vec<DVec3>]>,
+    opts: &InflateOptions,
+    progress: &mut dyn FnMut(f64),
+    cancel: &dyn Fn() -> bool,
+) -> Option<Inflated> {
+    let n = done.log.len();
+    match (patience_stop(&done.log, opts.patience), done.resume.is_some()) {
+        // Its own patience stopped it, and the new one would have at the same iteration.
+        (Some(k), true) if k == n => Some(done.clone()),
+        (Some(_), _) => None,
+        // The new patience would not have stopped it: it ended for a reason patience does not
+        // touch (VALID, every push blocked, iterations used up), or it goes on.
+        (None, false) => Some(done.clone()),
+        (None, true) => Some(run(cage, mesh, mirror, ways_in, opts, Some(done), progress, cancel)),
+    }
 }
 
 /// Inflate `cage` around the mesh of `mesh` (see the module doc). `mirror`: vertex pairs kept
@@ -126,6 +171,20 @@ pub fn inflate(
     mirror: Option<&Mirror>,
     ways_in: Option<&[Vec<DVec3>]>,
     opts: &InflateOptions,
+    progress: &mut dyn FnMut(f64),
+    cancel: &dyn Fn() -> bool,
+) -> Inflated {
+    run(cage, mesh, mirror, ways_in, opts, None, progress, cancel)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run(
+    cage: &Cage,
+    mesh: &MeshQuery,
+    mirror: Option<&Mirror>,
+    ways_in: Option<&[Vec<DVec3>]>,
+    opts: &InflateOptions,
+    from: Option<&Inflated>,
     progress: &mut dyn FnMut(f64),
     cancel: &dyn Fn() -> bool,
 ) -> Inflated {
@@ -149,10 +208,19 @@ pub fn inflate(
     let mut cancelled = false;
     let mut log = Vec::new();
     let mut blocked_pairs: Vec<[u32; 2]> = Vec::new();
+    let mut resume = None;
     let mut cur = cage.with_positions(pos.clone()).unwrap_or_else(|_| cage.clone());
     // Pseudo-normal side tests are exact only without self-intersections; the guard never adds
     // any, so a clean start stays clean. Otherwise winding numbers throughout.
-    let clean = validity::self_intersections(&cur, None).is_empty();
+    let clean = match from.and_then(|f| f.resume.as_deref().map(|r| (f, r))) {
+        Some((f, r)) => {
+            (pos, slack) = (r.pos.clone(), r.slack.clone());
+            (iterations, blocked_moves, log) = (f.iterations, f.blocked_moves, f.log.clone());
+            cur = f.cage.clone();
+            r.clean
+        }
+        None => validity::self_intersections(&cur, None).is_empty(),
+    };
     while iterations < opts.max_iterations {
         if cancel() {
             cancelled = true;
@@ -365,12 +433,10 @@ pub fn inflate(
             }
         }
         log.push((pushes.len(), moved));
-        if log.len() > opts.patience {
-            let then = log[log.len() - 1 - opts.patience].0 as f64;
-            if pushes.len() as f64 > 0.99 * then {
-                stuck = pushes.iter().map(|p| p.1).collect();
-                break;
-            }
+        if patience_stop(&log[log.len().saturating_sub(opts.patience + 1)..], opts.patience).is_some() {
+            stuck = pushes.iter().map(|p| p.1).collect();
+            resume = Some(Box::new(Resume { pos: pos.clone(), slack: slack.clone(), clean }));
+            break;
         }
         if moved == 0.0 {
             // Every push was blocked: these violations persist.
@@ -391,7 +457,7 @@ pub fn inflate(
             stuck.push((a + b + c) / 3.0);
         }
     }
-    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log, blocked_pairs }
+    Inflated { cage: cur, report, iterations, blocked_moves, stuck, cancelled, log, blocked_pairs, resume }
 }
 
 /// The points the inflation keeps inside (#P×3): the mesh's vertices (first, in order), then,

@@ -36,7 +36,7 @@ type InflationKey = (FieldKey, String);
 pub(crate) struct Memo {
     field: RefCell<Option<Rc<Solved>>>,
     skeletons: RefCell<Vec<((u64, String), Skeleton)>>,
-    inflations: RefCell<Vec<(InflationKey, Inflated)>>,
+    inflations: RefCell<Vec<(InflationKey, usize, Inflated)>>,
 }
 
 /// A fingerprint of a mesh's vertices and triangles (FNV-1a over their bits).
@@ -91,17 +91,24 @@ impl Memo {
         Ok(s)
     }
 
-    /// The inflation described by `what` (every input that decides it, e.g. the start cage, its
-    /// mirror and the options, written out) for the field `solved`, from the memo or from `run`.
-    /// A cancelled run is not kept.
-    pub fn inflation(&self, solved: &Solved, what: String, run: impl FnOnce() -> Inflated) -> Inflated {
+    /// The inflation described by `what` (every input that decides it but the patience, e.g. the
+    /// start cage, its mirror and the other options, written out) with `patience` for the field
+    /// `solved`: from the memo, or from `run`, which is handed the longest earlier run of the
+    /// same inputs with another patience, if any (to return or continue it, see
+    /// [`crate::inflate::inflate_with_patience`]: a quick try that stalls thus costs nothing
+    /// when the longer run follows). A cancelled run is not kept.
+    pub fn inflation(&self, solved: &Solved, what: String, patience: usize, run: impl FnOnce(Option<&Inflated>) -> Inflated) -> Inflated {
         let key = (solved.key.clone(), what);
-        if let Some((_, a)) = self.inflations.borrow().iter().find(|(k, _)| *k == key) {
-            return a.clone();
-        }
-        let a = run();
+        let earlier = {
+            let list = self.inflations.borrow();
+            if let Some((_, _, a)) = list.iter().find(|(k, p, _)| *k == key && *p == patience) {
+                return a.clone();
+            }
+            list.iter().filter(|(k, _, _)| *k == key).max_by_key(|(_, _, a)| a.iterations).map(|(_, _, a)| a.clone())
+        };
+        let a = run(earlier.as_ref());
         if !a.cancelled {
-            self.inflations.borrow_mut().push((key, a.clone()));
+            self.inflations.borrow_mut().push((key, patience, a.clone()));
         }
         a
     }

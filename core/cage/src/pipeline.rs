@@ -11,7 +11,7 @@
 //! Large meshes (more faces than `proxy_faces`) go through a quadric-decimated proxy for the
 //! skeleton, field, base complex and pre-inflation; inflation and validity use the full mesh.
 
-use crate::inflate::{inflate, InflateOptions, Inflated};
+use crate::inflate::{inflate, inflate_with_patience, InflateOptions, Inflated};
 use crate::pre_inflate::{pre_inflate, PreInflateOptions};
 use crate::report::now_ms;
 use crate::tighten::{tighten, tighten_loose, LooseOptions, TightenOptions};
@@ -268,8 +268,10 @@ pub fn auto_cage(
     Ok(r2)
 }
 
-/// Inflation patience of the trimmed-first try ([`AutoOptions::trim_first`]).
-const TRIM_FIRST_PATIENCE: usize = 8;
+/// Inflation patience of the tries before the full ladder ([`AutoOptions::trim_first`]): the
+/// direct pass and the same with its stuck limbs shortened. An inflation that reaches VALID seldom
+/// stalls; one that does not would spend its whole patience there.
+const TRY_PATIENCE: usize = 8;
 
 /// [`auto_cage`] with one field: the ladder from *direct* to *straight tubes*.
 fn auto_cage_ladder(
@@ -281,7 +283,11 @@ fn auto_cage_ladder(
 ) -> Result<AutoCage, CageError> {
     let mut spent = Vec::new();
     if opts.trim_first && opts.trim_frac > 0.0 && opts.merge_rounds > 0 && opts.given_bending.is_none() {
-        let o = AutoOptions { fallback_rounds: 0, refine_rounds: 0, ..opts.clone() };
+        // A quick try: with the short patience a direct pass that stalls stops early, and the
+        // full ladder's direct pass below goes on from where it stopped (the memo), so nothing
+        // is run twice. Cow 2.9 -> 2.1 s, homer 2.0 -> 1.3 s, the same cages.
+        let quick = InflateOptions { patience: opts.inflate.patience.min(TRY_PATIENCE), ..opts.inflate.clone() };
+        let o = AutoOptions { fallback_rounds: 0, refine_rounds: 0, inflate: quick, ..opts.clone() };
         let d = auto_cage_once(mesh, &o, memo, progress, cancel)?;
         if d.report.valid {
             return Ok(d);
@@ -290,10 +296,9 @@ fn auto_cage_ladder(
         if !limbs.is_empty() {
             progress("shortening limbs", 0.4);
             let skel = crate::stubs::trim_leaf_branches(&d.skeleton, &limbs, opts.trim_frac);
-            // Kept only if VALID, so it need not wait long for progress: an inflation that reaches
-            // VALID seldom stalls, one that does not would spend its whole patience here.
-            let inflate = InflateOptions { patience: opts.inflate.patience.min(TRIM_FIRST_PATIENCE), ..opts.inflate.clone() };
-            let o = AutoOptions { given_skeleton: Some(skel), inflate, ..o };
+            // Kept only if VALID, so it need not wait long for progress either (the same short
+            // patience as the direct try's).
+            let o = AutoOptions { given_skeleton: Some(skel), ..o };
             let mut t = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
             if t.report.valid {
                 t.trimmed_limbs = limbs.len();
@@ -562,9 +567,14 @@ fn auto_cage_once(
         for &margin in &margins {
             let io = InflateOptions { expected_genus: Some(bc.report.genus), margin, ..opts.inflate.clone() };
             // The same start, mirror and options on the same field inflate the same way.
-            let what = format!("{:?} {:?} {:?} {:?}", pre.cage.positions, pre.cage.polygons, mirror, io);
-            let a = memo.inflation(&solved, what, || {
-                inflate(&pre.cage, &full_q, mirror.as_ref(), Some(ways_in), &io, &mut |f| progress("inflation", 0.7 + 0.25 * f), cancel)
+            let key_opts = InflateOptions { patience: 0, ..io.clone() };
+            let what = format!("{:?} {:?} {:?} {:?}", pre.cage.positions, pre.cage.polygons, mirror, key_opts);
+            let a = memo.inflation(&solved, what, io.patience, |earlier| {
+                let mut tick = |f: f64| progress("inflation", 0.7 + 0.25 * f);
+                let (m, w) = (mirror.as_ref(), Some(ways_in));
+                earlier
+                    .and_then(|e| inflate_with_patience(e, &pre.cage, &full_q, m, w, &io, &mut tick, cancel))
+                    .unwrap_or_else(|| inflate(&pre.cage, &full_q, m, w, &io, &mut tick, cancel))
             });
             if a.cancelled {
                 return Err(cancelled());

@@ -213,3 +213,42 @@ fn a_loose_cage_is_refined_where_it_is_loose_and_stays_valid() {
     assert!(l.cage.signed_volume() < 0.8 * cage.signed_volume(), "{} → {}", cage.signed_volume(), l.cage.signed_volume());
     assert!(l.report.volume_ratio < rep.volume_ratio);
 }
+
+/// A run stopped by a short patience and continued with a longer one is the longer run, bit for
+/// bit; asked the other way, the longer run is not passed off as the short one's.
+#[test]
+fn a_stalled_inflation_continues_as_if_never_stopped() {
+    use cagelab_cage::inflate::{inflate_with_patience, patience_stop};
+    // Hand-made log: 100 → 100 over 2 iterations (the 6th) is not a 1 % drop.
+    let log: Vec<(usize, f64)> = [1000, 400, 200, 100, 100, 100].iter().map(|&n| (n, 0.0)).collect();
+    assert_eq!(patience_stop(&log, 2), Some(6));
+    assert_eq!(patience_stop(&log, 5), None);
+
+    let mesh = bumpy(4);
+    let q = MeshQuery::new(&mesh);
+    let cage = on_skin_cage(&mesh, 1);
+    let mirror = x_mirror(&cage);
+    // Short steps and a large margin: the violation count creeps, so patience decides the end.
+    let long = InflateOptions { expected_genus: Some(0), max_step: 0.004, margin: 0.03, patience: 12, ..Default::default() };
+    let short = InflateOptions { patience: 2, ..long.clone() };
+    let run = |o: &InflateOptions| inflate(&cage, &q, Some(&mirror), None, o, &mut |_| {}, &|| false);
+    let (a, b) = (run(&short), run(&long));
+    println!("short: {:?}; long: {:?} {}", a.log.iter().map(|l| l.0).collect::<Vec<_>>(), b.log.iter().map(|l| l.0).collect::<Vec<_>>(), b.report.summary());
+    assert!(a.resume.is_some(), "the short run was stopped by its patience");
+    assert!(a.iterations < b.iterations, "{} vs {}", a.iterations, b.iterations);
+    // Every test point starts inside the margin, so the count stays put until the moves add up.
+    assert!(!a.report.valid && b.report.valid, "the short patience gave up where the long one gets VALID");
+    let c = inflate_with_patience(&a, &cage, &q, Some(&mirror), None, &long, &mut |_| {}, &|| false).expect("continued");
+    assert_eq!(c.iterations, b.iterations);
+    assert_eq!(c.log, b.log);
+    assert_eq!(c.blocked_moves, b.blocked_moves);
+    let bits = |x: &Cage| x.positions.iter().flat_map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()]).collect::<Vec<_>>();
+    assert_eq!(bits(&c.cage), bits(&b.cage));
+    assert_eq!(c.report.valid, b.report.valid);
+    assert_eq!(c.stuck, b.stuck);
+    // The long run went past where patience 2 stops: it cannot stand for the short one.
+    assert!(inflate_with_patience(&b, &cage, &q, Some(&mirror), None, &short, &mut |_| {}, &|| false).is_none());
+    // The short one again from itself: itself.
+    let d = inflate_with_patience(&a, &cage, &q, Some(&mirror), None, &short, &mut |_| {}, &|| false).unwrap();
+    assert_eq!(bits(&d.cage), bits(&a.cage));
+}
