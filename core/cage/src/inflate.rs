@@ -497,10 +497,40 @@ fn exit_along(
     way: &[DVec3],
 ) -> Option<cagelab_mesh::query::RayHit> {
     let inner = *way.last()?;
-    if way.len() < 2 || !is_inside(inner, &cq.closest_point(inner)) {
+    let cp = cq.closest_point(inner);
+    if way.len() < 2 || !is_inside(inner, &cp) {
         return None;
     }
-    way.windows(2).rev().find_map(|s| cq.ray_hit(s[1], s[0] - s[1], 1.0))
+    // The first segment from the inner end that meets the cage, as one ray per segment would
+    // find it (the same hit), but skipping segments that lie within the ball around the last
+    // point whose distance to the cage was asked (sphere tracing along the polyline: a point at
+    // arc length s from it is within s of it). A ray per segment was half of bunny's run.
+    // `reach` is shortened by 1e-3 so that no rounding lets a skipped segment touch the cage.
+    let shrink = 1.0 - 1e-3;
+    let mut reach = shrink * cp.distance;
+    let mut arc = 0.0; // arc length from the last asked point to the current segment's far end
+    let mut asked_here = true;
+    for k in (0..way.len() - 1).rev() {
+        let (a, b) = (way[k + 1], way[k]);
+        let len = (b - a).length();
+        arc += len;
+        if arc < reach {
+            asked_here = false;
+            continue;
+        }
+        if !asked_here {
+            (reach, arc) = (shrink * cq.distance(a), len);
+            if arc < reach {
+                asked_here = false;
+                continue;
+            }
+        }
+        if let Some(h) = cq.ray_hit(a, b - a, 1.0) {
+            return Some(h);
+        }
+        asked_here = false;
+    }
+    None
 }
 
 /// Box of a triangle's corners before (`old`) and after (`new`) a move: the triangle stays in it
@@ -628,4 +658,44 @@ pub(crate) fn vertices_of_pairs(c: &Cage, pairs: &[[u32; 2]], mirror: Option<&Mi
         }
     }
     hit
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sphere-traced exit is the first hit one ray per segment gives, bit for bit, on random
+    /// wiggly polylines (short and long segments, some crossing the cage several times).
+    #[test]
+    fn exit_along_equals_a_ray_per_segment() {
+        let mut m = cagelab_testkit::icosphere(2);
+        for p in &mut m.positions {
+            *p *= 1.0 + 0.2 * (3.0 * p.x).sin() * (2.0 * p.y).cos();
+        }
+        let cq = MeshQuery::new(&m);
+        let inside = |x: DVec3, _: &cagelab_mesh::query::ClosestPoint| cq.winding_number(x) > 0.5;
+        let mut rng = cagelab_testkit::fuzz::Rng(7);
+        let mut u = || (rng.next() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..2000 {
+            // From outside (up to 2 radii) toward a point near the centre, wiggling.
+            let start = DVec3::new(u(), u(), u()) * 2.0;
+            let end = DVec3::new(u(), u(), u()) * 0.3;
+            let n = 2 + (u().abs() * 80.0) as usize;
+            let wiggle = u().abs() * 0.3;
+            let mut way: Vec<DVec3> = (0..=n).map(|i| start.lerp(end, i as f64 / n as f64) + DVec3::new(u(), u(), u()) * wiggle).collect();
+            *way.last_mut().unwrap() = end;
+            let naive = inside(end, &cq.closest_point(end)).then(|| way.windows(2).rev().find_map(|s| cq.ray_hit(s[1], s[0] - s[1], 1.0))).flatten();
+            let fast = exit_along(&cq, &inside, &way);
+            match (&naive, &fast) {
+                (Some(a), Some(b)) => {
+                    assert_eq!((a.face, a.t.to_bits()), (b.face, b.t.to_bits()));
+                    hits += 1;
+                }
+                (None, None) => misses += 1,
+                _ => panic!("{naive:?} vs {fast:?}"),
+            }
+        }
+        assert!(hits > 500 && misses > 50, "both cases seen: {hits} hits, {misses} without");
+    }
 }
