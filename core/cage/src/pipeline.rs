@@ -98,6 +98,14 @@ pub struct AutoOptions {
     /// shortened at the tip (`trim_frac`), kept only if VALID directly, before the bending-node
     /// rungs (cow: 12.6 s of ladder before the trimmed pass that was VALID in 0.9 s).
     pub trim_first: bool,
+    /// Inflation patience of the rungs after the main pass (shortened / merged limbs, straight
+    /// tubes; at most `inflate.patience`). Each is a try on another skeleton or other bending
+    /// nodes, kept only if it does better, so one that stalls is given up sooner than the main
+    /// pass (25). 12 against 25 on the 18 shared meshes: the same cages but armadillo's (2.229 ->
+    /// 2.303) and elephant's (2.707 -> 1.996, 126 -> 80 vertices, 147 -> 70 s); the table 212 ->
+    /// 160 s. 12 everywhere was faster still (134 s) but sent knight past its bending-node rung
+    /// (1.8 -> 11 s); 16 gave 194 s. Armadillo on the finer field alone needs 25.
+    pub rung_patience: usize,
     /// The whole ladder runs first on a field of at most this many coarse unknowns (cheaper, and
     /// tighter on 15 of the 18 shared meshes: ogre 3.135 -> 1.971, cow 3.043 -> 2.778), then on
     /// `field` when that ends INVALID (elephant). 0: `field` only.
@@ -135,6 +143,7 @@ impl Default for AutoOptions {
             trim_frac: 0.3,
             coarse_field_unknowns: 150_000,
             trim_first: true,
+            rung_patience: 12,
         }
     }
 }
@@ -273,6 +282,11 @@ pub fn auto_cage(
 /// stalls; one that does not would spend its whole patience there.
 const TRY_PATIENCE: usize = 8;
 
+/// The inflation options of a rung after the main pass ([`AutoOptions::rung_patience`]).
+fn rung_inflate(opts: &AutoOptions) -> InflateOptions {
+    InflateOptions { patience: opts.inflate.patience.min(opts.rung_patience), ..opts.inflate.clone() }
+}
+
 /// [`auto_cage`] with one field: the ladder from *direct* to *straight tubes*.
 fn auto_cage_ladder(
     mesh: &TriMesh,
@@ -329,7 +343,7 @@ fn auto_cage_ladder(
     }
     for keep in tries {
         progress("straight tubes", 0.92);
-        let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), ..opts.clone() };
+        let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), inflate: rung_inflate(opts), ..opts.clone() };
         let r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
         let mut r2 = merge_stuck_limbs(mesh, &o, memo, r2, progress, cancel)?;
         if r2.report.valid {
@@ -375,7 +389,7 @@ fn merge_stuck_limbs(
         let mut best: Option<AutoCage> = None;
         for (trimmed, skel) in tries {
             progress(if trimmed { "shortening limbs" } else { "merging limbs" }, 0.9);
-            let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, ..opts.clone() };
+            let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, inflate: rung_inflate(opts), ..opts.clone() };
             let mut r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
             r2.merged_limbs = r.merged_limbs + if trimmed { 0 } else { limbs.len() };
             r2.trimmed_limbs = r.trimmed_limbs + if trimmed { limbs.len() } else { 0 };

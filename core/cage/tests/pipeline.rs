@@ -103,9 +103,12 @@ fn straight_tubes_are_the_last_rung_and_the_cow_is_valid() {
 #[test]
 fn limbs_are_shortened_at_crowded_tips_and_the_armadillo_is_valid() {
     // Armadillo's toes crowd its feet's leaf sections (INVALID after every other rung: 69 mesh
-    // vertices outside); shortening the limbs that own the violations makes it VALID.
+    // vertices outside); shortening the limbs that own the violations makes it VALID. On this
+    // field alone that takes the rungs the main pass's patience (at the default 12 it ends
+    // INVALID there; the default run is VALID on the coarse field, through straight tubes and
+    // shortened limbs, see the README's table).
     let mesh = load("armadillo");
-    let r = honest("armadillo", &mesh, &AutoOptions { coarse_field_unknowns: 0, ..Default::default() });
+    let r = honest("armadillo", &mesh, &AutoOptions { coarse_field_unknowns: 0, rung_patience: 25, ..Default::default() });
     assert!(r.report.valid, "{:?}", r.report.problems);
     assert!(r.trimmed_limbs > 0, "path {}", r.path_text());
     assert!(r.path_text().contains("shortened at the tip"), "{}", r.path_text());
