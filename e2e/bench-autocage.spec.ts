@@ -20,6 +20,9 @@ test('bench: Auto cage from a bare mesh in the browser, per model', async ({ pag
     await dropFile(page, `${name}.obj`, sharedMesh(`${name}.obj`));
     await page.waitForFunction((n) => (window as any).__cagelab.state.model?.name === n, `${name}.obj`, { timeout: 60_000 });
     await dismiss(page);
+    // A new mesh has no generation report yet (the last mesh's figures are not shown as its own).
+    await expect(page.locator('#cagegen-auto')).toHaveText('—');
+    await expect(page.locator('#cagegen-time')).toHaveText('—');
     if (!(await page.locator('#cagegen-panel').evaluate((d) => (d as HTMLDetailsElement).open))) await page.locator('#cagegen-panel summary').click();
     await expect(page.locator('#btn-autocage')).toBeEnabled();
     // The bind workers warm up after a load; let them finish as a user looking at the model would.

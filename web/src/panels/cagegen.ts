@@ -30,6 +30,17 @@ export function mount(app: App): void {
     // Without bending nodes only the leaves (and branch middles) get sections: offer the suggestion.
     suggest.hidden = !s.skeleton || s.skeleton.parsed.bending.length > 0;
   });
+  // The generation report (counts, Auto cage verdict, time) is about the model it was made for:
+  // a newly loaded mesh starts with none, rather than showing the last mesh's figures.
+  let reported = s.model;
+  store.subscribe(['model'], () => {
+    if (s.model === reported) return;
+    reported = s.model;
+    for (const id of ['cagegen-counts', 'cagegen-auto', 'cagegen-time']) {
+      $(id).textContent = '—';
+      $(id).title = '';
+    }
+  });
   // Skeleton source: the current skeleton (edits included), or a copy of the last automatic
   // skeleton / loaded rig taken when it arrived (a new SkeletonState object; edits keep the object).
   const source = $<HTMLSelectElement>('cagegen-source');
