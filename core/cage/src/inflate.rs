@@ -502,7 +502,7 @@ fn exit_along(
         return None;
     }
     // The first segment from the inner end that meets the cage, as one ray per segment would
-    // find it (the same hit), but skipping segments that lie within the ball around the last
+    // find it (the same hit), but passing over segments that lie within the ball around the last
     // point whose distance to the cage was asked (sphere tracing along the polyline: a point at
     // arc length s from it is within s of it). A ray per segment was half of bunny's run.
     // `reach` is shortened by 1e-3 so that no rounding lets a skipped segment touch the cage.

@@ -282,9 +282,10 @@ pub fn auto_cage(
 /// stalls; one that does not would spend its whole patience there.
 const TRY_PATIENCE: usize = 8;
 
-/// The inflation options of a rung after the main pass ([`AutoOptions::rung_patience`]).
-fn rung_inflate(opts: &AutoOptions) -> InflateOptions {
-    InflateOptions { patience: opts.inflate.patience.min(opts.rung_patience), ..opts.inflate.clone() }
+/// `opts.inflate` with its patience at most `p` (the tries' [`TRY_PATIENCE`], the later rungs'
+/// [`AutoOptions::rung_patience`]).
+fn inflate_patience_at_most(opts: &AutoOptions, p: usize) -> InflateOptions {
+    InflateOptions { patience: opts.inflate.patience.min(p), ..opts.inflate.clone() }
 }
 
 /// [`auto_cage`] with one field: the ladder from *direct* to *straight tubes*.
@@ -300,8 +301,7 @@ fn auto_cage_ladder(
         // A quick try: with the short patience a direct pass that stalls stops early, and the
         // full ladder's direct pass below goes on from where it stopped (the memo), so nothing
         // is run twice. Cow 2.9 -> 2.1 s, homer 2.0 -> 1.3 s, the same cages.
-        let quick = InflateOptions { patience: opts.inflate.patience.min(TRY_PATIENCE), ..opts.inflate.clone() };
-        let o = AutoOptions { fallback_rounds: 0, refine_rounds: 0, inflate: quick, ..opts.clone() };
+        let o = AutoOptions { fallback_rounds: 0, refine_rounds: 0, inflate: inflate_patience_at_most(opts, TRY_PATIENCE), ..opts.clone() };
         let d = auto_cage_once(mesh, &o, memo, progress, cancel)?;
         if d.report.valid {
             return Ok(d);
@@ -343,7 +343,7 @@ fn auto_cage_ladder(
     }
     for keep in tries {
         progress("straight tubes", 0.92);
-        let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), inflate: rung_inflate(opts), ..opts.clone() };
+        let o = AutoOptions { given_skeleton: Some(r.skeleton.clone()), given_bending: Some(keep.clone()), inflate: inflate_patience_at_most(opts, opts.rung_patience), ..opts.clone() };
         let r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
         let mut r2 = merge_stuck_limbs(mesh, &o, memo, r2, progress, cancel)?;
         if r2.report.valid {
@@ -389,7 +389,7 @@ fn merge_stuck_limbs(
         let mut best: Option<AutoCage> = None;
         for (trimmed, skel) in tries {
             progress(if trimmed { "shortening limbs" } else { "merging limbs" }, 0.9);
-            let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, inflate: rung_inflate(opts), ..opts.clone() };
+            let o = AutoOptions { given_skeleton: Some(skel), given_bending: None, merge_rounds: 0, inflate: inflate_patience_at_most(opts, opts.rung_patience), ..opts.clone() };
             let mut r2 = auto_cage_once(mesh, &o, memo, &mut |_, _| {}, cancel)?;
             r2.merged_limbs = r.merged_limbs + if trimmed { 0 } else { limbs.len() };
             r2.trimmed_limbs = r.trimmed_limbs + if trimmed { limbs.len() } else { 0 };
